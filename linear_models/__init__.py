@@ -1,4 +1,41 @@
-"""Hand-written linear state-space builders (bicycle, yaw-roll, suspension, references).
+"""Analytic linear models written out by hand from the equations, with named signals.
 
-Imports only ``vdc.params``, ``vdc.conventions``, ``vdc.errors`` and python-control.
+Every builder returns a ``control.StateSpace`` whose states, inputs and outputs are named;
+disturbance inputs (steer, road, lateral acceleration) and control inputs (yaw moment, roll
+moment, actuator forces) are separate inputs, told apart by :func:`control_inputs` and
+:func:`disturbance_inputs`. See ``docs/linear_models.md``.
 """
+
+from linear_models.augment import augment_with_reference
+from linear_models.bicycle import BICYCLE_FORMS, bicycle
+from linear_models.discrete import discretize
+from linear_models.reference import ReferenceModel, reference_side_slip, reference_yaw_rate
+from linear_models.roll import roll_1d
+from linear_models.signals import control_inputs, disturbance_inputs
+from linear_models.suspension import (
+    HALF_CAR_ROLL_ACTUATORS,
+    full_car,
+    half_car_pitch,
+    half_car_roll,
+    quarter_car,
+)
+from linear_models.yaw_roll import yaw_roll
+
+__all__ = [
+    "BICYCLE_FORMS",
+    "HALF_CAR_ROLL_ACTUATORS",
+    "ReferenceModel",
+    "augment_with_reference",
+    "bicycle",
+    "control_inputs",
+    "discretize",
+    "disturbance_inputs",
+    "full_car",
+    "half_car_pitch",
+    "half_car_roll",
+    "quarter_car",
+    "reference_side_slip",
+    "reference_yaw_rate",
+    "roll_1d",
+    "yaw_roll",
+]

@@ -1,7 +1,7 @@
-"""Checks used by parameter dataclasses in ``__post_init__``.
+"""Checks used by parameter dataclasses in ``__post_init__`` and by functions on their arguments.
 
-Each raises :class:`vdc.errors.ParameterError` naming the class, the field, the value found and
-the range expected.
+The field checks raise :class:`vdc.errors.ParameterError` naming the class, the field, the value
+found and the range expected; the argument checks (``*_argument``) name the argument instead.
 """
 
 from __future__ import annotations
@@ -13,6 +13,9 @@ from numbers import Real
 from vdc.errors import ParameterError
 
 __all__ = [
+    "instance_argument",
+    "nonnegative_argument",
+    "positive_argument",
     "require_finite_fields",
     "require_in_range",
     "require_nonnegative",
@@ -70,3 +73,39 @@ def require_in_range(
         left = "(" if open_lower else "["
         right = ")" if open_upper else "]"
         raise _fail(obj, name, f"in {left}{lower}, {upper}{right}")
+
+
+def _label(name: str, unit: str) -> str:
+    return f"{name} [{unit}]" if unit else name
+
+
+def _real_argument(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise ParameterError(f"{name} must be a real number; got {value!r}")
+    if not math.isfinite(value):
+        raise ParameterError(f"{name} must be finite; got {value!r}")
+    return float(value)
+
+
+def positive_argument(name: str, value: object, unit: str = "") -> float:
+    """Return ``value`` as a float if it is a finite number > 0, else raise naming ``name``."""
+    number = _real_argument(name, value)
+    if not number > 0:
+        raise ParameterError(f"{_label(name, unit)} must be > 0; got {value!r}")
+    return number
+
+
+def nonnegative_argument(name: str, value: object, unit: str = "") -> float:
+    """Return ``value`` as a float if it is a finite number >= 0, else raise naming ``name``."""
+    number = _real_argument(name, value)
+    if not number >= 0:
+        raise ParameterError(f"{_label(name, unit)} must be >= 0; got {value!r}")
+    return number
+
+
+def instance_argument(name: str, value: object, expected: type) -> None:
+    """Raise ``TypeError`` naming ``name`` unless ``value`` is an ``expected`` instance."""
+    if not isinstance(value, expected):
+        raise TypeError(
+            f"{name} must be a {expected.__name__}; got {type(value).__name__} {value!r:.60}"
+        )
