@@ -36,7 +36,12 @@ def _index(names: Sequence[str], name: str, what: str) -> int:
 
 
 def _as_references(reference: ReferenceModel | Sequence[ReferenceModel]) -> list[ReferenceModel]:
-    references = [reference] if isinstance(reference, ReferenceModel) else list(reference)
+    if isinstance(reference, ReferenceModel):
+        references = [reference]
+    elif isinstance(reference, list | tuple):
+        references = list(reference)
+    else:
+        references = []
     if not references or not all(isinstance(r, ReferenceModel) for r in references):
         raise TypeError(
             "reference must be a ReferenceModel (from reference_yaw_rate or "
