@@ -69,6 +69,25 @@ def test_tire_curves_example_runs_headless(tmp_path):
     _assert_figures(tmp_path)
 
 
+@pytest.mark.parametrize(
+    "script, figures, printed",
+    [
+        ("bicycle_frequency_response.py",
+         ("bicycle_bode.png", "bicycle_step.png", "bicycle_poles.png"), "v_crit [km/h]"),
+        ("suspension_transmissibility.py",
+         ("quarter_car_transmissibility.png", "full_car_modes.png"), "front wheel hop"),
+    ],
+)
+def test_linear_model_examples_run_headless(tmp_path, script, figures, printed):
+    completed = _run([str(EXAMPLES / script), "--out", str(tmp_path), "--quick"], tmp_path)
+    assert completed.returncode == 0, completed.stderr
+    assert printed in completed.stdout
+    for name in figures:
+        path = tmp_path / name
+        assert path.read_bytes().startswith(PNG_SIGNATURE), name
+        assert path.stat().st_size > 20_000, f"{name} looks empty"
+
+
 def test_readme_python_example_runs():
     readme = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
     code = readme.split("```python\n", 1)[1].split("```", 1)[0]
