@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 
 import linear_models as lm
 from vdc import cornering
+from vdc.figures import save_figures
 from vdc.params import VehicleParams, preset
 
 SPEEDS_KPH = (40.0, 80.0, 120.0)
@@ -129,8 +130,6 @@ def main(argv: list[str] | None = None) -> list[Path]:
     parser.add_argument("--out", default="out", help="output folder")
     parser.add_argument("--quick", action="store_true", help="fewer points (for tests)")
     arguments = parser.parse_args(argv)
-    out = Path(arguments.out)
-    out.mkdir(parents=True, exist_ok=True)
     points = 40 if arguments.quick else 400
     cars = {"midsize_sedan": preset("midsize_sedan"), "oversteer_sedan": preset("oversteer_sedan")}
     figures = {
@@ -138,11 +137,7 @@ def main(argv: list[str] | None = None) -> list[Path]:
         "bicycle_step.png": step_figure(cars["midsize_sedan"], 2.0, points),
         "bicycle_poles.png": pole_figure(cars, np.linspace(2.0, 200.0 * KPH, points)),
     }
-    paths = []
-    for name, figure in figures.items():
-        path = out / name
-        figure.savefig(path, dpi=110)
-        paths.append(path)
+    paths = save_figures(figures, arguments.out, dpi=110)
     print(handling_table(cars))
     for path in paths:
         print(f"wrote {path}")

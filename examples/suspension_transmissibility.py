@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 
 import linear_models as lm
 from vdc.conventions import WHEELS
+from vdc.figures import save_figures
 from vdc.params import FullCarParams, QuarterCarParams, preset
 
 DAMPING_FACTORS = (0.5, 1.0, 2.0)
@@ -144,8 +145,6 @@ def main(argv: list[str] | None = None) -> list[Path]:
     parser.add_argument("--out", default="out", help="output folder")
     parser.add_argument("--quick", action="store_true", help="fewer points (for tests)")
     arguments = parser.parse_args(argv)
-    out = Path(arguments.out)
-    out.mkdir(parents=True, exist_ok=True)
     frequencies = np.geomspace(0.1, 50.0, 40 if arguments.quick else 500)
     full = preset("passenger_full_car")
     figures = {
@@ -153,11 +152,7 @@ def main(argv: list[str] | None = None) -> list[Path]:
             preset("passenger_quarter_car"), frequencies),
         "full_car_modes.png": full_car_figure(full, frequencies),
     }
-    paths = []
-    for name, figure in figures.items():
-        path = out / name
-        figure.savefig(path, dpi=110)
-        paths.append(path)
+    paths = save_figures(figures, arguments.out, dpi=110)
     print(mode_table(full))
     for path in paths:
         print(f"wrote {path}")

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from vdc.figures import save_figures
 from vdc.tires import TireModel, default_models
 
 __all__ = [
@@ -126,17 +127,10 @@ def write_tire_figures(out_dir: str | Path, load: float = 4000.0) -> list[Path]:
     -------
     The paths written.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     models = default_models()
     figures = {
         "tire_lateral.png": plot_friction_families(models, "lateral", load),
         "tire_longitudinal.png": plot_friction_families(models, "longitudinal", load),
         "tire_combined.png": plot_combined_slip(models, load),
     }
-    paths = []
-    for name, figure in figures.items():
-        path = out / name
-        figure.savefig(path, dpi=90)
-        paths.append(path)
-    return paths
+    return save_figures(figures, out_dir, dpi=90)

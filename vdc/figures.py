@@ -1,0 +1,40 @@
+"""Saving matplotlib figures: one place for the folder, the file names and the resolution.
+
+Library code builds figures with matplotlib's object API (``Figure``, no pyplot), so nothing
+ever opens a window; this writes them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+__all__ = ["save_figures"]
+
+
+def save_figures(figures: Mapping[str, Figure], out_dir: str | Path, dpi: int = 100) -> list[Path]:
+    """Write each figure to ``out_dir/<name>`` (the folder is created if missing).
+
+    Parameters
+    ----------
+    figures
+        File name (with its extension, e.g. ``"bode.png"``) to figure.
+    out_dir
+        Output folder.
+    dpi
+        Resolution [dots per inch].
+
+    Returns
+    -------
+    The paths written, in the order of ``figures``.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, figure in figures.items():
+        path = out / name
+        figure.savefig(path, dpi=dpi)
+        paths.append(path)
+    return paths
