@@ -88,9 +88,20 @@ def test_linear_model_examples_run_headless(tmp_path, script, figures, printed):
         assert path.stat().st_size > 20_000, f"{name} looks empty"
 
 
-def test_readme_python_example_runs():
+def _readme_python_blocks() -> list[str]:
     readme = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
-    code = readme.split("```python\n", 1)[1].split("```", 1)[0]
+    return [block.split("```", 1)[0] for block in readme.split("```python\n")[1:]]
+
+
+def test_readme_python_examples_run():
+    tyre_block, linear_block = _readme_python_blocks()
     namespace: dict = {}
-    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    exec(compile(tyre_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["forces"].Fx < 0, "the README's wheel is braking"
+    namespace = {}
+    exec(compile(linear_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    assert namespace["yaw_gain"] == pytest.approx(
+        namespace["cornering"].yaw_rate_gain(namespace["car"], 25.0), rel=1e-10
+    )
+    assert namespace["speed_limit"] == pytest.approx(37.5, abs=0.05)
+    assert "yaw_rate_error" in namespace["design"].output_labels
