@@ -1,0 +1,23 @@
+"""Nonlinear plants: the physics written once in CasADi (see :class:`vdc.system.Plant`)."""
+
+from vdc.plants.actuators import EngineTorque, HydraulicBrake, SuspensionActuator
+from vdc.plants.longitudinal import LongitudinalVehicle
+from vdc.plants.planar import PlanarVehicle
+from vdc.plants.ride import FullCar, HalfCar, QuarterCar, SuspensionNonlinearity
+from vdc.plants.series import Series, series
+from vdc.plants.single_wheel import SingleWheel
+
+__all__ = [
+    "EngineTorque",
+    "FullCar",
+    "HalfCar",
+    "HydraulicBrake",
+    "LongitudinalVehicle",
+    "PlanarVehicle",
+    "QuarterCar",
+    "Series",
+    "SingleWheel",
+    "SuspensionActuator",
+    "SuspensionNonlinearity",
+    "series",
+]

@@ -1,0 +1,121 @@
+"""Longitudinal vehicle: one body, front and rear axle wheel spins (lecture slides 87–89).
+
+    m v̇_x = F_xf + F_xr − ½ ρ C_d A (v_x − v_wind)|v_x − v_wind| − m g sin θ
+    I ω̇_a = T_d,a/2 − R F_xa/2 − T_b,a/2 tanh(ω_a/ω_s) − f_r F_za/2 R tanh(ω_a/ω_s)
+
+for each axle a ∈ {front, rear}, taken as two equal wheels (F_xa, F_za: axle totals).
+
+Drive torque T_d is split front/rear by ``drive_split_front``; brake torques are per axle.
+Axle loads follow the quasi-static transfer m a_x h / L (plus the grade's share of weight
+m g cos θ) from the acceleration lagged by τ, as in :class:`~vdc.plants.PlanarVehicle`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc import backend as bk
+from vdc.conventions import GRAVITY, V_MIN, longitudinal_slip
+from vdc.errors import ParameterError
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, positive_argument
+from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
+from vdc.system import Plant
+from vdc.tires import MagicFormula, TireModel
+from vdc.wheel import wheel_spin_acceleration
+
+__all__ = ["LongitudinalVehicle"]
+
+AXLES = ("front", "rear")
+
+
+@dataclass(frozen=True, kw_only=True)
+class LongitudinalVehicle(Plant):
+    """Straight-line vehicle with aerodynamic drag, rolling resistance, grade and wind.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    tire : TireModel
+    drive_split_front : float
+        Share of the drive torque on the front axle, 0 (rear drive) to 1 (front drive).
+    load_transfer_time_constant : float
+        τ [s] of the acceleration that sets the load transfer.
+
+    Signals
+    -------
+    States ``vx`` [m/s], ``wheel_speed_front``, ``wheel_speed_rear`` [rad/s],
+    ``load_transfer_ax`` [m/s²]. Inputs ``drive_torque`` (total) [N m],
+    ``brake_torque_front``, ``brake_torque_rear`` (per axle) [N m], ``mu_front``, ``mu_rear``,
+    ``wind_speed`` v_wind [m/s] (the air's velocity along x: a tailwind is positive),
+    ``grade`` θ [rad] (uphill positive). Outputs ``vx``, the wheel speeds, per axle
+    ``longitudinal_slip``, ``braking_slip``, ``tire_force_x`` [N] and ``normal_load`` [N],
+    ``longitudinal_acceleration`` [m/s²] and ``aero_drag`` [N].
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    tire: TireModel = field(default_factory=MagicFormula)
+    drive_split_front: float = 0.0
+    load_transfer_time_constant: float = LOAD_TRANSFER_TIME_CONSTANT
+    v_min: float = V_MIN
+
+    state_names = ("vx", "wheel_speed_front", "wheel_speed_rear", "load_transfer_ax")
+    input_names = ("drive_torque", "brake_torque_front", "brake_torque_rear", "mu_front",
+                   "mu_rear", "wind_speed", "grade")
+    output_names = ("vx", "wheel_speed_front", "wheel_speed_rear", "longitudinal_slip_front",
+                    "longitudinal_slip_rear", "braking_slip_front", "braking_slip_rear",
+                    "tire_force_x_front", "tire_force_x_rear", "normal_load_front",
+                    "normal_load_rear", "longitudinal_acceleration", "aero_drag")
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        if not 0.0 <= self.drive_split_front <= 1.0:
+            raise ParameterError(
+                f"drive_split_front must be in [0, 1]; got {self.drive_split_front!r}"
+            )
+        positive_argument("load_transfer_time_constant", self.load_transfer_time_constant, "s")
+
+    def default_input(self) -> dict[str, float]:
+        values = dict.fromkeys(self.input_names, 0.0)
+        values.update(mu_front=1.0, mu_rear=1.0)
+        return values
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        spin = float(speed) / self.vehicle.wheel_radius
+        return np.array([float(speed), spin, spin, 0.0])
+
+    def equations(self, x, u):
+        v = self.vehicle
+        weight_normal = v.mass * GRAVITY * bk.cos(u.grade)
+        transfer = v.mass * x.load_transfer_ax * v.cg_height / v.wheelbase
+        front_load = bk.clip(weight_normal * v.lr / v.wheelbase - transfer, 0.0, weight_normal)
+        loads = {"front": front_load, "rear": weight_normal - front_load}
+        drive = {"front": self.drive_split_front * u.drive_torque,
+                 "rear": (1.0 - self.drive_split_front) * u.drive_torque}
+        derivatives, outputs, total_force = {}, {}, 0.0
+        for axle in AXLES:
+            omega = getattr(x, f"wheel_speed_{axle}")
+            kappa = longitudinal_slip(omega, v.wheel_radius, x.vx, self.v_min)
+            per_wheel = self.tire.forces(kappa, 0.0, loads[axle] / 2, getattr(u, f"mu_{axle}"),
+                                         0.0, bk.abs_(x.vx)).Fx
+            total_force += 2 * per_wheel
+            derivatives[f"wheel_speed_{axle}"] = wheel_spin_acceleration(
+                omega, drive[axle] / 2, getattr(u, f"brake_torque_{axle}") / 2, per_wheel,
+                loads[axle] / 2, wheel_radius=v.wheel_radius, wheel_inertia=v.wheel_inertia,
+                rolling_resistance=v.rolling_resistance,
+            )
+            outputs.update({
+                f"wheel_speed_{axle}": omega, f"longitudinal_slip_{axle}": kappa,
+                f"braking_slip_{axle}": -kappa, f"tire_force_x_{axle}": 2 * per_wheel,
+                f"normal_load_{axle}": loads[axle],
+            })
+        airspeed = x.vx - u.wind_speed
+        drag = v.aero_drag_factor * airspeed * bk.abs_(airspeed)
+        acceleration = (total_force - drag) / v.mass - GRAVITY * bk.sin(u.grade)
+        derivatives["vx"] = acceleration
+        derivatives["load_transfer_ax"] = (acceleration + GRAVITY * bk.sin(u.grade)
+                                           - x.load_transfer_ax) / self.load_transfer_time_constant
+        outputs.update({"vx": x.vx, "longitudinal_acceleration": acceleration, "aero_drag": drag})
+        return derivatives, outputs

@@ -1,0 +1,251 @@
+"""Planar four-wheel vehicle: body (v_x, v_y, r), four wheel spins, pose, optional roll.
+
+Equations (ISO 8855; lecture slides 92–100; Rajamani 2012 sec. 2.2, 3.2):
+
+    m (v̇_x − r v_y) = Σ F_x,i − F_aero         F_aero = ½ ρ C_d A v_x |v_x|
+    m (v̇_y + r v_x) = Σ F_y,i (+ m_s h φ̈ with roll)
+    I_z ṙ = Σ (x_i F_y,i − y_i F_x,i) + Σ M_z,i + M_z,ext
+    I_w ω̇_i = T_d,i − R F_x,i^w − T_b,i tanh(ω_i/ω_s) − f_r F_z,i R tanh(ω_i/ω_s)
+    Ẋ = v_x cos ψ − v_y sin ψ,  Ẏ = v_x sin ψ + v_y cos ψ,  ψ̇ = r
+
+F^w are the tyre forces in wheel axes, from the tyre model at the wheel's slip κ_i (with the
+wheel-centre speed along the wheel heading) and slip angle α_i, at load F_z,i and friction μ_i;
+(F_x,i, F_y,i) are the same forces in body axes, rotated by the road-wheel steer angle.
+
+Normal loads are quasi-static (:func:`vdc.wheel.wheel_loads`) from the accelerations a_x, a_y
+lagged by τ (states ``load_transfer_ax``, ``load_transfer_ay``): the lag breaks the algebraic
+loop a → F_z → F → a and stands in for the pitch and roll response of the body; τ → 0 is the
+quasi-static limit. With ``roll=True`` the sprung mass rolls (I_x φ̈ − m_s h a_y =
+−C_φ φ̇ − (K_φ − m_s g h) φ + M_φ, as in :func:`linear_models.roll_1d`) and the lateral
+transfer of each axle comes from its suspension roll moment k_φi φ + c_φi φ̇ − M_φi plus the
+roll-centre share m_i a_y h_rc.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc import backend as bk
+from vdc.conventions import GRAVITY, V_MIN, WHEELS, Corners, corner_positions, longitudinal_slip
+from vdc.conventions import slip_angles as corner_slip_angles
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, positive_argument
+from vdc.system import Plant
+from vdc.tires import MagicFormula, TireModel
+from vdc.wheel import wheel_loads, wheel_spin_acceleration
+
+__all__ = ["PlanarVehicle"]
+
+LOAD_TRANSFER_TIME_CONSTANT = 0.02
+"""[s] Lag of the accelerations that set the load transfer (near a car's pitch/roll response)."""
+
+
+def _per_wheel(base: str) -> tuple[str, ...]:
+    return tuple(f"{base}_{wheel}" for wheel in WHEELS)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlanarVehicle(Plant):
+    """Nonlinear planar vehicle with four wheels and any tyre model of :mod:`vdc.tires`.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    tire : TireModel
+        Tyre of the front wheels (and of the rear ones unless ``tire_rear`` is given).
+    tire_rear : TireModel, optional
+    roll : bool
+        Add the roll degree of freedom (states ``roll_angle``, ``roll_rate``; inputs
+        ``roll_moment_front``, ``roll_moment_rear`` [N m] from active anti-roll bars).
+    rear_steer : bool
+        Add the input ``steer_rear`` [rad].
+    load_transfer_time_constant : float
+        τ [s] of the load-transfer accelerations.
+    v_min : float
+        Low-speed regularisation of the slip definitions [m/s].
+
+    Signals
+    -------
+    States: ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy`` [m/s],
+    ``yaw_rate`` [rad/s], ``wheel_speed_<w>`` [rad/s], ``load_transfer_ax``,
+    ``load_transfer_ay`` [m/s²] (+ ``roll_angle`` [rad], ``roll_rate`` [rad/s]).
+    Inputs: ``steer_front`` [rad] (+ ``steer_rear``), ``drive_torque_<w>``,
+    ``brake_torque_<w>`` [N m] (brake: magnitude >= 0), ``mu_<w>`` [-], ``yaw_moment`` [N m]
+    (an external yaw moment, e.g. an ideal actuator) (+ ``roll_moment_front/rear``).
+    Outputs: ``vx``, ``vy``, ``yaw_rate``, ``speed``, ``side_slip`` β = atan(v_y/v_x),
+    ``lateral_acceleration``, ``longitudinal_acceleration`` [m/s²], pose, per wheel
+    ``longitudinal_slip``, ``braking_slip``, ``slip_angle``, ``tire_force_x``,
+    ``tire_force_y`` (wheel axes) [N], ``normal_load`` [N], ``wheel_speed``
+    (+ ``roll_angle``, ``roll_rate``, ``load_transfer_ratio``).
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    tire: TireModel = field(default_factory=MagicFormula)
+    tire_rear: TireModel | None = None
+    roll: bool = False
+    rear_steer: bool = False
+    load_transfer_time_constant: float = LOAD_TRANSFER_TIME_CONSTANT
+    v_min: float = V_MIN
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        positive_argument("load_transfer_time_constant", self.load_transfer_time_constant, "s")
+        positive_argument("v_min", self.v_min, "m/s")
+        for name in ("tire", "tire_rear"):
+            tire = getattr(self, name)
+            if tire is not None and not callable(getattr(tire, "forces", None)):
+                raise TypeError(f"{name} must be a tyre model with forces(); got {tire!r:.60}")
+
+    # ------------------------------------------------------------------ signal names
+    @functools.cached_property
+    def state_names(self) -> tuple[str, ...]:
+        names = ("x_position", "y_position", "yaw_angle", "vx", "vy", "yaw_rate",
+                 *_per_wheel("wheel_speed"), "load_transfer_ax", "load_transfer_ay")
+        return names + (("roll_angle", "roll_rate") if self.roll else ())
+
+    @functools.cached_property
+    def input_names(self) -> tuple[str, ...]:
+        names = ("steer_front",) + (("steer_rear",) if self.rear_steer else ())
+        names += (*_per_wheel("drive_torque"), *_per_wheel("brake_torque"), *_per_wheel("mu"),
+                  "yaw_moment")
+        return names + (("roll_moment_front", "roll_moment_rear") if self.roll else ())
+
+    @functools.cached_property
+    def output_names(self) -> tuple[str, ...]:
+        names = ("vx", "vy", "yaw_rate", "speed", "side_slip", "lateral_acceleration",
+                 "longitudinal_acceleration", "x_position", "y_position", "yaw_angle")
+        for base in ("longitudinal_slip", "braking_slip", "slip_angle", "tire_force_x",
+                     "tire_force_y", "normal_load", "wheel_speed"):
+            names += _per_wheel(base)
+        names += ("load_transfer_ratio",)
+        return names + (("roll_angle", "roll_rate") if self.roll else ())
+
+    def default_input(self) -> dict[str, float]:
+        values = {name: 0.0 for name in self.input_names}
+        values.update({name: 1.0 for name in _per_wheel("mu")})
+        return values
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        """Straight running at ``speed`` [m/s] with free-rolling wheels."""
+        state = dict.fromkeys(self.state_names, 0.0)
+        state["vx"] = float(speed)
+        for name in _per_wheel("wheel_speed"):
+            state[name] = float(speed) / self.vehicle.wheel_radius
+        return np.array([state[name] for name in self.state_names])
+
+    # ------------------------------------------------------------------ physics
+    def equations(self, x, u):
+        v = self.vehicle
+        tires = Corners(self.tire, self.tire, self.rear_tire, self.rear_tire)
+        steer_rear = u.steer_rear if self.rear_steer else 0.0
+        steer = Corners(u.steer_front, u.steer_front, steer_rear, steer_rear)
+        positions_x, positions_y = corner_positions(v)
+        alpha = corner_slip_angles(x.vx, x.vy, x.yaw_rate, u.steer_front, v, steer_rear,
+                                   self.v_min)
+        loads = self._normal_loads(x, u)
+        mu = Corners(*(getattr(u, f"mu_{w}") for w in WHEELS))
+        omega = Corners(*(getattr(x, f"wheel_speed_{w}") for w in WHEELS))
+
+        out, x_dot = {}, {}
+        force_x_body = force_y_body = yaw_moment = 0.0
+        for i, wheel in enumerate(WHEELS):
+            corner_vx = x.vx - x.yaw_rate * positions_y[i]
+            corner_vy = x.vy + x.yaw_rate * positions_x[i]
+            cos_d, sin_d = bk.cos(steer[i]), bk.sin(steer[i])
+            heading_speed = corner_vx * cos_d + corner_vy * sin_d  # along the wheel
+            kappa = longitudinal_slip(omega[i], v.wheel_radius, heading_speed, self.v_min)
+            speed_i = bk.sqrt(corner_vx**2 + corner_vy**2)
+            forces = tires[i].forces(kappa, alpha[i], loads[i], mu[i], 0.0, speed_i)
+            fx = forces.Fx * cos_d - forces.Fy * sin_d
+            fy = forces.Fx * sin_d + forces.Fy * cos_d
+            force_x_body += fx
+            force_y_body += fy
+            yaw_moment += positions_x[i] * fy - positions_y[i] * fx + forces.Mz
+            x_dot[f"wheel_speed_{wheel}"] = wheel_spin_acceleration(
+                omega[i], getattr(u, f"drive_torque_{wheel}"), getattr(u, f"brake_torque_{wheel}"),
+                forces.Fx, loads[i], wheel_radius=v.wheel_radius, wheel_inertia=v.wheel_inertia,
+                rolling_resistance=v.rolling_resistance,
+            )
+            out[f"longitudinal_slip_{wheel}"] = kappa
+            out[f"braking_slip_{wheel}"] = -kappa
+            out[f"slip_angle_{wheel}"] = alpha[i]
+            out[f"tire_force_x_{wheel}"] = forces.Fx
+            out[f"tire_force_y_{wheel}"] = forces.Fy
+            out[f"normal_load_{wheel}"] = loads[i]
+            out[f"wheel_speed_{wheel}"] = omega[i]
+
+        aero = v.aero_drag_factor * x.vx * bk.abs_(x.vx)
+        ax = (force_x_body - aero) / v.mass
+        if self.roll:
+            ay, roll_acceleration = self._lateral_with_roll(x, u, force_y_body)
+            x_dot["roll_angle"] = x.roll_rate
+            x_dot["roll_rate"] = roll_acceleration
+            out["roll_angle"], out["roll_rate"] = x.roll_angle, x.roll_rate
+        else:
+            ay = force_y_body / v.mass
+        x_dot["vx"] = ax + x.yaw_rate * x.vy
+        x_dot["vy"] = ay - x.yaw_rate * x.vx
+        x_dot["yaw_rate"] = (yaw_moment + u.yaw_moment) / v.yaw_inertia
+        cos_psi, sin_psi = bk.cos(x.yaw_angle), bk.sin(x.yaw_angle)
+        x_dot["x_position"] = x.vx * cos_psi - x.vy * sin_psi
+        x_dot["y_position"] = x.vx * sin_psi + x.vy * cos_psi
+        x_dot["yaw_angle"] = x.yaw_rate
+        tau = self.load_transfer_time_constant
+        x_dot["load_transfer_ax"] = (ax - x.load_transfer_ax) / tau
+        x_dot["load_transfer_ay"] = (ay - x.load_transfer_ay) / tau
+
+        total_load = loads.fl + loads.fr + loads.rl + loads.rr
+        out.update({
+            "vx": x.vx, "vy": x.vy, "yaw_rate": x.yaw_rate,
+            "speed": bk.sqrt(x.vx**2 + x.vy**2),
+            "side_slip": bk.arctan(x.vy / bk.safe_positive(bk.abs_(x.vx), self.v_min)),
+            "lateral_acceleration": ay, "longitudinal_acceleration": ax,
+            "x_position": x.x_position, "y_position": x.y_position, "yaw_angle": x.yaw_angle,
+            "load_transfer_ratio": (loads.fr + loads.rr - loads.fl - loads.rl) / total_load,
+        })
+        return x_dot, out
+
+    @property
+    def rear_tire(self) -> TireModel:
+        """The rear tyre model (the front one unless ``tire_rear`` was given)."""
+        return self.tire if self.tire_rear is None else self.tire_rear
+
+    def _normal_loads(self, x, u) -> Corners:
+        v = self.vehicle
+        if not self.roll:
+            return wheel_loads(v, x.load_transfer_ax, x.load_transfer_ay)
+        longitudinal = wheel_loads(v, x.load_transfer_ax, 0.0)
+        ay, arm = x.load_transfer_ay, v.roll_center_height
+        front_share, rear_share = v.lr / v.wheelbase, v.lf / v.wheelbase
+        transfer_front = (
+            v.roll_stiffness_front * x.roll_angle + v.roll_damping_front * x.roll_rate
+            - u.roll_moment_front + v.mass * front_share * ay * arm
+        ) / v.track_front
+        transfer_rear = (
+            v.roll_stiffness_rear * x.roll_angle + v.roll_damping_rear * x.roll_rate
+            - u.roll_moment_rear + v.mass * rear_share * ay * arm
+        ) / v.track_rear
+        # Wheel lift: a wheel cannot pull on the road; what it cannot carry stays on the axle.
+        front, rear = longitudinal.fl + longitudinal.fr, longitudinal.rl + longitudinal.rr
+        transfer_front = bk.clip(transfer_front, -front / 2, front / 2)
+        transfer_rear = bk.clip(transfer_rear, -rear / 2, rear / 2)
+        return Corners(front / 2 - transfer_front, front / 2 + transfer_front,
+                       rear / 2 - transfer_rear, rear / 2 + transfer_rear)
+
+    def _lateral_with_roll(self, x, u, lateral_force):
+        """Solve m a_y − m_s h φ̈ = F_y and I_x φ̈ − m_s h a_y = M_roll for (a_y, φ̈)."""
+        v = self.vehicle
+        coupling = v.sprung_mass * v.roll_arm
+        roll_moment = (
+            -(v.roll_damping_front + v.roll_damping_rear) * x.roll_rate
+            - (v.roll_stiffness_front + v.roll_stiffness_rear - coupling * GRAVITY) * x.roll_angle
+            + u.roll_moment_front + u.roll_moment_rear
+        )
+        roll_acceleration = (roll_moment + coupling * lateral_force / v.mass) / (
+            v.roll_inertia - coupling**2 / v.mass
+        )
+        ay = (lateral_force + coupling * roll_acceleration) / v.mass
+        return ay, roll_acceleration

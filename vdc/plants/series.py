@@ -1,0 +1,94 @@
+"""Two plants in series: the first one's outputs drive the second one's inputs by name."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+from vdc.errors import ConfigError
+from vdc.system import Plant
+
+__all__ = ["Series", "series"]
+
+
+@dataclass(frozen=True)
+class Series(Plant):
+    """``upstream`` → ``downstream``: every upstream output whose name is a downstream input
+    drives it (e.g. a :class:`~vdc.plants.actuators.HydraulicBrake`'s ``brake_torque_fl`` into a
+    :class:`~vdc.plants.PlanarVehicle`).
+
+    States: upstream then downstream. Inputs: upstream's, then the downstream inputs that are not
+    driven. Outputs: downstream's, then the upstream outputs it does not already have.
+    """
+
+    upstream: Plant
+    downstream: Plant
+
+    def __post_init__(self) -> None:
+        if not self.connections:
+            raise ConfigError(
+                f"no output of {type(self.upstream).__name__} is an input of "
+                f"{type(self.downstream).__name__}: nothing to connect"
+            )
+        clash = set(self.upstream.state_names) & set(self.downstream.state_names)
+        if clash:
+            raise ConfigError(f"both plants have the states {sorted(clash)}")
+
+    @functools.cached_property
+    def connections(self) -> tuple[str, ...]:
+        """The signals passed from upstream to downstream."""
+        return tuple(n for n in self.upstream.output_names if n in self.downstream.input_names)
+
+    @functools.cached_property
+    def state_names(self):
+        return (*self.upstream.state_names, *self.downstream.state_names)
+
+    @functools.cached_property
+    def input_names(self):
+        free = tuple(n for n in self.downstream.input_names if n not in self.connections)
+        upstream = self.upstream.input_names
+        return (*upstream, *(n for n in free if n not in upstream))
+
+    @functools.cached_property
+    def output_names(self):
+        downstream = self.downstream.output_names
+        extra = tuple(n for n in self.upstream.output_names if n not in downstream)
+        return (*self.downstream.output_names, *extra)
+
+    def default_input(self):
+        defaults = {**self.downstream.default_input(), **self.upstream.default_input()}
+        return {name: defaults[name] for name in self.input_names}
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        return np.concatenate([self.upstream.initial_state(speed),
+                               self.downstream.initial_state(speed)])
+
+    def equations(self, x, u):
+        up_x = SimpleNamespace(**{n: getattr(x, n) for n in self.upstream.state_names})
+        up_u = SimpleNamespace(**{n: getattr(u, n) for n in self.upstream.input_names})
+        up_dot, up_y = self.upstream.equations(up_x, up_u)
+        down_x = SimpleNamespace(**{n: getattr(x, n) for n in self.downstream.state_names})
+        down_u = SimpleNamespace(**{
+            n: up_y[n] if n in self.connections else getattr(u, n)
+            for n in self.downstream.input_names
+        })
+        down_dot, down_y = self.downstream.equations(down_x, down_u)
+        outputs = {**{n: up_y[n] for n in self.output_names if n in up_y}, **down_y}
+        return {**up_dot, **down_dot}, outputs
+
+
+def series(*plants: Plant) -> Plant:
+    """Actuators first, the plant they drive last: ``series(brake, engine, vehicle)``.
+
+    Folded from the right, ``Series(brake, Series(engine, vehicle))``: each actuator drives the
+    inputs of what follows it.
+    """
+    if len(plants) < 2:
+        raise ConfigError("series needs at least two plants")
+    combined = plants[-1]
+    for plant in reversed(plants[:-1]):
+        combined = Series(plant, combined)
+    return combined

@@ -1,0 +1,95 @@
+"""Single-wheel (quarter-vehicle) braking and traction bench: the ABS and TCS test plant.
+
+    m v̇_x = F_x(κ, F_z, μ) − F_aero / 4
+    I ω̇   = T_d − R F_x − T_b tanh(ω/ω_s) − f_r F_z R tanh(ω/ω_s)
+
+with κ = (ω R − v_x) / max(|v_x|, v_min), F_z = m g, the corner mass m = m_vehicle / 4 unless
+given and a quarter of the vehicle's aerodynamic drag (lecture slides 12–20; Rajamani 2012,
+sec. 6.1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc import backend as bk
+from vdc.conventions import GRAVITY, V_MIN, longitudinal_slip
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, positive_argument
+from vdc.system import Plant
+from vdc.tires import MagicFormula, TireModel
+from vdc.wheel import wheel_spin_acceleration
+
+__all__ = ["SingleWheel"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SingleWheel(Plant):
+    """Quarter vehicle on one wheel.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        Wheel radius R, inertia I, rolling resistance f_r, aerodynamic drag.
+    tire : TireModel
+    corner_mass : float, optional
+        Mass carried by the wheel m [kg]; default a quarter of the vehicle mass.
+    v_min : float
+        Slip regularisation speed [m/s].
+
+    Signals
+    -------
+    States ``vx`` [m/s], ``wheel_speed`` ω [rad/s]. Inputs ``drive_torque``, ``brake_torque``
+    [N m] (magnitude >= 0), ``mu`` [-]. Outputs ``vx``, ``wheel_speed``, ``longitudinal_slip``
+    κ, ``braking_slip`` λ = −κ, ``tire_force_x`` [N], ``normal_load`` [N],
+    ``longitudinal_acceleration`` [m/s²], ``wheel_acceleration`` ω̇ R [m/s²].
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    tire: TireModel = field(default_factory=MagicFormula)
+    corner_mass: float | None = None
+    v_min: float = V_MIN
+
+    state_names = ("vx", "wheel_speed")
+    input_names = ("drive_torque", "brake_torque", "mu")
+    output_names = ("vx", "wheel_speed", "longitudinal_slip", "braking_slip", "tire_force_x",
+                    "normal_load", "longitudinal_acceleration", "wheel_acceleration")
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        if self.corner_mass is not None:
+            positive_argument("corner_mass", self.corner_mass, "kg")
+        positive_argument("v_min", self.v_min, "m/s")
+
+    @property
+    def mass(self) -> float:
+        """Corner mass m [kg]."""
+        return self.vehicle.mass / 4 if self.corner_mass is None else self.corner_mass
+
+    def default_input(self) -> dict[str, float]:
+        return {"drive_torque": 0.0, "brake_torque": 0.0, "mu": 1.0}
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        """Free rolling at ``speed`` [m/s]."""
+        return np.array([float(speed), float(speed) / self.vehicle.wheel_radius])
+
+    def equations(self, x, u):
+        v = self.vehicle
+        load = self.mass * GRAVITY
+        kappa = longitudinal_slip(x.wheel_speed, v.wheel_radius, x.vx, self.v_min)
+        force = self.tire.forces(kappa, 0.0, load, u.mu, 0.0, bk.abs_(x.vx)).Fx
+        acceleration = (force - v.aero_drag_factor / 4 * x.vx * bk.abs_(x.vx)) / self.mass
+        spin = wheel_spin_acceleration(
+            x.wheel_speed, u.drive_torque, u.brake_torque, force, load,
+            wheel_radius=v.wheel_radius, wheel_inertia=v.wheel_inertia,
+            rolling_resistance=v.rolling_resistance,
+        )
+        derivatives = {"vx": acceleration, "wheel_speed": spin}
+        outputs = {
+            "vx": x.vx, "wheel_speed": x.wheel_speed, "longitudinal_slip": kappa,
+            "braking_slip": -kappa, "tire_force_x": force, "normal_load": load + 0 * x.vx,
+            "longitudinal_acceleration": acceleration, "wheel_acceleration": spin * v.wheel_radius,
+        }
+        return derivatives, outputs

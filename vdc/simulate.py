@@ -1,0 +1,301 @@
+"""The sampled-data closed loop: sampled controllers around a continuous nonlinear plant.
+
+Wiring rule (by name, checked before anything runs):
+
+- a plant input is driven by the controller that lists it in its ``output_names``, else by
+  the manoeuvre's ``signals`` schedule of that name, else by the plant's
+  :meth:`~vdc.system.Plant.default_input`. A controller thus overrides the open-loop schedule
+  (an ABS overrides the driver's brake torque and reads it as its demand);
+- a controller output or a schedule signal that names no plant input is an error, and so is
+  a plant input driven by two controllers;
+- controllers read the plant outputs ``y`` (a name → value mapping, measured at their sample
+  instant with the inputs held until then) and ``r``: every schedule value (the driver's
+  demands) and the manoeuvre's ``references``, at the same instant.
+
+Timing: each controller runs at its own ``dt`` (an integer multiple of ``plant_dt``), its outputs
+held between samples (zero-order hold). Between controller instants the plant is advanced by a
+CasADi function that performs a whole period of RK4 steps in one call
+(:meth:`vdc.system.Plant.period_function`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
+from vdc.progress import ProgressBar
+from vdc.results import SimResult
+from vdc.system import Plant, index_map, named_vector
+
+__all__ = ["Controller", "Standstill", "simulate"]
+
+OPEN_LOOP_PERIOD = 0.5
+"""[s] Plant time advanced per CasADi call when no controller sets a shorter period."""
+TIMING_TOLERANCE = 1e-9
+"""Relative mismatch allowed between a controller dt and a whole number of plant steps."""
+
+Schedule = float | Callable[[np.ndarray], np.ndarray]
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A sampled controller: ``dt`` [s], the plant inputs it drives, ``reset()`` and ``step``."""
+
+    dt: float
+    output_names: tuple[str, ...]
+
+    def reset(self) -> None: ...
+
+    def step(self, t: float, y: Mapping[str, float], r: Mapping[str, float]) -> Mapping: ...
+
+
+@dataclass(frozen=True)
+class Standstill:
+    """Stop when ``signal`` (default the forward speed ``vx``) falls below ``below`` [m/s]."""
+
+    signal: str = "vx"
+    below: float = 0.3
+
+    def __call__(self, time: np.ndarray, signals: Mapping[str, np.ndarray]) -> np.ndarray:
+        return signals[self.signal] < self.below
+
+    def __str__(self) -> str:
+        return f"standstill ({self.signal} < {self.below})"
+
+
+def _controllers(controllers) -> dict[str, Controller]:
+    if controllers is None:
+        return {}
+    if isinstance(controllers, Mapping):
+        named = dict(controllers)
+    elif isinstance(controllers, Sequence):
+        named = {f"{type(c).__name__}_{i}": c for i, c in enumerate(controllers)}
+    else:
+        named = {type(controllers).__name__: controllers}
+    for name, controller in named.items():
+        if not isinstance(controller, Controller):
+            raise TypeError(
+                f"controller {name!r} must have dt, output_names, reset() and step(t, y, r); "
+                f"got {type(controller).__name__}"
+            )
+    return named
+
+
+def _schedules(inputs) -> tuple[dict[str, Schedule], dict[str, Schedule], object]:
+    """(plant-input schedules, controller references, the manoeuvre or None)."""
+    if inputs is None:
+        return {}, {}, None
+    if isinstance(inputs, Mapping):
+        return dict(inputs), {}, None
+    signals = getattr(inputs, "signals", None)
+    if signals is None:
+        raise TypeError(f"inputs must be a Maneuver or a mapping of schedules; got {inputs!r:.60}")
+    return dict(signals), dict(getattr(inputs, "references", {})), inputs
+
+
+def _evaluate(schedule: Schedule, time: np.ndarray, name: str) -> np.ndarray:
+    values = schedule(time) if callable(schedule) else np.full(time.shape, float(schedule))
+    values = np.broadcast_to(np.asarray(values, dtype=float), time.shape)
+    if not np.all(np.isfinite(values)):
+        raise SimulationError(f"schedule {name!r} is not finite at t = {time[0]:.4f} s")
+    return values
+
+
+def _check_wiring(plant: Plant, controllers: dict, schedules: dict) -> None:
+    """Raise on a signal that names no plant input, or an input driven by two controllers."""
+    valid = plant.input_names
+    driven: dict[str, str] = {}
+    sources = [(f"controller {k!r}", tuple(c.output_names)) for k, c in controllers.items()]
+    for source, names in [*sources, ("the schedule", tuple(schedules))]:
+        for name in names:
+            if name not in valid:
+                raise ConfigError(
+                    f"{source} drives {name!r}, which is no input of {type(plant).__name__}."
+                    f"{did_you_mean(name, valid)}"
+                )
+            if source != "the schedule":
+                if name in driven:
+                    raise ConfigError(
+                        f"plant input {name!r} is driven by {driven[name]} and {source}"
+                    )
+                driven[name] = source
+
+
+def _steps(value: float, plant_dt: float, what: str) -> int:
+    steps = round(value / plant_dt)
+    if steps < 1 or abs(steps * plant_dt - value) > TIMING_TOLERANCE * value:
+        raise ConfigError(f"{what} = {value!r} s must be a whole multiple of plant_dt = {plant_dt}")
+    return steps
+
+
+def simulate(
+    plant: Plant, controllers=None, inputs=None, t_final: float | None = None, *,
+    x0=None, plant_dt: float = 1e-3, integrator: str = "rk4", stop: Sequence = (),
+    compiled: bool | str = "auto", progress: bool = False,
+) -> SimResult:
+    """Run a plant with sampled controllers and open-loop input schedules.
+
+    Parameters
+    ----------
+    plant : Plant
+    controllers : Controller, sequence or mapping name → Controller, optional
+    inputs : Maneuver or mapping name → schedule, optional
+        A schedule is a constant or a vectorised function of time [s]. A
+        :class:`~vdc.maneuvers.Maneuver` brings ``signals`` (plant inputs), ``references``
+        (for controllers), a duration and an initial speed.
+    t_final : float
+        End time [s] > 0 (default: the manoeuvre's duration).
+    x0 : mapping or array, optional
+        Initial state by name (the rest from ``plant.initial_state(speed)``) or a full vector.
+    plant_dt : float
+        Plant step [s]; every controller dt must be a multiple of it.
+    integrator : {"rk4", "cvodes"}
+        Fixed-step RK4, or the stiff CVODES solver per plant step (low-speed work).
+    stop : sequence of callables
+        ``condition(time, signals) -> bool array``, e.g. :class:`Standstill`; the run ends at
+        the first sample where one holds.
+    compiled : bool or "auto"
+        Compile the plant to C ("auto": when a compiler exists and the run is long enough).
+    progress : bool
+        Draw a progress bar on standard error.
+
+    Returns
+    -------
+    SimResult
+        Time, states, inputs and outputs by name, the stop reason and the manoeuvre info.
+    """
+    if not isinstance(plant, Plant):
+        raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
+    named_controllers = _controllers(controllers)
+    schedules, references, maneuver = _schedules(inputs)
+    if t_final is None:
+        t_final = getattr(maneuver, "duration", None)
+        if t_final is None:
+            raise ParameterError("t_final must be given when the inputs carry no duration")
+    t_final = float(t_final)
+    if not (math.isfinite(t_final) and t_final > 0):
+        raise ParameterError(f"t_final must be a finite time > 0 [s]; got {t_final!r}")
+    if not (math.isfinite(plant_dt) and plant_dt > 0):
+        raise ParameterError(f"plant_dt must be > 0 [s]; got {plant_dt!r}")
+    _check_wiring(plant, named_controllers, schedules)
+    x = _initial_state(plant, x0, maneuver)
+
+    total = max(1, round(t_final / plant_dt))
+    rates = {k: _steps(c.dt, plant_dt, f"controller {k!r} dt") for k, c in
+             named_controllers.items()}
+    period = math.gcd(*rates.values()) if rates else max(1, round(OPEN_LOOP_PERIOD / plant_dt))
+    period = min(period, total)
+    use_compiled = _want_compiled(compiled, total)
+
+    inputs_index = index_map(plant.input_names)
+    held = plant.input_vector()
+    driven_by_controllers = {name for c in named_controllers.values() for name in c.output_names}
+    for controller in named_controllers.values():
+        controller.reset()
+
+    times, states, input_log, outputs = [], [], [], []
+    stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
+    k = 0
+    while k < total:
+        steps = min(period, total - k)
+        time = (k + np.arange(steps)) * plant_dt
+        if named_controllers:
+            measured = plant.outputs_by_name(x, held)
+            reference_now = {n: float(_evaluate(s, time[:1], n)[0])
+                             for n, s in {**schedules, **references}.items()}
+            for name, controller in named_controllers.items():
+                if k % rates[name] == 0:
+                    command = controller.step(float(time[0]), measured, reference_now)
+                    _apply_command(held, inputs_index, controller, command, name, time[0])
+        u = np.tile(held[:, None], (1, steps))
+        for name, schedule in schedules.items():
+            if name not in driven_by_controllers:
+                u[inputs_index[name]] = _evaluate(schedule, time, name)
+        function = plant.period_function(plant_dt, steps, integrator,
+                                         compiled=use_compiled and steps == period)
+        x_next, y = (np.array(m) for m in function(x, u))
+        _require_finite(plant, x_next, time + plant_dt)
+        period_states = np.hstack([x[:, None], x_next[:, :-1]])
+        times.append(time)
+        states.append(period_states.T)
+        input_log.append(u.T)
+        outputs.append(y.T)
+        x = x_next[:, -1]
+        k += steps
+        bar.update(k * plant_dt)
+        hit = _first_stop(stop, time, plant.output_names, y)
+        if hit is not None:
+            index, condition = hit
+            times[-1], states[-1] = times[-1][: index + 1], states[-1][: index + 1]
+            input_log[-1], outputs[-1] = input_log[-1][: index + 1], outputs[-1][: index + 1]
+            stop_reason = str(condition)
+            break
+    bar.close()
+    return SimResult(
+        time=np.concatenate(times), states=np.vstack(states), inputs=np.vstack(input_log),
+        outputs=np.vstack(outputs), state_names=plant.state_names,
+        input_names=plant.input_names, output_names=plant.output_names,
+        stop_reason=stop_reason, info=dict(getattr(maneuver, "info", {}) or {}),
+    )
+
+
+def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
+    speed = getattr(maneuver, "initial_speed", None) or 0.0
+    if x0 is None:
+        return plant.initial_state(speed)
+    if isinstance(x0, Mapping):
+        defaults = dict(zip(plant.state_names, plant.initial_state(speed), strict=True))
+        return named_vector(plant.state_names, x0, "x0", defaults)
+    return named_vector(plant.state_names, x0, "x0")
+
+
+def _want_compiled(compiled: bool | str, total_steps: int) -> bool:
+    if compiled == "auto":
+        from vdc.compiled import compiler
+
+        return compiler() is not None and total_steps >= AUTO_COMPILE_STEPS
+    return bool(compiled)
+
+
+AUTO_COMPILE_STEPS = 20_000
+"""Plant steps from which "auto" compiles: a compile (~1 s) pays off only on long runs."""
+
+
+def _apply_command(held, index, controller, command, name, t) -> None:
+    for signal, value in command.items():
+        if signal not in controller.output_names:
+            raise ConfigError(
+                f"controller {name!r} returned {signal!r}, not one of its output_names "
+                f"{tuple(controller.output_names)}.{did_you_mean(signal, controller.output_names)}"
+            )
+        value = float(value)
+        if not math.isfinite(value):
+            raise SimulationError(
+                f"controller {name!r} commanded {signal} = {value} at t = {t:.4f} s"
+            )
+        held[index[signal]] = value
+
+
+def _require_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:
+    bad = ~np.isfinite(states)
+    if np.any(bad):
+        step = int(np.argmax(bad.any(axis=0)))
+        name = plant.state_names[int(np.argmax(bad[:, step]))]
+        raise SimulationError(f"state {name!r} became non-finite at t = {time[step]:.4f} s")
+
+
+def _first_stop(stop, time, names, y) -> tuple[int, object] | None:
+    if not stop:
+        return None
+    signals = {name: y[i] for i, name in enumerate(names)}
+    first = None
+    for condition in stop:
+        hits = np.flatnonzero(np.asarray(condition(time, signals), dtype=bool))
+        if hits.size and (first is None or hits[0] < first[0]):
+            first = (int(hits[0]), condition)
+    return first

@@ -1,0 +1,227 @@
+"""The Plant protocol: physics written once as CasADi expressions, every view generated from it.
+
+A plant subclass names its signals and writes :meth:`Plant.equations` once, on CasADi SX
+symbols addressed by name. From that one expression the base class generates
+
+- numeric evaluation: :meth:`Plant.derivative`, :meth:`Plant.output` (python-control's
+  argument order ``(t, x, u)``);
+- exact Jacobians: :meth:`Plant.linearize` → named ``control.StateSpace``;
+- a python-control view: :meth:`Plant.to_iosys` → ``control.NonlinearIOSystem``;
+- integrators: :meth:`Plant.period_function`, a CasADi function that advances a whole
+  controller period of fixed RK4 steps (or CVODES steps for stiff low-speed work) in one call,
+  optionally compiled to C (:mod:`vdc.compiled`).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from types import SimpleNamespace
+
+import casadi as ca
+import control
+import numpy as np
+
+from vdc.errors import ConfigError, ParameterError, did_you_mean
+
+__all__ = ["INTEGRATORS", "Plant", "index_map", "named_vector"]
+
+INTEGRATORS = ("rk4", "cvodes")
+"""Fixed-step classic Runge–Kutta (default), or SUNDIALS CVODES (BDF, stiff) per plant step."""
+
+
+def index_map(names: Sequence[str]) -> dict[str, int]:
+    """Position of each name, for building vectors by name instead of by index."""
+    return {name: position for position, name in enumerate(names)}
+
+
+def named_vector(
+    names: Sequence[str], values: Mapping[str, float] | Sequence[float] | np.ndarray,
+    what: str, defaults: Mapping[str, float] | None = None,
+) -> np.ndarray:
+    """A float vector ordered like ``names`` from a mapping (by name) or a sequence.
+
+    Raises ``ConfigError`` for an unknown name (with the nearest valid one) or a wrong length,
+    ``ParameterError`` for a non-finite value.
+    """
+    if isinstance(values, Mapping):
+        unknown = [name for name in values if name not in names]
+        if unknown:
+            raise ConfigError(
+                f"{what}: unknown signal {unknown[0]!r}; valid: {tuple(names)}."
+                f"{did_you_mean(unknown[0], names)}"
+            )
+        base = dict(defaults or {})
+        base.update(values)
+        missing = [name for name in names if name not in base]
+        if missing:
+            raise ConfigError(f"{what}: no value for {missing}")
+        vector = np.array([float(base[name]) for name in names])
+    else:
+        vector = np.asarray(values, dtype=float).ravel()
+        if vector.shape != (len(names),):
+            raise ConfigError(
+                f"{what} must have {len(names)} entries {tuple(names)}; got {vector.size}"
+            )
+    bad = ~np.isfinite(vector)
+    if np.any(bad):
+        name = names[int(np.argmax(bad))]
+        raise ParameterError(f"{what}: {name} must be finite; got {vector[names.index(name)]}")
+    return vector
+
+
+class Plant:
+    """Base class of every continuous-time nonlinear plant of vdc.
+
+    A subclass provides ``state_names``, ``input_names`` and ``output_names`` (tuples of str),
+    :meth:`equations`, :meth:`default_input` and :meth:`initial_state`. Signals are always
+    addressed by name; the index maps are built from the names once.
+    """
+
+    dt = 0.0
+    """Continuous time (python-control's meaning)."""
+    state_names: tuple[str, ...] = ()
+    input_names: tuple[str, ...] = ()
+    output_names: tuple[str, ...] = ()
+
+    # ----------------------------------------------------------------- to be provided
+    def equations(self, x: SimpleNamespace, u: SimpleNamespace) -> tuple[dict, dict]:
+        """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols."""
+        raise NotImplementedError
+
+    def default_input(self) -> dict[str, float]:
+        """Value of every input when nothing drives it (zero torques, μ = 1, ...)."""
+        return {name: 0.0 for name in self.input_names}
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        """A consistent initial state; vehicles roll straight at ``speed`` [m/s]."""
+        return np.zeros(len(self.state_names))
+
+    # ----------------------------------------------------------------- generated views
+    @functools.cached_property
+    def _symbols(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        x = ca.SX.sym("x", len(self.state_names))
+        u = ca.SX.sym("u", len(self.input_names))
+        states = SimpleNamespace(**{n: x[i] for i, n in enumerate(self.state_names)})
+        inputs = SimpleNamespace(**{n: u[i] for i, n in enumerate(self.input_names)})
+        derivatives, outputs = self.equations(states, inputs)
+        _require_same_names(derivatives, self.state_names, f"{type(self).__name__} states")
+        _require_same_names(outputs, self.output_names, f"{type(self).__name__} outputs")
+        x_dot = ca.vertcat(*(derivatives[n] for n in self.state_names))
+        y = ca.vertcat(*(outputs[n] for n in self.output_names))
+        return x, u, x_dot, y
+
+    @functools.cached_property
+    def dynamics(self) -> ca.Function:
+        """CasADi function (x, u) → (ẋ, y)."""
+        x, u, x_dot, y = self._symbols
+        return ca.Function("dynamics", [x, u], [x_dot, y], ["x", "u"], ["x_dot", "y"])
+
+    @functools.cached_property
+    def _jacobians(self) -> ca.Function:
+        x, u, x_dot, y = self._symbols
+        return ca.Function(
+            "jacobians", [x, u],
+            [ca.jacobian(x_dot, x), ca.jacobian(x_dot, u), ca.jacobian(y, x), ca.jacobian(y, u)],
+        )
+
+    def state_vector(self, values) -> np.ndarray:
+        """A state vector from a mapping by name (missing names from :meth:`initial_state`)."""
+        defaults = dict(zip(self.state_names, self.initial_state(), strict=True))
+        return named_vector(self.state_names, values, "x0", defaults)
+
+    def input_vector(self, values=None) -> np.ndarray:
+        """An input vector from a mapping by name (missing names from :meth:`default_input`)."""
+        return named_vector(self.input_names, values or {}, "u", self.default_input())
+
+    def derivative(self, t: float, x, u) -> np.ndarray:
+        """ẋ = f(x, u) as a numpy vector (``t`` unused: the plants are time invariant)."""
+        return np.array(self.dynamics(np.asarray(x, float), np.asarray(u, float))[0]).ravel()
+
+    def output(self, t: float, x, u) -> np.ndarray:
+        """y = h(x, u) as a numpy vector."""
+        return np.array(self.dynamics(np.asarray(x, float), np.asarray(u, float))[1]).ravel()
+
+    def outputs_by_name(self, x, u) -> dict[str, float]:
+        """The outputs at (x, u) as a name → value mapping."""
+        return dict(zip(self.output_names, self.output(0.0, x, u), strict=True))
+
+    def linearize(self, x0, u0) -> control.StateSpace:
+        """Exact Jacobian linearisation at (x0, u0), with every signal named.
+
+        ``x0`` and ``u0`` are mappings by name (missing entries from the defaults) or vectors.
+        The point need not be an equilibrium; the model is then the first-order expansion of
+        the deviations.
+        """
+        x = self.state_vector(x0)
+        u = self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None else named_vector(
+            self.input_names, u0, "u0")
+        a, b, c, d = (np.array(m) for m in self._jacobians(x, u))
+        return control.ss(
+            a, b, c, d, states=list(self.state_names), inputs=list(self.input_names),
+            outputs=list(self.output_names), name=f"{type(self).__name__}_linearized",
+        )
+
+    def to_iosys(self) -> control.NonlinearIOSystem:
+        """A ``control.NonlinearIOSystem`` view with the same named signals."""
+        return control.nlsys(
+            lambda t, x, u, params: self.derivative(t, x, u),
+            lambda t, x, u, params: self.output(t, x, u),
+            states=list(self.state_names), inputs=list(self.input_names),
+            outputs=list(self.output_names), name=type(self).__name__,
+        )
+
+    # ----------------------------------------------------------------- integration
+    def step_function(self, dt: float, integrator: str = "rk4") -> ca.Function:
+        """One plant step (x_k, u_k) → (x_{k+1}, y_k) with the input held over the step."""
+        if integrator not in INTEGRATORS:
+            raise ConfigError(
+                f"integrator must be one of {INTEGRATORS}; got {integrator!r}."
+                f"{did_you_mean(str(integrator), INTEGRATORS)}"
+            )
+        x, u, x_dot, y = self._symbols
+        if integrator == "rk4":
+            f = self.dynamics
+            k1 = f(x, u)[0]
+            k2 = f(x + dt / 2 * k1, u)[0]
+            k3 = f(x + dt / 2 * k2, u)[0]
+            k4 = f(x + dt * k3, u)[0]
+            x_next = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            return ca.Function("rk4_step", [x, u], [x_next, y], ["x", "u"], ["x_next", "y"])
+        ode = ca.integrator(
+            "cvodes_step", "cvodes", {"x": x, "p": u, "ode": x_dot}, 0.0, dt,
+            {"abstol": 1e-9, "reltol": 1e-7},
+        )
+        xs, us = ca.MX.sym("x", x.shape[0]), ca.MX.sym("u", u.shape[0])
+        x_next = ode(x0=xs, p=us)["xf"]
+        return ca.Function("cvodes_step", [xs, us], [x_next, self.dynamics(xs, us)[1]],
+                           ["x", "u"], ["x_next", "y"])
+
+    def period_function(
+        self, dt: float, steps: int, integrator: str = "rk4", compiled: bool = False,
+    ) -> ca.Function:
+        """``steps`` plant steps in one call: (x_0, U) → (X, Y).
+
+        U holds one input column per step; X column k is x_{k+1}; Y column k is y_k. Built
+        with ``Function.mapaccum`` once per (dt, steps, integrator) and cached on the plant.
+        ``compiled=True`` generates C and builds it with the system compiler, falling back to
+        the CasADi virtual machine when there is none (:mod:`vdc.compiled`).
+        """
+        key = (float(dt), int(steps), integrator, bool(compiled))
+        cache = self.__dict__.setdefault("_period_functions", {})
+        if key not in cache:
+            step = self.step_function(dt, integrator)
+            period = step.mapaccum("period", int(steps))
+            if compiled:
+                from vdc.compiled import compile_function
+
+                period = compile_function(period)
+            cache[key] = period
+        return cache[key]
+
+
+def _require_same_names(values: Mapping, names: Sequence[str], what: str) -> None:
+    if set(values) != set(names):
+        missing = sorted(set(names) - set(values))
+        extra = sorted(set(values) - set(names))
+        raise ConfigError(f"{what}: missing {missing}, unexpected {extra}")
