@@ -1,0 +1,341 @@
+"""Standard manoeuvres as input schedules, by name: steering tests, braking and launch tests.
+
+A :class:`Maneuver` carries ``signals`` (schedules of plant inputs, vectorised functions of
+time), ``references`` (for controllers: a path, a speed), a duration, an initial speed and an
+``info`` record (amplitudes, beginning and completion of steer). Steering is specified as the
+handwheel angle in degrees, the test standards' unit, and applied as the road-wheel angle
+``steer_front`` = handwheel / steering ratio [rad]. ``maneuver(name, **options)`` builds any
+of them by name.
+
+References
+----------
+ISO 7401 (step steer), ISO 4138 (circle), ISO 3888-1/-2, NHTSA fishhook, FMVSS 126 (49 CFR
+571.126 S6.3), lecture slides 139–143; numbers in ``../shared/reference/standards``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc.conventions import WHEELS
+from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.params import VehicleParams
+from vdc.params.validation import nonnegative_argument, positive_argument
+from vdc.paths import Path, circle, double_lane_change_path, obstacle_avoidance_path, slalom_path
+
+__all__ = [
+    "MANEUVERS",
+    "Maneuver",
+    "fmvss126_amplitudes",
+    "maneuver",
+]
+
+KPH = 1 / 3.6
+"""[m/s] per km/h."""
+SWD_FREQUENCY = 0.7
+"""[Hz] FMVSS 126 sine frequency."""
+SWD_DWELL = 0.5
+"""[s] FMVSS 126 dwell at the second peak."""
+SWD_BOS_THRESHOLD_DEG = 5.0
+"""Handwheel angle [deg] that marks the beginning of steer (FMVSS 126, verify)."""
+SWD_LARGEST_AMPLITUDE_DEG = 300.0
+"""Cap of the FMVSS 126 amplitude series [deg] (verify)."""
+STEER_START = 0.5
+"""[s] Straight running before the steering input starts."""
+BRAKE_RISE_TIME = 0.15
+"""[s] Driver brake-torque ramp from zero to full."""
+
+Schedule = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Maneuver:
+    """Input schedules and what a test needs to judge the run."""
+
+    name: str
+    signals: Mapping[str, Schedule | float]
+    duration: float
+    initial_speed: float
+    references: Mapping[str, Schedule | float] = field(default_factory=dict)
+    path: Path | None = None
+    info: dict = field(default_factory=dict)
+
+
+def _ramp(t, start: float, rise: float) -> np.ndarray:
+    return np.clip((np.asarray(t, dtype=float) - start) / rise, 0.0, 1.0)
+
+
+def _ratio(vehicle: VehicleParams | None) -> float:
+    return (vehicle or VehicleParams()).steering_ratio
+
+
+def _steer(handwheel_deg: Callable[[np.ndarray], np.ndarray], vehicle) -> Schedule:
+    ratio = _ratio(vehicle)
+    return lambda t: np.radians(handwheel_deg(np.asarray(t, dtype=float))) / ratio
+
+
+def _speed(speed_kph: float) -> float:
+    return positive_argument("speed_kph", speed_kph, "km/h") * KPH
+
+
+def step_steer(amplitude_deg: float = 30.0, speed_kph: float = 80.0, rate_deg_s: float = 400.0,
+               duration: float = 4.0, vehicle: VehicleParams | None = None) -> Maneuver:
+    """ISO 7401 step steer: handwheel ramp at ``rate_deg_s`` to ``amplitude_deg``, then held."""
+    rise = abs(amplitude_deg) / positive_argument("rate_deg_s", rate_deg_s, "deg/s")
+    shape = lambda t: amplitude_deg * _ramp(t, STEER_START, max(rise, 1e-6))  # noqa: E731
+    info = {"amplitude_deg": amplitude_deg, "steer_start": STEER_START,
+            "steer_end": STEER_START + rise}
+    return Maneuver("step_steer", {"steer_front": _steer(shape, vehicle)}, duration,
+                    _speed(speed_kph), info=info)
+
+
+def ramp_steer(rate_deg_s: float = 13.5, speed_kph: float = 80.0, duration: float = 8.0,
+               vehicle: VehicleParams | None = None) -> Maneuver:
+    """Slowly increasing steer (FMVSS 126 S6.3.1): handwheel ramp at ``rate_deg_s``.
+
+    Find the handwheel angle at 0.3 g with :func:`vdc.metrics.handwheel_angle_at`.
+    """
+    rate = positive_argument("rate_deg_s", rate_deg_s, "deg/s")
+    shape = lambda t: rate * np.maximum(t - STEER_START, 0.0)  # noqa: E731
+    return Maneuver("ramp_steer", {"steer_front": _steer(shape, vehicle)}, duration,
+                    _speed(speed_kph), info={"rate_deg_s": rate, "steer_start": STEER_START})
+
+
+def sine_steer(amplitude_deg: float = 30.0, frequency_hz: float = 0.5, cycles: float = 3.0,
+               speed_kph: float = 80.0, vehicle: VehicleParams | None = None) -> Maneuver:
+    """Sinusoidal steer of ``cycles`` periods (ISO 7401 sine input)."""
+    f = positive_argument("frequency_hz", frequency_hz, "Hz")
+    end = STEER_START + cycles / f
+
+    def shape(t):
+        active = (t >= STEER_START) & (t <= end)
+        return np.where(active, amplitude_deg * np.sin(2 * np.pi * f * (t - STEER_START)), 0.0)
+
+    return Maneuver("sine_steer", {"steer_front": _steer(shape, vehicle)}, end + 2.0,
+                    _speed(speed_kph), info={"amplitude_deg": amplitude_deg, "frequency_hz": f})
+
+
+def swept_sine(amplitude_deg: float = 20.0, start_hz: float = 0.1, end_hz: float = 3.0,
+               sweep_time: float = 20.0, speed_kph: float = 80.0,
+               vehicle: VehicleParams | None = None) -> Maneuver:
+    """Linear chirp from ``start_hz`` to ``end_hz`` over ``sweep_time`` (frequency response)."""
+    f0 = positive_argument("start_hz", start_hz, "Hz")
+    f1 = positive_argument("end_hz", end_hz, "Hz")
+    sweep = positive_argument("sweep_time", sweep_time, "s")
+
+    def shape(t):
+        tau = np.clip(t - STEER_START, 0.0, sweep)
+        phase = 2 * np.pi * (f0 * tau + (f1 - f0) * tau**2 / (2 * sweep))
+        return np.where((t >= STEER_START) & (t <= STEER_START + sweep),
+                        amplitude_deg * np.sin(phase), 0.0)
+
+    return Maneuver("swept_sine", {"steer_front": _steer(shape, vehicle)}, sweep + 2 * STEER_START,
+                    _speed(speed_kph), info={"start_hz": f0, "end_hz": f1})
+
+
+def _piecewise_linear(times, values) -> Schedule:
+    return lambda t: np.interp(np.asarray(t, dtype=float), times, values)
+
+
+def fishhook(amplitude_deg: float = 270.0, speed_kph: float = 80.0, rate_deg_s: float = 720.0,
+             dwell: float = 0.25, hold: float = 3.0,
+             vehicle: VehicleParams | None = None) -> Maneuver:
+    """NHTSA fishhook: steer to +A at ``rate_deg_s``, dwell, counter-steer to −A, hold."""
+    rate = positive_argument("rate_deg_s", rate_deg_s, "deg/s")
+    rise = abs(amplitude_deg) / rate
+    t1 = STEER_START + rise
+    t2 = t1 + dwell
+    t3 = t2 + 2 * rise
+    times = [0.0, STEER_START, t1, t2, t3, t3 + hold, t3 + hold + rise]
+    values = [0.0, 0.0, amplitude_deg, amplitude_deg, -amplitude_deg, -amplitude_deg, 0.0]
+    return Maneuver("fishhook", {"steer_front": _steer(_piecewise_linear(times, values), vehicle)},
+                    times[-1] + 1.0, _speed(speed_kph), info={"amplitude_deg": amplitude_deg})
+
+
+def sine_with_dwell_shape(t, amplitude_deg: float, start: float = STEER_START) -> np.ndarray:
+    """FMVSS 126 handwheel angle [deg]: 0.7 Hz sine, 500 ms dwell at the second peak."""
+    f, tau = SWD_FREQUENCY, np.asarray(t, dtype=float) - start
+    quarter = 1 / (4 * f)
+    dwell_start, dwell_end = 3 * quarter, 3 * quarter + SWD_DWELL
+    end = dwell_end + quarter
+    first = np.sin(2 * np.pi * f * tau)
+    last = np.sin(2 * np.pi * f * (tau - SWD_DWELL))
+    shape = np.where(tau < dwell_start, first, np.where(tau < dwell_end, -1.0, last))
+    return amplitude_deg * np.where((tau >= 0) & (tau <= end), shape, 0.0)
+
+
+def sine_with_dwell(amplitude_deg: float = 180.0, speed_kph: float = 80.0,
+                    vehicle: VehicleParams | None = None, after: float = 3.0) -> Maneuver:
+    """FMVSS 126 sine with dwell at ``amplitude_deg`` (positive: left first).
+
+    ``info`` holds the beginning of steer (handwheel first at 5°) and the completion of steer.
+    """
+    if amplitude_deg == 0 or not math.isfinite(amplitude_deg):
+        raise ParameterError(f"amplitude_deg must be finite and non-zero; got {amplitude_deg!r}")
+    completion = STEER_START + 1 / SWD_FREQUENCY + SWD_DWELL
+    beginning = STEER_START + math.asin(min(1.0, SWD_BOS_THRESHOLD_DEG / abs(amplitude_deg))) / (
+        2 * math.pi * SWD_FREQUENCY)
+    return Maneuver(
+        "sine_with_dwell",
+        {"steer_front": _steer(lambda t: sine_with_dwell_shape(t, amplitude_deg), vehicle)},
+        completion + after, _speed(speed_kph),
+        info={"amplitude_deg": amplitude_deg, "beginning_of_steer": beginning,
+              "completion_of_steer": completion, "steering_ratio": _ratio(vehicle)},
+    )
+
+
+def fmvss126_amplitudes(base_amplitude_deg: float) -> list[float]:
+    """FMVSS 126 amplitude series: 1.5 A, 2 A, ... up to max(6.5 A, 270°), capped at 300°."""
+    a = positive_argument("base_amplitude_deg", base_amplitude_deg, "deg")
+    top = min(max(6.5 * a, 270.0), SWD_LARGEST_AMPLITUDE_DEG)
+    series, k = [], 3
+    while k * a / 2 <= top + 1e-9:
+        series.append(k * a / 2)
+        k += 1
+    if series[-1] < top - 1e-9:
+        series.append(top)
+    return series
+
+
+def _path_following(name, path: Path, speed_kph: float, extra: float) -> Maneuver:
+    speed = _speed(speed_kph)
+    return Maneuver(name, {}, path.length / speed + extra, speed,
+                    references={"speed_reference": speed}, path=path,
+                    info={"cones": path.cones})
+
+
+def double_lane_change(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> Maneuver:
+    """ISO 3888-1 double lane change at constant speed; steer with a path-following driver."""
+    return _path_following("double_lane_change", double_lane_change_path(vehicle_width),
+                           speed_kph, 0.0)
+
+
+def obstacle_avoidance(speed_kph: float = 70.0, vehicle_width: float = 1.8) -> Maneuver:
+    """ISO 3888-2 obstacle avoidance (moose test); steer with a path-following driver."""
+    return _path_following("obstacle_avoidance", obstacle_avoidance_path(vehicle_width),
+                           speed_kph, 0.0)
+
+
+def slalom(speed_kph: float = 60.0, cones: int = 6, spacing: float = 18.0) -> Maneuver:
+    """Slalom through cones ``spacing`` apart; steer with a path-following driver."""
+    return _path_following("slalom", slalom_path(cones, spacing), speed_kph, 0.0)
+
+
+def constant_radius(radius: float = 100.0, start_speed_kph: float = 20.0,
+                    end_speed_kph: float = 62.0, duration: float = 60.0) -> Maneuver:
+    """ISO 4138 constant radius: a left circle with the speed reference raised slowly."""
+    v0, v1 = _speed(start_speed_kph), _speed(end_speed_kph)
+    return Maneuver(
+        "constant_radius", {}, positive_argument("duration", duration, "s"), v0,
+        references={"speed_reference": lambda t: v0 + (v1 - v0) * np.clip(t / duration, 0, 1)},
+        path=circle(radius, laps=max(1.0, (v0 + v1) / 2 * duration / (2 * np.pi * radius) + 0.5)),
+        info={"radius": radius},
+    )
+
+
+def _wheel_signal(base: str, wheel: str) -> str:
+    return f"{base}_{wheel}" if wheel else base
+
+
+def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start: float):
+    torque = nonnegative_argument("brake_torque", brake_torque, "N m")
+    signals: dict[str, Schedule | float] = {
+        _wheel_signal("brake_torque", w): (lambda t: torque * _ramp(t, start, BRAKE_RISE_TIME))
+        for w in wheels
+    }
+    signals.update({_wheel_signal("mu", w): mu[w] for w in wheels})
+    return signals
+
+
+def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: float = 3000.0,
+                     start: float = 0.2, duration: float = 10.0,
+                     wheels: tuple[str, ...] = WHEELS) -> Maneuver:
+    """Full braking in a straight line; ``wheels=("",)`` for the single-wheel bench.
+
+    ``brake_torque`` [N m] per wheel is the driver's demand (an ABS overrides it and reads it
+    as its reference); enough torque locks the wheels.
+    """
+    friction = positive_argument("mu", mu)
+    return Maneuver("straight_braking",
+                    _braking_signals(brake_torque, dict.fromkeys(wheels, friction), wheels, start),
+                    duration, _speed(speed_kph), info={"brake_start": start, "mu": friction})
+
+
+def split_mu_braking(speed_kph: float = 100.0, mu_left: float = 0.9, mu_right: float = 0.2,
+                     brake_torque: float = 3000.0, start: float = 0.2,
+                     duration: float = 10.0) -> Maneuver:
+    """Full braking with different friction under the left and the right wheels."""
+    mu = {"fl": positive_argument("mu_left", mu_left), "rl": mu_left,
+          "fr": positive_argument("mu_right", mu_right), "rr": mu_right}
+    return Maneuver("split_mu_braking", _braking_signals(brake_torque, mu, WHEELS, start),
+                    duration, _speed(speed_kph),
+                    info={"brake_start": start, "mu_left": mu_left, "mu_right": mu_right})
+
+
+def mu_jump(speed_kph: float = 100.0, mu_before: float = 0.9, mu_after: float = 0.2,
+            jump_time: float = 1.0, brake_torque: float = 3000.0, start: float = 0.2,
+            duration: float = 10.0, wheels: tuple[str, ...] = WHEELS) -> Maneuver:
+    """Braking while the friction jumps from ``mu_before`` to ``mu_after`` at ``jump_time``."""
+    before = positive_argument("mu_before", mu_before)
+    after = positive_argument("mu_after", mu_after)
+    signals = _braking_signals(brake_torque, dict.fromkeys(wheels, 1.0), wheels, start)
+    for w in wheels:
+        signals[_wheel_signal("mu", w)] = lambda t: np.where(t < jump_time, before, after)
+    return Maneuver("mu_jump", signals, duration, _speed(speed_kph),
+                    info={"brake_start": start, "jump_time": jump_time})
+
+
+def brake_in_turn(radius: float = 100.0, speed_kph: float = 80.0, brake_torque: float = 800.0,
+                  start: float = 3.0, duration: float = 8.0) -> Maneuver:
+    """Braking in a steady left turn; steer with a path-following driver on the circle."""
+    signals = _braking_signals(brake_torque, dict.fromkeys(WHEELS, 1.0), WHEELS, start)
+    for w in WHEELS:
+        del signals[_wheel_signal("mu", w)]
+    speed = _speed(speed_kph)
+    return Maneuver("brake_in_turn", signals, duration, speed,
+                    path=circle(radius), info={"brake_start": start, "radius": radius})
+
+
+def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right: float = 0.9,
+                    driven: tuple[str, ...] = ("fl", "fr"), start: float = 0.2,
+                    duration: float = 5.0) -> Maneuver:
+    """Full-throttle launch from rest on split friction; ``drive_torque`` per driven wheel."""
+    torque = nonnegative_argument("drive_torque", drive_torque, "N m")
+    signals: dict[str, Schedule | float] = {
+        f"drive_torque_{w}": (lambda t: torque * _ramp(t, start, 0.2)) for w in driven
+    }
+    signals.update({"mu_fl": mu_left, "mu_rl": mu_left, "mu_fr": mu_right, "mu_rr": mu_right})
+    return Maneuver("split_mu_launch", signals, duration, 0.0,
+                    info={"mu_left": mu_left, "mu_right": mu_right})
+
+
+MANEUVERS: dict[str, Callable[..., Maneuver]] = {
+    "step_steer": step_steer,
+    "ramp_steer": ramp_steer,
+    "sine_steer": sine_steer,
+    "swept_sine": swept_sine,
+    "fishhook": fishhook,
+    "sine_with_dwell": sine_with_dwell,
+    "slalom": slalom,
+    "double_lane_change": double_lane_change,
+    "obstacle_avoidance": obstacle_avoidance,
+    "constant_radius": constant_radius,
+    "straight_braking": straight_braking,
+    "split_mu_braking": split_mu_braking,
+    "mu_jump": mu_jump,
+    "brake_in_turn": brake_in_turn,
+    "split_mu_launch": split_mu_launch,
+}
+"""Every manoeuvre by name."""
+
+
+def maneuver(name: str, **options) -> Maneuver:
+    """Build the manoeuvre ``name`` (one of :data:`MANEUVERS`) with its options."""
+    if name not in MANEUVERS:
+        hint = did_you_mean(name, MANEUVERS)
+        raise ConfigError(f"unknown manoeuvre {name!r}; known: {sorted(MANEUVERS)}.{hint}")
+    return MANEUVERS[name](**options)

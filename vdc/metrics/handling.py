@@ -1,0 +1,184 @@
+"""Handling metrics: FMVSS 126 sine with dwell, ISO 7401 step response, roll and wheel lift."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vdc.conventions import GRAVITY
+from vdc.errors import ParameterError
+
+__all__ = [
+    "FMVSS126_DISPLACEMENT_LIMIT",
+    "FMVSS126_RATIO_LIMITS",
+    "SineWithDwellMetrics",
+    "StepResponseMetrics",
+    "handwheel_angle_at",
+    "peak_roll_angle",
+    "sine_with_dwell_metrics",
+    "step_response_metrics",
+    "wheel_lift_time",
+]
+
+FMVSS126_RATIO_LIMITS = {1.00: 0.35, 1.75: 0.20}
+"""Yaw-rate ratio limits at COS + 1.00 s and COS + 1.75 s (49 CFR 571.126 S5.2.1–2)."""
+FMVSS126_DISPLACEMENT_TIME = 1.07
+"""[s] after the beginning of steer, for the responsiveness criterion (S5.2.3)."""
+FMVSS126_DISPLACEMENT_LIMIT = 1.83
+"""[m] lateral displacement required for GVWR <= 3500 kg, at amplitudes >= 5A (S5.2.3)."""
+
+
+def _check_series(time, *series) -> np.ndarray:
+    time = np.asarray(time, dtype=float)
+    for values in series:
+        if np.shape(values) != time.shape:
+            raise ParameterError(f"signals must have the shape of time {time.shape}; got "
+                                 f"{np.shape(values)}")
+    if time.size < 2 or np.any(np.diff(time) <= 0):
+        raise ParameterError("time must hold at least two increasing samples")
+    return time
+
+
+@dataclass(frozen=True)
+class SineWithDwellMetrics:
+    """FMVSS 126 results of one run: the ratios, the displacement and pass/fail."""
+
+    peak_yaw_rate: float
+    """First yaw-rate peak after the steering changes sign [rad/s] (signed, second lobe)."""
+    ratio_at_1_00: float
+    """Yaw rate at COS + 1.00 s over the peak (positive: still turning the same way)."""
+    ratio_at_1_75: float
+    """Yaw rate at COS + 1.75 s over the peak."""
+    lateral_displacement: float
+    """Lateral displacement of the centre of gravity at BOS + 1.07 s, toward the first steer [m]."""
+
+    @property
+    def stable(self) -> bool:
+        """Both lateral-stability ratios within their limits (35 %, 20 %)."""
+        return (self.ratio_at_1_00 <= FMVSS126_RATIO_LIMITS[1.00]
+                and self.ratio_at_1_75 <= FMVSS126_RATIO_LIMITS[1.75])
+
+    def responsive(self, limit: float = FMVSS126_DISPLACEMENT_LIMIT) -> bool:
+        """Lateral displacement at BOS + 1.07 s at least ``limit`` [m]."""
+        return self.lateral_displacement >= limit
+
+
+def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
+                            beginning_of_steer: float,
+                            completion_of_steer: float) -> SineWithDwellMetrics:
+    """FMVSS 126 lateral-stability ratios and responsiveness of one sine-with-dwell run.
+
+    Parameters
+    ----------
+    time : array [s]
+    steer : array
+        Steer angle (road wheel or handwheel, any unit: only its sign is used) [rad].
+    yaw_rate : array [rad/s]
+    x_position, y_position : array
+        Ground position of the centre of gravity [m]; the initial heading is along the
+        direction of travel at the beginning of steer.
+    beginning_of_steer, completion_of_steer : float
+        BOS and COS [s] (from the manoeuvre's ``info``).
+
+    Notes
+    -----
+    The peak is the first local maximum of s·r after the steer angle first changes sign, with s
+    the sign of the second steering lobe; ratios are s·r(COS + T) / peak (49 CFR 571.126 S5.2).
+    The displacement is measured across the heading at BOS, positive toward the first steer.
+    """
+    time = _check_series(time, steer, yaw_rate, x_position, y_position)
+    steer, yaw_rate = np.asarray(steer, float), np.asarray(yaw_rate, float)
+    start = int(np.searchsorted(time, beginning_of_steer))
+    first_sign = np.sign(steer[start + 1:][np.flatnonzero(steer[start + 1:])[0]])
+    reversal = start + 1 + int(np.flatnonzero(np.sign(steer[start + 1:]) == -first_sign)[0])
+    lobe = -first_sign * yaw_rate[reversal:]
+    rising = np.flatnonzero((lobe[1:-1] >= lobe[:-2]) & (lobe[1:-1] > lobe[2:]) & (lobe[1:-1] > 0))
+    peak = lobe[rising[0] + 1] if rising.size else float(np.max(lobe))
+    ratios = [float(-first_sign * np.interp(completion_of_steer + delay, time, yaw_rate) / peak)
+              for delay in FMVSS126_RATIO_LIMITS]
+    x0, y0 = np.interp(beginning_of_steer, time, x_position), np.interp(beginning_of_steer, time,
+                                                                         y_position)
+    ahead = start + 1 if start + 1 < time.size else start
+    heading = math.atan2(y_position[ahead] - y_position[start - 1],
+                         x_position[ahead] - x_position[start - 1])
+    t_check = beginning_of_steer + FMVSS126_DISPLACEMENT_TIME
+    dx = np.interp(t_check, time, x_position) - x0
+    dy = np.interp(t_check, time, y_position) - y0
+    lateral = -math.sin(heading) * dx + math.cos(heading) * dy
+    return SineWithDwellMetrics(float(-first_sign * peak), ratios[0], ratios[1],
+                                float(first_sign * lateral))
+
+
+@dataclass(frozen=True)
+class StepResponseMetrics:
+    """ISO 7401 step-steer characteristics."""
+
+    steady_state: float
+    """Mean response over the last ``settle_window`` seconds."""
+    response_time: float
+    """From 50 % of the steer to 90 % of the steady-state response [s]."""
+    peak_response_time: float
+    """From 50 % of the steer to the peak response [s]."""
+    overshoot: float
+    """(peak − steady state) / steady state [-]."""
+
+
+def step_response_metrics(time, steer, response, settle_window: float = 0.5) -> StepResponseMetrics:
+    """ISO 7401 response time, peak response time and overshoot of ``response`` to a step steer.
+
+    Parameters
+    ----------
+    time, steer, response : arrays
+        Time [s], steer angle, and the response (yaw rate or lateral acceleration).
+    settle_window : float
+        The closing part of the run over which the steady state is averaged [s].
+    """
+    time = _check_series(time, steer, response)
+    steer, response = np.abs(np.asarray(steer, float)), np.asarray(response, float)
+    final = time >= time[-1] - settle_window
+    steady = float(np.mean(response[final]))
+    sign = np.sign(steady) or 1.0
+    half_steer = time[int(np.argmax(steer >= 0.5 * np.max(steer)))]
+    scaled = sign * response
+    reached = time[int(np.argmax(scaled >= 0.9 * abs(steady)))]
+    peak_index = int(np.argmax(scaled))
+    return StepResponseMetrics(steady, float(reached - half_steer),
+                               float(time[peak_index] - half_steer),
+                               float((scaled[peak_index] - abs(steady)) / abs(steady)))
+
+
+def handwheel_angle_at(lateral_acceleration, handwheel_angle, target: float = 0.3 * GRAVITY):
+    """Handwheel angle at which a slowly-increasing-steer run first reaches ``target`` a_y.
+
+    Linear interpolation between the samples around the crossing (FMVSS 126 S6.3.1 uses a
+    linear fit of the ramp; at 13.5 °/s the two agree within the sampling).
+    """
+    ay = np.abs(np.asarray(lateral_acceleration, float))
+    above = np.flatnonzero(ay >= target)
+    if above.size == 0:
+        raise ParameterError(f"the run never reaches a_y = {target:.3f} m/s² "
+                             f"(largest {ay.max():.3f})")
+    k = int(above[0])
+    if k == 0:
+        return float(handwheel_angle[0])
+    handwheel = np.asarray(handwheel_angle, float)
+    return float(np.interp(target, ay[k - 1:k + 1], handwheel[k - 1:k + 1]))
+
+
+def peak_roll_angle(roll_angle) -> float:
+    """Largest |φ| [rad]."""
+    return float(np.max(np.abs(roll_angle)))
+
+
+def wheel_lift_time(time, normal_loads, threshold: float = 0.0) -> float:
+    """Total time [s] during which any wheel carries no more than ``threshold`` [N].
+
+    ``normal_loads``: array (samples, wheels).
+    """
+    time = np.asarray(time, float)
+    loads = np.asarray(normal_loads, float)
+    lifted = np.any(loads <= threshold, axis=1)
+    steps = np.diff(time, append=time[-1] + (time[-1] - time[-2]))
+    return float(np.sum(steps[lifted]))
