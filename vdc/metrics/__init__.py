@@ -10,8 +10,10 @@ from vdc.metrics.braking import (
 from vdc.metrics.handling import (
     FMVSS126_DISPLACEMENT_LIMIT,
     FMVSS126_RATIO_LIMITS,
+    CircleUndersteer,
     SineWithDwellMetrics,
     StepResponseMetrics,
+    circle_understeer_gradient,
     handwheel_angle_at,
     peak_roll_angle,
     sine_with_dwell_metrics,
@@ -27,10 +29,12 @@ from vdc.metrics.ride import (
 )
 
 __all__ = [
+    "CircleUndersteer",
     "FMVSS126_DISPLACEMENT_LIMIT",
     "FMVSS126_RATIO_LIMITS",
     "SineWithDwellMetrics",
     "StepResponseMetrics",
+    "circle_understeer_gradient",
     "cone_hits",
     "dynamic_tire_load_ratio",
     "handwheel_angle_at",

@@ -11,10 +11,12 @@ from vdc.conventions import GRAVITY
 from vdc.errors import ParameterError
 
 __all__ = [
+    "CircleUndersteer",
     "FMVSS126_DISPLACEMENT_LIMIT",
     "FMVSS126_RATIO_LIMITS",
     "SineWithDwellMetrics",
     "StepResponseMetrics",
+    "circle_understeer_gradient",
     "handwheel_angle_at",
     "peak_roll_angle",
     "sine_with_dwell_metrics",
@@ -165,6 +167,53 @@ def handwheel_angle_at(lateral_acceleration, handwheel_angle, target: float = 0.
         return float(handwheel_angle[0])
     handwheel = np.asarray(handwheel_angle, float)
     return float(np.interp(target, ay[k - 1:k + 1], handwheel[k - 1:k + 1]))
+
+
+@dataclass(frozen=True)
+class CircleUndersteer:
+    """ISO 4138 understeer gradients from a constant-radius run [rad/(m/s²)]."""
+
+    linear_range: float
+    """K₀ of the odd fit δ − δ_A = K₀ a_y + K₃ a_y³: the gradient as a_y → 0."""
+    mean: float
+    """Slope of the straight line through the origin over the whole a_y range."""
+
+
+def circle_understeer_gradient(steer, yaw_rate, vx, lateral_acceleration, wheelbase: float,
+                               max_lateral_acceleration: float = 0.3 * GRAVITY,
+                               mask=None) -> CircleUndersteer:
+    """Understeer gradient of a constant-radius (ISO 4138) run with a slowly rising speed.
+
+    δ_A = L r / v_x is the Ackermann angle of the circle actually driven, so a driver's small
+    radius error does not bias the result. δ − δ_A is odd in a_y; its cubic term carries the
+    tyres' and the load transfer's nonlinearity (second order in a_y), so K₀ is the
+    linear-range gradient that the bicycle model and :mod:`vdc.cornering` describe.
+
+    Parameters
+    ----------
+    steer : array
+        Road-wheel steer angle δ [rad].
+    yaw_rate, vx, lateral_acceleration : arrays
+        [rad/s], [m/s], [m/s²].
+    wheelbase : float
+        L [m].
+    max_lateral_acceleration : float
+        Upper end of the a_y range used [m/s²].
+    mask : array of bool, optional
+        Samples to use (e.g. after the start transient).
+    """
+    steer, yaw_rate, vx, ay = (np.asarray(v, float) for v in (steer, yaw_rate, vx,
+                                                              lateral_acceleration))
+    use = (np.abs(ay) <= max_lateral_acceleration) & (vx > 0)
+    if mask is not None:
+        use &= np.asarray(mask, bool)
+    if np.count_nonzero(use) < 10:
+        raise ParameterError("fewer than 10 samples in the lateral-acceleration range")
+    excess = steer[use] - wheelbase * yaw_rate[use] / vx[use]
+    a = ay[use]
+    odd = np.linalg.lstsq(np.column_stack([a, a**3]), excess, rcond=None)[0]
+    mean = float(a @ excess / (a @ a))
+    return CircleUndersteer(float(odd[0]), mean)
 
 
 def peak_roll_angle(roll_angle) -> float:

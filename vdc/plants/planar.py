@@ -23,6 +23,7 @@ roll-centre share m_i a_y h_rc.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass, field
 
@@ -66,6 +67,11 @@ class PlanarVehicle(Plant):
         τ [s] of the load-transfer accelerations.
     v_min : float
         Low-speed regularisation of the slip definitions [m/s].
+    aligning_moment_on_body : bool
+        Add the tyres' aligning moments M_z to the yaw balance. Off by default, like the
+        bicycle model and :mod:`vdc.cornering`: through the steering system they add a "trail
+        understeer" of about (m/L)(t/C_f + t/C_r) (t: pneumatic trail), some 30 % of a
+        passenger car's gradient, which the steady-state analysis does not contain.
 
     Signals
     -------
@@ -89,6 +95,7 @@ class PlanarVehicle(Plant):
     rear_steer: bool = False
     load_transfer_time_constant: float = LOAD_TRANSFER_TIME_CONSTANT
     v_min: float = V_MIN
+    aligning_moment_on_body: bool = False
 
     def __post_init__(self) -> None:
         instance_argument("vehicle", self.vehicle, VehicleParams)
@@ -163,7 +170,9 @@ class PlanarVehicle(Plant):
             fy = forces.Fx * sin_d + forces.Fy * cos_d
             force_x_body += fx
             force_y_body += fy
-            yaw_moment += positions_x[i] * fy - positions_y[i] * fx + forces.Mz
+            yaw_moment += positions_x[i] * fy - positions_y[i] * fx
+            if self.aligning_moment_on_body:
+                yaw_moment += forces.Mz
             x_dot[f"wheel_speed_{wheel}"] = wheel_spin_acceleration(
                 omega[i], getattr(u, f"drive_torque_{wheel}"), getattr(u, f"brake_torque_{wheel}"),
                 forces.Fx, loads[i], wheel_radius=v.wheel_radius, wheel_inertia=v.wheel_inertia,
@@ -207,6 +216,18 @@ class PlanarVehicle(Plant):
             "load_transfer_ratio": (loads.fr + loads.rr - loads.fl - loads.rl) / total_load,
         })
         return x_dot, out
+
+    def bicycle_parameters(self) -> VehicleParams:
+        """The vehicle with the axle cornering stiffnesses of this plant's tyres.
+
+        C_f = 2 C_α(F_zf / 2) and C_r = 2 C_α(F_zr / 2) at the static wheel loads: the bicycle
+        model (and :mod:`vdc.cornering`) of these parameters is the plant's small-slip limit.
+        """
+        v = self.vehicle
+        front = 2 * float(self.tire.slip_stiffness(v.static_load_front / 2)[1])
+        rear = 2 * float(self.rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
+        return dataclasses.replace(v, cornering_stiffness_front=front,
+                                   cornering_stiffness_rear=rear)
 
     @property
     def rear_tire(self) -> TireModel:
