@@ -13,8 +13,10 @@ Wiring rule (by name, checked before anything runs):
   demands) and the manoeuvre's ``references``, at the same instant.
 
 Timing: each controller runs at its own ``dt`` (an integer multiple of ``plant_dt``), its outputs
-held between samples (zero-order hold). Between controller instants the plant is advanced by a
-CasADi function that performs a whole period of RK4 steps in one call
+held between samples (zero-order hold). Open-loop schedules are held over each plant step at
+their value in the middle of the step, so a schedule with kinks (a sine with dwell) converges at
+second order in ``plant_dt`` instead of first. Between controller instants the plant is
+advanced by a CasADi function that performs a whole period of RK4 steps in one call
 (:meth:`vdc.system.Plant.period_function`).
 """
 
@@ -213,9 +215,10 @@ def simulate(
                     command = controller.step(float(time[0]), measured, reference_now)
                     _apply_command(held, inputs_index, controller, command, name, time[0])
         u = np.tile(held[:, None], (1, steps))
+        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
         for name, schedule in schedules.items():
             if name not in driven_by_controllers:
-                u[inputs_index[name]] = _evaluate(schedule, time, name)
+                u[inputs_index[name]] = _evaluate(schedule, midpoints, name)
         function = plant.period_function(plant_dt, steps, integrator,
                                          compiled=use_compiled and steps == period)
         x_next, y = (np.array(m) for m in function(x, u))

@@ -241,10 +241,12 @@ def _wheel_signal(base: str, wheel: str) -> str:
     return f"{base}_{wheel}" if wheel else base
 
 
-def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start: float):
+def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start: float,
+                     rise_time: float = BRAKE_RISE_TIME):
     torque = nonnegative_argument("brake_torque", brake_torque, "N m")
+    rise = positive_argument("rise_time", rise_time, "s")
     signals: dict[str, Schedule | float] = {
-        _wheel_signal("brake_torque", w): (lambda t: torque * _ramp(t, start, BRAKE_RISE_TIME))
+        _wheel_signal("brake_torque", w): (lambda t: torque * _ramp(t, start, rise))
         for w in wheels
     }
     signals.update({_wheel_signal("mu", w): mu[w] for w in wheels})
@@ -253,15 +255,17 @@ def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start
 
 def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: float = 3000.0,
                      start: float = 0.2, duration: float = 10.0,
-                     wheels: tuple[str, ...] = WHEELS) -> Maneuver:
+                     wheels: tuple[str, ...] = WHEELS,
+                     rise_time: float = BRAKE_RISE_TIME) -> Maneuver:
     """Full braking in a straight line; ``wheels=("",)`` for the single-wheel bench.
 
-    ``brake_torque`` [N m] per wheel is the driver's demand (an ABS overrides it and reads it
-    as its reference); enough torque locks the wheels.
+    ``brake_torque`` [N m] per wheel is the driver's demand, reached in ``rise_time`` [s] (an
+    ABS overrides it and reads it as its reference); enough torque locks the wheels.
     """
     friction = positive_argument("mu", mu)
-    return Maneuver("straight_braking",
-                    _braking_signals(brake_torque, dict.fromkeys(wheels, friction), wheels, start),
+    signals = _braking_signals(brake_torque, dict.fromkeys(wheels, friction), wheels, start,
+                               rise_time)
+    return Maneuver("straight_braking", signals,
                     duration, _speed(speed_kph), info={"brake_start": start, "mu": friction})
 
 
