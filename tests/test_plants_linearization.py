@@ -101,5 +101,6 @@ def test_ride_plants_linearise_to_the_linear_builders(plant, reference):
         assert getattr(linear, attribute) == getattr(reference, attribute)
     for matrix in "ABCD":
         expected = getattr(reference, matrix)
-        np.testing.assert_allclose(getattr(linear, matrix), expected,
-                                   rtol=RIDE_TOLERANCE, atol=RIDE_TOLERANCE * np.abs(expected).max())
+        scale = RIDE_TOLERANCE * np.abs(expected).max()
+        np.testing.assert_allclose(getattr(linear, matrix), expected, rtol=RIDE_TOLERANCE,
+                                   atol=scale)

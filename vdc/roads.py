@@ -65,6 +65,7 @@ class RoadProfile:
 
 
 def _class_value(road_class: str) -> float:
+    road_class = str(road_class).upper()
     if road_class not in ISO8608_CLASSES:
         raise ConfigError(
             f"road_class must be one of {tuple(ISO8608_CLASSES)}; got {road_class!r}."

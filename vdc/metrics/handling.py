@@ -28,6 +28,8 @@ FMVSS126_RATIO_LIMITS = {1.00: 0.35, 1.75: 0.20}
 """Yaw-rate ratio limits at COS + 1.00 s and COS + 1.75 s (49 CFR 571.126 S5.2.1–2)."""
 FMVSS126_DISPLACEMENT_TIME = 1.07
 """[s] after the beginning of steer, for the responsiveness criterion (S5.2.3)."""
+PATH_DIRECTION_SAMPLES = 10
+"""Samples before the steering starts that set the direction of the initial straight path."""
 FMVSS126_DISPLACEMENT_LIMIT = 1.83
 """[m] lateral displacement required for GVWR <= 3500 kg, at amplitudes >= 5A (S5.2.3)."""
 
@@ -88,7 +90,8 @@ def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
     -----
     The peak is the first local maximum of s·r after the steer angle first changes sign, with s
     the sign of the second steering lobe; ratios are s·r(COS + T) / peak (49 CFR 571.126 S5.2).
-    The displacement is measured across the heading at BOS, positive toward the first steer.
+    The displacement is that of the centre of gravity from its position at BOS, across the
+    direction of travel before the steering started, positive toward the first steer.
     """
     time = _check_series(time, steer, yaw_rate, x_position, y_position)
     steer, yaw_rate = np.asarray(steer, float), np.asarray(yaw_rate, float)
@@ -102,9 +105,12 @@ def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
               for delay in FMVSS126_RATIO_LIMITS]
     x0, y0 = np.interp(beginning_of_steer, time, x_position), np.interp(beginning_of_steer, time,
                                                                          y_position)
-    ahead = start + 1 if start + 1 < time.size else start
-    heading = math.atan2(y_position[ahead] - y_position[start - 1],
-                         x_position[ahead] - x_position[start - 1])
+    # The initial straight-line path: the direction of travel just before the steering starts.
+    steer_start = int(np.flatnonzero(steer)[0])
+    before = max(steer_start - PATH_DIRECTION_SAMPLES, 0)
+    last = max(steer_start, before + 1)
+    heading = math.atan2(y_position[last] - y_position[before],
+                         x_position[last] - x_position[before])
     t_check = beginning_of_steer + FMVSS126_DISPLACEMENT_TIME
     dx = np.interp(t_check, time, x_position) - x0
     dy = np.interp(t_check, time, y_position) - y0
