@@ -160,8 +160,10 @@ def test_without_a_compiler_the_virtual_machine_is_used(monkeypatch, caplog):
     plant = SingleWheel()
     function = plant.period_function(1e-3, 5, compiled=True)
     assert "no C compiler" in caplog.text
-    x_next, _ = function(plant.initial_state(10.0), np.tile(plant.input_vector()[:, None], 5))
-    assert np.all(np.isfinite(np.array(x_next)))
+    x_next, outputs, measured = function(plant.initial_state(10.0),
+                                         np.tile(plant.input_vector()[:, None], 5))
+    assert x_next.shape == (2, 5) and outputs.shape == (len(plant.output_names), 5)
+    assert np.all(np.isfinite(x_next)) and np.all(np.isfinite(measured))
 
 
 @dataclass(frozen=True, kw_only=True)

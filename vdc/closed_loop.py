@@ -101,9 +101,13 @@ def _schedules(inputs) -> tuple[dict[str, Schedule], dict[str, Schedule], object
 
 
 def _evaluate(schedule: Schedule, time: np.ndarray, name: str) -> np.ndarray:
-    values = schedule(time) if callable(schedule) else np.full(time.shape, float(schedule))
-    values = np.broadcast_to(np.asarray(values, dtype=float), time.shape)
-    if not np.all(np.isfinite(values)):
+    if not callable(schedule):
+        values = np.full(time.shape, float(schedule))
+    else:
+        values = np.asarray(schedule(time), dtype=float)
+        if values.shape != time.shape:
+            values = np.broadcast_to(values, time.shape)
+    if not np.isfinite(values).all():
         raise SimulationError(f"schedule {name!r} is not finite at t = {time[0]:.4f} s")
     return values
 
@@ -200,48 +204,54 @@ def simulate(
     for controller in named_controllers.values():
         controller.reset()
 
-    times, states, input_log, outputs = [], [], [], []
+    measured_now = plant.output(0.0, x, held)
+    log_time = np.arange(total) * plant_dt
+    log_states = np.empty((total, len(plant.state_names)))
+    log_inputs = np.empty((total, len(plant.input_names)))
+    log_outputs = np.empty((total, len(plant.output_names)))
+    open_loop = [(inputs_index[n], n, s) for n, s in schedules.items()
+                 if n not in driven_by_controllers]
     stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
-    k = 0
+    k = end = 0
     while k < total:
         steps = min(period, total - k)
-        time = (k + np.arange(steps)) * plant_dt
+        end = k + steps
+        time = log_time[k:end]
+        u = np.repeat(held[:, None], steps, axis=1)
+        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
+        for row, name, schedule in open_loop:
+            u[row] = _evaluate(schedule, midpoints, name)
         if named_controllers:
-            measured = plant.outputs_by_name(x, held)
-            reference_now = {n: float(_evaluate(s, time[:1], n)[0])
-                             for n, s in {**schedules, **references}.items()}
+            measured = dict(zip(plant.output_names, measured_now.tolist(), strict=True))
+            demands = {n: float(_evaluate(s, time[:1], n)[0]) for n, s in schedules.items()}
+            demands.update({n: float(_evaluate(s, time[:1], n)[0]) for n, s in references.items()})
             for name, controller in named_controllers.items():
                 if k % rates[name] == 0:
-                    command = controller.step(float(time[0]), measured, reference_now)
+                    command = controller.step(float(time[0]), measured, demands)
                     _apply_command(held, inputs_index, controller, command, name, time[0])
-        u = np.tile(held[:, None], (1, steps))
-        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
-        for name, schedule in schedules.items():
-            if name not in driven_by_controllers:
-                u[inputs_index[name]] = _evaluate(schedule, midpoints, name)
+            for signal in driven_by_controllers:
+                u[inputs_index[signal]] = held[inputs_index[signal]]
         function = plant.period_function(plant_dt, steps, integrator,
                                          compiled=use_compiled and steps == period)
-        x_next, y = (np.array(m) for m in function(x, u))
+        x_next, y, measured_next = function(x, u)
         _require_finite(plant, x_next, time + plant_dt)
-        period_states = np.hstack([x[:, None], x_next[:, :-1]])
-        times.append(time)
-        states.append(period_states.T)
-        input_log.append(u.T)
-        outputs.append(y.T)
-        x = x_next[:, -1]
-        k += steps
-        bar.update(k * plant_dt)
+        log_states[k] = x
+        log_states[k + 1:end] = x_next[:, :-1].T
+        log_inputs[k:end] = u.T
+        log_outputs[k:end] = y.T
+        x, measured_now = x_next[:, -1], measured_next.ravel()
+        bar.update(end * plant_dt)
         hit = _first_stop(stop, time, plant.output_names, y)
         if hit is not None:
             index, condition = hit
-            times[-1], states[-1] = times[-1][: index + 1], states[-1][: index + 1]
-            input_log[-1], outputs[-1] = input_log[-1][: index + 1], outputs[-1][: index + 1]
+            end = k + index + 1
             stop_reason = str(condition)
             break
+        k = end
     bar.close()
     return SimResult(
-        time=np.concatenate(times), states=np.vstack(states), inputs=np.vstack(input_log),
-        outputs=np.vstack(outputs), state_names=plant.state_names,
+        time=log_time[:end], states=log_states[:end], inputs=log_inputs[:end],
+        outputs=log_outputs[:end], state_names=plant.state_names,
         input_names=plant.input_names, output_names=plant.output_names,
         stop_reason=stop_reason, info=dict(getattr(maneuver, "info", {}) or {}),
     )

@@ -1,13 +1,16 @@
-"""Compile CasADi functions to C with the system compiler, with a clean fallback.
+"""Compile CasADi functions to C with the system compiler and call them through ctypes.
 
-The generated C code is hashed; the shared library is cached under
-``$VDC_CACHE_DIR`` (default ``~/.cache/vdc``) by that hash, so a model is compiled once per
-machine. When no C compiler is found, or the build fails, the CasADi virtual machine function
-is returned unchanged and a warning is logged: results are the same, only slower.
+The generated C code is hashed; the shared library is cached under ``$VDC_CACHE_DIR``
+(default ``~/.cache/vdc``) by that hash, so a model is compiled once per machine. The library is
+called directly with ctypes on preallocated numpy buffers, which removes the CasADi call and
+conversion overhead (tens of microseconds per call) from the sampled-data loop. When no C
+compiler is found, or the build fails, the CasADi virtual machine is used and a warning is
+logged: results are the same, only slower.
 """
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import logging
 import os
@@ -17,13 +20,14 @@ import tempfile
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
-__all__ = ["cache_directory", "compile_function", "compiler"]
+__all__ = ["NativeFunction", "cache_directory", "compile_function", "compiler"]
 
 logger = logging.getLogger(__name__)
 
 COMPILER_FLAGS = ("-O2", "-fPIC", "-shared")
-"""-O2: the MF plant's period function builds in seconds and runs ~5× faster than the VM."""
+"""-O2: -O3 and -march=native measured no faster on the Magic Formula plant."""
 
 
 def compiler() -> str | None:
@@ -39,13 +43,54 @@ def cache_directory() -> Path:
     return Path(os.environ.get("VDC_CACHE_DIR", Path.home() / ".cache" / "vdc"))
 
 
-def compile_function(function: ca.Function) -> ca.Function:
-    """The same function, compiled to a shared library (or unchanged if that cannot be done)."""
+class NativeFunction:
+    """A compiled CasADi function with dense inputs and outputs, called through ctypes.
+
+    Calling it with numpy arrays returns numpy arrays shaped like the CasADi outputs.
+    """
+
+    def __init__(self, library: Path, function: ca.Function) -> None:
+        self._library = ctypes.CDLL(str(library))
+        name = function.name()
+        self._entry = getattr(self._library, name)
+        integer = ctypes.c_longlong
+        sizes = [integer() for _ in range(4)]
+        getattr(self._library, f"{name}_work")(*(ctypes.byref(v) for v in sizes))
+        n_arg, n_res, n_iw, n_w = (max(int(v.value), 1) for v in sizes)
+        self._in_shapes = [function.size_in(i) for i in range(function.n_in())]
+        self._out_shapes = [function.size_out(i) for i in range(function.n_out())]
+        for i in range(function.n_out()):
+            if function.sparsity_out(i).nnz() != np.prod(self._out_shapes[i]):
+                raise ValueError(f"output {i} of {name} is not dense")
+        self._inputs = [np.zeros(np.prod(shape)) for shape in self._in_shapes]
+        self._outputs = [np.zeros(np.prod(shape)) for shape in self._out_shapes]
+        pointer = ctypes.POINTER(ctypes.c_double)
+        self._arg = (pointer * n_arg)(*(b.ctypes.data_as(pointer) for b in self._inputs))
+        self._res = (pointer * n_res)(*(b.ctypes.data_as(pointer) for b in self._outputs))
+        self._iw = (integer * n_iw)()
+        self._w = (ctypes.c_double * n_w)()
+        self._entry.restype = ctypes.c_int
+
+    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
+        for buffer, value, shape in zip(self._inputs, arguments, self._in_shapes, strict=True):
+            buffer[:] = np.asarray(value, dtype=float).reshape(shape).ravel(order="F")
+        status = self._entry(self._arg, self._res, self._iw, self._w, 0)
+        if status != 0:
+            raise RuntimeError(f"compiled function returned status {status}")
+        return tuple(buffer.reshape(shape, order="F").copy()
+                     for buffer, shape in zip(self._outputs, self._out_shapes, strict=True))
+
+
+def compile_function(function: ca.Function):
+    """The function compiled to C and wrapped by :class:`NativeFunction`, or, when that cannot
+    be done, a :class:`vdc.system.NumericFunction` on the CasADi virtual machine."""
+    from vdc.system import NumericFunction
+
     cc = compiler()
     if cc is None:
         logger.warning("no C compiler found: %s runs on the CasADi virtual machine",
                        function.name())
-        return function
+        return NumericFunction(function)
     with tempfile.TemporaryDirectory() as work:
         source_name = f"{function.name()}.c"
         generator = ca.CodeGenerator(source_name, {"with_header": False})
@@ -64,6 +109,6 @@ def compile_function(function: ca.Function) -> ca.Function:
             if build.returncode != 0:
                 logger.warning("compiling %s failed, using the CasADi virtual machine:\n%s",
                                function.name(), build.stderr[-2000:])
-                return function
+                return NumericFunction(function)
             partial.replace(library)
-    return ca.external(function.name(), str(library))
+    return NativeFunction(library, function)

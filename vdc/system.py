@@ -24,7 +24,7 @@ import numpy as np
 
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 
-__all__ = ["INTEGRATORS", "Plant", "index_map", "named_vector"]
+__all__ = ["INTEGRATORS", "NumericFunction", "Plant", "index_map", "named_vector"]
 
 INTEGRATORS = ("rk4", "cvodes")
 """Fixed-step classic Runge–Kutta (default), or SUNDIALS CVODES (BDF, stiff) per plant step."""
@@ -187,37 +187,58 @@ class Plant:
             k3 = f(x + dt / 2 * k2, u)[0]
             k4 = f(x + dt * k3, u)[0]
             x_next = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            return ca.Function("rk4_step", [x, u], [x_next, y], ["x", "u"], ["x_next", "y"])
+            return ca.Function("rk4_step", [x, u], [ca.densify(x_next), ca.densify(y)],
+                               ["x", "u"], ["x_next", "y"])
         ode = ca.integrator(
             "cvodes_step", "cvodes", {"x": x, "p": u, "ode": x_dot}, 0.0, dt,
             {"abstol": 1e-9, "reltol": 1e-7},
         )
         xs, us = ca.MX.sym("x", x.shape[0]), ca.MX.sym("u", u.shape[0])
         x_next = ode(x0=xs, p=us)["xf"]
-        return ca.Function("cvodes_step", [xs, us], [x_next, self.dynamics(xs, us)[1]],
-                           ["x", "u"], ["x_next", "y"])
+        return ca.Function("cvodes_step", [xs, us],
+                           [x_next, ca.densify(self.dynamics(xs, us)[1])], ["x", "u"],
+                           ["x_next", "y"])
 
     def period_function(
         self, dt: float, steps: int, integrator: str = "rk4", compiled: bool = False,
-    ) -> ca.Function:
-        """``steps`` plant steps in one call: (x_0, U) → (X, Y).
+    ):
+        """``steps`` plant steps in one call: (x_0, U) → (X, Y, y_next) as numpy arrays.
 
-        U holds one input column per step; X column k is x_{k+1}; Y column k is y_k. Built
-        with ``Function.mapaccum`` once per (dt, steps, integrator) and cached on the plant.
-        ``compiled=True`` generates C and builds it with the system compiler, falling back to
-        the CasADi virtual machine when there is none (:mod:`vdc.compiled`).
+        U holds one input column per step; X column k is x_{k+1}; Y column k is y_k; y_next is
+        the output at the final state with the last input still held (what a sampled
+        controller measures next). Built with ``Function.mapaccum`` once per (dt, steps,
+        integrator, compiled) and cached on the plant. ``compiled=True`` generates C, builds it
+        with the system compiler and calls it through ctypes, falling back to the CasADi
+        virtual machine when there is no compiler (:mod:`vdc.compiled`).
         """
         key = (float(dt), int(steps), integrator, bool(compiled))
         cache = self.__dict__.setdefault("_period_functions", {})
         if key not in cache:
             step = self.step_function(dt, integrator)
             period = step.mapaccum("period", int(steps))
+            x0 = ca.MX.sym("x0", len(self.state_names))
+            inputs = ca.MX.sym("U", len(self.input_names), int(steps))
+            states, outputs = period(x0, inputs)
+            measured = self.dynamics(states[:, -1], inputs[:, -1])[1]
+            function = ca.Function("period", [x0, inputs], [states, outputs, measured],
+                                   ["x0", "U"], ["X", "Y", "y_next"])
             if compiled:
                 from vdc.compiled import compile_function
 
-                period = compile_function(period)
-            cache[key] = period
+                cache[key] = compile_function(function)
+            else:
+                cache[key] = NumericFunction(function)
         return cache[key]
+
+
+class NumericFunction:
+    """A CasADi function called on numpy arrays, returning numpy arrays."""
+
+    def __init__(self, function: ca.Function) -> None:
+        self.function = function
+
+    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
+        return tuple(np.array(value) for value in self.function.call(list(arguments)))
 
 
 def _require_same_names(values: Mapping, names: Sequence[str], what: str) -> None:
