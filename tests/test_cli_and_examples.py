@@ -76,9 +76,10 @@ def test_tire_curves_example_runs_headless(tmp_path):
          ("bicycle_bode.png", "bicycle_step.png", "bicycle_poles.png"), "v_crit [km/h]"),
         ("suspension_transmissibility.py",
          ("quarter_car_transmissibility.png", "full_car_modes.png"), "front wheel hop"),
+        ("sine_with_dwell.py", ("swd_yaw_rate.png", "swd_ratios.png"), "at 0.3 g"),
     ],
 )
-def test_linear_model_examples_run_headless(tmp_path, script, figures, printed):
+def test_analysis_examples_run_headless(tmp_path, script, figures, printed):
     completed = _run([str(EXAMPLES / script), "--out", str(tmp_path), "--quick"], tmp_path)
     assert completed.returncode == 0, completed.stderr
     assert printed in completed.stdout
@@ -94,7 +95,7 @@ def _readme_python_blocks() -> list[str]:
 
 
 def test_readme_python_examples_run():
-    tyre_block, linear_block = _readme_python_blocks()
+    tyre_block, linear_block, simulation_block = _readme_python_blocks()
     namespace: dict = {}
     exec(compile(tyre_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["forces"].Fx < 0, "the README's wheel is braking"
@@ -105,3 +106,7 @@ def test_readme_python_examples_run():
     )
     assert namespace["speed_limit"] == pytest.approx(37.5, abs=0.05)
     assert "yaw_rate_error" in namespace["design"].output_labels
+    namespace = {}
+    exec(compile(simulation_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    assert namespace["verdict"] in (True, False)
+    assert namespace["run"].time[-1] > namespace["test"].info["completion_of_steer"] + 1.75
