@@ -32,7 +32,7 @@ import numpy as np
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
-from vdc.system import Plant, index_map, named_vector
+from vdc.system import NamedValues, Plant, index_map, named_vector
 
 __all__ = ["Controller", "Standstill", "simulate"]
 
@@ -199,6 +199,7 @@ def simulate(
     use_compiled = _want_compiled(compiled, total)
 
     inputs_index = index_map(plant.input_names)
+    outputs_index = index_map(plant.output_names)
     held = plant.input_vector()
     driven_by_controllers = {name for c in named_controllers.values() for name in c.output_names}
     for controller in named_controllers.values():
@@ -211,7 +212,10 @@ def simulate(
     log_outputs = np.empty((total, len(plant.output_names)))
     open_loop = [(inputs_index[n], n, s) for n, s in schedules.items()
                  if n not in driven_by_controllers]
+    overridden = {n: s for n, s in schedules.items() if n in driven_by_controllers}
     stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
+    full_period = plant.period_function(plant_dt, period, integrator, compiled=use_compiled)
+    controlled = [(inputs_index[n], n) for n in driven_by_controllers]
     k = end = 0
     while k < total:
         steps = min(period, total - k)
@@ -222,31 +226,37 @@ def simulate(
         for row, name, schedule in open_loop:
             u[row] = _evaluate(schedule, midpoints, name)
         if named_controllers:
-            measured = dict(zip(plant.output_names, measured_now.tolist(), strict=True))
-            demands = {n: float(_evaluate(s, time[:1], n)[0]) for n, s in schedules.items()}
-            demands.update({n: float(_evaluate(s, time[:1], n)[0]) for n, s in references.items()})
+            measured = NamedValues(outputs_index, measured_now)
+            demands = {name: float(u[row, 0]) for row, name, _ in open_loop}
+            for name, schedule in overridden.items():
+                demands[name] = float(_evaluate(schedule, time[:1], name)[0])
+            for name, schedule in references.items():
+                demands[name] = float(_evaluate(schedule, time[:1], name)[0])
             for name, controller in named_controllers.items():
                 if k % rates[name] == 0:
                     command = controller.step(float(time[0]), measured, demands)
                     _apply_command(held, inputs_index, controller, command, name, time[0])
-            for signal in driven_by_controllers:
-                u[inputs_index[signal]] = held[inputs_index[signal]]
-        function = plant.period_function(plant_dt, steps, integrator,
-                                         compiled=use_compiled and steps == period)
-        x_next, y, measured_next = function(x, u)
-        _require_finite(plant, x_next, time + plant_dt)
+            for row, _ in controlled:
+                u[row] = held[row]
+        function = full_period if steps == period else plant.period_function(
+            plant_dt, steps, integrator)
+        x_next, y, measured_next = function.views(x, u)
+        if not np.isfinite(x_next).all():
+            _raise_non_finite(plant, x_next, time + plant_dt)
         log_states[k] = x
         log_states[k + 1:end] = x_next[:, :-1].T
         log_inputs[k:end] = u.T
         log_outputs[k:end] = y.T
-        x, measured_now = x_next[:, -1], measured_next.ravel()
-        bar.update(end * plant_dt)
-        hit = _first_stop(stop, time, plant.output_names, y)
-        if hit is not None:
-            index, condition = hit
-            end = k + index + 1
-            stop_reason = str(condition)
-            break
+        x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
+        if progress:
+            bar.update(end * plant_dt)
+        if stop:
+            hit = _first_stop(stop, time, plant.output_names, y)
+            if hit is not None:
+                index, condition = hit
+                end = k + index + 1
+                stop_reason = str(condition)
+                break
         k = end
     bar.close()
     return SimResult(
@@ -294,12 +304,11 @@ def _apply_command(held, index, controller, command, name, t) -> None:
         held[index[signal]] = value
 
 
-def _require_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:
+def _raise_non_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:
     bad = ~np.isfinite(states)
-    if np.any(bad):
-        step = int(np.argmax(bad.any(axis=0)))
-        name = plant.state_names[int(np.argmax(bad[:, step]))]
-        raise SimulationError(f"state {name!r} became non-finite at t = {time[step]:.4f} s")
+    step = int(np.argmax(bad.any(axis=0)))
+    name = plant.state_names[int(np.argmax(bad[:, step]))]
+    raise SimulationError(f"state {name!r} became non-finite at t = {time[step]:.4f} s")
 
 
 def _first_stop(stop, time, names, y) -> tuple[int, object] | None:

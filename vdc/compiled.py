@@ -71,14 +71,24 @@ class NativeFunction:
         self._w = (ctypes.c_double * n_w)()
         self._entry.restype = ctypes.c_int
 
-    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
-        for buffer, value, shape in zip(self._inputs, arguments, self._in_shapes, strict=True):
-            buffer[:] = np.asarray(value, dtype=float).reshape(shape).ravel(order="F")
+        self._input_views = [b.reshape(s, order="F") for b, s in zip(self._inputs,
+                                                                       self._in_shapes,
+                                                                       strict=True)]
+        self._output_views = tuple(b.reshape(s, order="F") for b, s in zip(self._outputs,
+                                                                           self._out_shapes,
+                                                                           strict=True))
+
+    def views(self, *arguments) -> tuple[np.ndarray, ...]:
+        """Evaluate; the results are views of internal buffers, valid until the next call."""
+        for view, value, shape in zip(self._input_views, arguments, self._in_shapes, strict=True):
+            view[...] = np.reshape(value, shape)
         status = self._entry(self._arg, self._res, self._iw, self._w, 0)
         if status != 0:
             raise RuntimeError(f"compiled function returned status {status}")
-        return tuple(buffer.reshape(shape, order="F").copy()
-                     for buffer, shape in zip(self._outputs, self._out_shapes, strict=True))
+        return self._output_views
+
+    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
+        return tuple(view.copy() for view in self.views(*arguments))
 
 
 def compile_function(function: ca.Function):

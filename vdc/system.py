@@ -24,7 +24,7 @@ import numpy as np
 
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 
-__all__ = ["INTEGRATORS", "NumericFunction", "Plant", "index_map", "named_vector"]
+__all__ = ["INTEGRATORS", "NamedValues", "NumericFunction", "Plant", "index_map", "named_vector"]
 
 INTEGRATORS = ("rk4", "cvodes")
 """Fixed-step classic Runge–Kutta (default), or SUNDIALS CVODES (BDF, stiff) per plant step."""
@@ -182,7 +182,7 @@ class Plant:
         x, u, x_dot, y = self._symbols
         if integrator == "rk4":
             f = self.dynamics
-            k1 = f(x, u)[0]
+            k1 = x_dot  # the first stage shares its graph with the outputs y
             k2 = f(x + dt / 2 * k1, u)[0]
             k3 = f(x + dt / 2 * k2, u)[0]
             k4 = f(x + dt * k3, u)[0]
@@ -231,6 +231,24 @@ class Plant:
         return cache[key]
 
 
+class NamedValues(Mapping):
+    """A read-only name → float view of a vector (what a controller receives as ``y``)."""
+
+    __slots__ = ("_index", "_values")
+
+    def __init__(self, index: Mapping[str, int], values: np.ndarray) -> None:
+        self._index, self._values = index, values
+
+    def __getitem__(self, name: str) -> float:
+        return float(self._values[self._index[name]])
+
+    def __iter__(self):
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+
 class NumericFunction:
     """A CasADi function called on numpy arrays, returning numpy arrays."""
 
@@ -239,6 +257,9 @@ class NumericFunction:
 
     def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
         return tuple(np.array(value) for value in self.function.call(list(arguments)))
+
+    views = __call__
+    """Same as calling (the compiled variant returns views of its buffers instead)."""
 
 
 def _require_same_names(values: Mapping, names: Sequence[str], what: str) -> None:
