@@ -23,13 +23,13 @@ from vdc.roads import (
     wheel_road_inputs,
 )
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+DATA = Path(__file__).resolve().parent / "data"  # copies of ../shared/reference, see SOURCES.md
 RMS_TOLERANCE = 0.03    # acceptance: class RMS within 3 % over the band
 PSD_TOLERANCE_DB = 1.5  # acceptance: Welch PSD within 1.5 dB of the class line
 
 
 def test_iso8608_class_values_are_the_geometric_means_of_the_standard():
-    table = json.loads((REFERENCE / "standards" / "iso8608_classes.json").read_text())
+    table = json.loads((DATA / "iso8608_classes.json").read_text())
     for name, entry in table["classes"].items():
         assert iso8608_psd(name, 0.1) == pytest.approx(entry["Gd_n0_geometric_mean"] * 1e-6)
 
@@ -70,7 +70,7 @@ def test_road_errors_name_the_problem():
 
 
 def test_sine_with_dwell_shape_is_the_reference_profile():
-    table = np.loadtxt(REFERENCE / "standards" / "fmvss126_swd_profile_normalized.csv",
+    table = np.loadtxt(DATA / "fmvss126_swd_profile_normalized.csv",
                        delimiter=",", skiprows=1)
     np.testing.assert_allclose(sine_with_dwell_shape(table[:, 0], 1.0, start=0.0), table[:, 1],
                                atol=1e-8)
@@ -107,7 +107,7 @@ def test_fishhook_steers_out_and_back():
 
 
 def test_drive_cycles_match_their_published_summary():
-    summary = json.loads((REFERENCE / "drive_cycles" / "cycles_summary.json").read_text())
+    summary = json.loads((DATA / "cycles_summary.json").read_text())
     for name in CYCLES:
         time, speed = cycle_speed(name)
         assert time[-1] == summary[name]["duration_s"]
