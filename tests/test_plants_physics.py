@@ -1,4 +1,4 @@
-"""Plant physics against closed forms: actuators, series wiring, ride nonlinearities, resistances."""
+"""Plant physics against closed forms: actuators, series, ride nonlinearities, resistances."""
 
 from __future__ import annotations
 
