@@ -202,14 +202,20 @@ def fmvss126_amplitudes(base_amplitude_deg: float) -> list[float]:
 
 
 def _path_following(name, path: Path, speed_kph: float, extra: float) -> Maneuver:
+    """The car starts at the origin and drives to the end of an x-monotonic path."""
     speed = _speed(speed_kph)
-    return Maneuver(name, {}, path.length / speed + extra, speed,
+    return Maneuver(name, {}, float(path.x[-1]) / speed + extra, speed,
                     references={"speed_reference": speed}, path=path,
                     info={"cones": path.cones})
 
 
 def double_lane_change(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> Maneuver:
-    """ISO 3888-1 double lane change at constant speed; steer with a path-following driver."""
+    """ISO 3888-1 double lane change at constant speed; steer with a path-following driver.
+
+    With the lecture's 20 m preview the :class:`~vdc.driver.PreviewDriver` cuts the corners of
+    the 30 m transition and touches cones; ``preview_distance=12, kp=0.04`` clears them at 60
+    and 80 km/h.
+    """
     return _path_following("double_lane_change", double_lane_change_path(vehicle_width),
                            speed_kph, 0.0)
 
