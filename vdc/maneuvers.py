@@ -312,15 +312,17 @@ def brake_in_turn(radius: float = 100.0, speed_kph: float = 80.0, brake_torque: 
 
 def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right: float = 0.9,
                     driven: tuple[str, ...] = ("fl", "fr"), start: float = 0.2,
-                    duration: float = 5.0) -> Maneuver:
-    """Full-throttle launch from rest on split friction; ``drive_torque`` per driven wheel."""
+                    duration: float = 5.0, rise_time: float = 0.05) -> Maneuver:
+    """Full-throttle launch from rest on split friction; ``drive_torque`` per driven wheel,
+    reached in ``rise_time`` [s]. A TCS overrides the torques and reads them as the demand."""
     torque = nonnegative_argument("drive_torque", drive_torque, "N m")
+    rise = positive_argument("rise_time", rise_time, "s")
     signals: dict[str, Schedule | float] = {
-        f"drive_torque_{w}": (lambda t: torque * _ramp(t, start, 0.2)) for w in driven
+        f"drive_torque_{w}": (lambda t: torque * _ramp(t, start, rise)) for w in driven
     }
     signals.update({"mu_fl": mu_left, "mu_rl": mu_left, "mu_fr": mu_right, "mu_rr": mu_right})
     return Maneuver("split_mu_launch", signals, duration, 0.0,
-                    info={"mu_left": mu_left, "mu_right": mu_right})
+                    info={"mu_left": mu_left, "mu_right": mu_right, "launch_start": start})
 
 
 MANEUVERS: dict[str, Callable[..., Maneuver]] = {

@@ -1,0 +1,240 @@
+"""Continuous wheel-slip controllers for braking: PI with anti-windup and sliding mode.
+
+Both regulate the braking slip λ = (v_x − ω R) / max(v_x, v_min) of each wheel to a target by
+commanding its brake torque, never more than the driver asks for (the driver's demand is the
+schedule value the controller overrides, read from ``r``). Below ``min_speed`` they hand the
+wheel back to the driver: ABS ends near standstill, where the wheels may lock.
+
+Wheel dynamics while braking: I ω̇ = R F(λ) − T_b (F the tyre's braking force), so
+
+    λ̇ = (−R ω̇ + (1 − λ) v̇) / v.
+
+- :class:`SlipPI`: T_b = (I v / R)(k_p e + k_i ∫e dt), e = λ* − λ; the factor I v / R makes the
+  loop gain independent of speed. Anti-windup by conditional integration at the limits.
+- :class:`SlipSlidingMode`: with s = λ − λ*, asks for λ̇ = −k sat(s / Φ) and finds the torque
+  from the wheel equation with the measured wheel acceleration (an estimate of R F):
+  T_b ← T_b + I (ω̇ − ω̇*), ω̇* = ((1 − λ) v̇ + k v sat(s / Φ)) / R.
+
+References
+----------
+Lecture slides 21–28; Savaresi & Tanelli, *Active Braking Control Systems Design for
+Vehicles*, Springer 2010, ch. 3–5; Rajamani 2012 sec. 6.3; Slotine & Li 1991 ch. 7.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc.conventions import V_MIN
+from vdc.errors import ParameterError
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+
+__all__ = ["ABS_MIN_SPEED", "SlipPI", "SlipSlidingMode", "SlipTarget", "require_slip_target"]
+
+ABS_MIN_SPEED = 12 / 3.6
+"""[m/s] Below this speed the slip controllers hand the brakes back to the driver."""
+
+
+def require_slip_target(value: float, name: str = "target") -> float:
+    """A braking-slip target must lie in (0, 1)."""
+    number = float(value)
+    if not (0.0 < number < 1.0) or math.isnan(number):
+        raise ParameterError(f"{name} must be a braking slip in (0, 1); got {value!r}")
+    return number
+
+
+@dataclass(frozen=True)
+class SlipTarget:
+    """A constant braking-slip target λ* per wheel, or one function of the measured μ̂.
+
+    ``SlipTarget(0.1)``; ``SlipTarget.from_tire(tire, Fz, mu)`` (the peak slip of the tyre);
+    a controller with an estimator asks ``target(mu_estimate)``.
+    """
+
+    value: float
+    by_friction: object = None
+
+    def __post_init__(self) -> None:
+        require_slip_target(self.value)
+
+    @classmethod
+    def from_tire(cls, tire, normal_load: float, mu: float = 1.0) -> SlipTarget:
+        """The tyre's peak braking slip at this load and friction (:func:`peak_slip`)."""
+        from vdc.tires.peak_slip import peak_slip
+
+        return cls(peak_slip(tire, normal_load, mu).braking_slip)
+
+    def __call__(self, mu_estimate: float | None = None) -> float:
+        if self.by_friction is None or mu_estimate is None:
+            return self.value
+        return require_slip_target(self.by_friction(mu_estimate), "target(mu)")
+
+
+def _wheel_names(wheels: tuple[str, ...], base: str) -> tuple[str, ...]:
+    return tuple(f"{base}_{w}" if w else base for w in wheels)
+
+
+@dataclass
+class _SlipControllerBase:
+    """Shared sampling, hand-over and slip computation of the continuous controllers."""
+
+    vehicle: VehicleParams
+    target: SlipTarget | float
+    wheels: tuple[str, ...]
+    dt: float
+    min_speed: float
+    output_names: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        if not isinstance(self.target, SlipTarget):
+            self.target = SlipTarget(self.target)
+        positive_argument("dt", self.dt, "s")
+        nonnegative_argument("min_speed", self.min_speed, "m/s")
+        self._speed_names = _wheel_names(self.wheels, "wheel_speed")
+        self.output_names = _wheel_names(self.wheels, "brake_torque")
+        self.reset()
+
+    def reset(self) -> None:
+        self._state = dict.fromkeys(self.wheels, 0.0)
+        self._last_torque = dict.fromkeys(self.wheels, 0.0)
+        self._previous: dict | None = None
+        for estimator in (self.estimators or {}).values():
+            estimator.reset()
+
+    def wheel_target(self, wheel: str, slip: float, wheel_acceleration: float) -> float:
+        """λ* of a wheel: fixed, or the peak slip at the wheel's friction estimate."""
+        estimator = (self.estimators or {}).get(wheel)
+        if estimator is None:
+            return self.target()
+        force = (self._last_torque[wheel] + self.vehicle.wheel_inertia * wheel_acceleration) / (
+            self.vehicle.wheel_radius)
+        mu = estimator.update(slip, max(force, 0.0), self.dt)
+        return estimator.peak(mu)
+
+    def slips(self, y) -> dict[str, float]:
+        """Braking slip of each wheel from its speed and the vehicle speed."""
+        vx, radius = y["vx"], self.vehicle.wheel_radius
+        return {w: (vx - y[s] * radius) / max(abs(vx), V_MIN)
+                for w, s in zip(self.wheels, self._speed_names, strict=True)}
+
+    def step(self, t, y, r) -> dict[str, float]:
+        vx = y["vx"]
+        slips = self.slips(y)
+        demand = {w: max(r.get(n, 0.0), 0.0) for w, n in zip(self.wheels, self.output_names,
+                                                             strict=True)}
+        previous, self._previous = self._previous, {"vx": vx, **{s: y[s] for s in
+                                                                 self._speed_names}}
+        command = {}
+        for wheel, name, speed_name in zip(self.wheels, self.output_names, self._speed_names,
+                                           strict=True):
+            if vx < self.min_speed or demand[wheel] <= 0.0:
+                self._state[wheel] = self._last_torque[wheel] = demand[wheel]
+                command[name] = demand[wheel]
+                continue
+            wheel_acceleration = 0.0 if previous is None else (y[speed_name] - previous[
+                speed_name]) / self.dt
+            acceleration = 0.0 if previous is None else (vx - previous["vx"]) / self.dt
+            target = self.wheel_target(wheel, slips[wheel], wheel_acceleration)
+            torque = self._update(wheel, slips[wheel], target, vx, wheel_acceleration,
+                                  acceleration, demand[wheel])
+            self._last_torque[wheel] = torque
+            command[name] = torque
+        return command
+
+
+@dataclass
+class SlipPI(_SlipControllerBase):
+    """PI slip control per wheel with speed-scaled gains and anti-windup.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        Wheel radius R and inertia I.
+    target : SlipTarget or float
+        Braking-slip target λ* in (0, 1).
+    kp, ki : float
+        Gains [1/s] and [1/s²] on the slip error, scaled by I v / R into torque.
+    wheels : tuple of str
+        ``("fl", "fr", "rl", "rr")``, or ``("",)`` for the single-wheel bench.
+    dt : float
+        Sample time [s].
+    min_speed : float
+        [m/s] below which the driver's torque passes through.
+    estimators : dict wheel → FrictionEstimator, optional
+        When given, a wheel's target is the tyre's peak slip at its friction estimate
+        (:mod:`controllers.friction_estimation`) instead of ``target``.
+
+    Reads ``vx``, ``wheel_speed_<w>``; drives ``brake_torque_<w>``; reads the driver's
+    ``brake_torque_<w>`` demand from ``r``.
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    target: SlipTarget | float = 0.1
+    kp: float = 60.0
+    ki: float = 4000.0
+    wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
+    dt: float = 0.002
+    min_speed: float = ABS_MIN_SPEED
+    estimators: dict | None = None
+
+    def __post_init__(self) -> None:
+        nonnegative_argument("kp", self.kp)
+        nonnegative_argument("ki", self.ki)
+        super().__post_init__()
+
+    def _update(self, wheel, slip, target, vx, wheel_acceleration, acceleration,
+                demand) -> float:
+        scale = self.vehicle.wheel_inertia * vx / self.vehicle.wheel_radius
+        error = target - slip
+        integral = self._state[wheel] + scale * self.ki * error * self.dt
+        torque = integral + scale * self.kp * error
+        if 0.0 <= torque <= demand:  # conditional integration: no wind-up at the limits
+            self._state[wheel] = integral
+        else:
+            self._state[wheel] = float(np.clip(integral, 0.0, demand))
+        return float(np.clip(torque, 0.0, demand))
+
+
+@dataclass
+class SlipSlidingMode(_SlipControllerBase):
+    """Sliding-mode slip control per wheel with a boundary layer.
+
+    Parameters
+    ----------
+    vehicle, target, wheels, dt, min_speed
+        As :class:`SlipPI`.
+    gain : float
+        k [1/s] of the reaching law λ̇ = −k sat(s/Φ).
+    boundary_layer : float
+        Φ [-], the slip error over which the switching is smoothed.
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    target: SlipTarget | float = 0.1
+    gain: float = 20.0
+    boundary_layer: float = 0.05
+    wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
+    dt: float = 0.002
+    min_speed: float = ABS_MIN_SPEED
+    estimators: dict | None = None
+
+    def __post_init__(self) -> None:
+        positive_argument("gain", self.gain, "1/s")
+        positive_argument("boundary_layer", self.boundary_layer)
+        super().__post_init__()
+
+    def _update(self, wheel, slip, target, vx, wheel_acceleration, acceleration,
+                demand) -> float:
+        v = self.vehicle
+        surface = slip - target
+        switching = float(np.clip(surface / self.boundary_layer, -1.0, 1.0))
+        desired = ((1 - slip) * acceleration + self.gain * vx * switching) / v.wheel_radius
+        torque = self._state[wheel] + v.wheel_inertia * (wheel_acceleration - desired)
+        torque = float(np.clip(torque, 0.0, demand))
+        self._state[wheel] = torque
+        return torque
