@@ -28,12 +28,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from controllers.slip_control import ABS_MIN_SPEED, require_slip_target
 from vdc.conventions import V_MIN, WHEELS
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
 from vdc.plants.actuators import BAR
-
-from controllers.slip_control import ABS_MIN_SPEED, require_slip_target
 
 __all__ = ["RuleBasedABS"]
 

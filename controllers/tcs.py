@@ -26,11 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from controllers.slip_control import require_slip_target
 from vdc.conventions import V_MIN
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
-
-from controllers.slip_control import require_slip_target
 
 __all__ = ["TractionControl"]
 

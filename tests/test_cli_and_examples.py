@@ -77,6 +77,8 @@ def test_tire_curves_example_runs_headless(tmp_path):
         ("suspension_transmissibility.py",
          ("quarter_car_transmissibility.png", "full_car_modes.png"), "front wheel hop"),
         ("sine_with_dwell.py", ("swd_yaw_rate.png", "swd_ratios.png"), "at 0.3 g"),
+        ("abs_straight_braking.py", ("abs_dry.png", "abs_split_mu.png"), "rule-based ABS"),
+        ("tcs_launch.py", ("tcs_launch.png",), "mean acceleration"),
     ],
 )
 def test_analysis_examples_run_headless(tmp_path, script, figures, printed):

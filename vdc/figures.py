@@ -9,9 +9,20 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["save_figures"]
+__all__ = ["label_time_axes", "save_figures"]
+
+
+def label_time_axes(axes, titles) -> None:
+    """Title, time label, light grid and a small legend on each axis of a time-series grid."""
+    for axis, title in zip(np.ravel(axes), titles, strict=True):
+        axis.set_title(title)
+        axis.set_xlabel("time [s]")
+        axis.grid(True, alpha=0.3)
+        if axis.get_legend_handles_labels()[0]:
+            axis.legend(fontsize="small")
 
 
 def save_figures(figures: Mapping[str, Figure], out_dir: str | Path, dpi: int = 100) -> list[Path]:

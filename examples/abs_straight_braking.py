@@ -1,0 +1,110 @@
+"""ABS straight braking from 100 km/h on dry, wet, snow, ice and split μ: the rule-based ABS
+(through the hydraulic modulator), the PI and the sliding-mode slip controllers, against
+locked wheels. Prints stopping distances and saves speed, wheel-speed, slip and pressure plots.
+
+Run:  python examples/abs_straight_braking.py --out out/ [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from controllers.abs_rule import RuleBasedABS
+from controllers.slip_control import SlipPI, SlipSlidingMode
+from vdc import simulate
+from vdc.closed_loop import Standstill
+from vdc.conventions import WHEELS
+from vdc.driver import PreviewDriver
+from vdc.figures import label_time_axes, save_figures
+from vdc.maneuvers import Maneuver, maneuver
+from vdc.metrics import stopping_distance
+from vdc.paths import Path
+from vdc.plants import HydraulicBrake, PlanarVehicle, series
+from vdc.plants.actuators import BAR
+from vdc.tires.peak_slip import peak_slip
+
+SURFACES = {"dry": 0.9, "wet": 0.6, "snow": 0.35, "ice": 0.2}
+SPLIT = {"fl": 0.9, "rl": 0.9, "fr": 0.2, "rr": 0.2}
+BRAKE_START, PLANT_DT, SPEED = 0.2, 5e-4, 100 / 3.6
+
+
+def pressure_test(mu: dict) -> Maneuver:
+    signals = {f"brake_pressure_command_{w}": (
+        lambda t: 150 * BAR * np.clip((t - BRAKE_START) / 0.15, 0, 1)) for w in WHEELS}
+    signals.update({f"mu_{w}": mu[w] for w in WHEELS})
+    return Maneuver("braking", signals, 25.0, SPEED)
+
+
+def runs(car: PlanarVehicle, surface: dict) -> dict:
+    """Every variant on one surface (μ per wheel)."""
+    straight = Path(np.arange(-10.0, 400.0, 0.1), np.zeros(4100), np.zeros((0, 2)), "lane")
+    driver = {"driver": PreviewDriver(straight)}
+    torque_test = maneuver("straight_braking", speed_kph=100, mu=1.0, duration=25.0)
+    torque_test = Maneuver("braking", {**torque_test.signals, **{f"mu_{w}": surface[w]
+                                                               for w in WHEELS}}, 25.0, SPEED)
+    low = min(surface.values())
+    target = peak_slip(car.tire, car.vehicle.static_load_front / 2, low).braking_slip
+    stop = [Standstill("speed")]  # a spinning car's v_x is not its speed
+    split = len(set(surface.values())) > 1
+    rule = RuleBasedABS(vehicle=car.vehicle, yaw_moment_delay=split, select_low_rear=split)
+    return {
+        "locked": simulate(car, driver, torque_test, stop=stop, plant_dt=PLANT_DT),
+        "rule-based ABS": simulate(series(HydraulicBrake(), car), {"abs": rule, **driver},
+                                   pressure_test(surface), stop=stop, plant_dt=PLANT_DT),
+        "slip PI": simulate(car, {"abs": SlipPI(vehicle=car.vehicle, target=target), **driver},
+                            torque_test, stop=stop, plant_dt=PLANT_DT),
+        "sliding mode": simulate(car, {"abs": SlipSlidingMode(vehicle=car.vehicle,
+                                                              target=target), **driver},
+                                 torque_test, stop=stop, plant_dt=PLANT_DT),
+    }
+
+
+def figure(results: dict, title: str, wheel_radius: float) -> Figure:
+    fig = Figure(figsize=(12, 8), layout="constrained")
+    axes = fig.subplots(2, 2)
+    for label, run in results.items():
+        axes[0, 0].plot(run.time, run["vx"] * 3.6, label=label)
+        axes[1, 0].plot(run.time, run["braking_slip_fl"], label=label)
+        axes[1, 1].plot(run.time, run["yaw_rate"], label=label)
+    rule = results["rule-based ABS"]
+    for wheel in WHEELS:
+        axes[0, 1].plot(rule.time, rule[f"brake_pressure_{wheel}"] / BAR, label=wheel)
+    axes[0, 1].plot(rule.time, rule["wheel_speed_fl"] * wheel_radius * 3.6, "k:",
+                    label="ωR fl [km/h]")
+    titles = ["speed [km/h]", "rule-based ABS: brake pressure [bar]", "braking slip, front left",
+              "yaw rate [rad/s]"]
+    label_time_axes(axes, titles)
+    fig.suptitle(title)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="out", help="output folder")
+    parser.add_argument("--quick", action="store_true", help="dry and split μ only (tests)")
+    arguments = parser.parse_args(argv)
+    car = PlanarVehicle()
+    cases = {name: dict.fromkeys(WHEELS, mu) for name, mu in SURFACES.items()}
+    cases["split μ"] = SPLIT
+    if arguments.quick:
+        cases = {name: cases[name] for name in ("dry", "split μ")}
+    figures = {}
+    print(f"{'surface':<10}" + "".join(f"{v:>16}" for v in (
+        "locked", "rule-based ABS", "slip PI", "sliding mode")) + "   stopping distance [m]")
+    for name, surface in cases.items():
+        results = runs(car, surface)
+        print(f"{name:<10}" + "".join(
+            f"{stopping_distance(r.time, r['speed'], BRAKE_START):>16.1f}"
+            for r in results.values()))
+        file_name = f"abs_{name.replace(' μ', '_mu')}.png"
+        figures[file_name] = figure(results, f"Braking from 100 km/h, {name}",
+                                   car.vehicle.wheel_radius)
+    for path in save_figures(figures, arguments.out, dpi=100):
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
