@@ -1,4 +1,4 @@
-"""Command line: ``vdc --version``, ``vdc tires --out DIR``."""
+"""Command line: ``vdc suite``, ``vdc run NAME``, ``vdc scenarios``, ``vdc tires``."""
 
 from __future__ import annotations
 
@@ -27,6 +27,57 @@ def _tires(arguments: argparse.Namespace) -> int:
     return 0
 
 
+def _table(results) -> str:
+    rows = [f"{'scenario':<24}{'metric':<30}{'value':>12}  requirement      result"]
+    for name, result in results.items():
+        checks = {c.metric: c for c in result.checks}
+        for metric, value in result.metrics.items():
+            check = checks.get(metric)
+            requirement = f"{check.relation} {check.limit:g}" if check else ""
+            verdict = ("pass" if check.passed else "FAIL") if check else ""
+            rows.append(f"{name:<24}{metric:<30}{value:>12.4g}  {requirement:<16} {verdict}")
+    return "\n".join(rows)
+
+
+def _run_and_report(names, out: str, figures: bool) -> int:
+    from vdc.scenarios import run_suite
+
+    results = run_suite(names, out_dir=out,
+                        progress=lambda name: sys.stderr.write(f"running {name} ...\n"))
+    sys.stdout.write(_table(results) + "\n")
+    if figures:
+        for result in results.values():
+            for path in result.save_figures(out):
+                sys.stdout.write(f"{path}\n")
+    failed = [name for name, result in results.items() if not result.passed]
+    sys.stdout.write(f"{len(results) - len(failed)}/{len(results)} scenarios meet their "
+                     f"requirements; metrics in {out}/metrics.json\n")
+    return 1 if failed else 0
+
+
+def _suite(arguments: argparse.Namespace) -> int:
+    return _run_and_report(arguments.only or None, arguments.out, arguments.figures)
+
+
+def _run(arguments: argparse.Namespace) -> int:
+    from vdc.scenarios import get_scenario
+
+    try:
+        get_scenario(arguments.name)
+    except ValueError as error:
+        sys.stderr.write(f"vdc run: {error}\n")
+        return 2
+    return _run_and_report([arguments.name], arguments.out, True)
+
+
+def _list(arguments: argparse.Namespace) -> int:
+    from vdc.scenarios import get_scenario, scenario_names
+
+    for name in scenario_names():
+        sys.stdout.write(f"{name:<24}{get_scenario(name).description.splitlines()[0]}\n")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``vdc`` command."""
     parser = argparse.ArgumentParser(
@@ -40,6 +91,18 @@ def build_parser() -> argparse.ArgumentParser:
     tires.add_argument("--out", default="out", help="output folder (default: out)")
     tires.add_argument("--load", type=_positive_float, default=4000.0, help="normal load Fz [N]")
     tires.set_defaults(handler=_tires)
+    suite = commands.add_parser("suite", help="run the built-in scenario suite, judge each "
+                                "against its requirements, write metrics.json")
+    suite.add_argument("--out", default="out", help="output folder (default: out)")
+    suite.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
+    suite.add_argument("--figures", action="store_true", help="also save a figure per run")
+    suite.set_defaults(handler=_suite)
+    run = commands.add_parser("run", help="run one scenario and save its figures")
+    run.add_argument("name", help="scenario name (see `vdc scenarios`)")
+    run.add_argument("--out", default="out", help="output folder (default: out)")
+    run.set_defaults(handler=_run)
+    listing = commands.add_parser("scenarios", help="list the built-in scenarios")
+    listing.set_defaults(handler=_list)
     return parser
 
 
