@@ -8,11 +8,24 @@ import pytest
 
 from vdc.cli import main
 from vdc.errors import ConfigError
-from vdc.scenarios import Check, get_scenario, run_suite, scenario_names
+from vdc.scenarios import (
+    Check,
+    compare_with_golden,
+    get_scenario,
+    run_suite,
+    scenario_names,
+    write_golden,
+)
 
 
-def test_the_suite_meets_every_requirement_and_writes_metrics(tmp_path):
-    results = run_suite(out_dir=tmp_path)
+@pytest.fixture(scope="module")
+def suite(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("suite")
+    return folder, run_suite(out_dir=folder)
+
+
+def test_the_suite_meets_every_requirement_and_writes_metrics(suite):
+    tmp_path, results = suite
     assert set(results) == set(scenario_names())
     failing = {name: [c for c in r.checks if not c.passed] for name, r in results.items()
                if not r.passed}
@@ -20,6 +33,25 @@ def test_the_suite_meets_every_requirement_and_writes_metrics(tmp_path):
     summary = json.loads((tmp_path / "metrics.json").read_text())
     assert summary["abs_dry"]["checks"][0]["metric"] == "distance_over_ideal"
     assert summary["sine_with_dwell_no_esc"]["checks"] == []  # informational
+
+
+def test_the_suite_metrics_have_not_moved_from_the_recording(suite):
+    _, results = suite
+    moved = compare_with_golden(results)
+    assert not moved, "\n".join(f"{r.scenario}.{r.metric}: {r.recorded} -> {r.now}"
+                                 for r in moved)
+
+
+def test_a_changed_metric_is_reported(suite, tmp_path):
+    _, results = suite
+    path = write_golden(results, tmp_path / "golden.json")
+    assert compare_with_golden(results, path) == []
+    results["abs_dry"].metrics["distance_over_ideal"] *= 1.01
+    try:
+        moved = compare_with_golden(results, path)
+    finally:
+        results["abs_dry"].metrics["distance_over_ideal"] /= 1.01
+    assert [(r.scenario, r.metric) for r in moved] == [("abs_dry", "distance_over_ideal")]
 
 
 def test_checks_compare_both_ways():
@@ -41,3 +73,8 @@ def test_cli_run_writes_figures_and_lists(tmp_path, capsys):
     assert "Did you mean 'step_steer'" in capsys.readouterr().err
     assert main(["scenarios"]) == 0
     assert "abs_split_mu" in capsys.readouterr().out
+
+
+def test_cli_regress_passes_on_the_recorded_metrics(capsys):
+    assert main(["regress"]) == 0
+    assert "0 metrics moved" in capsys.readouterr().out

@@ -39,7 +39,7 @@ def _table(results) -> str:
     return "\n".join(rows)
 
 
-def _run_and_report(names, out: str, figures: bool) -> int:
+def _run_and_report(names, out: str, figures: bool, golden: str | None = None) -> int:
     from vdc.scenarios import run_suite
 
     results = run_suite(names, out_dir=out,
@@ -52,11 +52,30 @@ def _run_and_report(names, out: str, figures: bool) -> int:
     failed = [name for name, result in results.items() if not result.passed]
     sys.stdout.write(f"{len(results) - len(failed)}/{len(results)} scenarios meet their "
                      f"requirements; metrics in {out}/metrics.json\n")
+    if golden:
+        from vdc.scenarios import write_golden
+
+        sys.stdout.write(f"recorded the metrics in {write_golden(results, golden)}\n")
     return 1 if failed else 0
 
 
 def _suite(arguments: argparse.Namespace) -> int:
-    return _run_and_report(arguments.only or None, arguments.out, arguments.figures)
+    return _run_and_report(arguments.only or None, arguments.out, arguments.figures,
+                           arguments.write_golden)
+
+
+def _regress(arguments: argparse.Namespace) -> int:
+    from vdc.scenarios import compare_with_golden, run_suite
+
+    results = run_suite(progress=lambda name: sys.stderr.write(f"running {name} ...\n"))
+    regressions = compare_with_golden(results, arguments.golden, rtol=arguments.rtol)
+    for r in regressions:
+        sys.stdout.write(f"REGRESSION {r.scenario}.{r.metric}: recorded {r.recorded:.6g}, "
+                         f"now {r.now:.6g}\n")
+    failed = [name for name, result in results.items() if not result.passed]
+    sys.stdout.write(f"{len(regressions)} metrics moved beyond rtol {arguments.rtol:g}; "
+                     f"{len(failed)} scenarios fail their requirements\n")
+    return 1 if regressions or failed else 0
 
 
 def _run(arguments: argparse.Namespace) -> int:
@@ -96,7 +115,17 @@ def build_parser() -> argparse.ArgumentParser:
     suite.add_argument("--out", default="out", help="output folder (default: out)")
     suite.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
     suite.add_argument("--figures", action="store_true", help="also save a figure per run")
+    suite.add_argument("--write-golden", metavar="FILE",
+                       help="record the metrics as the reference for `vdc regress`")
     suite.set_defaults(handler=_suite)
+    regress = commands.add_parser("regress", help="run the suite and compare its metrics "
+                                  "with the recorded ones; exit 1 on any change")
+    from vdc.scenarios import GOLDEN_FILE, GOLDEN_RTOL
+
+    regress.add_argument("--golden", default=str(GOLDEN_FILE), help="recorded metrics (JSON)")
+    regress.add_argument("--rtol", type=_positive_float, default=GOLDEN_RTOL,
+                         help="relative change allowed")
+    regress.set_defaults(handler=_regress)
     run = commands.add_parser("run", help="run one scenario and save its figures")
     run.add_argument("name", help="scenario name (see `vdc scenarios`)")
     run.add_argument("--out", default="out", help="output folder (default: out)")

@@ -14,7 +14,25 @@ from pathlib import Path
 
 from vdc.errors import ConfigError, did_you_mean
 
-__all__ = ["Check", "Scenario", "ScenarioResult", "get_scenario", "run_suite", "scenario_names"]
+__all__ = [
+    "GOLDEN_FILE",
+    "Check",
+    "Regression",
+    "Scenario",
+    "ScenarioResult",
+    "compare_with_golden",
+    "get_scenario",
+    "run_suite",
+    "scenario_names",
+    "write_golden",
+]
+
+GOLDEN_FILE = Path(__file__).with_name("golden_metrics.json")
+"""The suite's metrics as recorded (regenerate with ``vdc suite --write-golden``)."""
+GOLDEN_RTOL = 1e-3
+"""Relative change of a metric that counts as a regression (platform round-off stays below)."""
+GOLDEN_ATOL = 1e-6
+"""Absolute slack for metrics that are zero (cone hits, lock time)."""
 
 
 @dataclass(frozen=True)
@@ -113,3 +131,39 @@ def run_suite(names: Sequence[str] | None = None, out_dir: str | Path | None = N
         summary = {name: result.to_dict() for name, result in results.items()}
         (out / "metrics.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return results
+
+
+@dataclass(frozen=True)
+class Regression:
+    """A metric that moved away from its recorded value."""
+
+    scenario: str
+    metric: str
+    recorded: float
+    now: float
+
+
+def write_golden(results: dict[str, ScenarioResult], path: str | Path = GOLDEN_FILE) -> Path:
+    """Record the metrics of ``results`` as the reference for :func:`compare_with_golden`."""
+    target = Path(path)
+    data = {name: {k: float(v) for k, v in r.metrics.items()} for name, r in results.items()}
+    target.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    return target
+
+
+def compare_with_golden(results: dict[str, ScenarioResult], path: str | Path = GOLDEN_FILE,
+                        rtol: float = GOLDEN_RTOL, atol: float = GOLDEN_ATOL) -> list[Regression]:
+    """Metrics that differ from the recorded ones by more than rtol·|recorded| + atol.
+
+    A scenario or metric missing from the recording is reported with ``recorded = nan``.
+    """
+    recorded = json.loads(Path(path).read_text(encoding="utf-8"))
+    regressions = []
+    for name, result in results.items():
+        for metric, value in result.metrics.items():
+            reference = recorded.get(name, {}).get(metric)
+            if reference is None:
+                regressions.append(Regression(name, metric, float("nan"), float(value)))
+            elif abs(value - reference) > rtol * abs(reference) + atol:
+                regressions.append(Regression(name, metric, float(reference), float(value)))
+    return regressions
