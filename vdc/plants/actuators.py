@@ -32,7 +32,8 @@ BAR = 1e5
 
 
 def _names(base: str, corners) -> tuple[str, ...]:
-    return tuple(f"{base}_{c}" for c in corners)
+    """``base_<corner>`` per corner; a corner named ``""`` gives plain ``base``."""
+    return tuple(f"{base}_{c}" if c else base for c in corners)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -67,26 +68,22 @@ class HydraulicBrake(Plant):
         for name in ("time_constant", "build_rate", "dump_rate", "torque_gain", "max_pressure"):
             positive_argument(name, getattr(self, name))
 
-    def _signal(self, base: str) -> tuple[str, ...]:
-        return tuple(f"{base}_{w}" if w else base for w in self.wheels)
-
     @functools.cached_property
     def state_names(self):
-        return self._signal("brake_pressure")
+        return _names("brake_pressure", self.wheels)
 
     @functools.cached_property
     def input_names(self):
-        return self._signal("brake_pressure_command")
+        return _names("brake_pressure_command", self.wheels)
 
     @functools.cached_property
     def output_names(self):
-        return (*self._signal("brake_pressure"), *self._signal("brake_torque"))
+        return (*self.state_names, *_names("brake_torque", self.wheels))
 
     def equations(self, x, u):
         derivatives, outputs = {}, {}
-        for state, command, torque in zip(self._signal("brake_pressure"),
-                                          self._signal("brake_pressure_command"),
-                                          self._signal("brake_torque"), strict=True):
+        for state, command, torque in zip(self.state_names, self.input_names,
+                                          _names("brake_torque", self.wheels), strict=True):
             pressure = getattr(x, state)
             target = bk.clip(getattr(u, command), 0.0, self.max_pressure)
             derivatives[state] = bk.clip((target - pressure) / self.time_constant,
@@ -166,27 +163,23 @@ class SuspensionActuator(Plant):
         positive_argument("bandwidth", self.bandwidth, "Hz")
         positive_argument("max_force", self.max_force, "N")
 
-    def _signal(self, base: str) -> tuple[str, ...]:
-        return tuple(f"{base}_{c}" if c else base for c in self.corners)
-
     @functools.cached_property
     def state_names(self):
-        return self._signal("actuator_state")
+        return _names("actuator_state", self.corners)
 
     @functools.cached_property
     def input_names(self):
-        return self._signal("actuator_force_command")
+        return _names("actuator_force_command", self.corners)
 
     @functools.cached_property
     def output_names(self):
-        return self._signal("actuator_force")
+        return _names("actuator_force", self.corners)
 
     def equations(self, x, u):
         omega = 2 * np.pi * self.bandwidth
         derivatives, outputs = {}, {}
-        for state, command, force in zip(self._signal("actuator_state"),
-                                         self._signal("actuator_force_command"),
-                                         self._signal("actuator_force"), strict=True):
+        for state, command, force in zip(self.state_names, self.input_names,
+                                         self.output_names, strict=True):
             value = getattr(x, state)
             derivatives[state] = omega * (getattr(u, command) - value)
             outputs[force] = bk.clip(value, -self.max_force, self.max_force)
