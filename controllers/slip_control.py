@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vdc.conventions import V_MIN
+from vdc.conventions import V_MIN, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
@@ -49,14 +49,12 @@ def require_slip_target(value: float, name: str = "target") -> float:
 
 @dataclass(frozen=True)
 class SlipTarget:
-    """A constant braking-slip target λ* per wheel, or one function of the measured μ̂.
-
-    ``SlipTarget(0.1)``; ``SlipTarget.from_tire(tire, Fz, mu)`` (the peak slip of the tyre);
-    a controller with an estimator asks ``target(mu_estimate)``.
+    """A constant braking-slip target λ*: ``SlipTarget(0.1)`` or ``SlipTarget.from_tire(tire,
+    Fz, mu)`` (the tyre's peak slip). With friction estimators a controller follows the peak slip
+    at each wheel's estimate instead (:meth:`_SlipControllerBase.wheel_target`).
     """
 
     value: float
-    by_friction: object = None
 
     def __post_init__(self) -> None:
         require_slip_target(self.value)
@@ -68,14 +66,8 @@ class SlipTarget:
 
         return cls(peak_slip(tire, normal_load, mu).braking_slip)
 
-    def __call__(self, mu_estimate: float | None = None) -> float:
-        if self.by_friction is None or mu_estimate is None:
-            return self.value
-        return require_slip_target(self.by_friction(mu_estimate), "target(mu)")
-
-
-def _wheel_names(wheels: tuple[str, ...], base: str) -> tuple[str, ...]:
-    return tuple(f"{base}_{w}" if w else base for w in wheels)
+    def __call__(self) -> float:
+        return self.value
 
 
 @dataclass
@@ -95,8 +87,8 @@ class _SlipControllerBase:
             self.target = SlipTarget(self.target)
         positive_argument("dt", self.dt, "s")
         nonnegative_argument("min_speed", self.min_speed, "m/s")
-        self._speed_names = _wheel_names(self.wheels, "wheel_speed")
-        self.output_names = _wheel_names(self.wheels, "brake_torque")
+        self._speed_names = corner_signal_names("wheel_speed", self.wheels)
+        self.output_names = corner_signal_names("brake_torque", self.wheels)
         self.reset()
 
     def reset(self) -> None:

@@ -21,18 +21,12 @@ import numpy as np
 __all__ = [
     "CONTROL_INPUTS",
     "control_inputs",
-    "corner_names",
     "disturbance_inputs",
     "named_state_space",
 ]
 
 CONTROL_INPUTS = ("yaw_moment", "roll_moment", "actuator_force")
 """Base names of control inputs; a per-corner input adds ``_<corner>`` to its base name."""
-
-
-def corner_names(base: str, corners: Sequence[str]) -> list[str]:
-    """``base_<corner>`` for each corner, e.g. ``road_displacement_fl``; ``[base]`` if none."""
-    return [f"{base}_{corner}" for corner in corners] if corners else [base]
 
 
 def _is_control(name: str) -> bool:

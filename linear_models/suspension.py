@@ -43,8 +43,8 @@ from typing import Literal
 import control
 import numpy as np
 
-from linear_models.signals import corner_names, named_state_space
-from vdc.conventions import WHEELS
+from linear_models.signals import named_state_space
+from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ParameterError, did_you_mean
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams, SuspensionCorner
 from vdc.params.validation import instance_argument
@@ -124,7 +124,7 @@ def _assemble(
     a = np.vstack([np.hstack([np.zeros((n, n)), np.eye(n)]), acceleration_state])
     b = np.vstack([np.zeros((n, forcing.shape[1])), acceleration_input])
 
-    road_names = corner_names("road_displacement", suffixes)
+    road_names = corner_signal_names("road_displacement", suffixes)
     input_names = (*road_names, *inputs.disturbance_names, *inputs.control_names)
     body_position = np.hstack([np.eye(n_body), np.zeros((n_body, 2 * n - n_body))])
     wheel_position = np.hstack([
@@ -143,16 +143,16 @@ def _assemble(
     d_blocks = [body_rows[1], g.T @ body_rows[1], no_input, -road_input, k_t @ road_input]
     output_names = [
         *body.accelerations,
-        *corner_names("body_acceleration", suffixes),
-        *corner_names("suspension_travel", suffixes),
-        *corner_names("tire_deflection", suffixes),
-        *corner_names("dynamic_tire_force", suffixes),
+        *corner_signal_names("body_acceleration", suffixes),
+        *corner_signal_names("suspension_travel", suffixes),
+        *corner_signal_names("tire_deflection", suffixes),
+        *corner_signal_names("dynamic_tire_force", suffixes),
     ]
     if not body.accelerations:  # a single-coordinate body: its acceleration is the corner's
         c_blocks, d_blocks = c_blocks[1:], d_blocks[1:]
     state_names = (
-        *body.coordinates, *corner_names("wheel_displacement", suffixes),
-        *body.velocities, *corner_names("wheel_velocity", suffixes),
+        *body.coordinates, *corner_signal_names("wheel_displacement", suffixes),
+        *body.velocities, *corner_signal_names("wheel_velocity", suffixes),
     )
     return named_state_space(
         a, b, np.vstack(c_blocks), np.vstack(d_blocks), states=state_names, inputs=input_names,
@@ -227,7 +227,7 @@ def half_car_pitch(params: HalfCarParams) -> control.StateSpace:
     )
     suffixes = ("front", "rear")
     inputs = _Inputs(
-        *_no_disturbance(2), tuple(corner_names("actuator_force", suffixes)), np.eye(2),
+        *_no_disturbance(2), (corner_signal_names("actuator_force", suffixes)), np.eye(2),
     )
     return _assemble("half_car_pitch", body, corners, suffixes, np.zeros((2, 2)), inputs)
 
@@ -302,7 +302,7 @@ def half_car_roll(
     suffixes = ("left", "right")
     lateral = np.array([[0.0], [mass * vehicle.roll_arm]])
     if actuator == "active":
-        controls = tuple(corner_names("actuator_force", suffixes)), np.eye(2)
+        controls = (corner_signal_names("actuator_force", suffixes)), np.eye(2)
     else:
         controls = ("roll_moment",), np.array([[1.0 / track], [-1.0 / track]])
     inputs = _Inputs(("lateral_acceleration",), lateral, *controls)
@@ -360,6 +360,6 @@ def full_car(params: FullCarParams) -> control.StateSpace:
         [axle_zeros, _anti_roll_bar_coupling(params.anti_roll_bar_rear, v.track_rear)],
     ])
     inputs = _Inputs(
-        *_no_disturbance(3), tuple(corner_names("actuator_force", suffixes)), np.eye(4),
+        *_no_disturbance(3), (corner_signal_names("actuator_force", suffixes)), np.eye(4),
     )
     return _assemble("full_car", body, corners, suffixes, coupling, inputs)

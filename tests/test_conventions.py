@@ -81,3 +81,11 @@ def test_slip_angles_are_finite_at_standstill_and_symbolic():
     np.testing.assert_allclose(
         np.array(function(point)).ravel(), np.array(slip_angles(*point, VEHICLE)), rtol=1e-14
     )
+
+
+def test_corner_signal_names():
+    from vdc.conventions import corner_signal_names
+
+    assert corner_signal_names("mu") == ("mu_fl", "mu_fr", "mu_rl", "mu_rr")
+    assert corner_signal_names("mu", ("front", "rear")) == ("mu_front", "mu_rear")
+    assert corner_signal_names("mu", ("",)) == ("mu",) == corner_signal_names("mu", ())

@@ -24,6 +24,7 @@ H. B. Pacejka, Tire and Vehicle Dynamics, 3rd ed., Butterworth-Heinemann, 2012, 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple, Protocol
 
 from vdc import backend as bk
@@ -36,6 +37,7 @@ __all__ = [
     "Corners",
     "braking_slip",
     "corner_positions",
+    "corner_signal_names",
     "corner_velocities",
     "longitudinal_slip",
     "slip_angles",
@@ -54,6 +56,17 @@ above it the definitions are exact.
 
 WHEELS = ("fl", "fr", "rl", "rr")
 """Wheel order: 0 front-left, 1 front-right, 2 rear-left, 3 rear-right."""
+
+
+def corner_signal_names(base: str, corners: Sequence[str] = WHEELS) -> tuple[str, ...]:
+    """Per-corner signal names ``base_<corner>``: ``brake_torque_fl``, ... .
+
+    A corner named ``""`` (a single-wheel or quarter-car model) and an empty ``corners`` both
+    give the plain ``base``.
+    """
+    if not corners:
+        return (base,)
+    return tuple(f"{base}_{corner}" if corner else base for corner in corners)
 
 
 class Corners(NamedTuple):

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vdc.conventions import WHEELS
+from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params import VehicleParams
 from vdc.params.validation import nonnegative_argument, positive_argument
@@ -244,7 +244,7 @@ def constant_radius(radius: float = 100.0, start_speed_kph: float = 20.0,
 
 
 def _wheel_signal(base: str, wheel: str) -> str:
-    return f"{base}_{wheel}" if wheel else base
+    return corner_signal_names(base, (wheel,))[0]
 
 
 def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start: float,

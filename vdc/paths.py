@@ -56,10 +56,6 @@ class Path:
         """Arc length [m]."""
         return float(np.sum(np.hypot(np.diff(self.x), np.diff(self.y))))
 
-    def lateral_offset(self, x: np.ndarray) -> np.ndarray:
-        """y of the path at ground x [m], for paths that are functions of x."""
-        return np.interp(x, self.x, self.y)
-
 
 def _blend(x: np.ndarray, start: float, length: float, y0: float, y1: float) -> np.ndarray:
     phase = np.clip((x - start) / length, 0.0, 1.0)

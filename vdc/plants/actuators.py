@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import WHEELS
+from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params.validation import positive_argument
 from vdc.system import Plant
@@ -29,11 +29,6 @@ __all__ = ["EngineTorque", "HydraulicBrake", "SuspensionActuator"]
 
 BAR = 1e5
 """[Pa] per bar."""
-
-
-def _names(base: str, corners) -> tuple[str, ...]:
-    """``base_<corner>`` per corner; a corner named ``""`` gives plain ``base``."""
-    return tuple(f"{base}_{c}" if c else base for c in corners)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,20 +65,21 @@ class HydraulicBrake(Plant):
 
     @functools.cached_property
     def state_names(self):
-        return _names("brake_pressure", self.wheels)
+        return corner_signal_names("brake_pressure", self.wheels)
 
     @functools.cached_property
     def input_names(self):
-        return _names("brake_pressure_command", self.wheels)
+        return corner_signal_names("brake_pressure_command", self.wheels)
 
     @functools.cached_property
     def output_names(self):
-        return (*self.state_names, *_names("brake_torque", self.wheels))
+        return (*self.state_names, *corner_signal_names("brake_torque", self.wheels))
 
     def equations(self, x, u):
         derivatives, outputs = {}, {}
-        for state, command, torque in zip(self.state_names, self.input_names,
-                                          _names("brake_torque", self.wheels), strict=True):
+        torques = corner_signal_names("brake_torque", self.wheels)
+        for state, command, torque in zip(self.state_names, self.input_names, torques,
+                                          strict=True):
             pressure = getattr(x, state)
             target = bk.clip(getattr(u, command), 0.0, self.max_pressure)
             derivatives[state] = bk.clip((target - pressure) / self.time_constant,
@@ -119,7 +115,7 @@ class EngineTorque(Plant):
 
     state_names = ("engine_torque",)
     input_names = ("drive_torque_command",)
-    output_names = ("engine_torque", *_names("drive_torque", WHEELS))
+    output_names = ("engine_torque", *corner_signal_names("drive_torque", WHEELS))
 
     def __post_init__(self) -> None:
         for name in ("time_constant", "rate_limit", "max_torque"):
@@ -165,15 +161,15 @@ class SuspensionActuator(Plant):
 
     @functools.cached_property
     def state_names(self):
-        return _names("actuator_state", self.corners)
+        return corner_signal_names("actuator_state", self.corners)
 
     @functools.cached_property
     def input_names(self):
-        return _names("actuator_force_command", self.corners)
+        return corner_signal_names("actuator_force_command", self.corners)
 
     @functools.cached_property
     def output_names(self):
-        return _names("actuator_force", self.corners)
+        return corner_signal_names("actuator_force", self.corners)
 
     def equations(self, x, u):
         omega = 2 * np.pi * self.bandwidth

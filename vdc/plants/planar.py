@@ -30,7 +30,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import GRAVITY, V_MIN, WHEELS, Corners, corner_positions, longitudinal_slip
+from vdc.conventions import (
+    GRAVITY,
+    V_MIN,
+    WHEELS,
+    Corners,
+    corner_positions,
+    corner_signal_names,
+    longitudinal_slip,
+)
 from vdc.conventions import slip_angles as corner_slip_angles
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, positive_argument
@@ -42,10 +50,6 @@ __all__ = ["PlanarVehicle"]
 
 LOAD_TRANSFER_TIME_CONSTANT = 0.02
 """[s] Lag of the accelerations that set the load transfer (near a car's pitch/roll response)."""
-
-
-def _per_wheel(base: str) -> tuple[str, ...]:
-    return tuple(f"{base}_{wheel}" for wheel in WHEELS)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -110,14 +114,15 @@ class PlanarVehicle(Plant):
     @functools.cached_property
     def state_names(self) -> tuple[str, ...]:
         names = ("x_position", "y_position", "yaw_angle", "vx", "vy", "yaw_rate",
-                 *_per_wheel("wheel_speed"), "load_transfer_ax", "load_transfer_ay")
+                 *corner_signal_names("wheel_speed"), "load_transfer_ax", "load_transfer_ay")
         return names + (("roll_angle", "roll_rate") if self.roll else ())
 
     @functools.cached_property
     def input_names(self) -> tuple[str, ...]:
         names = ("steer_front",) + (("steer_rear",) if self.rear_steer else ())
-        names += (*_per_wheel("drive_torque"), *_per_wheel("brake_torque"), *_per_wheel("mu"),
-                  "yaw_moment")
+        for base in ("drive_torque", "brake_torque", "mu"):
+            names += corner_signal_names(base)
+        names += ("yaw_moment",)
         return names + (("roll_moment_front", "roll_moment_rear") if self.roll else ())
 
     @functools.cached_property
@@ -126,20 +131,20 @@ class PlanarVehicle(Plant):
                  "longitudinal_acceleration", "x_position", "y_position", "yaw_angle")
         for base in ("longitudinal_slip", "braking_slip", "slip_angle", "tire_force_x",
                      "tire_force_y", "normal_load", "wheel_speed"):
-            names += _per_wheel(base)
+            names += corner_signal_names(base)
         names += ("load_transfer_ratio",)
         return names + (("roll_angle", "roll_rate") if self.roll else ())
 
     def default_input(self) -> dict[str, float]:
         values = {name: 0.0 for name in self.input_names}
-        values.update({name: 1.0 for name in _per_wheel("mu")})
+        values.update({name: 1.0 for name in corner_signal_names("mu")})
         return values
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
         """Straight running at ``speed`` [m/s] with free-rolling wheels."""
         state = dict.fromkeys(self.state_names, 0.0)
         state["vx"] = float(speed)
-        for name in _per_wheel("wheel_speed"):
+        for name in corner_signal_names("wheel_speed"):
             state[name] = float(speed) / self.vehicle.wheel_radius
         return np.array([state[name] for name in self.state_names])
 

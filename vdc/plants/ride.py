@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import GRAVITY, WHEELS
+from vdc.conventions import GRAVITY, WHEELS, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
 from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
@@ -78,9 +78,8 @@ class _RidePlant(Plant):
     def _layout(self) -> _Layout:
         raise NotImplementedError
 
-    def _names(self, base: str) -> list[str]:
-        suffixes = self._layout.suffixes
-        return [f"{base}_{s}" for s in suffixes] if suffixes else [base]
+    def _names(self, base: str) -> tuple[str, ...]:
+        return corner_signal_names(base, self._layout.suffixes)
 
     @functools.cached_property
     def state_names(self) -> tuple[str, ...]:
