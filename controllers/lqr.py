@@ -1,0 +1,179 @@
+"""Linear-quadratic regulator design on named state-space models.
+
+Continuous time (``model.dt == 0``): minimise J = ∫ (xᵀQx + uᵀRu) dt; S solves the algebraic
+Riccati equation
+
+    AᵀS + SA − SBR⁻¹BᵀS + Q = 0,        K = R⁻¹BᵀS,
+
+discrete time (``dt > 0``): J = Σ (xᵀQx + uᵀRu) and
+
+    S = AᵀSA − AᵀSB (R + BᵀSB)⁻¹ BᵀSA + Q,      K = (R + BᵀSB)⁻¹ BᵀSA,
+
+with u = −K x. Weights are given per signal name or as matrices; Q ⪰ 0, R ≻ 0, (A, B)
+stabilisable and (A, Q) detectable are checked before solving
+(:mod:`controllers.design_checks`). The design only uses the model's control inputs
+(:func:`linear_models.control_inputs`, e.g. ``yaw_moment``) unless told otherwise: the driver's
+steer is a disturbance, not something the regulator may choose.
+
+Integral action and reference tracking come from the model: design on
+:func:`linear_models.augment_with_reference` and the states ``<x>_reference`` and
+``<x>_error_integral`` get gains like any other (:class:`controllers.state_feedback.StateFeedback`
+rebuilds them at run time).
+
+References
+----------
+Anderson & Moore, *Optimal Control: Linear Quadratic Methods*, 1990, ch. 3 and 6 (the return
+difference |1 + K(jωI − A)⁻¹B| ≥ 1 of a single-input LQR: gain margin [1/2, ∞), phase
+margin ≥ 60°). Rajamani 2012, sec. 8.6 (LQR yaw control).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import scipy.linalg
+
+from controllers.design_checks import (
+    require_detectable,
+    require_stabilizable,
+    unstable_modes,
+    weight_matrix,
+)
+from linear_models import control_inputs
+from vdc.errors import ConfigError, SolverError, did_you_mean
+
+__all__ = ["LQRDesign", "lqr", "select_inputs"]
+
+
+@dataclass(frozen=True)
+class LQRDesign:
+    """A state-feedback gain u = −K x and what it came from.
+
+    Attributes
+    ----------
+    gain : numpy.ndarray
+        K, shape (inputs, states).
+    riccati : numpy.ndarray
+        S, the stabilising solution of the Riccati equation.
+    state_weight, input_weight : numpy.ndarray
+        Q and R.
+    closed_loop_poles : numpy.ndarray
+        Eigenvalues of A − BK.
+    state_names, input_names : tuple of str
+    a, b : numpy.ndarray
+        The model matrices for the designed inputs.
+    dt : float
+        0 for continuous, the sample time [s] for discrete designs.
+    """
+
+    gain: np.ndarray
+    riccati: np.ndarray
+    state_weight: np.ndarray
+    input_weight: np.ndarray
+    closed_loop_poles: np.ndarray
+    state_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+    a: np.ndarray
+    b: np.ndarray
+    dt: float
+
+    def riccati_residual(self) -> float:
+        """‖Riccati equation residual‖ / ‖S‖ (Frobenius norms); ≈ 1e-15 for a good solve."""
+        a, b, s, q, r = self.a, self.b, self.riccati, self.state_weight, self.input_weight
+        if self.dt == 0:
+            residual = a.T @ s + s @ a - s @ b @ np.linalg.solve(r, b.T @ s) + q
+        else:
+            coupling = b.T @ s @ a
+            residual = (a.T @ s @ a - coupling.T @ np.linalg.solve(r + b.T @ s @ b, coupling)
+                        + q - s)
+        return float(np.linalg.norm(residual) / max(np.linalg.norm(s), np.finfo(float).tiny))
+
+    def gain_for(self, input_name: str) -> dict[str, float]:
+        """One row of K by state name: the gains of input ``input_name``."""
+        if input_name not in self.input_names:
+            raise ConfigError(f"{input_name!r} is not a designed input; they are "
+                              f"{self.input_names}.{did_you_mean(input_name, self.input_names)}")
+        row = self.gain[self.input_names.index(input_name)]
+        return dict(zip(self.state_names, map(float, row), strict=True))
+
+
+def select_inputs(model: control.StateSpace, inputs: Sequence[str] | None) -> tuple[str, ...]:
+    """The inputs a design may use: ``inputs`` checked by name, or the model's control inputs."""
+    labels = tuple(model.input_labels)
+    if inputs is None:
+        chosen = control_inputs(model) or labels
+    else:
+        chosen = (inputs,) if isinstance(inputs, str) else tuple(inputs)
+        for name in chosen:
+            if name not in labels:
+                raise ConfigError(f"input {name!r} is not an input of {model.name!r}; it has "
+                                  f"{labels}.{did_you_mean(name, labels)}")
+        if not chosen:
+            raise ConfigError("inputs must name at least one model input")
+    return chosen
+
+
+def model_matrices(model: control.StateSpace, inputs: Sequence[str]):
+    """(A, B) of a named model restricted to ``inputs``, and its state names."""
+    if not isinstance(model, control.StateSpace):
+        raise TypeError(f"model must be a control.StateSpace; got {type(model).__name__}")
+    columns = [list(model.input_labels).index(name) for name in inputs]
+    a = np.asarray(model.A, dtype=float)
+    b = np.asarray(model.B, dtype=float)[:, columns]
+    return a, b, tuple(model.state_labels)
+
+
+def lqr(
+    model: control.StateSpace, state_weights=None, input_weights=None, *,
+    inputs: Sequence[str] | None = None,
+) -> LQRDesign:
+    """Design an LQR gain for a continuous or discrete named model.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        Named model; continuous (``dt = 0``) or discrete (``dt > 0``).
+    state_weights : mapping, array or None
+        Q: ``{state name: weight}`` (diagonal, unnamed states 0), the diagonal, the full
+        matrix, or None for the identity. Must be symmetric positive semi-definite.
+    input_weights : mapping, array or None
+        R over the designed inputs, the same forms; positive definite.
+    inputs : sequence of str, optional
+        The inputs the regulator commands; default the model's control inputs.
+
+    Returns
+    -------
+    LQRDesign
+
+    Raises
+    ------
+    ParameterError
+        Q not symmetric PSD, R not PD or of the wrong size, (A, B) not stabilisable, (A, Q)
+        not detectable: all before the Riccati solver runs.
+    SolverError
+        The solver's answer does not stabilise the loop (not expected after the checks).
+    """
+    chosen = select_inputs(model, inputs)
+    a, b, states = model_matrices(model, chosen)
+    dt = float(model.dt)
+    q = weight_matrix("Q", state_weights, states, definite=False)
+    r = weight_matrix("R", input_weights, chosen, definite=True)
+    require_stabilizable(a, b, dt, states, chosen)
+    require_detectable(a, q, dt, states)
+    try:
+        if dt == 0:
+            s = scipy.linalg.solve_continuous_are(a, b, q, r)
+            gain = np.linalg.solve(r, b.T @ s)
+        else:
+            s = scipy.linalg.solve_discrete_are(a, b, q, r)
+            gain = np.linalg.solve(r + b.T @ s @ b, b.T @ s @ a)
+    except (np.linalg.LinAlgError, ValueError) as error:
+        raise SolverError(f"Riccati solver failed: {error}", status=str(error)) from error
+    poles = np.linalg.eigvals(a - b @ gain)
+    if unstable_modes(a - b @ gain, dt):
+        raise SolverError(f"LQR closed loop is not stable; poles {np.round(poles, 6)}",
+                          status="unstable")
+    return LQRDesign(gain, 0.5 * (s + s.T), q, r, poles, states, chosen, a, b, dt)

@@ -1,0 +1,129 @@
+"""Run-time state feedback u = u₀ − K (x − x₀), with the state assembled by signal name.
+
+Each state of the design is found by name, in this order:
+
+- ``<signal>_error_integral``: integrated here, ξ ← ξ + dt (y[signal] − reference), with
+  the reference ``<signal>_reference`` from ``r`` (forward Euler at the controller rate);
+- any other name: the measurement ``y[name]`` if the plant outputs it, else ``r[name]``
+  (reference states such as ``yaw_rate_reference`` come from the manoeuvre's references).
+
+With a :class:`~controllers.gain_schedule.GainSchedule`, K is interpolated at the measured
+scheduling signal (``vx``) every sample. Inputs are clipped to optional limits; the integral is
+not advanced while an input is saturated in the direction that would wind it up further
+(conditional integration).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from controllers.gain_schedule import GainSchedule
+from controllers.lqr import LQRDesign
+from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.params.validation import positive_argument
+
+__all__ = ["INTEGRAL_SUFFIX", "StateFeedback", "signal_value"]
+
+INTEGRAL_SUFFIX = "_error_integral"
+REFERENCE_SUFFIX = "_reference"
+
+
+def signal_value(name: str, *sources: Mapping[str, float]) -> float:
+    """``name`` from the first of ``sources`` that has it, else a ConfigError listing them."""
+    for source in sources:
+        if name in source:
+            return float(source[name])
+    available = tuple(key for source in sources for key in source)
+    raise ConfigError(f"signal {name!r} is not available; have {available}."
+                      f"{did_you_mean(name, available)}")
+
+
+@dataclass
+class StateFeedback:
+    """A sampled state-feedback controller (Controller protocol).
+
+    Parameters
+    ----------
+    design : LQRDesign or GainSchedule
+        Gains and the state/input names.
+    dt : float
+        Sample time [s].
+    limits : mapping, optional
+        ``{input name: (lower, upper)}`` saturation of the commands.
+    operating_point : mapping, optional
+        x₀ and u₀ by name (default zero).
+    schedule_signal : str
+        Measured signal the schedule is interpolated at (default ``vx``).
+    """
+
+    design: LQRDesign | GainSchedule
+    dt: float = 0.01
+    limits: Mapping[str, tuple[float, float]] | None = None
+    operating_point: Mapping[str, float] | None = None
+    schedule_signal: str = "vx"
+    output_names: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.design, LQRDesign | GainSchedule):
+            raise TypeError("design must be an LQRDesign or a GainSchedule; got "
+                            f"{type(self.design).__name__}")
+        positive_argument("dt", self.dt, "s")
+        self.output_names = tuple(self.design.input_names)
+        self._lower = np.full(len(self.output_names), -np.inf)
+        self._upper = np.full(len(self.output_names), np.inf)
+        for name, (low, high) in (self.limits or {}).items():
+            if name not in self.output_names:
+                raise ConfigError(f"limit for {name!r}, which is not a commanded input "
+                                  f"{self.output_names}.{did_you_mean(name, self.output_names)}")
+            if not low <= high:
+                raise ParameterError(f"limits[{name!r}]: lower {low} must not exceed upper "
+                                     f"{high}")
+            index = self.output_names.index(name)
+            self._lower[index], self._upper[index] = low, high
+        point = dict(self.operating_point or {})
+        known = (*self.design.state_names, *self.output_names)
+        for name in point:
+            if name not in known:
+                raise ConfigError(f"operating point names {name!r}, not a state or input "
+                                  f"{known}.{did_you_mean(name, known)}")
+        self._x0 = np.array([point.get(n, 0.0) for n in self.design.state_names])
+        self._u0 = np.array([point.get(n, 0.0) for n in self.output_names])
+        self._integrals = [i for i, n in enumerate(self.design.state_names)
+                           if n.endswith(INTEGRAL_SUFFIX)]
+        self.reset()
+
+    def reset(self) -> None:
+        """Error integrals back to zero."""
+        self._state = np.zeros(len(self.design.state_names))
+
+    def gain(self, y: Mapping[str, float]) -> np.ndarray:
+        """K for this sample (interpolated in a schedule)."""
+        if isinstance(self.design, GainSchedule):
+            return self.design.gain(float(y[self.schedule_signal]))
+        return self.design.gain
+
+    def _measure(self, y, r) -> np.ndarray:
+        x = self._state.copy()
+        for index, name in enumerate(self.design.state_names):
+            if index not in self._integrals:
+                x[index] = signal_value(name, y, r)
+        return x
+
+    def step(self, t, y, r) -> dict[str, float]:
+        x = self._measure(y, r)
+        gain = self.gain(y)
+        wanted = self._u0 - gain @ (x - self._x0)
+        command = np.clip(wanted, self._lower, self._upper)
+        saturated = wanted != command
+        names = self.design.state_names
+        for index in self._integrals:
+            base = names[index][: -len(INTEGRAL_SUFFIX)]
+            error = signal_value(base, y, r) - signal_value(base + REFERENCE_SUFFIX, y, r)
+            # conditional integration: skip if this error would push a saturated input further
+            push = -gain[:, index] * error
+            if not np.any(saturated & (np.sign(push) == np.sign(wanted - command))):
+                self._state[index] += self.dt * error
+        return dict(zip(self.output_names, map(float, command), strict=True))
