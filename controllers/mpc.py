@@ -45,7 +45,7 @@ from controllers.state_feedback import signal_value
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
 
-__all__ = ["LinearMPC", "MPCSolution", "StepRecord"]
+__all__ = ["LinearMPC", "MPCSolution", "StepRecord", "bounds_by_name", "trajectory"]
 
 SOLVER_TOLERANCE = 1e-7
 """OSQP eps_abs = eps_rel: well below the 1e-6 agreement with DLQR that the tests ask for."""
@@ -90,10 +90,10 @@ class StepRecord:
     solve_time: float
 
 
-def _bounds(name, spec, names, default) -> tuple[np.ndarray, np.ndarray]:
-    """Lower/upper vectors from {name: (low, high)}; lower > upper is an error."""
-    lower = np.full(len(names), -default)
-    upper = np.full(len(names), default)
+def bounds_by_name(name, spec, names) -> tuple[np.ndarray, np.ndarray]:
+    """Lower/upper vectors (default ∓inf) from {name: (low, high)}; lower > upper is an error."""
+    lower = np.full(len(names), -np.inf)
+    upper = np.full(len(names), np.inf)
     for signal, pair in (spec or {}).items():
         if signal not in names:
             raise ConfigError(f"{name} names {signal!r}, not one of {tuple(names)}."
@@ -168,12 +168,12 @@ class LinearMPC:
         self._r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
         self.lqr = lqr(self.model, self._q, self._r, inputs=self.output_names)
         self._terminal = self._terminal_weight()
-        self._u_low, self._u_high = _bounds("input_bounds", self.input_bounds,
-                                            self.output_names, np.inf)
-        self._du_low, self._du_high = _bounds("rate_bounds", self.rate_bounds,
-                                              self.output_names, np.inf)
-        self._x_low, self._x_high = _bounds("soft_state_bounds", self.soft_state_bounds,
-                                            self.state_names, np.inf)
+        self._u_low, self._u_high = bounds_by_name("input_bounds", self.input_bounds,
+                                                   self.output_names)
+        self._du_low, self._du_high = bounds_by_name("rate_bounds", self.rate_bounds,
+                                                     self.output_names)
+        self._x_low, self._x_high = bounds_by_name("soft_state_bounds",
+                                                   self.soft_state_bounds, self.state_names)
         self._soft = [i for i in range(len(self.state_names))
                       if np.isfinite(self._x_low[i]) or np.isfinite(self._x_high[i])]
         for weight in self.slack_weights:
@@ -260,36 +260,6 @@ class LinearMPC:
             raise ConfigError(f"previous_input names {tuple(given)}, not commanded inputs "
                               f"{self.output_names}")
 
-    def _trajectory(self, name, value, names, length) -> np.ndarray:
-        """(length, len(names)) array from None, {name: scalar or sequence}, or an array."""
-        if value is None:
-            return np.zeros((length, len(names)))
-        if isinstance(value, Mapping):
-            table = np.zeros((length, len(names)))
-            for signal, entry in value.items():
-                if signal not in names:
-                    raise ConfigError(f"{name} names {signal!r}, not one of {tuple(names)}."
-                                      f"{did_you_mean(str(signal), names)}")
-                column = np.broadcast_to(np.asarray(entry, dtype=float), (length,)) if np.ndim(
-                    entry) == 0 else np.asarray(entry, dtype=float)
-                if column.shape != (length,):
-                    raise ParameterError(f"{name}[{signal!r}] must be a scalar or hold {length} "
-                                         f"values; got shape {column.shape}")
-                table[:, list(names).index(signal)] = column
-        else:
-            table = np.asarray(value, dtype=float)
-            if table.ndim == 1:
-                if table.shape != (len(names),):
-                    raise ParameterError(f"{name} must hold {len(names)} values for "
-                                         f"{tuple(names)}; got shape {table.shape}")
-                table = np.broadcast_to(table, (length, len(names)))
-            if table.shape != (length, len(names)):
-                raise ParameterError(f"{name} must have shape ({length}, {len(names)}) for "
-                                     f"{tuple(names)}; got {table.shape}")
-        if not np.all(np.isfinite(table)):
-            raise ParameterError(f"{name} holds NaN or inf; every reference must be finite")
-        return table
-
     def solve(
         self, state, state_reference=None, input_reference=None, disturbance=None, *,
         previous_input=None, time: float = math.nan,
@@ -303,14 +273,14 @@ class LinearMPC:
         Every call appends a :class:`StepRecord` (at ``time``) to :attr:`log`.
         """
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
-        x0 = self._trajectory("state", state, self.state_names, 1)[0]
-        x_ref = self._trajectory("state_reference", state_reference, self.state_names,
+        x0 = trajectory("state", state, self.state_names, 1)[0]
+        x_ref = trajectory("state_reference", state_reference, self.state_names,
                                  horizon + 1)
-        u_ref = self._trajectory("input_reference", input_reference, self.output_names, horizon)
-        d = (self._trajectory("disturbance", disturbance, self.disturbance_names, 1)[0]
+        u_ref = trajectory("input_reference", input_reference, self.output_names, horizon)
+        d = (trajectory("disturbance", disturbance, self.disturbance_names, 1)[0]
              if self.disturbance_names else np.zeros(0))
         if previous_input is not None:
-            self._previous = self._trajectory("previous_input", previous_input,
+            self._previous = trajectory("previous_input", previous_input,
                                               self.output_names, 1)[0]
         n_x, n_u, n_s = self._sizes
         linear = np.concatenate([
@@ -369,3 +339,36 @@ class LinearMPC:
         solution = self.solve(state, reference or None, None, disturbance or None, time=t)
         return dict(zip(self.output_names, map(float, solution.applied), strict=True))
 
+
+def trajectory(name, value, names, length) -> np.ndarray:
+    """(length, len(names)) array from None, {name: scalar or sequence}, or an array.
+
+    Every entry must be finite: a NaN reference is an error before any solver runs.
+    """
+    if value is None:
+        return np.zeros((length, len(names)))
+    if isinstance(value, Mapping):
+        table = np.zeros((length, len(names)))
+        for signal, entry in value.items():
+            if signal not in names:
+                raise ConfigError(f"{name} names {signal!r}, not one of {tuple(names)}."
+                                  f"{did_you_mean(str(signal), names)}")
+            column = np.broadcast_to(np.asarray(entry, dtype=float), (length,)) if np.ndim(
+                entry) == 0 else np.asarray(entry, dtype=float)
+            if column.shape != (length,):
+                raise ParameterError(f"{name}[{signal!r}] must be a scalar or hold {length} "
+                                     f"values; got shape {column.shape}")
+            table[:, list(names).index(signal)] = column
+    else:
+        table = np.asarray(value, dtype=float)
+        if table.ndim == 1:
+            if table.shape != (len(names),):
+                raise ParameterError(f"{name} must hold {len(names)} values for "
+                                     f"{tuple(names)}; got shape {table.shape}")
+            table = np.broadcast_to(table, (length, len(names)))
+        if table.shape != (length, len(names)):
+            raise ParameterError(f"{name} must have shape ({length}, {len(names)}) for "
+                                 f"{tuple(names)}; got {table.shape}")
+    if not np.all(np.isfinite(table)):
+        raise ParameterError(f"{name} holds NaN or inf; every reference must be finite")
+    return table

@@ -1,6 +1,7 @@
 """Nonlinear plants: the physics written once in CasADi (see :class:`vdc.system.Plant`)."""
 
 from vdc.plants.actuators import EngineTorque, HydraulicBrake, SuspensionActuator
+from vdc.plants.bicycle import NonlinearBicycle
 from vdc.plants.longitudinal import LongitudinalVehicle
 from vdc.plants.planar import PlanarVehicle
 from vdc.plants.ride import FullCar, HalfCar, QuarterCar, SuspensionNonlinearity
@@ -13,6 +14,7 @@ __all__ = [
     "HalfCar",
     "HydraulicBrake",
     "LongitudinalVehicle",
+    "NonlinearBicycle",
     "PlanarVehicle",
     "QuarterCar",
     "Series",

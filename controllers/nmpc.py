@@ -1,0 +1,353 @@
+"""Nonlinear MPC on CasADi: multiple shooting on a vdc plant's own equations.
+
+The prediction model is the plant's CasADi expression (:class:`vdc.system.Plant`), so the
+controller predicts with exactly the physics it controls. Over z = (X, U, S),
+
+    min  Σ_{k=0}^{N−1} [ ‖x_k − x̄_k‖²_Q + ‖u_k − ū_k‖²_R ] + ‖x_N − x̄_N‖²_P
+         + Σ_k (ρ₂ ‖s_k‖² + ρ₁ 1ᵀ s_k)
+    s.t. x_0 = x̂,   x_{k+1} = Φ(x_k, u_k, d)        (RK4, ``substeps`` per interval),
+         u_min ≤ u_k ≤ u_max,   x_min − s_k ≤ x_k ≤ x_max + s_k,  s_k ≥ 0,
+
+with d the plant inputs the controller does not command (μ, a driver's torque), held over
+the horizon. Everything that changes per sample — x̂, the references, d — is an NLP
+parameter: the solver is built once and called with numbers.
+
+Solvers:
+
+- ``"ipopt"``: interior point, robust from a cold start (the default);
+- ``"sqp"``: CasADi's ``sqpmethod`` with a QP solver (``qrqp`` or the OSQP plugin), exact
+  Hessian regularised to be positive definite, iterated to convergence;
+- ``"rti"``: real-time iteration (Diehl et al. 2005): one SQP step per sample from the
+  previous solution shifted by one interval, primal and dual. Its cost is one QP; it tracks
+  the converged solution when the sample time is short compared with the dynamics.
+
+Failure is detected from the solver's stats (``success``, ``return_status``, finiteness); the
+applied input then comes from the previous solved plan shifted by the samples since it was
+computed while one remains, else the last applied input, and :attr:`NonlinearMPC.log` records
+the status and the source of every step.
+
+References
+----------
+Rawlings, Mayne & Diehl, *Model Predictive Control*, 2nd ed., 2017, ch. 8 (direct multiple
+shooting); Diehl, Bock & Schlöder, "A real-time iteration scheme for nonlinear optimization
+in optimal feedback control", SIAM J. Control Optim. 43(5), 2005; Andersson et al.,
+"CasADi", Math. Prog. Comp. 11, 2019.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from time import perf_counter
+
+import casadi as ca
+import numpy as np
+
+from controllers.design_checks import weight_matrix
+from controllers.mpc import DEFAULT_SLACK_WEIGHTS, StepRecord, bounds_by_name, trajectory
+from controllers.state_feedback import signal_value
+from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.params.validation import positive_argument
+from vdc.system import Plant
+
+__all__ = ["NMPC_SOLVERS", "NMPCSolution", "NonlinearMPC"]
+
+NMPC_SOLVERS = ("ipopt", "sqp", "rti")
+QP_SOLVERS = ("qrqp", "osqp")
+CONVERGENCE_TOLERANCE = 1e-10
+"""Primal/dual tolerance of the converged solvers: dynamics residuals far below 1e-6."""
+RTI_ACCEPTED = ("Solve_Succeeded", "Maximum_Iterations_Exceeded")
+"""sqpmethod statuses of a real-time iteration that did its one step."""
+
+
+@dataclass(frozen=True)
+class NMPCSolution:
+    """One solve: (N+1, n) predicted states, (N, m) inputs, status, applied input, source."""
+
+    states: np.ndarray
+    inputs: np.ndarray
+    status: str
+    applied: np.ndarray
+    source: str
+
+
+@dataclass
+class NonlinearMPC:
+    """Nonlinear MPC for a vdc plant (also a Controller: ``step(t, y, r)``).
+
+    Parameters
+    ----------
+    plant : Plant
+        The prediction model; its states must be measured (plant outputs of the same name).
+    dt : float
+        Shooting interval and sample time [s].
+    horizon : int
+        N intervals.
+    inputs : sequence of str
+        The plant inputs the MPC commands; the others are held at ``r`` or their defaults.
+    state_weights, input_weights, terminal_weights :
+        Q, R and P by name or as matrices (P defaults to Q).
+    input_bounds, soft_state_bounds : mapping, optional
+        ``{name: (lower, upper)}``.
+    solver : {"ipopt", "sqp", "rti"}
+    qp_solver : {"qrqp", "osqp"}
+        QP solver of ``sqp``/``rti``.
+    substeps : int
+        RK4 steps per shooting interval.
+    reference_trajectory : callable, optional
+        ``f(times) -> {state or input name: values}`` sampled at t + k dt over the horizon;
+        without it, constant references ``<name>_reference`` are read from ``r``.
+    """
+
+    plant: Plant
+    dt: float
+    horizon: int = 20
+    inputs: Sequence[str] = ()
+    state_weights: object = None
+    input_weights: object = None
+    terminal_weights: object = None
+    input_bounds: Mapping[str, tuple[float, float]] | None = None
+    soft_state_bounds: Mapping[str, tuple[float, float]] | None = None
+    slack_weights: tuple[float, float] = DEFAULT_SLACK_WEIGHTS
+    solver: str = "ipopt"
+    qp_solver: str = "qrqp"
+    substeps: int = 1
+    max_iterations: int = 100
+    reference_trajectory: Callable[[np.ndarray], Mapping] | None = None
+    log: list[StepRecord] = field(init=False, default_factory=list)
+    output_names: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.plant, Plant):
+            raise TypeError(f"plant must be a vdc Plant; got {type(self.plant).__name__}")
+        positive_argument("dt", self.dt, "s")
+        for name in ("horizon", "substeps", "max_iterations"):
+            value = getattr(self, name)
+            if not isinstance(value, int | np.integer) or value < 1:
+                raise ParameterError(f"{name} must be a positive integer; got {value!r}")
+        _choice("solver", self.solver, NMPC_SOLVERS)
+        _choice("qp_solver", self.qp_solver, QP_SOLVERS)
+        plant_inputs = self.plant.input_names
+        self.output_names = tuple(self.inputs)
+        if not self.output_names:
+            raise ConfigError(f"inputs must name the plant inputs to command, from {plant_inputs}")
+        for name in self.output_names:
+            if name not in plant_inputs:
+                raise ConfigError(f"input {name!r} is not a plant input {plant_inputs}."
+                                  f"{did_you_mean(name, plant_inputs)}")
+        self.held_names = tuple(n for n in plant_inputs if n not in self.output_names)
+        self.state_names = tuple(self.plant.state_names)
+        self._q = weight_matrix("Q", self.state_weights, self.state_names, definite=False)
+        self._r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
+        self._p = (self._q if self.terminal_weights is None else weight_matrix(
+            "P (terminal weight)", self.terminal_weights, self.state_names, definite=False))
+        self._u_low, self._u_high = bounds_by_name("input_bounds", self.input_bounds,
+                                                   self.output_names)
+        self._x_low, self._x_high = bounds_by_name("soft_state_bounds", self.soft_state_bounds,
+                                                   self.state_names)
+        self._soft = [i for i in range(len(self.state_names))
+                      if np.isfinite(self._x_low[i]) or np.isfinite(self._x_high[i])]
+        for weight in self.slack_weights:
+            positive_argument("slack_weights", weight)
+        self._build()
+        self.reset()
+
+    # -- construction -------------------------------------------------------------------
+    def _interval(self) -> ca.Function:
+        """Φ(x, u, d): ``substeps`` RK4 steps of the plant over one interval."""
+        step = self.plant.step_function(self.dt / self.substeps, "rk4")
+        x = ca.SX.sym("x", len(self.state_names))
+        u = ca.SX.sym("u", len(self.output_names))
+        d = ca.SX.sym("d", len(self.held_names))
+        by_name = {**dict(zip(self.output_names, ca.vertsplit(u), strict=True)),
+                   **dict(zip(self.held_names, ca.vertsplit(d), strict=True))}
+        full = ca.vertcat(*(by_name[n] for n in self.plant.input_names))
+        state = x
+        for _ in range(self.substeps):
+            state = step(state, full)[0]
+        return ca.Function("interval", [x, u, d], [state], ["x", "u", "d"], ["x_next"])
+
+    def _build(self) -> None:
+        n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
+        soft = len(self._soft)
+        states = ca.SX.sym("X", n, horizon + 1)
+        inputs = ca.SX.sym("U", m, horizon)
+        slacks = ca.SX.sym("S", soft, horizon)
+        measured = ca.SX.sym("x0", n)
+        state_ref = ca.SX.sym("Xref", n, horizon + 1)
+        input_ref = ca.SX.sym("Uref", m, horizon)
+        held = ca.SX.sym("d", len(self.held_names))
+        self.interval = self._interval()
+        q, r, p = (ca.DM(w) for w in (self._q, self._r, self._p))
+        cost = 0
+        constraints = [states[:, 0] - measured]
+        lower, upper = [np.zeros(n)], [np.zeros(n)]
+        for k in range(horizon):
+            error, effort = states[:, k] - state_ref[:, k], inputs[:, k] - input_ref[:, k]
+            cost += ca.bilin(q, error, error) + ca.bilin(r, effort, effort)
+            constraints.append(states[:, k + 1] - self.interval(states[:, k], inputs[:, k], held))
+            lower.append(np.zeros(n))
+            upper.append(np.zeros(n))
+            if soft:
+                picked = states[self._soft, k + 1]
+                constraints += [picked + slacks[:, k], picked - slacks[:, k]]
+                lower += [self._x_low[self._soft], np.full(soft, -np.inf)]
+                upper += [np.full(soft, np.inf), self._x_high[self._soft]]
+                cost += (self.slack_weights[0] * ca.sumsqr(slacks[:, k])
+                         + self.slack_weights[1] * ca.sum1(slacks[:, k]))
+        terminal = states[:, horizon] - state_ref[:, horizon]
+        cost += ca.bilin(p, terminal, terminal)
+        variables = ca.vertcat(ca.vec(states), ca.vec(inputs), ca.vec(slacks))
+        parameters = ca.vertcat(measured, ca.vec(state_ref), ca.vec(input_ref), held)
+        problem = {"x": variables, "p": parameters, "f": cost, "g": ca.vertcat(*constraints)}
+        self._lbg, self._ubg = np.concatenate(lower), np.concatenate(upper)
+        self._lbx = np.concatenate([np.full(n * (horizon + 1), -np.inf),
+                                    np.tile(self._u_low, horizon), np.zeros(soft * horizon)])
+        self._ubx = np.concatenate([np.full(n * (horizon + 1), np.inf),
+                                    np.tile(self._u_high, horizon),
+                                    np.full(soft * horizon, np.inf)])
+        self._sizes = (n * (horizon + 1), m * horizon, soft * horizon)
+        self._nlp = ca.nlpsol("nmpc", *self._solver_options(problem))
+
+    def _solver_options(self, problem):
+        if self.solver == "ipopt":
+            return "ipopt", problem, {
+                "print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
+                "ipopt.tol": CONVERGENCE_TOLERANCE, "ipopt.constr_viol_tol":
+                CONVERGENCE_TOLERANCE, "ipopt.max_iter": self.max_iterations,
+                "ipopt.warm_start_init_point": "yes"}
+        qp_options = ({"print_iter": False, "print_header": False, "error_on_fail": False}
+                      if self.qp_solver == "qrqp" else
+                      {"error_on_fail": False, "osqp": {"verbose": False, "eps_abs": 1e-9,
+                                                        "eps_rel": 1e-9, "polish": True}})
+        return "sqpmethod", problem, {
+            "qpsol": self.qp_solver, "qpsol_options": qp_options, "print_time": False,
+            "print_header": False, "print_iteration": False, "print_status": False,
+            "max_iter": 1 if self.solver == "rti" else self.max_iterations,
+            "tol_pr": CONVERGENCE_TOLERANCE, "tol_du": CONVERGENCE_TOLERANCE,
+            "convexify_strategy": "eigen-clip", "error_on_fail": False}
+
+    # -- per step -----------------------------------------------------------------------
+    def reset(self) -> None:
+        """Forget the warm start, the plan and the log."""
+        self.log = []
+        self._guess = None
+        self._plan = None
+        self._plan_age = 0
+        self._last_applied = np.clip(np.zeros(len(self.output_names)), self._u_low,
+                                     self._u_high)
+
+    def _initial_guess(self, x0: np.ndarray) -> tuple[np.ndarray, dict]:
+        """The previous solution shifted by one interval (primal and dual), or x̂ held."""
+        n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
+        if self._guess is None:
+            states = np.tile(x0, horizon + 1)
+            inputs = np.tile(self._last_applied, horizon)
+            return np.concatenate([states, inputs, np.zeros(self._sizes[2])]), {}
+        w, lam_x, lam_g = self._guess
+        n_x, n_u, _ = self._sizes
+        states = w[:n_x].reshape(horizon + 1, n)
+        inputs = w[n_x:n_x + n_u].reshape(horizon, m)
+        slacks = w[n_x + n_u:].reshape(horizon, -1)
+        shifted = np.concatenate([
+            np.vstack([x0, states[2:], states[-1:]]).ravel(),
+            np.vstack([inputs[1:], inputs[-1:]]).ravel(),
+            np.vstack([slacks[1:], slacks[-1:]]).ravel()])
+        return shifted, {"lam_x0": lam_x, "lam_g0": lam_g}
+
+    def solve(self, state, state_reference=None, input_reference=None, held=None, *,
+              time: float = math.nan) -> NMPCSolution:
+        """Solve from ``state`` (by name or vector); references as in
+        :meth:`controllers.mpc.LinearMPC.solve`; ``held``: the uncommanded plant inputs by
+        name (default the plant's defaults)."""
+        n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
+        x0 = trajectory("state", state, self.state_names, 1)[0]
+        x_ref = trajectory("state_reference", state_reference, self.state_names, horizon + 1)
+        u_ref = trajectory("input_reference", input_reference, self.output_names, horizon)
+        defaults = self.plant.default_input()
+        given = dict(held or {})
+        for name in given:
+            if name not in self.held_names:
+                raise ConfigError(f"held input {name!r} is not an uncommanded plant input "
+                                  f"{self.held_names}.{did_you_mean(name, self.held_names)}")
+        d = np.array([float(given.get(name, defaults[name])) for name in self.held_names])
+        if not np.all(np.isfinite(d)):
+            raise ParameterError("held inputs hold NaN or inf")
+        # CasADi stores matrices column-major: vec(Xref) is x̄_0, x̄_1, ... one after another
+        parameters = np.concatenate([x0, x_ref.ravel(), u_ref.ravel(), d])
+        guess, duals = self._initial_guess(x0)
+        start = perf_counter()
+        result = self._nlp(x0=guess, p=parameters, lbx=self._lbx, ubx=self._ubx,
+                           lbg=self._lbg, ubg=self._ubg, **duals)
+        elapsed = perf_counter() - start
+        stats = self._nlp.stats()
+        status = str(stats.get("return_status", "unknown"))
+        w = np.array(result["x"]).ravel()
+        n_x, n_u, _ = self._sizes
+        accepted = stats.get("success", False) or (self.solver == "rti"
+                                                   and status in RTI_ACCEPTED)
+        if accepted and np.all(np.isfinite(w)):
+            states = w[:n_x].reshape(horizon + 1, n)
+            inputs = w[n_x:n_x + n_u].reshape(horizon, m)
+            applied = np.clip(inputs[0], self._u_low, self._u_high)
+            self._guess = (w, np.array(result["lam_x"]).ravel(),
+                           np.array(result["lam_g"]).ravel())
+            self._plan, self._plan_age, source = inputs, 0, "nmpc"
+        else:
+            states = np.full((horizon + 1, n), np.nan)
+            inputs = np.full((horizon, m), np.nan)
+            self._guess = None
+            applied, source = self._fallback()
+        self._last_applied = applied
+        iterations = int(stats.get("iter_count", 0))
+        self.log.append(StepRecord(float(time), status, source, iterations, elapsed))
+        return NMPCSolution(states, inputs, status, applied, source)
+
+    def _fallback(self) -> tuple[np.ndarray, str]:
+        """The shifted previous plan while one remains, else the last applied input."""
+        if self._plan is not None and self._plan_age + 1 < self.horizon:
+            self._plan_age += 1
+            return np.clip(self._plan[self._plan_age], self._u_low, self._u_high), "shifted_plan"
+        self._plan = None
+        return self._last_applied, "hold"
+
+    def dynamics_residual(self, solution: NMPCSolution, held=None) -> float:
+        """max |x_{k+1} − Φ(x_k, u_k, d)| over the horizon of a solution."""
+        defaults = {**self.plant.default_input(), **dict(held or {})}
+        d = np.array([defaults[name] for name in self.held_names])
+        mapped = self.interval.map(self.horizon)
+        predicted = np.array(mapped(solution.states[:-1].T, solution.inputs.T,
+                                    np.tile(d[:, None], self.horizon)))
+        return float(np.max(np.abs(solution.states[1:].T - predicted)))
+
+    # -- Controller protocol --------------------------------------------------------------
+    def step(self, t, y, r) -> dict[str, float]:
+        """States from ``y`` (else ``r``); references from ``reference_trajectory`` at
+        t + k dt or constant ``<name>_reference`` in ``r``; held inputs from ``r``."""
+        state = {name: signal_value(name, y, r) for name in self.state_names}
+        if self.reference_trajectory is not None:
+            times = t + self.dt * np.arange(self.horizon + 1)
+            wanted = dict(self.reference_trajectory(times))
+            state_ref = {k: np.asarray(v)[: self.horizon + 1] for k, v in wanted.items()
+                         if k in self.state_names}
+            input_ref = {k: np.asarray(v)[: self.horizon] for k, v in wanted.items()
+                         if k in self.output_names}
+            unknown = set(wanted) - set(state_ref) - set(input_ref)
+            if unknown:
+                raise ConfigError(f"reference_trajectory gives {sorted(unknown)}, which are "
+                                  "neither states nor commanded inputs")
+        else:
+            state_ref = {k: float(r[f"{k}_reference"]) for k in self.state_names
+                         if f"{k}_reference" in r}
+            input_ref = {k: float(r[f"{k}_reference"]) for k in self.output_names
+                         if f"{k}_reference" in r}
+        held = {name: float(r[name]) for name in self.held_names if name in r}
+        solution = self.solve(state, state_ref or None, input_ref or None, held, time=t)
+        return dict(zip(self.output_names, map(float, solution.applied), strict=True))
+
+
+def _choice(name: str, value: str, valid: Sequence[str]) -> None:
+    if value not in valid:
+        raise ConfigError(f"{name} must be one of {tuple(valid)}; got {value!r}."
+                          f"{did_you_mean(str(value), valid)}")

@@ -1,0 +1,113 @@
+"""Nonlinear single-track (bicycle) model: one tyre per axle, saturating forces, pose.
+
+Equations (ISO 8855; lecture slides 101–104; Rajamani 2012 sec. 2.3):
+
+    m (v̇_x − r v_y) = F_x − F_y,f sin δ
+    m (v̇_y + r v_x) = F_y,f cos δ + F_y,r
+    I_z ṙ = l_f F_y,f cos δ − l_r F_y,r + M_z
+    Ẋ = v_x cos ψ − v_y sin ψ,  Ẏ = v_x sin ψ + v_y cos ψ,  ψ̇ = r
+
+with the axle slip angles α_f = δ − atan2(v_y + l_f r, v̂_x), α_r = −atan2(v_y − l_r r, v̂_x)
+(v̂_x = max(v_x, v_min)) and each axle force twice the tyre's lateral force at half the
+static axle load, F_y,f = 2 F_y(0, α_f, F_zf / 2, μ). No wheel spin, no load transfer: the
+model for lateral control design and nonlinear MPC, whose small-slip linearisation is
+:func:`linear_models.bicycle` with C_f = 2 C_α(F_zf / 2) (:meth:`bicycle_parameters`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vdc import backend as bk
+from vdc.conventions import V_MIN
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument
+from vdc.system import Plant
+from vdc.tires import MagicFormula, TireModel
+
+__all__ = ["NonlinearBicycle"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class NonlinearBicycle(Plant):
+    """Single-track vehicle with nonlinear axle forces.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        Mass m, yaw inertia I_z, l_f, l_r.
+    tire : TireModel
+        Front tyre (any model of :mod:`vdc.tires`).
+    tire_rear : TireModel, optional
+        Rear tyre (default the front one).
+
+    Signals
+    -------
+    States ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy`` [m/s],
+    ``yaw_rate`` [rad/s]. Inputs ``steer_front`` δ [rad], ``yaw_moment`` M_z [N m],
+    ``longitudinal_force`` F_x [N], ``mu``. Outputs: the states, ``side_slip`` β [rad],
+    ``lateral_acceleration`` [m/s²], ``slip_angle_front``/``_rear`` [rad],
+    ``lateral_force_front``/``_rear`` [N].
+    """
+
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    tire: TireModel = field(default_factory=MagicFormula)
+    tire_rear: TireModel | None = None
+
+    state_names = ("x_position", "y_position", "yaw_angle", "vx", "vy", "yaw_rate")
+    input_names = ("steer_front", "yaw_moment", "longitudinal_force", "mu")
+    output_names = (*state_names, "side_slip", "lateral_acceleration", "slip_angle_front",
+                    "slip_angle_rear", "lateral_force_front", "lateral_force_rear")
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+
+    @property
+    def rear_tire(self) -> TireModel:
+        return self.tire if self.tire_rear is None else self.tire_rear
+
+    def default_input(self) -> dict[str, float]:
+        return {"steer_front": 0.0, "yaw_moment": 0.0, "longitudinal_force": 0.0, "mu": 1.0}
+
+    def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        state = np.zeros(len(self.state_names))
+        state[self.state_names.index("vx")] = speed
+        return state
+
+    def bicycle_parameters(self) -> VehicleParams:
+        """The vehicle with C_f = 2 C_α(F_zf / 2), C_r = 2 C_α(F_zr / 2) of these tyres."""
+        v = self.vehicle
+        front = 2 * float(self.tire.slip_stiffness(v.static_load_front / 2)[1])
+        rear = 2 * float(self.rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
+        return dataclasses.replace(v, cornering_stiffness_front=front,
+                                   cornering_stiffness_rear=rear)
+
+    def equations(self, x, u):
+        v = self.vehicle
+        speed = bk.maximum(x.vx, V_MIN)
+        alpha_front = u.steer_front - bk.arctan2(x.vy + v.lf * x.yaw_rate, speed)
+        alpha_rear = -bk.arctan2(x.vy - v.lr * x.yaw_rate, speed)
+        front = 2 * self.tire.forces(0.0, alpha_front, v.static_load_front / 2, u.mu).Fy
+        rear = 2 * self.rear_tire.forces(0.0, alpha_rear, v.static_load_rear / 2, u.mu).Fy
+        cos_d, sin_d = bk.cos(u.steer_front), bk.sin(u.steer_front)
+        vy_dot = (front * cos_d + rear) / v.mass - x.vx * x.yaw_rate
+        cos_psi, sin_psi = bk.cos(x.yaw_angle), bk.sin(x.yaw_angle)
+        derivatives = {
+            "x_position": x.vx * cos_psi - x.vy * sin_psi,
+            "y_position": x.vx * sin_psi + x.vy * cos_psi,
+            "yaw_angle": x.yaw_rate,
+            "vx": (u.longitudinal_force - front * sin_d) / v.mass + x.vy * x.yaw_rate,
+            "vy": vy_dot,
+            "yaw_rate": (v.lf * front * cos_d - v.lr * rear + u.yaw_moment) / v.yaw_inertia,
+        }
+        outputs = {name: getattr(x, name) for name in self.state_names}
+        outputs.update({
+            "side_slip": bk.arctan2(x.vy, speed),
+            "lateral_acceleration": vy_dot + x.vx * x.yaw_rate,
+            "slip_angle_front": alpha_front, "slip_angle_rear": alpha_rear,
+            "lateral_force_front": front, "lateral_force_rear": rear,
+        })
+        return derivatives, outputs
