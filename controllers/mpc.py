@@ -41,6 +41,7 @@ import scipy.sparse as sparse
 
 from controllers.design_checks import weight_matrix
 from controllers.lqr import lqr, model_matrices, select_inputs
+from controllers.osqp_restart import INITIAL_RHO, restart
 from controllers.state_feedback import signal_value
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
@@ -245,13 +246,16 @@ class LinearMPC:
             P=sparse.triu(hessian, format="csc"), q=np.zeros(hessian.shape[0]),
             A=constraints, l=np.zeros(self._constraint_rows), u=np.zeros(self._constraint_rows),
             eps_abs=SOLVER_TOLERANCE, eps_rel=SOLVER_TOLERANCE,
-            max_iter=SOLVER_MAX_ITERATIONS, warm_starting=True, polishing=True, verbose=False,
+            max_iter=SOLVER_MAX_ITERATIONS, rho=INITIAL_RHO, warm_starting=True,
+            polishing=True, verbose=False,
         )
 
     # -- per step -----------------------------------------------------------------------
     def reset(self, previous_input: Mapping[str, float] | None = None) -> None:
-        """Forget the plan and the log; u_{−1} from ``previous_input`` (default 0)."""
+        """Forget the plan, the log and OSQP's warm start; u_{−1} from ``previous_input``
+        (default 0)."""
         self.log = []
+        restart(self._solver, sum(self._sizes), self._constraint_rows)
         self._plan = None
         self._plan_age = 0
         given = dict(previous_input or {})

@@ -8,17 +8,24 @@ import numpy as np
 import pytest
 
 from controllers import RuleBasedABS, SlipPI, SlipSlidingMode, TractionControl
+from controllers.esc import ESC
+from controllers.nmpc import NonlinearMPC
 from vdc.closed_loop import Controller
 from vdc.driver import PreviewDriver, SpeedDriver
 from vdc.paths import double_lane_change_path
-from vdc.plants import HydraulicBrake, PlanarVehicle, series
+from vdc.plants import HydraulicBrake, NonlinearBicycle, PlanarVehicle, series
 
 PLANT = PlanarVehicle()
 HYDRAULIC = series(HydraulicBrake(), PLANT)
+BICYCLE = NonlinearBicycle()
 CONTROLLERS = [
     (RuleBasedABS(), HYDRAULIC), (SlipPI(), PLANT), (SlipSlidingMode(), PLANT),
     (TractionControl(), PLANT), (PreviewDriver(double_lane_change_path()), PLANT),
     (SpeedDriver(), PLANT),
+    *((ESC(PLANT.vehicle, upper=upper, allocation=allocation), HYDRAULIC)
+      for upper, allocation in (("lqr", "qp"), ("mpc", "single_wheel"), ("sliding_mode", "qp"))),
+    (NonlinearMPC(BICYCLE, 0.05, 10, ("steer_front",), {"y_position": 1.0},
+                  input_bounds={"steer_front": (-0.1, 0.1)}), BICYCLE),
 ]
 
 

@@ -1,0 +1,185 @@
+"""Lower level of ESC: turn a yaw-moment request into wheel brake torques.
+
+A braking force f_i ≥ 0 [N] at wheel i, acting backwards along the wheel heading δ_i at the
+corner (x_i, y_i), gives the yaw moment (ISO 8855, counter-clockwise positive)
+
+    M_i = m_i f_i,      m_i = y_i cos δ_i − x_i sin δ_i        [N m],
+
+so braking a left wheel yaws the car left. Two allocations:
+
+- :class:`SingleWheelAllocation`, the classical rule (van Zanten 2000): for a request that
+  opposes the yaw rate (oversteer) brake the **outer front** wheel, for one that adds to it
+  (understeer) the **inner rear** wheel; f = |M_z| / |m_i|, clipped to the wheel's limit;
+- :class:`QPAllocation`, an optimal allocation over all four wheels,
+
+      min_f  (Σ m_i f_i − M_z)² + ε Σ (f_i / (μ F_z,i))²
+      s.t.   0 ≤ f_i ≤ min( √((μ F_z,i)² − F_y,i²), T_max / R )
+
+  which spreads the moment over the wheels with spare friction (the second term weights each
+  wheel's friction use), never asks a wheel for more than its friction circle leaves beside
+  the lateral force it carries, nor an actuator for more than its torque. Solved by OSQP
+  (4 variables, set up once; each sample updates P, q and the bounds). A solve that is not
+  "solved" falls back to the single-wheel rule, and the status is recorded.
+
+The brake torque is T_i = R f_i (wheel radius R), sent as a pressure command T_i / k_p through
+:class:`vdc.plants.HydraulicBrake`.
+
+References
+----------
+van Zanten, "Bosch ESP systems: 5 years of experience", SAE 2000-01-1633. Tøndel & Johansen,
+"Control allocation for yaw stabilization in automotive vehicles", ACC 2005.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import osqp
+import scipy.sparse as sparse
+
+from controllers.osqp_restart import INITIAL_RHO, restart
+from vdc.conventions import WHEELS, corner_positions
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+
+__all__ = ["ALLOCATIONS", "QPAllocation", "SingleWheelAllocation", "yaw_moment_arms"]
+
+ALLOCATIONS = ("single_wheel", "qp")
+UTILISATION_WEIGHT = 1e-4
+"""ε [N² m²]: the friction-use term is a tie-breaker, far below the moment error."""
+QP_TOLERANCE = 1e-6
+"""OSQP absolute/relative tolerance, scaled problem (forces in kN, moments in kN m)."""
+FORCE_SCALE = 1e3
+"""[N] Forces enter the QP in kN so that its numbers are of order one."""
+
+
+def yaw_moment_arms(vehicle: VehicleParams, steer_front: float) -> np.ndarray:
+    """m_i = y_i cos δ_i − x_i sin δ_i [m] for the wheels fl, fr, rl, rr."""
+    x, y = (np.array(c, dtype=float) for c in corner_positions(vehicle))
+    steer = np.array([steer_front, steer_front, 0.0, 0.0])
+    return y * np.cos(steer) - x * np.sin(steer)
+
+
+def _wheel_limits(vehicle, signals, mu, max_torque) -> np.ndarray:
+    """Largest braking force per wheel: friction circle beside F_y, and the actuator."""
+    limits = np.empty(len(WHEELS))
+    for i, wheel in enumerate(WHEELS):
+        circle = mu * max(signals[f"normal_load_{wheel}"], 0.0)
+        lateral = signals[f"tire_force_y_{wheel}"]
+        friction = math.sqrt(max(circle * circle - lateral * lateral, 0.0))
+        limits[i] = min(friction, max_torque / vehicle.wheel_radius)
+    return limits
+
+
+@dataclass
+class SingleWheelAllocation:
+    """Outer front wheel for oversteer, inner rear for understeer.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    max_torque : float
+        Brake torque limit per wheel [N m].
+    mu : float
+        Friction coefficient for the wheel limit μ F_z (the friction circle is not used here:
+        the rule brakes one wheel as far as its grip allows).
+    """
+
+    vehicle: VehicleParams
+    max_torque: float = 3000.0
+    mu: float = 1.0
+    name: str = field(init=False, default="single_wheel")
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        positive_argument("max_torque", self.max_torque, "N m")
+        positive_argument("mu", self.mu)
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+    def wheel(self, yaw_moment: float, yaw_rate: float) -> str:
+        """The wheel to brake: front for a moment against the yaw rate, rear otherwise."""
+        left = yaw_moment > 0  # braking a left wheel yaws the car left
+        oversteer = yaw_moment * yaw_rate < 0
+        return ("f" if oversteer else "r") + ("l" if left else "r")
+
+    def torques(self, yaw_moment: float, signals: Mapping[str, float]) -> dict[str, float]:
+        """Brake torque [N m] per wheel for the request ``yaw_moment`` [N m]."""
+        torques = dict.fromkeys(WHEELS, 0.0)
+        if yaw_moment == 0:
+            return torques
+        wheel = self.wheel(yaw_moment, signals["yaw_rate"])
+        index = WHEELS.index(wheel)
+        arm = abs(yaw_moment_arms(self.vehicle, signals["steer_front"])[index])
+        load = max(signals[f"normal_load_{wheel}"], 0.0)
+        force = min(abs(yaw_moment) / max(arm, 1e-3), self.mu * load)
+        torques[wheel] = min(force * self.vehicle.wheel_radius, self.max_torque)
+        return torques
+
+
+@dataclass
+class QPAllocation:
+    """Optimal four-wheel brake allocation on OSQP with friction-circle and actuator limits.
+
+    Parameters are those of :class:`SingleWheelAllocation`; ``statuses`` records the OSQP
+    status of every solve.
+    """
+
+    vehicle: VehicleParams
+    max_torque: float = 3000.0
+    mu: float = 1.0
+    utilisation_weight: float = UTILISATION_WEIGHT
+    name: str = field(init=False, default="qp")
+    statuses: list[str] = field(init=False, default_factory=list)
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        positive_argument("max_torque", self.max_torque, "N m")
+        positive_argument("mu", self.mu)
+        nonnegative_argument("utilisation_weight", self.utilisation_weight)
+        self._fallback = SingleWheelAllocation(self.vehicle, self.max_torque, self.mu)
+        size = len(WHEELS)
+        pattern = sparse.triu(np.ones((size, size)), format="csc")
+        # OSQP updates P by its stored (column-major) upper-triangle entries
+        self._entries = (pattern.indices, np.repeat(np.arange(size), np.diff(pattern.indptr)))
+        self._solver = osqp.OSQP()
+        self._solver.setup(
+            P=pattern, q=np.zeros(size),
+            A=sparse.eye(size, format="csc"), l=np.zeros(size), u=np.ones(size),
+            eps_abs=QP_TOLERANCE, eps_rel=QP_TOLERANCE, rho=INITIAL_RHO, verbose=False,
+        )
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the statuses and OSQP's warm start."""
+        self.statuses = []
+        restart(self._solver, len(WHEELS), len(WHEELS))
+
+    def forces(self, yaw_moment: float, signals: Mapping[str, float]) -> np.ndarray:
+        """Braking forces f_i [N] for the request ``yaw_moment`` [N m]."""
+        arms = yaw_moment_arms(self.vehicle, signals["steer_front"])
+        limits = _wheel_limits(self.vehicle, signals, self.mu, self.max_torque) / FORCE_SCALE
+        loads = np.array([max(signals[f"normal_load_{w}"], 1.0) for w in WHEELS])
+        capacity = self.mu * loads / FORCE_SCALE
+        moment = yaw_moment / FORCE_SCALE
+        hessian = 2 * (np.outer(arms, arms) + np.diag(self.utilisation_weight / capacity**2))
+        gradient = -2 * moment * arms
+        self._solver.update(Px=hessian[self._entries], q=gradient, l=np.zeros(len(WHEELS)),
+                            u=limits)
+        result = self._solver.solve(raise_error=False)
+        status = result.info.status
+        self.statuses.append(status)
+        if status != "solved":
+            torques = self._fallback.torques(yaw_moment, signals)
+            return np.array([torques[w] for w in WHEELS]) / self.vehicle.wheel_radius
+        return np.clip(result.x, 0.0, limits) * FORCE_SCALE
+
+    def torques(self, yaw_moment: float, signals: Mapping[str, float]) -> dict[str, float]:
+        """Brake torque [N m] per wheel for the request ``yaw_moment`` [N m]."""
+        forces = self.forces(yaw_moment, signals)
+        return {w: float(f * self.vehicle.wheel_radius) for w, f in zip(WHEELS, forces,
+                                                                          strict=True)}

@@ -1,0 +1,135 @@
+"""What ESC aims at, and when it acts: the bounded yaw-rate reference and the activation logic.
+
+Yaw-rate reference (lecture slide 136, :func:`linear_models.reference_yaw_rate`), sampled
+exactly at the controller rate with the steady-state gain at the current speed:
+
+    r_d,k+1 = a r_d,k + (1 − a) G(v_x) δ_f,k,     a = exp(−dt / τ),  G = v_x / (L + K v_x²),
+
+and clipped to ±μ g / v_x (what the road can give in steady state). The side-slip limit is
+β_max = atan(0.02 μ g) (Rajamani 2012, sec. 8.5).
+
+Activation: ESC brakes only when it is needed, so a driver never feels it in normal driving.
+It enters when v_x ≥ ``min_speed`` and |r − r_d| > ``dead_band`` (or |β| > β_max), and leaves
+only once |r − r_d| < ``exit_band`` and |β| < β_max have held for ``exit_time`` (hysteresis:
+no chattering on and off at the threshold).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from linear_models.reference import DEFAULT_TIME_CONSTANT, SIDE_SLIP_BOUND_FACTOR
+from vdc.conventions import GRAVITY, V_MIN
+from vdc.cornering import yaw_rate_gain
+from vdc.errors import ParameterError
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+
+__all__ = ["ActivationLogic", "YawRateReference"]
+
+
+@dataclass
+class YawRateReference:
+    """The driver's desired yaw rate, bounded by the road, advanced once per sample.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        Gives G(v_x) through the understeer gradient.
+    mu : float
+        Friction coefficient assumed for the bound μ g / v_x (and β_max).
+    time_constant : float
+        τ [s] of the first-order lag.
+    dt : float
+        Sample time [s].
+    """
+
+    vehicle: VehicleParams
+    mu: float = 1.0
+    time_constant: float = DEFAULT_TIME_CONSTANT
+    dt: float = 0.01
+    value: float = field(init=False, default=0.0)
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        positive_argument("mu", self.mu)
+        positive_argument("time_constant", self.time_constant, "s")
+        positive_argument("dt", self.dt, "s")
+        self._decay = math.exp(-self.dt / self.time_constant)
+
+    @property
+    def side_slip_limit(self) -> float:
+        """β_max = atan(0.02 μ g) [rad]."""
+        return math.atan(SIDE_SLIP_BOUND_FACTOR * self.mu * GRAVITY)
+
+    def bound(self, vx: float) -> float:
+        """μ g / v_x [rad/s] (with v_x floored at the slip regularisation speed)."""
+        return self.mu * GRAVITY / max(abs(vx), V_MIN)
+
+    def reset(self, value: float = 0.0) -> None:
+        self.value = value
+
+    def update(self, vx: float, steer_front: float) -> float:
+        """Advance one sample with the current speed and steer; the new bounded r_d [rad/s]."""
+        if not (math.isfinite(vx) and math.isfinite(steer_front)):
+            raise ParameterError(f"yaw-rate reference needs finite vx and steer_front; got "
+                                 f"vx={vx!r}, steer_front={steer_front!r}")
+        target = yaw_rate_gain(self.vehicle, max(vx, 0.0)) * steer_front
+        self.value = self._decay * self.value + (1 - self._decay) * target
+        limit = self.bound(vx)
+        self.value = min(max(self.value, -limit), limit)
+        return self.value
+
+
+@dataclass
+class ActivationLogic:
+    """ESC on/off with dead band, minimum speed and exit hysteresis.
+
+    Parameters
+    ----------
+    dead_band : float
+        |r − r_d| [rad/s] above which ESC enters.
+    exit_band : float
+        |r − r_d| [rad/s] below which it may leave (≤ ``dead_band``).
+    min_speed : float
+        v_x [m/s] below which it is always off.
+    exit_time : float
+        How long [s] the exit condition must hold before leaving.
+    """
+
+    dead_band: float = 0.05
+    exit_band: float = 0.02
+    min_speed: float = 15 / 3.6
+    exit_time: float = 0.3
+    active: bool = field(init=False, default=False)
+
+    def __post_init__(self) -> None:
+        positive_argument("dead_band", self.dead_band, "rad/s")
+        nonnegative_argument("exit_band", self.exit_band, "rad/s")
+        nonnegative_argument("min_speed", self.min_speed, "m/s")
+        nonnegative_argument("exit_time", self.exit_time, "s")
+        if self.exit_band > self.dead_band:
+            raise ParameterError(f"exit_band ({self.exit_band}) must not exceed dead_band "
+                                 f"({self.dead_band}): the hysteresis would be inverted")
+        self.reset()
+
+    def reset(self) -> None:
+        self.active = False
+        self._calm_for = 0.0
+
+    def update(self, signals: Mapping[str, float], side_slip_limit: float, dt: float) -> bool:
+        """Whether ESC acts this sample, from ``vx``, ``yaw_rate_error`` and ``side_slip``."""
+        error, slip = abs(signals["yaw_rate_error"]), abs(signals["side_slip"])
+        if signals["vx"] < self.min_speed:
+            self.reset()
+        elif not self.active:
+            self.active = error > self.dead_band or slip > side_slip_limit
+            self._calm_for = 0.0
+        elif error < self.exit_band and slip < side_slip_limit:
+            self._calm_for += dt
+            self.active = self._calm_for < self.exit_time
+        else:
+            self._calm_for = 0.0
+        return self.active

@@ -1,0 +1,115 @@
+"""ESC upper level by linear MPC: the yaw-tracking model of the LQR law, with moment bounds.
+
+The prediction model is :func:`controllers.yaw_moment.yaw_tracking_model` (bicycle + yaw-rate
+reference filter + error integral) discretised at the controller rate; the driver's steer is
+the measured disturbance, held over the horizon. The MPC adds what LQR cannot state: the
+moment bound |M_z| ≤ M_max and a build-up rate bound (the brake hydraulics cannot change the
+moment faster than ``moment_rate`` [N m/s]).
+
+The speed dependence is handled as in the LQR law but without interpolation: one
+:class:`~controllers.mpc.LinearMPC` per grid speed (each set up once), and each sample uses the
+one nearest the measured v_x.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from controllers.mpc import LinearMPC
+from controllers.yaw_moment import (
+    DEFAULT_MAX_MOMENT,
+    DEFAULT_MOMENT_WEIGHT,
+    DEFAULT_SPEEDS,
+    DEFAULT_TRACKING_WEIGHTS,
+    tracking_weights,
+    yaw_tracking_model,
+)
+from linear_models import discretize
+from linear_models.reference import DEFAULT_TIME_CONSTANT
+from vdc.params import VehicleParams
+from vdc.params.validation import instance_argument, positive_argument
+
+__all__ = ["MPCYawMoment"]
+
+DEFAULT_MOMENT_RATE = 60_000.0
+"""[N m/s] Largest change of the requested moment: 6 kN m in 0.1 s, about what the ESC pump
+builds on one wheel (1500 bar/s × 25 N m/bar × 0.78 m / 0.31 m)."""
+
+
+@dataclass
+class MPCYawMoment:
+    """Linear-MPC yaw-moment law on a speed grid.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    dt : float
+        Sample time [s] (also the MPC step).
+    horizon : int
+        N prediction steps.
+    state_weights : mapping
+        Q by state name (``yaw_rate_error`` weights (r − r_d)²), as in the LQR law.
+    moment_weight : float
+        R on M_z [1/(N m)²].
+    speeds : sequence of float
+        Grid [m/s] of the prediction models.
+    max_moment : float
+        |M_z| bound [N m].
+    moment_rate : float
+        |dM_z/dt| bound [N m/s].
+    """
+
+    vehicle: VehicleParams
+    dt: float = 0.01
+    horizon: int = 20
+    state_weights: Mapping[str, float] = field(
+        default_factory=lambda: dict(DEFAULT_TRACKING_WEIGHTS))
+    moment_weight: float = DEFAULT_MOMENT_WEIGHT
+    speeds: Sequence[float] = DEFAULT_SPEEDS
+    max_moment: float = DEFAULT_MAX_MOMENT
+    moment_rate: float = DEFAULT_MOMENT_RATE
+    tau: float = DEFAULT_TIME_CONSTANT
+    controllers: tuple[LinearMPC, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        instance_argument("vehicle", self.vehicle, VehicleParams)
+        positive_argument("dt", self.dt, "s")
+        positive_argument("max_moment", self.max_moment, "N m")
+        positive_argument("moment_rate", self.moment_rate, "N m/s")
+        weights = tracking_weights(self.state_weights)
+        step = self.moment_rate * self.dt
+        self._speeds = np.asarray(self.speeds, dtype=float)
+        self.controllers = tuple(
+            LinearMPC(discretize(yaw_tracking_model(self.vehicle, v, self.tau), self.dt),
+                      self.horizon, weights, {"yaw_moment": self.moment_weight},
+                      inputs=("yaw_moment",),
+                      input_bounds={"yaw_moment": (-self.max_moment, self.max_moment)},
+                      rate_bounds={"yaw_moment": (-step, step)})
+            for v in self._speeds)
+        self.reset()
+
+    def reset(self) -> None:
+        self._integral = 0.0
+        self._previous = 0.0
+        for controller in self.controllers:
+            controller.reset()
+
+    @property
+    def statuses(self) -> list[str]:
+        """OSQP status of every solve, over all grid MPCs."""
+        return [record.status for c in self.controllers for record in c.log]
+
+    def moment(self, signals: Mapping[str, float]) -> float:
+        controller = self.controllers[int(np.argmin(np.abs(self._speeds - signals["vx"])))]
+        state = {"lateral_velocity": signals["lateral_velocity"],
+                 "yaw_rate": signals["yaw_rate"],
+                 "yaw_rate_reference": signals["yaw_rate_reference"],
+                 "yaw_rate_error_integral": self._integral}
+        solution = controller.solve(state, disturbance={"steer_front": signals["steer_front"]},
+                                    previous_input={"yaw_moment": self._previous})
+        self._integral += self.dt * signals["yaw_rate_error"]
+        self._previous = float(solution.applied[0])
+        return self._previous

@@ -1,0 +1,189 @@
+"""ESC parts (reference, activation, allocation) and the FMVSS 126 sine-with-dwell requirement."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from controllers.brake_allocation import QPAllocation, SingleWheelAllocation, yaw_moment_arms
+from controllers.esc import ESC
+from controllers.esc_reference import ActivationLogic, YawRateReference
+from controllers.yaw_moment import LQRYawMoment, tracking_weights
+from vdc import simulate
+from vdc.conventions import GRAVITY, WHEELS
+from vdc.cornering import yaw_rate_gain
+from vdc.errors import ConfigError, ParameterError
+from vdc.maneuvers import fmvss126_amplitudes, maneuver
+from vdc.metrics import FMVSS126_RATIO_LIMITS, handwheel_angle_at, sine_with_dwell_metrics
+from vdc.params import VehicleParams
+from vdc.plants import HydraulicBrake, PlanarVehicle, series
+
+VEHICLE = VehicleParams()
+LATERAL_DISPLACEMENT_MIN = 1.83
+"""[m] FMVSS 126 S5.2.3: lateral displacement at BOS + 1.07 s for amplitudes ≥ 5 A."""
+ALLOCATION_TOLERANCE = 1e-4
+"""Relative yaw-moment error of the QP allocation when the wheels can deliver it."""
+
+
+# -- reference and activation ------------------------------------------------------------
+def test_reference_settles_on_the_bicycle_gain_and_the_friction_bound():
+    reference = YawRateReference(VEHICLE, mu=1.0, dt=0.01)
+    for _ in range(300):
+        value = reference.update(20.0, 0.01)
+    assert value == pytest.approx(yaw_rate_gain(VEHICLE, 20.0) * 0.01, rel=1e-9)
+    for _ in range(300):
+        value = reference.update(20.0, 0.2)
+    assert value == pytest.approx(GRAVITY / 20.0)  # μ g / v_x
+    assert reference.side_slip_limit == pytest.approx(math.atan(0.02 * GRAVITY))
+    with pytest.raises(ParameterError, match="finite vx and steer_front"):
+        reference.update(20.0, math.nan)
+
+
+def test_activation_dead_band_speed_and_hysteresis():
+    logic = ActivationLogic(dead_band=0.05, exit_band=0.02, min_speed=5.0, exit_time=0.1)
+    calm = {"vx": 20.0, "yaw_rate_error": 0.04, "side_slip": 0.0}
+    assert not logic.update(calm, 0.2, 0.01)  # inside the dead band
+    assert logic.update({**calm, "yaw_rate_error": -0.06}, 0.2, 0.01)
+    assert logic.update(calm, 0.2, 0.01)  # 0.04 is above the exit band: stays on
+    settled = {**calm, "yaw_rate_error": 0.01}
+    states = [logic.update(settled, 0.2, 0.01) for _ in range(12)]
+    assert states[:9] == [True] * 9 and states[-1] is False  # leaves after 0.1 s
+    assert logic.update({**calm, "side_slip": 0.3}, 0.2, 0.01)  # side-slip limit
+    assert not logic.update({**calm, "vx": 4.0, "yaw_rate_error": 1.0}, 0.2, 0.01)
+    with pytest.raises(ParameterError, match="exit_band .* must not exceed dead_band"):
+        ActivationLogic(dead_band=0.02, exit_band=0.05)
+
+
+# -- allocation ---------------------------------------------------------------------------
+def signals(yaw_rate: float, steer: float = 0.05, lateral: float = 2000.0) -> dict:
+    loads = {f"normal_load_{w}": 3700.0 for w in WHEELS}
+    forces = {f"tire_force_y_{w}": lateral for w in WHEELS}
+    return {"yaw_rate": yaw_rate, "steer_front": steer, **loads, **forces}
+
+
+def test_braking_a_left_wheel_yaws_the_car_left():
+    arms = yaw_moment_arms(VEHICLE, 0.0)
+    assert arms[WHEELS.index("fl")] == pytest.approx(VEHICLE.track_front / 2)
+    assert arms[WHEELS.index("rr")] == pytest.approx(-VEHICLE.track_rear / 2)
+    steered = yaw_moment_arms(VEHICLE, 0.1)
+    assert steered[0] == pytest.approx(VEHICLE.track_front / 2 * math.cos(0.1)
+                                       - VEHICLE.lf * math.sin(0.1))
+
+
+@pytest.mark.parametrize(("yaw_rate", "moment", "wheel"), [
+    (0.5, -1000.0, "fr"),   # left turn, oversteer: outer front
+    (0.5, 1000.0, "rl"),    # left turn, understeer: inner rear
+    (-0.5, 1000.0, "fl"),   # right turn, oversteer: outer front
+    (-0.5, -1000.0, "rr"),  # right turn, understeer: inner rear
+])
+def test_single_wheel_rule(yaw_rate, moment, wheel):
+    allocation = SingleWheelAllocation(VEHICLE)
+    torques = allocation.torques(moment, signals(yaw_rate))
+    assert [w for w, t in torques.items() if t > 0] == [wheel]
+    arm = abs(yaw_moment_arms(VEHICLE, 0.05)[WHEELS.index(wheel)])
+    assert torques[wheel] == pytest.approx(abs(moment) / arm * VEHICLE.wheel_radius)
+
+
+@pytest.mark.parametrize("moment", [-2500.0, -800.0, 600.0, 2000.0])
+def test_qp_allocation_delivers_the_moment_within_the_limits(moment):
+    allocation = QPAllocation(VEHICLE, max_torque=1500.0)
+    state = signals(0.3)
+    forces = allocation.forces(moment, state)
+    arms = yaw_moment_arms(VEHICLE, state["steer_front"])
+    assert float(arms @ forces) == pytest.approx(moment, rel=ALLOCATION_TOLERANCE)
+    circle = np.sqrt(3700.0**2 - 2000.0**2)
+    assert np.all(forces >= -1e-6)
+    assert np.all(forces <= min(circle, 1500.0 / VEHICLE.wheel_radius) * (1 + 1e-6))
+    assert allocation.statuses == ["solved"]
+
+
+def test_qp_allocation_saturates_at_the_friction_circle():
+    allocation = QPAllocation(VEHICLE, max_torque=10_000.0)
+    state = signals(0.3, steer=0.0, lateral=3500.0)  # little grip left beside F_y
+    forces = allocation.forces(-20_000.0, state)
+    spare = math.sqrt(3700.0**2 - 3500.0**2)
+    right = [WHEELS.index("fr"), WHEELS.index("rr")]
+    np.testing.assert_allclose(forces[right], spare, rtol=1e-4)
+    np.testing.assert_allclose(np.delete(forces, right), 0.0, atol=1e-3)
+
+
+def test_esc_names_and_choices():
+    with pytest.raises(ConfigError, match="Did you mean 'sliding_mode'"):
+        ESC(VEHICLE, upper="sliding_mod")
+    with pytest.raises(ConfigError, match="Did you mean 'single_wheel'"):
+        ESC(VEHICLE, allocation="single-wheel")
+    with pytest.raises(TypeError, match="brake"):
+        ESC(VEHICLE, brake=PlanarVehicle())
+    with pytest.raises(ConfigError, match="Did you mean 'yaw_rate_error'"):
+        LQRYawMoment(VEHICLE, state_weights={"yaw_rate_eror": 1.0})
+    with pytest.raises(ParameterError, match="Q must be positive semi-definite"):
+        LQRYawMoment(VEHICLE, state_weights={"lateral_velocity": -1.0})
+
+
+def test_tracking_weight_on_the_error_is_on_r_minus_reference():
+    q = tracking_weights({"yaw_rate_error": 2.0})
+    error = np.array([0.0, 0.3, 0.1, 0.0])  # r = 0.3, r_d = 0.1
+    assert error @ q @ error == pytest.approx(2.0 * 0.2**2)
+
+
+# -- closed loop: FMVSS 126 --------------------------------------------------------------
+PLANT = PlanarVehicle()
+HYDRAULIC = series(HydraulicBrake(), PLANT)
+
+
+@pytest.fixture(scope="module")
+def amplitude_series() -> tuple[float, list[float]]:
+    """A from the slowly increasing steer (0.3 g) and the FMVSS 126 series 1.5 A … 270°."""
+    test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=PLANT.vehicle)
+    run = simulate(PLANT, None, test)
+    handwheel = np.degrees(run["steer_front"]) * PLANT.vehicle.steering_ratio
+    base = handwheel_angle_at(run["lateral_acceleration"], handwheel)
+    return base, fmvss126_amplitudes(base)
+
+
+def sine_with_dwell(amplitude: float, esc: ESC | None):
+    test = maneuver("sine_with_dwell", amplitude_deg=amplitude, vehicle=PLANT.vehicle)
+    run = simulate(HYDRAULIC, None if esc is None else {"esc": esc}, test)
+    return sine_with_dwell_metrics(
+        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
+        test.info["beginning_of_steer"], test.info["completion_of_steer"]), run
+
+
+def passes_yaw_criteria(result) -> bool:
+    return (result.ratio_at_1_00 <= FMVSS126_RATIO_LIMITS[1.00]
+            and result.ratio_at_1_75 <= FMVSS126_RATIO_LIMITS[1.75])
+
+
+@pytest.mark.slow
+def test_without_esc_the_car_fails_the_sine_with_dwell(amplitude_series):
+    _, amplitudes = amplitude_series
+    results = [sine_with_dwell(a, None)[0] for a in amplitudes]
+    assert not all(passes_yaw_criteria(r) for r in results)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("upper", "allocation"), [
+    ("lqr", "single_wheel"), ("mpc", "qp"), ("sliding_mode", "single_wheel")])
+def test_esc_passes_fmvss126_over_the_whole_series(amplitude_series, upper, allocation):
+    base, amplitudes = amplitude_series
+    for amplitude in amplitudes:
+        esc = ESC(PLANT.bicycle_parameters(), upper=upper, allocation=allocation)
+        result, run = sine_with_dwell(amplitude, esc)
+        assert passes_yaw_criteria(result), (amplitude, result)
+        if amplitude >= 5 * base - 1e-9:
+            assert result.lateral_displacement >= LATERAL_DISPLACEMENT_MIN, (amplitude, result)
+        if amplitude == amplitudes[-1]:  # the brakes did the work, through the hydraulics
+            assert max(np.max(run[f"brake_pressure_{w}"]) for w in WHEELS) > 10e5
+        statuses = set(getattr(esc.allocator, "statuses", []))
+        statuses |= set(getattr(esc.law, "statuses", []))
+        assert statuses <= {"solved"}  # every QP of the MPC and of the allocation solved
+
+
+@pytest.mark.parametrize("upper", ["lqr", "mpc", "sliding_mode"])
+def test_esc_stays_out_of_a_gentle_manoeuvre(upper):
+    test = maneuver("step_steer", amplitude_deg=20.0, vehicle=PLANT.vehicle, speed_kph=80.0)
+    esc = ESC(PLANT.bicycle_parameters(), upper=upper)
+    run = simulate(HYDRAULIC, {"esc": esc}, test)
+    assert max(np.max(run[f"brake_pressure_command_{w}"]) for w in WHEELS) == 0.0
