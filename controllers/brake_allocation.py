@@ -37,10 +37,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-import osqp
 import scipy.sparse as sparse
 
-from controllers.osqp_restart import INITIAL_RHO, restart
+from controllers.osqp_session import OSQPSession
 from vdc.conventions import WHEELS, corner_positions
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
@@ -146,18 +145,15 @@ class QPAllocation:
         pattern = sparse.triu(np.ones((size, size)), format="csc")
         # OSQP updates P by its stored (column-major) upper-triangle entries
         self._entries = (pattern.indices, np.repeat(np.arange(size), np.diff(pattern.indptr)))
-        self._solver = osqp.OSQP()
-        self._solver.setup(
-            P=pattern, q=np.zeros(size),
-            A=sparse.eye(size, format="csc"), l=np.zeros(size), u=np.ones(size),
-            eps_abs=QP_TOLERANCE, eps_rel=QP_TOLERANCE, rho=INITIAL_RHO, verbose=False,
-        )
-        self.reset()
+        self._solver = OSQPSession(P=pattern, q=np.zeros(size), A=sparse.eye(size, format="csc"),
+                                   l=np.zeros(size), u=np.ones(size), eps_abs=QP_TOLERANCE,
+                                   eps_rel=QP_TOLERANCE)
+        self.statuses = []
 
     def reset(self) -> None:
         """Forget the statuses and OSQP's warm start."""
         self.statuses = []
-        restart(self._solver, len(WHEELS), len(WHEELS))
+        self._solver.restart()
 
     def forces(self, yaw_moment: float, signals: Mapping[str, float]) -> np.ndarray:
         """Braking forces f_i [N] for the request ``yaw_moment`` [N m]."""
@@ -168,10 +164,10 @@ class QPAllocation:
         moment = yaw_moment / FORCE_SCALE
         hessian = 2 * (np.outer(arms, arms) + np.diag(self.utilisation_weight / capacity**2))
         gradient = -2 * moment * arms
-        self._solver.update(Px=hessian[self._entries], q=gradient, l=np.zeros(len(WHEELS)),
-                            u=limits)
-        result = self._solver.solve(raise_error=False)
-        status = result.info.status
+        self._solver.update_hessian(hessian[self._entries])
+        self._solver.update(q=gradient, u=limits)
+        result = self._solver.solve()
+        status = result.status
         self.statuses.append(status)
         if status != "solved":
             torques = self._fallback.torques(yaw_moment, signals)

@@ -36,21 +36,29 @@ from time import perf_counter
 
 import control
 import numpy as np
-import osqp
 import scipy.sparse as sparse
 
 from controllers.design_checks import weight_matrix
 from controllers.lqr import lqr, model_matrices, select_inputs
-from controllers.osqp_restart import INITIAL_RHO, restart
+from controllers.mpc_qp import CondensedQP, MPCProblem, SparseQP
+from controllers.osqp_session import OSQPSession
 from controllers.state_feedback import signal_value
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
 
-__all__ = ["LinearMPC", "MPCSolution", "StepRecord", "bounds_by_name", "trajectory"]
+__all__ = [
+    "LinearMPC", "MPCSolution", "StepRecord", "bounds_by_name", "trajectory", "vector",
+]
 
-SOLVER_TOLERANCE = 1e-7
-"""OSQP eps_abs = eps_rel: well below the 1e-6 agreement with DLQR that the tests ask for."""
+SOLVER_TOLERANCES = {"sparse": 1e-7, "condensed": 1e-9}
+"""OSQP eps_abs = eps_rel per formulation: both well below the 1e-6 agreement with DLQR that
+the tests ask for. The condensed QP reaches 1e-9 in as many iterations as 1e-7 (measured); the
+sparse one needs half again as many, so it stays at 1e-7."""
 SOLVER_MAX_ITERATIONS = 4000
+CHECK_TERMINATION = 5
+"""Iterations between OSQP's convergence checks (default 25): small problems converge in tens.
+Solution polishing stays off: it prints to stdout whenever no constraint is active."""
+FORMULATIONS = {"sparse": SparseQP, "condensed": CondensedQP}
 DEFAULT_SLACK_WEIGHTS = (1e4, 1e2)
 """(ρ₂, ρ₁): quadratic and linear penalties on soft-bound violations."""
 
@@ -136,6 +144,9 @@ class LinearMPC:
         ``{state: (lower, upper)}``, violated only at the slack cost.
     slack_weights : (float, float)
         (ρ₂, ρ₁) quadratic and linear slack penalties.
+    formulation : {"sparse", "condensed"}
+        The QP form (:mod:`controllers.mpc_qp`): states as variables (sparse, scales with N)
+        or eliminated (dense, faster for short horizons and few inputs). Same optimum.
     """
 
     model: control.StateSpace
@@ -148,6 +159,7 @@ class LinearMPC:
     rate_bounds: Mapping[str, tuple[float, float]] | None = None
     soft_state_bounds: Mapping[str, tuple[float, float]] | None = None
     slack_weights: tuple[float, float] = DEFAULT_SLACK_WEIGHTS
+    formulation: str = "sparse"
     log: list[StepRecord] = field(init=False, default_factory=list)
     output_names: tuple[str, ...] = field(init=False)
 
@@ -179,9 +191,13 @@ class LinearMPC:
                       if np.isfinite(self._x_low[i]) or np.isfinite(self._x_high[i])]
         for weight in self.slack_weights:
             positive_argument("slack_weights", weight)
+        if self.formulation not in FORMULATIONS:
+            hint = did_you_mean(str(self.formulation), FORMULATIONS)
+            raise ConfigError(f"formulation must be one of {tuple(FORMULATIONS)}; got "
+                              f"{self.formulation!r}.{hint}")
         self._scale = self._input_scale()
         self._setup()
-        self.reset()
+        self._forget()
 
     # -- construction -------------------------------------------------------------------
     def _terminal_weight(self) -> np.ndarray:
@@ -207,55 +223,35 @@ class LinearMPC:
         return np.sqrt(typical / np.diag(self._r))
 
     def _setup(self) -> None:
-        n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
-        soft = len(self._soft)
-        self._sizes = (n * (horizon + 1), m * horizon, soft * horizon)
-        hessian = 2 * sparse.block_diag(  # OSQP minimises ½ zᵀ P z + qᵀ z
-            [sparse.kron(sparse.eye(horizon), self._q), self._terminal,
-             sparse.kron(sparse.eye(horizon), self._scale[:, None] * self._r * self._scale),
-             self.slack_weights[0] * sparse.eye(soft * horizon)], format="csc")
-        # equality rows: x_0 = x̂ and −x_{k+1} + A x_k + B u_k = −E d
-        shift = sparse.kron(sparse.eye(horizon + 1), -sparse.eye(n)) + sparse.kron(
-            sparse.eye(horizon + 1, k=-1), self._a)
-        inputs = sparse.kron(sparse.vstack([sparse.csc_matrix((1, horizon)),
-                                            sparse.eye(horizon)]), self._b * self._scale)
-        no_slack = sparse.csc_matrix((n * (horizon + 1), soft * horizon))
-        rows = [sparse.hstack([shift, inputs, no_slack])]
-        # input bounds and rate bounds
-        zeros_x = sparse.csc_matrix((m * horizon, n * (horizon + 1)))
-        zeros_s = sparse.csc_matrix((m * horizon, soft * horizon))
-        difference = sparse.kron(sparse.eye(horizon) - sparse.eye(horizon, k=-1),
-                                 sparse.eye(m))
-        rows.append(sparse.hstack([zeros_x, sparse.eye(m * horizon), zeros_s]))
-        rows.append(sparse.hstack([zeros_x, difference, zeros_s]))
-        if soft:  # x_k(i) + s ≥ x_min and x_k(i) − s ≤ x_max, and s ≥ 0, for k = 1..N
-            pick = sparse.csc_matrix(
-                (np.ones(soft), (np.arange(soft), self._soft)), shape=(soft, n))
-            select = sparse.hstack([sparse.csc_matrix((soft * horizon, n)),
-                                    sparse.kron(sparse.eye(horizon), pick)])
-            zeros_u = sparse.csc_matrix((soft * horizon, m * horizon))
-            slack = sparse.eye(soft * horizon)
-            rows.append(sparse.hstack([select, zeros_u, slack]))
-            rows.append(sparse.hstack([select, zeros_u, -slack]))
-            rows.append(sparse.hstack([sparse.csc_matrix((soft * horizon, n * (horizon + 1))),
-                                       zeros_u, slack]))
-        constraints = sparse.vstack(rows, format="csc")
-        self._constraint_rows = constraints.shape[0]
-        self._solver = osqp.OSQP()
-        self._solver.setup(
-            P=sparse.triu(hessian, format="csc"), q=np.zeros(hessian.shape[0]),
-            A=constraints, l=np.zeros(self._constraint_rows), u=np.zeros(self._constraint_rows),
-            eps_abs=SOLVER_TOLERANCE, eps_rel=SOLVER_TOLERANCE,
-            max_iter=SOLVER_MAX_ITERATIONS, rho=INITIAL_RHO, warm_starting=True,
-            polishing=True, verbose=False,
+        scale = self._scale
+        problem = MPCProblem(
+            a=self._a, b=self._b * scale, e=self._e, q=self._q,
+            r=scale[:, None] * self._r * scale, terminal=self._terminal, horizon=self.horizon,
+            input_low=self._u_low / scale, input_high=self._u_high / scale,
+            rate_low=self._du_low / scale, rate_high=self._du_high / scale,
+            soft=tuple(self._soft), state_low=self._x_low, state_high=self._x_high,
+            slack_weights=tuple(self.slack_weights))
+        self._qp = FORMULATIONS[self.formulation](problem)
+        self.tolerance = SOLVER_TOLERANCES[self.formulation]
+        self._constraint_rows = self._qp.constraints.shape[0]
+        self._solver = OSQPSession(
+            P=sparse.triu(self._qp.hessian, format="csc"), q=np.zeros(self._qp.variables),
+            A=self._qp.constraints, l=np.zeros(self._constraint_rows),
+            u=np.zeros(self._constraint_rows), eps_abs=self.tolerance,
+            eps_rel=self.tolerance, max_iter=SOLVER_MAX_ITERATIONS, warm_starting=True,
+            polishing=False, check_termination=CHECK_TERMINATION,
         )
 
     # -- per step -----------------------------------------------------------------------
     def reset(self, previous_input: Mapping[str, float] | None = None) -> None:
         """Forget the plan, the log and OSQP's warm start; u_{−1} from ``previous_input``
         (default 0)."""
+        self._forget(previous_input)
+        self._solver.restart()
+
+    def _forget(self, previous_input: Mapping[str, float] | None = None) -> None:
         self.log = []
-        restart(self._solver, sum(self._sizes), self._constraint_rows)
+        self._tracking = True  # the next solve sets q
         self._plan = None
         self._plan_age = 0
         given = dict(previous_input or {})
@@ -277,49 +273,43 @@ class LinearMPC:
         Every call appends a :class:`StepRecord` (at ``time``) to :attr:`log`.
         """
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
-        x0 = trajectory("state", state, self.state_names, 1)[0]
-        x_ref = trajectory("state_reference", state_reference, self.state_names,
-                                 horizon + 1)
-        u_ref = trajectory("input_reference", input_reference, self.output_names, horizon)
-        d = (trajectory("disturbance", disturbance, self.disturbance_names, 1)[0]
-             if self.disturbance_names else np.zeros(0))
+        x0 = vector("state", state, self.state_names)
+        x_ref = (None if state_reference is None else
+                 trajectory("state_reference", state_reference, self.state_names, horizon + 1))
+        u_ref = (None if input_reference is None else
+                 trajectory("input_reference", input_reference, self.output_names, horizon))
         if previous_input is not None:
-            self._previous = trajectory("previous_input", previous_input,
-                                              self.output_names, 1)[0]
-        n_x, n_u, n_s = self._sizes
-        linear = np.concatenate([
-            -2 * (x_ref[:-1] @ self._q).ravel(), -2 * (x_ref[-1] @ self._terminal),
-            -2 * (u_ref @ (self._r * self._scale)).ravel(), np.full(n_s, self.slack_weights[1])])
-        drift = -(self._e @ d) if self.disturbance_names else np.zeros(n)
-        equality = np.concatenate([-x0, np.tile(drift, horizon)])
+            self._previous = vector("previous_input", previous_input, self.output_names)
+        d = (vector("disturbance", disturbance, self.disturbance_names)
+             if self.disturbance_names else np.zeros(0))
         scale = self._scale
-        rate_low = np.tile(self._du_low / scale, horizon)
-        rate_high = np.tile(self._du_high / scale, horizon)
-        rate_low[:m] += self._previous / scale
-        rate_high[:m] += self._previous / scale
-        lower = [equality, np.tile(self._u_low / scale, horizon), rate_low]
-        upper = [equality, np.tile(self._u_high / scale, horizon), rate_high]
-        if self._soft:
-            soft_low = np.tile(self._x_low[self._soft], horizon)
-            soft_high = np.tile(self._x_high[self._soft], horizon)
-            lower += [soft_low, np.full(n_s, -np.inf), np.zeros(n_s)]
-            upper += [np.full(n_s, np.inf), soft_high, np.full(n_s, np.inf)]
+        linear, lower, upper = self._qp.vectors(
+            x0, d, self._previous / scale, x_ref, None if u_ref is None else u_ref / scale)
+        update = {"l": lower, "u": upper}
+        if self.formulation == "condensed" or x_ref is not None or u_ref is not None or (
+                self._tracking):
+            update["q"] = linear
+            self._tracking = x_ref is not None or u_ref is not None
         start = perf_counter()
-        self._solver.update(q=linear, l=np.concatenate(lower), u=np.concatenate(upper))
-        result = self._solver.solve(raise_error=False)
+        self._solver.update(**update)
+        result = self._solver.solve()
         elapsed = perf_counter() - start
-        status = str(result.info.status)
+        status = result.status
         if status == "solved":
-            states = result.x[:n_x].reshape(horizon + 1, n)
-            plan = result.x[n_x:n_x + n_u].reshape(horizon, m) * scale
-            applied = np.clip(plan[0], self._u_low, self._u_high)
+            states, plan = self._qp.unpack(result.x, x0, d)
+            plan = plan * scale
+            # u_0's constraints are boxes: project away the solver's tolerance-sized violations
+            applied = np.clip(plan[0], np.maximum(self._u_low, self._previous + self._du_low),
+                              np.minimum(self._u_high, self._previous + self._du_high))
             self._plan, self._plan_age, source = plan, 0, "mpc"
         else:
             states = np.full((horizon + 1, n), np.nan)
             plan = np.full((horizon, m), np.nan)
-            applied, source = self._fallback(x0, x_ref[0], u_ref[0])
+            applied, source = self._fallback(
+                x0, np.zeros(n) if x_ref is None else x_ref[0],
+                np.zeros(m) if u_ref is None else u_ref[0])
         self._previous = applied
-        self.log.append(StepRecord(float(time), status, source, int(result.info.iter), elapsed))
+        self.log.append(StepRecord(float(time), status, source, result.iterations, elapsed))
         return MPCSolution(plan, states, status, applied, source)
 
     def _fallback(self, x0, x_ref, u_ref) -> tuple[np.ndarray, str]:
@@ -376,3 +366,17 @@ def trajectory(name, value, names, length) -> np.ndarray:
     if not np.all(np.isfinite(table)):
         raise ParameterError(f"{name} holds NaN or inf; every reference must be finite")
     return table
+
+
+def vector(name: str, value, names: Sequence[str]) -> np.ndarray:
+    """One finite value per name, from a vector of that length or a mapping by name."""
+    if isinstance(value, np.ndarray) and value.shape == (len(names),):
+        candidate = value.astype(float, copy=False)
+    elif isinstance(value, Mapping) and len(value) == len(names) and all(
+            n in value for n in names):
+        candidate = np.array([value[n] for n in names], dtype=float)
+    else:
+        return trajectory(name, value, names, 1)[0]
+    if not np.isfinite(candidate).all():
+        return trajectory(name, value, names, 1)[0]  # raises, naming the bad entry
+    return candidate

@@ -37,8 +37,11 @@ in optimal feedback control", SIAM J. Control Optim. 43(5), 2005; Andersson et a
 from __future__ import annotations
 
 import math
+import os
+import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from time import perf_counter
 
 import casadi as ca
@@ -47,6 +50,7 @@ import numpy as np
 from controllers.design_checks import weight_matrix
 from controllers.mpc import DEFAULT_SLACK_WEIGHTS, StepRecord, bounds_by_name, trajectory
 from controllers.state_feedback import signal_value
+from vdc.compiled import build_library
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
 from vdc.system import Plant
@@ -55,6 +59,8 @@ __all__ = ["NMPC_SOLVERS", "NMPCSolution", "NonlinearMPC"]
 
 NMPC_SOLVERS = ("ipopt", "sqp", "rti")
 QP_SOLVERS = ("qrqp", "osqp")
+NMPC_COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
+"""-O1: the NLP code is large; -O2 builds far longer for little extra speed."""
 CONVERGENCE_TOLERANCE = 1e-10
 """Primal/dual tolerance of the converged solvers: dynamics residuals far below 1e-6."""
 RTI_ACCEPTED = ("Solve_Succeeded", "Maximum_Iterations_Exceeded")
@@ -98,6 +104,11 @@ class NonlinearMPC:
     reference_trajectory : callable, optional
         ``f(times) -> {state or input name: values}`` sampled at t + k dt over the horizon;
         without it, constant references ``<name>_reference`` are read from ``r``.
+    compile : bool
+        Generate C for the NLP's functions and build it with the system compiler (cached by
+        hash under ``$VDC_CACHE_DIR``; the first build takes seconds). Falls back to the CasADi
+        virtual machine, with a warning, when there is no compiler. :attr:`compiled` tells
+        which one runs.
     """
 
     plant: Plant
@@ -115,6 +126,7 @@ class NonlinearMPC:
     substeps: int = 1
     max_iterations: int = 100
     reference_trajectory: Callable[[np.ndarray], Mapping] | None = None
+    compile: bool = False
     log: list[StepRecord] = field(init=False, default_factory=list)
     output_names: tuple[str, ...] = field(init=False)
 
@@ -171,33 +183,34 @@ class NonlinearMPC:
     def _build(self) -> None:
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
         soft = len(self._soft)
-        states = ca.SX.sym("X", n, horizon + 1)
-        inputs = ca.SX.sym("U", m, horizon)
-        slacks = ca.SX.sym("S", soft, horizon)
-        measured = ca.SX.sym("x0", n)
-        state_ref = ca.SX.sym("Xref", n, horizon + 1)
-        input_ref = ca.SX.sym("Uref", m, horizon)
-        held = ca.SX.sym("d", len(self.held_names))
+        states = ca.MX.sym("X", n, horizon + 1)
+        inputs = ca.MX.sym("U", m, horizon)
+        slacks = ca.MX.sym("S", soft, horizon)
+        measured = ca.MX.sym("x0", n)
+        state_ref = ca.MX.sym("Xref", n, horizon + 1)
+        input_ref = ca.MX.sym("Uref", m, horizon)
+        held = ca.MX.sym("d", len(self.held_names))
         self.interval = self._interval()
+        # one interval function mapped over the horizon: the code (and its derivatives) exist
+        # once, not N times, which keeps the generated C small enough to compile in seconds
+        predicted = self.interval.map(horizon)(states[:, :horizon], inputs,
+                                                ca.repmat(held, 1, horizon))
+        error = states - state_ref
+        effort = inputs - input_ref
         q, r, p = (ca.DM(w) for w in (self._q, self._r, self._p))
-        cost = 0
-        constraints = [states[:, 0] - measured]
-        lower, upper = [np.zeros(n)], [np.zeros(n)]
-        for k in range(horizon):
-            error, effort = states[:, k] - state_ref[:, k], inputs[:, k] - input_ref[:, k]
-            cost += ca.bilin(q, error, error) + ca.bilin(r, effort, effort)
-            constraints.append(states[:, k + 1] - self.interval(states[:, k], inputs[:, k], held))
-            lower.append(np.zeros(n))
-            upper.append(np.zeros(n))
-            if soft:
-                picked = states[self._soft, k + 1]
-                constraints += [picked + slacks[:, k], picked - slacks[:, k]]
-                lower += [self._x_low[self._soft], np.full(soft, -np.inf)]
-                upper += [np.full(soft, np.inf), self._x_high[self._soft]]
-                cost += (self.slack_weights[0] * ca.sumsqr(slacks[:, k])
-                         + self.slack_weights[1] * ca.sum1(slacks[:, k]))
-        terminal = states[:, horizon] - state_ref[:, horizon]
-        cost += ca.bilin(p, terminal, terminal)
+        cost = (ca.sum1(ca.sum2(error[:, :horizon] * ca.mtimes(q, error[:, :horizon])))
+                + ca.sum1(ca.sum2(effort * ca.mtimes(r, effort)))
+                + ca.bilin(p, error[:, horizon], error[:, horizon]))
+        constraints = [states[:, 0] - measured, ca.vec(states[:, 1:] - predicted)]
+        lower = [np.zeros(n * (horizon + 1))]
+        upper = [np.zeros(n * (horizon + 1))]
+        if soft:
+            picked = states[self._soft, 1:]
+            constraints += [ca.vec(picked + slacks), ca.vec(picked - slacks)]
+            lower += [np.tile(self._x_low[self._soft], horizon), np.full(soft * horizon, -np.inf)]
+            upper += [np.full(soft * horizon, np.inf), np.tile(self._x_high[self._soft], horizon)]
+            cost += (self.slack_weights[0] * ca.sumsqr(slacks)
+                     + self.slack_weights[1] * ca.sum1(ca.vec(slacks)))
         variables = ca.vertcat(ca.vec(states), ca.vec(inputs), ca.vec(slacks))
         parameters = ca.vertcat(measured, ca.vec(state_ref), ca.vec(input_ref), held)
         problem = {"x": variables, "p": parameters, "f": cost, "g": ca.vertcat(*constraints)}
@@ -208,11 +221,34 @@ class NonlinearMPC:
                                     np.tile(self._u_high, horizon),
                                     np.full(soft * horizon, np.inf)])
         self._sizes = (n * (horizon + 1), m * horizon, soft * horizon)
-        self._nlp = ca.nlpsol("nmpc", *self._solver_options(problem))
+        plugin, options = self._solver_options()
+        self.compiled = self.compile and self._compile(problem, plugin, options)
+        if not self.compiled:  # the virtual machine runs the expanded (SX) graph fastest
+            self._nlp = ca.nlpsol("nmpc", plugin, problem, {**options, "expand": True})
 
-    def _solver_options(self, problem):
+    def _compile(self, problem: dict, plugin: str, options: dict) -> bool:
+        """The NLP's functions as C, built once per model (cached by hash), then loaded.
+
+        The MX graph is kept (not expanded), so that the mapped interval function and its
+        derivatives are generated once rather than N times.
+        """
+        self._nlp = ca.nlpsol("nmpc", plugin, problem, options)
+        generator = ca.CodeGenerator("nmpc.c", {"with_header": False})
+        generator.add(self._nlp.oracle())  # "nlp": (x, p) -> (f, g), then its derivatives
+        for name in self._nlp.get_function():
+            generator.add(self._nlp.get_function(name))
+        with tempfile.TemporaryDirectory() as work:
+            generator.generate(work + os.sep)
+            library = build_library(Path(work) / "nmpc.c", f"nmpc_{type(self.plant).__name__}",
+                                    NMPC_COMPILER_FLAGS)
+        if library is None:
+            return False
+        self._nlp = ca.nlpsol("nmpc", plugin, str(library), options)
+        return True
+
+    def _solver_options(self) -> tuple[str, dict]:
         if self.solver == "ipopt":
-            return "ipopt", problem, {
+            return "ipopt", {
                 "print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
                 "ipopt.tol": CONVERGENCE_TOLERANCE, "ipopt.constr_viol_tol":
                 CONVERGENCE_TOLERANCE, "ipopt.max_iter": self.max_iterations,
@@ -221,12 +257,13 @@ class NonlinearMPC:
                       if self.qp_solver == "qrqp" else
                       {"error_on_fail": False, "osqp": {"verbose": False, "eps_abs": 1e-9,
                                                         "eps_rel": 1e-9, "polish": True}})
-        return "sqpmethod", problem, {
+        return "sqpmethod", {
             "qpsol": self.qp_solver, "qpsol_options": qp_options, "print_time": False,
             "print_header": False, "print_iteration": False, "print_status": False,
             "max_iter": 1 if self.solver == "rti" else self.max_iterations,
             "tol_pr": CONVERGENCE_TOLERANCE, "tol_du": CONVERGENCE_TOLERANCE,
-            "convexify_strategy": "eigen-clip", "error_on_fail": False}
+            "convexify_strategy": "eigen-clip", "error_on_fail": False,
+            **({"max_iter_ls": 0} if self.solver == "rti" else {})}
 
     # -- per step -----------------------------------------------------------------------
     def reset(self) -> None:

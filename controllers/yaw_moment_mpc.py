@@ -87,7 +87,7 @@ class MPCYawMoment:
                       self.horizon, weights, {"yaw_moment": self.moment_weight},
                       inputs=("yaw_moment",),
                       input_bounds={"yaw_moment": (-self.max_moment, self.max_moment)},
-                      rate_bounds={"yaw_moment": (-step, step)})
+                      rate_bounds={"yaw_moment": (-step, step)}, formulation="condensed")
             for v in self._speeds)
         self.reset()
 

@@ -9,6 +9,7 @@ moment, actuator forces) are separate inputs, told apart by :func:`control_input
 from linear_models.augment import augment_with_reference
 from linear_models.bicycle import BICYCLE_FORMS, bicycle
 from linear_models.discrete import discretize
+from linear_models.path_error import path_error_bicycle
 from linear_models.reference import ReferenceModel, reference_side_slip, reference_yaw_rate
 from linear_models.roll import roll_1d
 from linear_models.signals import control_inputs, disturbance_inputs
@@ -33,6 +34,7 @@ __all__ = [
     "full_car",
     "half_car_pitch",
     "half_car_roll",
+    "path_error_bicycle",
     "quarter_car",
     "reference_side_slip",
     "reference_yaw_rate",

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from controllers.mpc import SOLVER_TOLERANCE, LinearMPC
+from controllers.mpc import SOLVER_TOLERANCES, LinearMPC
 from linear_models import bicycle, discretize
 from linear_models.signals import named_state_space
 from vdc.errors import ConfigError, ParameterError
@@ -15,7 +15,7 @@ from vdc.params import VehicleParams
 
 DLQR_AGREEMENT = 1e-6
 """Acceptance: first move of the unconstrained MPC with DARE terminal cost equals DLQR."""
-BOUND_SLACK = 10 * SOLVER_TOLERANCE
+BOUND_SLACK = 10 * max(SOLVER_TOLERANCES.values())
 """A bounded input may exceed its bound by the solver's tolerance, relative to the bound."""
 DT = 0.01
 BICYCLE = discretize(bicycle(VehicleParams(), 20.0), DT)
@@ -30,10 +30,14 @@ def double_integrator(dt: float = 0.1):
                              name="double_integrator", dt=dt)
 
 
+FORMULATIONS = ("sparse", "condensed")
+
+
+@pytest.mark.parametrize("formulation", FORMULATIONS)
 @settings(max_examples=30, deadline=None)
 @given(st.floats(-1, 1), st.floats(-0.5, 0.5), st.sampled_from([5, 20, 40]))
-def test_unconstrained_first_move_equals_dlqr(lateral_velocity, yaw_rate, horizon):
-    mpc = LinearMPC(BICYCLE, horizon, *WEIGHTS)
+def test_unconstrained_first_move_equals_dlqr(formulation, lateral_velocity, yaw_rate, horizon):
+    mpc = LinearMPC(BICYCLE, horizon, *WEIGHTS, formulation=formulation)
     state = np.array([lateral_velocity, yaw_rate])
     solution = mpc.solve(state, disturbance={"steer_front": 0.0})
     expected = -mpc.lqr.gain @ state
@@ -43,10 +47,11 @@ def test_unconstrained_first_move_equals_dlqr(lateral_velocity, yaw_rate, horizo
                                atol=DLQR_AGREEMENT)
 
 
-def test_predicted_states_satisfy_the_model_with_a_disturbance():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_predicted_states_satisfy_the_model_with_a_disturbance(formulation):
     model = double_integrator()
     mpc = LinearMPC(model, 15, {"position": 1.0, "speed": 0.1}, {"force": 0.01},
-                    inputs=("force",))
+                    inputs=("force",), formulation=formulation)
     assert mpc.disturbance_names == ("gust",)
     solution = mpc.solve({"position": 1.0, "speed": 0.0}, disturbance={"gust": 0.3})
     a, b = np.asarray(model.A), np.asarray(model.B)
@@ -54,10 +59,12 @@ def test_predicted_states_satisfy_the_model_with_a_disturbance():
     np.testing.assert_allclose(solution.states[1:], predicted, atol=1e-6)
 
 
-def test_reference_trajectory_is_tracked():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_reference_trajectory_is_tracked(formulation):
     model = double_integrator()
     mpc = LinearMPC(model, 30, {"position": 10.0, "speed": 1.0}, {"force": 0.1},
-                    inputs=("force",), input_bounds={"force": (-2.0, 2.0)})
+                    inputs=("force",), input_bounds={"force": (-2.0, 2.0)},
+                    formulation=formulation)
     x = np.zeros(2)
     a, b = np.asarray(model.A), np.asarray(model.B)[:, 0]
     for _ in range(150):
@@ -68,10 +75,11 @@ def test_reference_trajectory_is_tracked():
     assert all(record.status == "solved" for record in mpc.log)
 
 
-def test_closed_loop_respects_input_and_rate_bounds():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_closed_loop_respects_input_and_rate_bounds(formulation):
     bound, rate = 250.0, 60.0
     mpc = LinearMPC(BICYCLE, 20, *WEIGHTS, input_bounds={"yaw_moment": (-bound, bound)},
-                    rate_bounds={"yaw_moment": (-rate, rate)})
+                    rate_bounds={"yaw_moment": (-rate, rate)}, formulation=formulation)
     a, b = np.asarray(BICYCLE.A), np.asarray(BICYCLE.B)
     x, previous, applied = np.array([0.8, -0.4]), 0.0, []
     for k in range(100):
@@ -88,10 +96,13 @@ def test_closed_loop_respects_input_and_rate_bounds():
     assert {record.status for record in mpc.log} == {"solved"}
 
 
-def test_soft_state_bound_lowers_the_peak():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_soft_state_bound_lowers_the_peak(formulation):
     state = {"lateral_velocity": 0.5, "yaw_rate": -0.4}
-    free = LinearMPC(BICYCLE, 20, *WEIGHTS).solve(state, disturbance={"steer_front": 0.0})
-    soft = LinearMPC(BICYCLE, 20, *WEIGHTS, soft_state_bounds={"yaw_rate": (-0.1, 0.1)})
+    free = LinearMPC(BICYCLE, 20, *WEIGHTS, formulation=formulation).solve(
+        state, disturbance={"steer_front": 0.0})
+    soft = LinearMPC(BICYCLE, 20, *WEIGHTS, soft_state_bounds={"yaw_rate": (-0.1, 0.1)},
+                     formulation=formulation)
     bounded = soft.solve(state, disturbance={"steer_front": 0.0})
     assert bounded.status == "solved"
     late = slice(5, None)
@@ -99,10 +110,11 @@ def test_soft_state_bound_lowers_the_peak():
     assert np.max(np.abs(bounded.states[late, 1])) < 0.1 + 0.01
 
 
-def test_infeasible_problem_falls_back_and_records_the_status():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_infeasible_problem_falls_back_and_records_the_status(formulation):
     bound, rate = 500.0, 100.0
     mpc = LinearMPC(BICYCLE, 20, *WEIGHTS, input_bounds={"yaw_moment": (-bound, bound)},
-                    rate_bounds={"yaw_moment": (-rate, rate)})
+                    rate_bounds={"yaw_moment": (-rate, rate)}, formulation=formulation)
     state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
     # u_{-1} = 5000 with |Δu| ≤ 100 and |u| ≤ 500: no feasible first move
     mpc.reset(previous_input={"yaw_moment": 5000.0})
@@ -115,9 +127,10 @@ def test_infeasible_problem_falls_back_and_records_the_status():
     assert mpc.log[-1].source == "lqr"
 
 
-def test_fallback_uses_the_shifted_plan_while_it_lasts():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_fallback_uses_the_shifted_plan_while_it_lasts(formulation):
     mpc = LinearMPC(BICYCLE, 3, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
-                    rate_bounds={"yaw_moment": (-100.0, 100.0)})
+                    rate_bounds={"yaw_moment": (-100.0, 100.0)}, formulation=formulation)
     state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
     plan = mpc.solve(state, disturbance={"steer_front": 0.0}).inputs
     sources = []
@@ -132,8 +145,9 @@ def test_fallback_uses_the_shifted_plan_while_it_lasts():
 
 
 # -- bad input: clear errors before OSQP runs -------------------------------------------
-def test_nan_in_a_reference_is_rejected():
-    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS)
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_nan_in_a_reference_is_rejected(formulation):
+    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, formulation=formulation)
     with pytest.raises(ParameterError, match="state_reference holds NaN"):
         mpc.solve([0.0, 0.0], state_reference={"yaw_rate": np.nan},
                   disturbance={"steer_front": 0.0})
@@ -152,6 +166,7 @@ def test_nan_in_a_reference_is_rejected():
     ("input_weights", np.eye(2), r"R .* must have shape \(1, 1\)"),
     ("state_weights", -np.eye(2), "positive semi-definite"),
     ("terminal_weight", "lyapunov", "terminal_weight must be 'dare'"),
+    ("formulation", "dense", "formulation must be one of"),
 ])
 def test_bad_settings(keyword, value, message):
     settings_ = {"state_weights": WEIGHTS[0], "input_weights": WEIGHTS[1], keyword: value}
@@ -159,10 +174,11 @@ def test_bad_settings(keyword, value, message):
         LinearMPC(BICYCLE, **settings_)
 
 
-def test_continuous_model_and_bad_shapes():
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_continuous_model_and_bad_shapes(formulation):
     with pytest.raises(ConfigError, match="discretize"):
         LinearMPC(bicycle(VehicleParams(), 20.0))
-    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS)
+    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, formulation=formulation)
     with pytest.raises(ParameterError, match=r"state must hold 2 values"):
         mpc.solve([0.0, 0.0, 0.0], disturbance={"steer_front": 0.0})
     with pytest.raises(ParameterError, match="must be a scalar or hold 11 values"):

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from controllers.nmpc import NonlinearMPC
-from linear_models import bicycle
+from linear_models import bicycle, path_error_bicycle
 from vdc import simulate
+from vdc.compiled import compiler
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import Maneuver
 from vdc.params import VehicleParams
@@ -43,11 +44,16 @@ def lane_change(times: np.ndarray) -> dict[str, np.ndarray]:
     return {"y_position": 3.5 * s * s * (3 - 2 * s)}
 
 
-def test_bicycle_plant_linearises_to_the_linear_bicycle():
-    vehicle = VehicleParams()
-    plant = NonlinearBicycle(
+def linear_tyre_bicycle(vehicle: VehicleParams) -> NonlinearBicycle:
+    """The nonlinear bicycle with linear tyres of the vehicle's axle stiffnesses (halved)."""
+    return NonlinearBicycle(
         vehicle=vehicle, tire=LinearTire(cornering_stiffness=vehicle.cornering_stiffness_front / 2),
         tire_rear=LinearTire(cornering_stiffness=vehicle.cornering_stiffness_rear / 2))
+
+
+def test_bicycle_plant_linearises_to_the_linear_bicycle():
+    vehicle = VehicleParams()
+    plant = linear_tyre_bicycle(vehicle)
     linear = plant.linearize({"vx": 20.0}, None)
     reference = bicycle(vehicle, 20.0)
     rows = [plant.state_names.index(n) for n in ("vy", "yaw_rate")]
@@ -150,3 +156,36 @@ def test_bad_names_and_references():
     with pytest.raises(ConfigError, match="Did you mean 'mu'"):
         mpc.solve(start(), held={"muu": 0.5})
     assert mpc.log == []
+
+
+def test_path_error_model_is_the_linearised_bicycle_along_a_straight_path():
+    """Along the x axis, e_y = Y and e_ψ = ψ: the nonlinear plant's Jacobian is the model."""
+    vehicle = VehicleParams()
+    plant = linear_tyre_bicycle(vehicle)
+    linear = plant.linearize({"vx": 20.0}, None)
+    rows = [plant.state_names.index(n) for n in ("y_position", "yaw_angle", "vy", "yaw_rate")]
+    steer = plant.input_names.index("steer_front")
+    model = path_error_bicycle(vehicle, 20.0)
+    np.testing.assert_allclose(model.A, np.asarray(linear.A)[np.ix_(rows, rows)], atol=1e-9)
+    np.testing.assert_allclose(np.asarray(model.B)[:, 0], np.asarray(linear.B)[rows, steer],
+                               atol=1e-12)
+    # a path of constant curvature κ: ė_ψ = r − v_x κ
+    assert np.asarray(model.B)[1, 1] == pytest.approx(-20.0)
+
+
+def test_compiled_nlp_gives_the_virtual_machine_answer():
+    """compile=True builds the NLP's C code (or falls back without a compiler): same optimum."""
+    compiled = controller("sqp", compile=True)
+    reference = controller("sqp").solve(start(), {"y_position": 3.5})
+    solution = compiled.solve(start(), {"y_position": 3.5})
+    assert compiled.compiled == (compiler() is not None)
+    np.testing.assert_allclose(solution.inputs, reference.inputs, atol=1e-8)
+
+
+def test_without_a_compiler_the_nlp_runs_on_the_virtual_machine(monkeypatch):
+    import vdc.compiled
+
+    monkeypatch.setattr(vdc.compiled, "compiler", lambda: None)
+    mpc = controller("rti", compile=True)
+    assert mpc.compiled is False
+    assert mpc.solve(start(), {"y_position": 3.5}).source == "nmpc"

@@ -22,7 +22,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["NativeFunction", "cache_directory", "compile_function", "compiler"]
+__all__ = ["NativeFunction", "build_library", "cache_directory", "compile_function", "compiler"]
 
 logger = logging.getLogger(__name__)
 
@@ -91,34 +91,42 @@ class NativeFunction:
         return tuple(view.copy() for view in self.views(*arguments))
 
 
+def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLAGS) -> Path | None:
+    """Compile C ``source`` to a shared library cached by the hash of the code and ``flags``.
+
+    Returns the library's path, or ``None`` (with a warning logged) when there is no compiler
+    or the build fails. A library already in the cache is not rebuilt.
+    """
+    cc = compiler()
+    if cc is None:
+        logger.warning("no C compiler found: %s runs on the CasADi virtual machine", stem)
+        return None
+    digest = hashlib.sha256(source.read_bytes() + " ".join(flags).encode()).hexdigest()[:20]
+    library = cache_directory() / f"{stem}_{digest}.so"
+    if not library.exists():
+        library.parent.mkdir(parents=True, exist_ok=True)
+        partial = library.with_suffix(f".{os.getpid()}.tmp")
+        build = subprocess.run([cc, *flags, str(source), "-o", str(partial), "-lm"],
+                               capture_output=True, text=True, check=False)
+        if build.returncode != 0:
+            logger.warning("compiling %s failed, using the CasADi virtual machine:\n%s",
+                           stem, build.stderr[-2000:])
+            return None
+        partial.replace(library)
+    return library
+
+
 def compile_function(function: ca.Function):
     """The function compiled to C and wrapped by :class:`NativeFunction`, or, when that cannot
     be done, a :class:`vdc.system.NumericFunction` on the CasADi virtual machine."""
     from vdc.system import NumericFunction
 
-    cc = compiler()
-    if cc is None:
-        logger.warning("no C compiler found: %s runs on the CasADi virtual machine",
-                       function.name())
-        return NumericFunction(function)
     with tempfile.TemporaryDirectory() as work:
         source_name = f"{function.name()}.c"
         generator = ca.CodeGenerator(source_name, {"with_header": False})
         generator.add(function)
         generator.generate(work + os.sep)
-        source = Path(work) / source_name
-        digest = hashlib.sha256(source.read_bytes()).hexdigest()[:20]
-        library = cache_directory() / f"{function.name()}_{digest}.so"
-        if not library.exists():
-            library.parent.mkdir(parents=True, exist_ok=True)
-            partial = library.with_suffix(f".{os.getpid()}.tmp")
-            build = subprocess.run(
-                [cc, *COMPILER_FLAGS, str(source), "-o", str(partial), "-lm"],
-                capture_output=True, text=True, check=False,
-            )
-            if build.returncode != 0:
-                logger.warning("compiling %s failed, using the CasADi virtual machine:\n%s",
-                               function.name(), build.stderr[-2000:])
-                return NumericFunction(function)
-            partial.replace(library)
+        library = build_library(Path(work) / source_name, function.name())
+    if library is None:
+        return NumericFunction(function)
     return NativeFunction(library, function)
