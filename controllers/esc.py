@@ -7,7 +7,8 @@ Per sample (``dt``):
 2. activation with dead band, minimum speed and exit hysteresis
    (:class:`controllers.esc_reference.ActivationLogic`);
 3. while active, the upper level's yaw moment M_z (LQR, MPC or sliding mode,
-   :mod:`controllers.yaw_moment`), held at zero otherwise (and its memory reset);
+   :mod:`controllers.yaw_moment`), zero otherwise; each intervention starts the law afresh
+   (``start()``: integral and rate memories to zero);
 4. the lower level's brake torques (single-wheel rule or QP allocation,
    :mod:`controllers.brake_allocation`), added to the driver's brake demand and sent as
    ``brake_pressure_command_<w>`` = T_w / k_p to :class:`vdc.plants.HydraulicBrake`.
@@ -48,7 +49,7 @@ class ESC:
     ----------
     vehicle : VehicleParams
     upper : {"lqr", "mpc", "sliding_mode"} or a yaw-moment law object
-        The yaw-moment law (an object with ``reset()`` and ``moment(signals)``).
+        The yaw-moment law (an object with ``reset()``, ``start()`` and ``moment(signals)``).
     allocation : {"single_wheel", "qp"} or an allocation object
         The brake allocation (an object with ``reset()`` and ``torques(M_z, signals)``).
     brake : HydraulicBrake
@@ -125,7 +126,7 @@ class ESC:
         was_active = self.activation.active
         if self.activation.update(signals, self.reference.side_slip_limit, self.dt):
             if not was_active:
-                self.law.reset()
+                self.law.start()
             self.yaw_moment = self.law.moment(signals)
         else:
             self.yaw_moment = 0.0

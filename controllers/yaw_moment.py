@@ -1,6 +1,8 @@
 """Upper level of ESC: the corrective yaw moment M_z [N m] that makes r follow r_d.
 
-Three laws with one interface, ``reset()`` and ``moment(signals) -> M_z``, where ``signals``
+Three laws with one interface: ``reset()`` (forget everything), ``start()`` (a new
+intervention begins: integrals and rate memories to zero) and ``moment(signals) -> M_z``,
+where ``signals``
 holds ``vx``, ``lateral_velocity``, ``yaw_rate``, ``side_slip``, ``steer_front`` and the
 bounded ``yaw_rate_reference`` (see :class:`controllers.esc.ESC`):
 
@@ -106,6 +108,9 @@ class LQRYawMoment:
             self.schedule, self.dt, limits={"yaw_moment": (-self.max_moment, self.max_moment)})
 
     def reset(self) -> None:
+        self.start()
+
+    def start(self) -> None:
         self._feedback.reset()
 
     def moment(self, signals: Mapping[str, float]) -> float:
@@ -161,6 +166,9 @@ class SlidingModeYawMoment:
         self.reset()
 
     def reset(self) -> None:
+        self.start()
+
+    def start(self) -> None:
         self._previous_reference = None
 
     def moment(self, signals: Mapping[str, float]) -> float:

@@ -92,15 +92,16 @@ class MPCYawMoment:
         self.reset()
 
     def reset(self) -> None:
+        """Forget everything, the record of solver statuses included."""
+        self.statuses: list[str] = []
+        self.start()
+
+    def start(self) -> None:
+        """A new intervention: zero integral and moment, fresh MPCs (statuses kept)."""
         self._integral = 0.0
         self._previous = 0.0
         for controller in self.controllers:
             controller.reset()
-
-    @property
-    def statuses(self) -> list[str]:
-        """OSQP status of every solve, over all grid MPCs."""
-        return [record.status for c in self.controllers for record in c.log]
 
     def moment(self, signals: Mapping[str, float]) -> float:
         controller = self.controllers[int(np.argmin(np.abs(self._speeds - signals["vx"])))]
@@ -110,6 +111,7 @@ class MPCYawMoment:
                  "yaw_rate_error_integral": self._integral}
         solution = controller.solve(state, disturbance={"steer_front": signals["steer_front"]},
                                     previous_input={"yaw_moment": self._previous})
+        self.statuses.append(solution.status)
         self._integral += self.dt * signals["yaw_rate_error"]
         self._previous = float(solution.applied[0])
         return self._previous
