@@ -15,17 +15,10 @@ from matplotlib.figure import Figure
 
 from vdc import simulate
 from vdc.figures import save_figures
+from vdc.fmvss126 import base_amplitude
 from vdc.maneuvers import fmvss126_amplitudes, maneuver
-from vdc.metrics import FMVSS126_RATIO_LIMITS, handwheel_angle_at, sine_with_dwell_metrics
+from vdc.metrics import FMVSS126_RATIO_LIMITS, sine_with_dwell_metrics
 from vdc.plants import PlanarVehicle
-
-
-def base_amplitude(plant: PlanarVehicle) -> float:
-    """Handwheel angle [deg] at 0.3 g in the 13.5 °/s slowly increasing steer at 80 km/h."""
-    test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=plant.vehicle)
-    run = simulate(plant, None, test)
-    handwheel = np.degrees(run["steer_front"]) * plant.vehicle.steering_ratio
-    return handwheel_angle_at(run["lateral_acceleration"], handwheel)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -34,7 +27,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--quick", action="store_true", help="three amplitudes only (tests)")
     arguments = parser.parse_args(argv)
     plant = PlanarVehicle()
-    amplitude = base_amplitude(plant)
+    amplitude = base_amplitude(plant, plant.vehicle)
     series = fmvss126_amplitudes(amplitude)
     if arguments.quick:
         series = [series[0], series[len(series) // 2], series[-1]]

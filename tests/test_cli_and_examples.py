@@ -79,6 +79,8 @@ def test_tire_curves_example_runs_headless(tmp_path):
         ("sine_with_dwell.py", ("swd_yaw_rate.png", "swd_ratios.png"), "at 0.3 g"),
         ("abs_straight_braking.py", ("abs_dry.png", "abs_split_mu.png"), "rule-based ABS"),
         ("tcs_launch.py", ("tcs_launch.png",), "mean acceleration"),
+        ("esc_sine_with_dwell.py", ("esc_swd_ratios.png", "esc_swd_traces.png"), "LQR"),
+        ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),
     ],
 )
 def test_analysis_examples_run_headless(tmp_path, script, figures, printed):

@@ -15,8 +15,9 @@ from vdc import simulate
 from vdc.conventions import GRAVITY, WHEELS
 from vdc.cornering import yaw_rate_gain
 from vdc.errors import ConfigError, ParameterError
-from vdc.maneuvers import fmvss126_amplitudes, maneuver
-from vdc.metrics import FMVSS126_RATIO_LIMITS, handwheel_angle_at, sine_with_dwell_metrics
+from vdc.fmvss126 import SeriesResult, sine_with_dwell_run, sine_with_dwell_series
+from vdc.maneuvers import maneuver
+from vdc.metrics import FMVSS126_RATIO_LIMITS
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 
@@ -134,51 +135,66 @@ HYDRAULIC = series(HydraulicBrake(), PLANT)
 
 
 @pytest.fixture(scope="module")
-def amplitude_series() -> tuple[float, list[float]]:
-    """A from the slowly increasing steer (0.3 g) and the FMVSS 126 series 1.5 A … 270°."""
-    test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=PLANT.vehicle)
-    run = simulate(PLANT, None, test)
-    handwheel = np.degrees(run["steer_front"]) * PLANT.vehicle.steering_ratio
-    base = handwheel_angle_at(run["lateral_acceleration"], handwheel)
-    return base, fmvss126_amplitudes(base)
-
-
-def sine_with_dwell(amplitude: float, esc: ESC | None):
-    test = maneuver("sine_with_dwell", amplitude_deg=amplitude, vehicle=PLANT.vehicle)
-    run = simulate(HYDRAULIC, None if esc is None else {"esc": esc}, test)
-    return sine_with_dwell_metrics(
-        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
-        test.info["beginning_of_steer"], test.info["completion_of_steer"]), run
-
-
-def passes_yaw_criteria(result) -> bool:
-    return (result.ratio_at_1_00 <= FMVSS126_RATIO_LIMITS[1.00]
-            and result.ratio_at_1_75 <= FMVSS126_RATIO_LIMITS[1.75])
+def uncontrolled() -> SeriesResult:
+    """A from the slowly increasing steer (0.3 g), then the series 1.5 A … 270° without ESC."""
+    return sine_with_dwell_series(HYDRAULIC, PLANT.vehicle)
 
 
 @pytest.mark.slow
-def test_without_esc_the_car_fails_the_sine_with_dwell(amplitude_series):
-    _, amplitudes = amplitude_series
-    results = [sine_with_dwell(a, None)[0] for a in amplitudes]
-    assert not all(passes_yaw_criteria(r) for r in results)
+def test_without_esc_the_car_fails_the_sine_with_dwell(uncontrolled):
+    assert len(uncontrolled.amplitudes) == 25  # 1.5 A … 13 A, then 270°
+    assert uncontrolled.amplitudes[-1] == pytest.approx(270.0)
+    assert not uncontrolled.stable
+    failing = [a for a, r in zip(uncontrolled.amplitudes, uncontrolled.results, strict=True)
+               if not r.stable]
+    assert min(failing) < 5 * uncontrolled.base_amplitude  # it spins well inside the series
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("upper", "allocation"), [
     ("lqr", "single_wheel"), ("mpc", "qp"), ("sliding_mode", "single_wheel")])
-def test_esc_passes_fmvss126_over_the_whole_series(amplitude_series, upper, allocation):
-    base, amplitudes = amplitude_series
-    for amplitude in amplitudes:
-        esc = ESC(PLANT.bicycle_parameters(), upper=upper, allocation=allocation)
-        result, run = sine_with_dwell(amplitude, esc)
-        assert passes_yaw_criteria(result), (amplitude, result)
-        if amplitude >= 5 * base - 1e-9:
-            assert result.lateral_displacement >= LATERAL_DISPLACEMENT_MIN, (amplitude, result)
-        if amplitude == amplitudes[-1]:  # the brakes did the work, through the hydraulics
-            assert max(np.max(run[f"brake_pressure_{w}"]) for w in WHEELS) > 10e5
-        statuses = set(getattr(esc.allocator, "statuses", []))
-        statuses |= set(getattr(esc.law, "statuses", []))
-        assert statuses <= {"solved"}  # every QP of the MPC and of the allocation solved
+def test_esc_passes_fmvss126_over_the_whole_series(uncontrolled, upper, allocation):
+    escs = []
+
+    def make_controllers():
+        escs.append(ESC(PLANT.bicycle_parameters(), upper=upper, allocation=allocation))
+        return {"esc": escs[-1]}
+
+    result = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make_controllers,
+                                    base=uncontrolled.base_amplitude)
+    for amplitude, run in zip(result.amplitudes, result.results, strict=True):
+        assert run.ratio_at_1_00 <= FMVSS126_RATIO_LIMITS[1.00], (amplitude, run)
+        assert run.ratio_at_1_75 <= FMVSS126_RATIO_LIMITS[1.75], (amplitude, run)
+        if amplitude >= 5 * result.base_amplitude - 1e-9:
+            assert run.lateral_displacement >= LATERAL_DISPLACEMENT_MIN, (amplitude, run)
+    assert result.passed
+    for esc in escs:  # every QP of the MPC and of the allocation solved
+        statuses = set(getattr(esc.allocator, "statuses", [])) | set(
+            getattr(esc.law, "statuses", []))
+        assert statuses <= {"solved"}
+
+
+def test_esc_brakes_through_the_hydraulics_in_the_largest_run():
+    esc = ESC(PLANT.bicycle_parameters())
+    metrics, run = sine_with_dwell_run(HYDRAULIC, PLANT.vehicle, 270.0, {"esc": esc})
+    assert metrics.stable
+    assert max(np.max(run[f"brake_pressure_{w}"]) for w in WHEELS) > 10e5  # > 10 bar
+    command = np.stack([run[f"brake_pressure_command_{w}"] for w in WHEELS])
+    assert np.all(command >= 0)
+
+
+def test_right_first_series_mirrors_left_first(uncontrolled):
+    amplitudes = uncontrolled.amplitudes[-2:]
+    make = lambda: {"esc": ESC(PLANT.bicycle_parameters())}  # noqa: E731
+    left = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make,
+                                  base=uncontrolled.base_amplitude, amplitudes=amplitudes)
+    right = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make, direction=-1,
+                                   base=uncontrolled.base_amplitude, amplitudes=amplitudes)
+    for a, b in zip(left.results, right.results, strict=True):
+        assert b.ratio_at_1_00 == pytest.approx(a.ratio_at_1_00, abs=1e-6)
+        assert b.lateral_displacement == pytest.approx(a.lateral_displacement, rel=1e-6)
+    with pytest.raises(ValueError, match="direction must be"):
+        sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, direction=0, base=20.0)
 
 
 @pytest.mark.parametrize("upper", ["lqr", "mpc", "sliding_mode"])

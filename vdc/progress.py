@@ -16,8 +16,9 @@ WIDTH = 30
 class ProgressBar:
     """``[#####-----]  42 % 4.2/10.0 s`` redrawn in place; does nothing when disabled."""
 
-    def __init__(self, total: float, enabled: bool = True, label: str = "simulate") -> None:
-        self.total, self.enabled, self.label = float(total), enabled, label
+    def __init__(self, total: float, enabled: bool = True, label: str = "simulate",
+                 unit: str = "s") -> None:
+        self.total, self.enabled, self.label, self.unit = float(total), enabled, label, unit
         self._last_draw = 0.0
 
     def update(self, done: float) -> None:
@@ -30,7 +31,7 @@ class ProgressBar:
         filled = round(WIDTH * fraction)
         sys.stderr.write(
             f"\r{self.label} [{'#' * filled}{'-' * (WIDTH - filled)}] {100 * fraction:3.0f} % "
-            f"{done:.1f}/{self.total:.1f} s"
+            f"{done:.1f}/{self.total:.1f} {self.unit}"
         )
         sys.stderr.flush()
 

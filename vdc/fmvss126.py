@@ -1,0 +1,136 @@
+"""The FMVSS 126 test procedure on a vdc plant: base amplitude, amplitude series, results table.
+
+1. Slowly increasing steer at 80 km/h, 13.5 °/s (S6.3.1): the handwheel angle A at 0.3 g.
+2. Sine with dwell (0.7 Hz, 500 ms dwell) at 1.5 A, 2 A, … up to 6.5 A or 270° (S6.3.2),
+   each run judged by the yaw-rate ratios at COS + 1.00 s / 1.75 s (≤ 35 % / 20 %, S5.2.1–2)
+   and, for amplitudes ≥ 5 A, the lateral displacement at BOS + 1.07 s (≥ 1.83 m, S5.2.3).
+
+The plant is any vdc plant with the PlanarVehicle's signals (``steer_front``, ``yaw_rate``,
+``x_position``, ``y_position``); controllers come from a factory, so that each run starts from
+fresh controller objects.
+
+References
+----------
+49 CFR 571.126, Standard No. 126, Electronic stability control systems for light vehicles;
+NHTSA TP-126-03 (laboratory test procedure).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from vdc.closed_loop import simulate
+from vdc.maneuvers import fmvss126_amplitudes, maneuver
+from vdc.metrics import (
+    SineWithDwellMetrics,
+    handwheel_angle_at,
+    sine_with_dwell_metrics,
+)
+from vdc.params import VehicleParams
+from vdc.progress import ProgressBar
+from vdc.results import SimResult
+from vdc.system import Plant
+
+__all__ = ["SeriesResult", "base_amplitude", "sine_with_dwell_run", "sine_with_dwell_series"]
+
+RESPONSIVENESS_FROM = 5.0
+"""The displacement criterion applies from 5 A on (S5.2.3)."""
+
+
+def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0) -> float:
+    """Handwheel angle A [deg] at 0.3 g in the 13.5 °/s slowly increasing steer."""
+    test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=vehicle,
+                    speed_kph=speed_kph)
+    run = simulate(plant, None, test)
+    handwheel = np.degrees(run["steer_front"]) * vehicle.steering_ratio
+    return handwheel_angle_at(run["lateral_acceleration"], handwheel)
+
+
+def sine_with_dwell_run(
+    plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
+    controllers: Mapping | None = None, speed_kph: float = 80.0,
+) -> tuple[SineWithDwellMetrics, SimResult]:
+    """One sine with dwell at ``amplitude_deg`` (handwheel; negative: right first)."""
+    test = maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
+                    speed_kph=speed_kph)
+    run = simulate(plant, controllers, test)
+    metrics = sine_with_dwell_metrics(
+        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
+        test.info["beginning_of_steer"], test.info["completion_of_steer"])
+    return metrics, run
+
+
+@dataclass(frozen=True)
+class SeriesResult:
+    """The amplitude series: A, and per run the amplitude [deg] and its metrics."""
+
+    base_amplitude: float
+    amplitudes: tuple[float, ...]
+    results: tuple[SineWithDwellMetrics, ...]
+
+    def responsive_required(self, amplitude: float) -> bool:
+        return amplitude >= RESPONSIVENESS_FROM * self.base_amplitude - 1e-9
+
+    @property
+    def stable(self) -> bool:
+        """Every run meets both yaw-rate ratio limits."""
+        return all(r.stable for r in self.results)
+
+    @property
+    def responsive(self) -> bool:
+        """Every run from 5 A on displaces the car by at least 1.83 m at BOS + 1.07 s."""
+        return all(r.responsive() for a, r in zip(self.amplitudes, self.results, strict=True)
+                   if self.responsive_required(a))
+
+    @property
+    def passed(self) -> bool:
+        return self.stable and self.responsive
+
+    def worst(self) -> dict[str, float]:
+        """Largest ratios, smallest displacement where it is required."""
+        required = [r.lateral_displacement for a, r in zip(self.amplitudes, self.results,
+                                                           strict=True)
+                    if self.responsive_required(a)]
+        return {"ratio_at_1_00": max(r.ratio_at_1_00 for r in self.results),
+                "ratio_at_1_75": max(r.ratio_at_1_75 for r in self.results),
+                "lateral_displacement": min(required) if required else float("nan")}
+
+    def to_pandas(self):
+        """One row per amplitude: ratios, displacement, and the verdicts."""
+        import pandas as pd
+
+        return pd.DataFrame([{
+            "amplitude_deg": a, "ratio_at_1_00": r.ratio_at_1_00,
+            "ratio_at_1_75": r.ratio_at_1_75, "lateral_displacement": r.lateral_displacement,
+            "stable": r.stable,
+            "responsive": r.responsive() if self.responsive_required(abs(a)) else None,
+        } for a, r in zip(self.amplitudes, self.results, strict=True)])
+
+
+def sine_with_dwell_series(
+    plant: Plant, vehicle: VehicleParams,
+    make_controllers: Callable[[], Mapping] | None = None, *,
+    base: float | None = None, direction: int = 1, amplitudes=None, progress: bool = False,
+) -> SeriesResult:
+    """The FMVSS 126 series on ``plant``; ``make_controllers()`` gives each run its controllers.
+
+    ``base``: A [deg] (default measured on ``plant`` without controllers); ``direction``: +1
+    left first, −1 right first; ``amplitudes``: override the series (e.g. a quick subset).
+    """
+    if direction not in (1, -1):
+        raise ValueError(f"direction must be +1 (left first) or -1 (right first); got "
+                         f"{direction!r}")
+    a = base_amplitude(plant, vehicle) if base is None else float(base)
+    series = tuple(fmvss126_amplitudes(a) if amplitudes is None else amplitudes)
+    bar = ProgressBar(len(series), progress, "sine with dwell", "runs")
+    results = []
+    for done, amplitude in enumerate(series, start=1):
+        controllers = None if make_controllers is None else make_controllers()
+        results.append(sine_with_dwell_run(plant, vehicle, direction * amplitude,
+                                           controllers)[0])
+        bar.update(done)
+    bar.close()
+    return SeriesResult(a, series, tuple(results))
