@@ -10,13 +10,17 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.abs_rule import RuleBasedABS
+from controllers.esc import ESC
 from controllers.tcs import TractionControl
 from vdc import cornering, simulate
 from vdc.closed_loop import Standstill
 from vdc.conventions import GRAVITY, WHEELS, traction_slip
 from vdc.driver import PreviewDriver, SpeedDriver
+from vdc.fmvss126 import sine_with_dwell_run, sine_with_dwell_series
 from vdc.maneuvers import Maneuver, maneuver
 from vdc.metrics import (
+    FMVSS126_DISPLACEMENT_LIMIT,
+    FMVSS126_RATIO_LIMITS,
     circle_understeer_gradient,
     cone_hits,
     dynamic_tire_load_ratio,
@@ -150,6 +154,41 @@ def sine_with_dwell_no_esc() -> ScenarioResult:
         [], {"run": run}, ("steer_front", "yaw_rate", "side_slip", "y_position"))
 
 
+def _esc_series(name: str, upper: str, allocation: str) -> ScenarioResult:
+    """The FMVSS 126 series at 80 km/h with ESC; the run at 270° kept for the figures."""
+    car = PlanarVehicle()
+    plant = series(HydraulicBrake(), car)
+    design = car.bicycle_parameters()
+
+    def make_esc():
+        return {"esc": ESC(design, upper=upper, allocation=allocation)}
+
+    result = sine_with_dwell_series(plant, car.vehicle, make_esc)
+    worst = result.worst()
+    _, run = sine_with_dwell_run(plant, car.vehicle, result.amplitudes[-1], make_esc())
+    return ScenarioResult(
+        name, {"base_amplitude_deg": result.base_amplitude, "runs": len(result.amplitudes),
+               "max_ratio_at_1_00": worst["ratio_at_1_00"],
+               "max_ratio_at_1_75": worst["ratio_at_1_75"],
+               "min_lateral_displacement_m": worst["lateral_displacement"]},
+        [Check("max_ratio_at_1_00", worst["ratio_at_1_00"], "<=", FMVSS126_RATIO_LIMITS[1.00]),
+         Check("max_ratio_at_1_75", worst["ratio_at_1_75"], "<=", FMVSS126_RATIO_LIMITS[1.75]),
+         Check("min_lateral_displacement_m", worst["lateral_displacement"], ">=",
+               FMVSS126_DISPLACEMENT_LIMIT)],
+        {"run": run}, ("steer_front", "yaw_rate", "brake_pressure_fl", "brake_pressure_fr"))
+
+
+def esc_lqr_sine_with_dwell() -> ScenarioResult:
+    """FMVSS 126 series (1.5 A … 270°) with LQR ESC, single-wheel braking: ratios ≤ 35 %/20 %,
+    lateral displacement ≥ 1.83 m from 5 A on."""
+    return _esc_series("esc_lqr_sine_with_dwell", "lqr", "single_wheel")
+
+
+def esc_mpc_sine_with_dwell() -> ScenarioResult:
+    """FMVSS 126 series with MPC ESC and the QP brake allocation: the same requirements."""
+    return _esc_series("esc_mpc_sine_with_dwell", "mpc", "qp")
+
+
 def double_lane_change() -> ScenarioResult:
     """ISO 3888-1 at 80 km/h with a 12 m preview driver: no cone may be hit."""
     car = PlanarVehicle()
@@ -223,6 +262,10 @@ BUILTIN = {s.name: s for s in (
     Scenario("abs_split_mu", abs_split_mu.__doc__, abs_split_mu),
     Scenario("tcs_split_mu_launch", tcs_split_mu_launch.__doc__, tcs_split_mu_launch),
     Scenario("sine_with_dwell_no_esc", sine_with_dwell_no_esc.__doc__, sine_with_dwell_no_esc),
+    Scenario("esc_lqr_sine_with_dwell", esc_lqr_sine_with_dwell.__doc__,
+             esc_lqr_sine_with_dwell),
+    Scenario("esc_mpc_sine_with_dwell", esc_mpc_sine_with_dwell.__doc__,
+             esc_mpc_sine_with_dwell),
     Scenario("double_lane_change", double_lane_change.__doc__, double_lane_change),
     Scenario("constant_radius", constant_radius.__doc__, constant_radius),
     Scenario("step_steer", step_steer.__doc__, step_steer),
