@@ -99,7 +99,7 @@ def _readme_python_blocks() -> list[str]:
 
 
 def test_readme_python_examples_run():
-    tyre_block, linear_block, simulation_block = _readme_python_blocks()
+    tyre_block, linear_block, simulation_block, control_block = _readme_python_blocks()
     namespace: dict = {}
     exec(compile(tyre_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["forces"].Fx < 0, "the README's wheel is braking"
@@ -112,5 +112,11 @@ def test_readme_python_examples_run():
     assert "yaw_rate_error" in namespace["design"].output_labels
     namespace = {}
     exec(compile(simulation_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
-    assert namespace["verdict"] in (True, False)
+    assert namespace["verdict"] is False  # without ESC the car spins at 120° (≈ 5.8 A)
     assert namespace["run"].time[-1] > namespace["test"].info["completion_of_steer"] + 1.75
+
+    namespace = {}
+    exec(compile(control_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    assert namespace["design"].input_names == ("yaw_moment",)
+    assert namespace["result"].passed
+    assert list(namespace["table"]["stable"]) == [True, True]
