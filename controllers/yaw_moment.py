@@ -42,7 +42,7 @@ from vdc.params.validation import instance_argument, positive_argument
 
 __all__ = [
     "DEFAULT_MOMENT_WEIGHT", "DEFAULT_SPEEDS", "DEFAULT_TRACKING_WEIGHTS", "LQRYawMoment",
-    "SlidingModeYawMoment", "tracking_weights", "yaw_tracking_model",
+    "SlidingModeYawMoment", "TrackingLawSettings", "tracking_weights", "yaw_tracking_model",
 ]
 
 DEFAULT_SPEEDS = (10.0, 15.0, 20.0, 25.0, 30.0, 40.0)
@@ -69,14 +69,15 @@ def yaw_tracking_model(vehicle: VehicleParams, vx: float, tau: float = DEFAULT_T
 
 
 @dataclass
-class LQRYawMoment:
-    """Gain-scheduled LQR yaw-moment law.
+class TrackingLawSettings:
+    """What the LQR and MPC laws share: the yaw-tracking model and its weights.
 
     Parameters
     ----------
     vehicle : VehicleParams
+        Parameters of the bicycle model (use ``PlanarVehicle.bicycle_parameters()``).
     dt : float
-        Sample time [s] (the integral is advanced at this rate).
+        Sample time [s] (the integral is advanced, and the MPC steps, at this rate).
     state_weights : mapping
         Q by state name of :func:`yaw_tracking_model` (``yaw_rate_error`` weights
         (r − r_d)²); see :func:`tracking_weights`.
@@ -86,6 +87,8 @@ class LQRYawMoment:
         Design grid [m/s].
     max_moment : float
         |M_z| limit [N m].
+    tau : float
+        Time constant of the reference filter [s].
     """
 
     vehicle: VehicleParams
@@ -96,6 +99,12 @@ class LQRYawMoment:
     speeds: Sequence[float] = DEFAULT_SPEEDS
     max_moment: float = DEFAULT_MAX_MOMENT
     tau: float = DEFAULT_TIME_CONSTANT
+
+
+@dataclass
+class LQRYawMoment(TrackingLawSettings):
+    """Gain-scheduled LQR yaw-moment law (parameters: :class:`TrackingLawSettings`)."""
+
     schedule: GainSchedule = field(init=False)
 
     def __post_init__(self) -> None:

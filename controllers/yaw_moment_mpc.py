@@ -13,22 +13,14 @@ one nearest the measured v_x.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from controllers.mpc import LinearMPC
-from controllers.yaw_moment import (
-    DEFAULT_MAX_MOMENT,
-    DEFAULT_MOMENT_WEIGHT,
-    DEFAULT_SPEEDS,
-    DEFAULT_TRACKING_WEIGHTS,
-    tracking_weights,
-    yaw_tracking_model,
-)
+from controllers.yaw_moment import TrackingLawSettings, tracking_weights, yaw_tracking_model
 from linear_models import discretize
-from linear_models.reference import DEFAULT_TIME_CONSTANT
 from vdc.params import VehicleParams
 from vdc.params.validation import instance_argument, positive_argument
 
@@ -40,38 +32,21 @@ builds on one wheel (1500 bar/s × 25 N m/bar × 0.78 m / 0.31 m)."""
 
 
 @dataclass
-class MPCYawMoment:
+class MPCYawMoment(TrackingLawSettings):
     """Linear-MPC yaw-moment law on a speed grid.
+
+    Parameters are those of :class:`~controllers.yaw_moment.TrackingLawSettings`, and
 
     Parameters
     ----------
-    vehicle : VehicleParams
-    dt : float
-        Sample time [s] (also the MPC step).
     horizon : int
         N prediction steps.
-    state_weights : mapping
-        Q by state name (``yaw_rate_error`` weights (r − r_d)²), as in the LQR law.
-    moment_weight : float
-        R on M_z [1/(N m)²].
-    speeds : sequence of float
-        Grid [m/s] of the prediction models.
-    max_moment : float
-        |M_z| bound [N m].
     moment_rate : float
         |dM_z/dt| bound [N m/s].
     """
 
-    vehicle: VehicleParams
-    dt: float = 0.01
     horizon: int = 20
-    state_weights: Mapping[str, float] = field(
-        default_factory=lambda: dict(DEFAULT_TRACKING_WEIGHTS))
-    moment_weight: float = DEFAULT_MOMENT_WEIGHT
-    speeds: Sequence[float] = DEFAULT_SPEEDS
-    max_moment: float = DEFAULT_MAX_MOMENT
     moment_rate: float = DEFAULT_MOMENT_RATE
-    tau: float = DEFAULT_TIME_CONSTANT
     controllers: tuple[LinearMPC, ...] = field(init=False)
 
     def __post_init__(self) -> None:
