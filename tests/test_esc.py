@@ -203,3 +203,16 @@ def test_esc_stays_out_of_a_gentle_manoeuvre(upper):
     esc = ESC(PLANT.bicycle_parameters(), upper=upper)
     run = simulate(HYDRAULIC, {"esc": esc}, test)
     assert max(np.max(run[f"brake_pressure_command_{w}"]) for w in WHEELS) == 0.0
+
+
+def test_esc_needs_the_road_friction_it_is_told():
+    """On μ = 0.5 the μ = 1 reference asks for more yaw rate than the road gives; told μ, the
+    bounded reference keeps the car stable."""
+    make = lambda mu: (lambda: {"esc": ESC(PLANT.bicycle_parameters(), mu=mu)})  # noqa: E731
+    wet = dict(base=20.6, amplitudes=(60.0, 270.0), mu=0.5)
+    assumed_dry = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make(1.0), **wet)
+    told = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make(0.5), **wet)
+    assert not assumed_dry.stable
+    assert told.stable
+    with pytest.raises(ParameterError, match="mu"):
+        sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, base=20.6, amplitudes=(60.0,), mu=-1)

@@ -17,24 +17,28 @@ NHTSA TP-126-03 (laboratory test procedure).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from vdc.closed_loop import simulate
-from vdc.maneuvers import fmvss126_amplitudes, maneuver
+from vdc.maneuvers import Maneuver, fmvss126_amplitudes, maneuver
 from vdc.metrics import (
     SineWithDwellMetrics,
     handwheel_angle_at,
     sine_with_dwell_metrics,
 )
 from vdc.params import VehicleParams
+from vdc.params.validation import positive_argument
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
 from vdc.system import Plant
 
-__all__ = ["SeriesResult", "base_amplitude", "sine_with_dwell_run", "sine_with_dwell_series"]
+__all__ = [
+    "SeriesResult", "base_amplitude", "on_road", "sine_with_dwell_run", "sine_with_dwell_series",
+]
 
 RESPONSIVENESS_FROM = 5.0
 """The displacement criterion applies from 5 A on (S5.2.3)."""
@@ -49,13 +53,28 @@ def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0
     return handwheel_angle_at(run["lateral_acceleration"], handwheel)
 
 
+def on_road(test: Maneuver, plant: Plant, mu: float | None) -> Maneuver:
+    """The manoeuvre with every friction input of the plant (``mu``, ``mu_<wheel>``) at ``mu``.
+
+    FMVSS 126 is run on a dry surface (peak μ ≈ 0.9 by ASTM E1337); a lower ``mu`` shows how
+    a controller copes with a wet or snowy road. ``None`` leaves the plant's default (μ = 1).
+    """
+    if mu is None:
+        return test
+    positive_argument("mu", mu)
+    friction = {name: float(mu) for name in plant.input_names
+                if name == "mu" or name.startswith("mu_")}
+    return dataclasses.replace(test, signals={**test.signals, **friction})
+
+
 def sine_with_dwell_run(
     plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
-    controllers: Mapping | None = None, speed_kph: float = 80.0,
+    controllers: Mapping | None = None, speed_kph: float = 80.0, mu: float | None = None,
 ) -> tuple[SineWithDwellMetrics, SimResult]:
-    """One sine with dwell at ``amplitude_deg`` (handwheel; negative: right first)."""
-    test = maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
-                    speed_kph=speed_kph)
+    """One sine with dwell at ``amplitude_deg`` (handwheel; negative: right first), on a road
+    of friction ``mu`` (default: the plant's)."""
+    test = on_road(maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
+                            speed_kph=speed_kph), plant, mu)
     run = simulate(plant, controllers, test)
     metrics = sine_with_dwell_metrics(
         run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
@@ -114,11 +133,13 @@ def sine_with_dwell_series(
     plant: Plant, vehicle: VehicleParams,
     make_controllers: Callable[[], Mapping] | None = None, *,
     base: float | None = None, direction: int = 1, amplitudes=None, progress: bool = False,
+    mu: float | None = None,
 ) -> SeriesResult:
     """The FMVSS 126 series on ``plant``; ``make_controllers()`` gives each run its controllers.
 
-    ``base``: A [deg] (default measured on ``plant`` without controllers); ``direction``: +1
-    left first, −1 right first; ``amplitudes``: override the series (e.g. a quick subset).
+    ``base``: A [deg] (default measured on ``plant`` without controllers, on the plant's
+    default road); ``direction``: +1 left first, −1 right first; ``amplitudes``: override the
+    series (e.g. a quick subset); ``mu``: road friction of the sine-with-dwell runs.
     """
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 (left first) or -1 (right first); got "
@@ -130,7 +151,7 @@ def sine_with_dwell_series(
     for done, amplitude in enumerate(series, start=1):
         controllers = None if make_controllers is None else make_controllers()
         results.append(sine_with_dwell_run(plant, vehicle, direction * amplitude,
-                                           controllers)[0])
+                                           controllers, mu=mu)[0])
         bar.update(done)
     bar.close()
     return SeriesResult(a, series, tuple(results))
