@@ -30,7 +30,7 @@ MPC example of the OSQP documentation uses the same sparse structure).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from time import perf_counter
 
@@ -47,7 +47,8 @@ from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
 
 __all__ = [
-    "LinearMPC", "MPCSolution", "StepRecord", "bounds_by_name", "trajectory", "vector",
+    "LinearMPC", "MPCSolution", "StepRecord", "bounds_by_name", "horizon_references",
+    "trajectory", "vector",
 ]
 
 SOLVER_TOLERANCES = {"sparse": 1e-7, "condensed": 1e-9}
@@ -147,6 +148,9 @@ class LinearMPC:
     formulation : {"sparse", "condensed"}
         The QP form (:mod:`controllers.mpc_qp`): states as variables (sparse, scales with N)
         or eliminated (dense, faster for short horizons and few inputs). Same optimum.
+    reference_trajectory : callable, optional
+        ``f(times) -> {state or input name: values}``, sampled at t + k dt by :meth:`step`
+        (a previewed reference); without it, constant ``<name>_reference`` from ``r``.
     """
 
     model: control.StateSpace
@@ -160,6 +164,7 @@ class LinearMPC:
     soft_state_bounds: Mapping[str, tuple[float, float]] | None = None
     slack_weights: tuple[float, float] = DEFAULT_SLACK_WEIGHTS
     formulation: str = "sparse"
+    reference_trajectory: Callable[[np.ndarray], Mapping] | None = None
     log: list[StepRecord] = field(init=False, default_factory=list)
     output_names: tuple[str, ...] = field(init=False)
 
@@ -324,14 +329,42 @@ class LinearMPC:
 
     # -- Controller protocol --------------------------------------------------------------
     def step(self, t, y, r) -> dict[str, float]:
-        """One sample: states from ``y`` (else ``r``), references ``<state>_reference`` and
-        disturbances from ``r`` (else ``y``)."""
+        """One sample: states from ``y`` (else ``r``); references from ``reference_trajectory``
+        at t + k dt, else constant ``<name>_reference`` in ``r``; disturbances from ``r`` (else
+        ``y``)."""
         state = {name: signal_value(name, y, r) for name in self.state_names}
-        reference = {name: float(r[f"{name}_reference"]) for name in self.state_names
-                     if f"{name}_reference" in r}
+        state_ref, input_ref = horizon_references(
+            self.reference_trajectory, t, self.dt, self.horizon, self.state_names,
+            self.output_names, r)
         disturbance = {name: signal_value(name, r, y) for name in self.disturbance_names}
-        solution = self.solve(state, reference or None, None, disturbance or None, time=t)
+        solution = self.solve(state, state_ref or None, input_ref or None, disturbance or None,
+                              time=t)
         return dict(zip(self.output_names, map(float, solution.applied), strict=True))
+
+
+def horizon_references(
+    reference_trajectory: Callable | None, t: float, dt: float, horizon: int,
+    state_names: Sequence[str], input_names: Sequence[str], r: Mapping[str, float],
+) -> tuple[dict, dict]:
+    """References over the horizon for a controller step, by name.
+
+    With ``reference_trajectory(times) -> {name: values}`` the states are sampled at
+    t + k dt, k = 0..N, the inputs at k = 0..N−1; without it the constants
+    ``<name>_reference`` of ``r`` are used. A name that is neither a state nor a commanded
+    input is an error.
+    """
+    if reference_trajectory is None:
+        return ({k: float(r[f"{k}_reference"]) for k in state_names if f"{k}_reference" in r},
+                {k: float(r[f"{k}_reference"]) for k in input_names if f"{k}_reference" in r})
+    wanted = dict(reference_trajectory(t + dt * np.arange(horizon + 1)))
+    unknown = set(wanted) - set(state_names) - set(input_names)
+    if unknown:
+        raise ConfigError(f"reference_trajectory gives {sorted(unknown)}, which are neither "
+                          f"states {tuple(state_names)} nor commanded inputs {tuple(input_names)}")
+    return ({k: np.asarray(v, dtype=float)[:horizon + 1] for k, v in wanted.items()
+             if k in state_names},
+            {k: np.asarray(v, dtype=float)[:horizon] for k, v in wanted.items()
+             if k in input_names})
 
 
 def trajectory(name, value, names, length) -> np.ndarray:

@@ -48,7 +48,13 @@ import casadi as ca
 import numpy as np
 
 from controllers.design_checks import weight_matrix
-from controllers.mpc import DEFAULT_SLACK_WEIGHTS, StepRecord, bounds_by_name, trajectory
+from controllers.mpc import (
+    DEFAULT_SLACK_WEIGHTS,
+    StepRecord,
+    bounds_by_name,
+    horizon_references,
+    trajectory,
+)
 from controllers.state_feedback import signal_value
 from vdc.compiled import build_library
 from vdc.errors import ConfigError, ParameterError, did_you_mean
@@ -363,22 +369,9 @@ class NonlinearMPC:
         """States from ``y`` (else ``r``); references from ``reference_trajectory`` at
         t + k dt or constant ``<name>_reference`` in ``r``; held inputs from ``r``."""
         state = {name: signal_value(name, y, r) for name in self.state_names}
-        if self.reference_trajectory is not None:
-            times = t + self.dt * np.arange(self.horizon + 1)
-            wanted = dict(self.reference_trajectory(times))
-            state_ref = {k: np.asarray(v)[: self.horizon + 1] for k, v in wanted.items()
-                         if k in self.state_names}
-            input_ref = {k: np.asarray(v)[: self.horizon] for k, v in wanted.items()
-                         if k in self.output_names}
-            unknown = set(wanted) - set(state_ref) - set(input_ref)
-            if unknown:
-                raise ConfigError(f"reference_trajectory gives {sorted(unknown)}, which are "
-                                  "neither states nor commanded inputs")
-        else:
-            state_ref = {k: float(r[f"{k}_reference"]) for k in self.state_names
-                         if f"{k}_reference" in r}
-            input_ref = {k: float(r[f"{k}_reference"]) for k in self.output_names
-                         if f"{k}_reference" in r}
+        state_ref, input_ref = horizon_references(
+            self.reference_trajectory, t, self.dt, self.horizon, self.state_names,
+            self.output_names, r)
         held = {name: float(r[name]) for name in self.held_names if name in r}
         solution = self.solve(state, state_ref or None, input_ref or None, held, time=t)
         return dict(zip(self.output_names, map(float, solution.applied), strict=True))

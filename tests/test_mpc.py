@@ -186,3 +186,28 @@ def test_continuous_model_and_bad_shapes(formulation):
                   disturbance={"steer_front": 0.0})
     with pytest.raises(ConfigError, match="signal 'steer_front' is not available"):
         mpc.step(0.0, {"lateral_velocity": 0.0, "yaw_rate": 0.0}, {})
+
+
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_previewed_reference_trajectory_moves_before_the_step(formulation):
+    """With preview the MPC starts moving before a reference step; without, only at it."""
+    model = double_integrator()
+    step_time = 1.0
+
+    def reference(times):
+        return {"position": np.where(times >= step_time, 1.0, 0.0)}
+
+    previewed = LinearMPC(model, 20, {"position": 10.0, "speed": 1.0}, {"force": 0.1},
+                          inputs=("force",), reference_trajectory=reference,
+                          formulation=formulation)
+    y = {"position": 0.0, "speed": 0.0, "gust": 0.0}
+    early = previewed.step(step_time - 0.5, y, {})["force"]
+    assert early > 1e-3  # it sees the step 0.5 s ahead
+    blind = LinearMPC(model, 20, {"position": 10.0, "speed": 1.0}, {"force": 0.1},
+                      inputs=("force",), formulation=formulation)
+    assert blind.step(step_time - 0.5, y, {"position_reference": 0.0})["force"] == \
+        pytest.approx(0.0, abs=1e-9)
+    wrong = LinearMPC(model, 20, inputs=("force",), formulation=formulation,
+                      reference_trajectory=lambda times: {"postion": times})
+    with pytest.raises(ConfigError, match="postion"):
+        wrong.step(0.0, y, {})
