@@ -48,13 +48,8 @@ import casadi as ca
 import numpy as np
 
 from controllers.design_checks import weight_matrix
-from controllers.mpc import (
-    DEFAULT_SLACK_WEIGHTS,
-    StepRecord,
-    bounds_by_name,
-    horizon_references,
-    trajectory,
-)
+from controllers.horizon_inputs import bounds_by_name, horizon_references, trajectory
+from controllers.mpc import DEFAULT_SLACK_WEIGHTS, StepRecord
 from controllers.state_feedback import signal_value
 from vdc.compiled import build_library
 from vdc.errors import ConfigError, ParameterError, did_you_mean
