@@ -53,6 +53,10 @@ QP_TOLERANCE = 1e-6
 """OSQP absolute/relative tolerance, scaled problem (forces in kN, moments in kN m)."""
 FORCE_SCALE = 1e3
 """[N] Forces enter the QP in kN so that its numbers are of order one."""
+SHORTEST_ARM = 1e-3
+"""[m] Floor on |m_i| (a front wheel steered so far that it has no yaw arm)."""
+LIGHTEST_LOAD = 1.0
+"""[N] Floor on F_z in the friction-use weight (a lifted wheel)."""
 
 
 def yaw_moment_arms(vehicle: VehicleParams, steer_front: float) -> np.ndarray:
@@ -90,7 +94,6 @@ class SingleWheelAllocation:
     vehicle: VehicleParams
     max_torque: float = 3000.0
     mu: float = 1.0
-    name: str = field(init=False, default="single_wheel")
 
     def __post_init__(self) -> None:
         instance_argument("vehicle", self.vehicle, VehicleParams)
@@ -115,7 +118,7 @@ class SingleWheelAllocation:
         index = WHEELS.index(wheel)
         arm = abs(yaw_moment_arms(self.vehicle, signals["steer_front"])[index])
         load = max(signals[f"normal_load_{wheel}"], 0.0)
-        force = min(abs(yaw_moment) / max(arm, 1e-3), self.mu * load)
+        force = min(abs(yaw_moment) / max(arm, SHORTEST_ARM), self.mu * load)
         torques[wheel] = min(force * self.vehicle.wheel_radius, self.max_torque)
         return torques
 
@@ -124,15 +127,20 @@ class SingleWheelAllocation:
 class QPAllocation:
     """Optimal four-wheel brake allocation on OSQP with friction-circle and actuator limits.
 
-    Parameters are those of :class:`SingleWheelAllocation`; ``statuses`` records the OSQP
-    status of every solve.
+    Parameters
+    ----------
+    vehicle, max_torque, mu :
+        As for :class:`SingleWheelAllocation` (μ sets the friction circle here).
+    utilisation_weight : float
+        ε [N² m²] on each wheel's friction use (f_i / μ F_z,i)².
+
+    ``statuses`` records the OSQP status of every solve.
     """
 
     vehicle: VehicleParams
     max_torque: float = 3000.0
     mu: float = 1.0
     utilisation_weight: float = UTILISATION_WEIGHT
-    name: str = field(init=False, default="qp")
     statuses: list[str] = field(init=False, default_factory=list)
 
     def __post_init__(self) -> None:
@@ -159,7 +167,7 @@ class QPAllocation:
         """Braking forces f_i [N] for the request ``yaw_moment`` [N m]."""
         arms = yaw_moment_arms(self.vehicle, signals["steer_front"])
         limits = _wheel_limits(self.vehicle, signals, self.mu, self.max_torque) / FORCE_SCALE
-        loads = np.array([max(signals[f"normal_load_{w}"], 1.0) for w in WHEELS])
+        loads = np.array([max(signals[f"normal_load_{w}"], LIGHTEST_LOAD) for w in WHEELS])
         capacity = self.mu * loads / FORCE_SCALE
         moment = yaw_moment / FORCE_SCALE
         hessian = 2 * (np.outer(arms, arms) + np.diag(self.utilisation_weight / capacity**2))

@@ -77,6 +77,9 @@ class ESC:
         instance_argument("vehicle", self.vehicle, VehicleParams)
         instance_argument("brake", self.brake, HydraulicBrake)
         instance_argument("activation", self.activation, ActivationLogic)
+        if tuple(self.brake.wheels) != WHEELS:
+            raise ConfigError(f"ESC brakes the four wheels {WHEELS}; the brake actuator has "
+                              f"{tuple(self.brake.wheels)}")
         positive_argument("dt", self.dt, "s")
         self.reference = YawRateReference(self.vehicle, self.mu, dt=self.dt)
         self.law = self._upper_level(self.upper)
@@ -116,6 +119,7 @@ class ESC:
         self.yaw_moment = 0.0
 
     def step(self, t, y, r) -> dict[str, float]:
+        """One sample: the driver's brake pressure commands plus ESC's own, per wheel [Pa]."""
         steer = float(r.get("steer_front", y.get("steer_front", 0.0)))
         reference = self.reference.update(y["vx"], steer)
         signals = {

@@ -117,6 +117,8 @@ def test_esc_names_and_choices():
         ESC(VEHICLE, allocation="single-wheel")
     with pytest.raises(TypeError, match="brake"):
         ESC(VEHICLE, brake=PlanarVehicle())
+    with pytest.raises(ConfigError, match="four wheels"):
+        ESC(VEHICLE, brake=HydraulicBrake(wheels=("fl", "fr")))
     with pytest.raises(ConfigError, match="Did you mean 'yaw_rate_error'"):
         LQRYawMoment(VEHICLE, state_weights={"yaw_rate_eror": 1.0})
     with pytest.raises(ParameterError, match="Q must be positive semi-definite"):
