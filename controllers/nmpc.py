@@ -311,7 +311,8 @@ class NonlinearMPC:
                                   f"{self.held_names}.{did_you_mean(name, self.held_names)}")
         d = np.array([float(given.get(name, defaults[name])) for name in self.held_names])
         if not np.all(np.isfinite(d)):
-            raise ParameterError("held inputs hold NaN or inf")
+            bad = [n for n, v in zip(self.held_names, d, strict=True) if not np.isfinite(v)]
+            raise ParameterError(f"held inputs must be finite; {bad} are not")
         # CasADi stores matrices column-major: vec(Xref) is x̄_0, x̄_1, ... one after another
         parameters = np.concatenate([x0, x_ref.ravel(), u_ref.ravel(), d])
         guess, duals = self._initial_guess(x0)

@@ -155,6 +155,8 @@ def test_bad_names_and_references():
         mpc.solve(start(), {"y_position": np.nan})
     with pytest.raises(ConfigError, match="Did you mean 'mu'"):
         mpc.solve(start(), held={"muu": 0.5})
+    with pytest.raises(ParameterError, match=r"\['mu'\] are not"):
+        mpc.solve(start(), held={"mu": np.nan})
     assert mpc.log == []
 
 
