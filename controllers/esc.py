@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from controllers.brake_allocation import ALLOCATIONS, QPAllocation, SingleWheelAllocation
 from controllers.esc_reference import ActivationLogic, YawRateReference
 from controllers.yaw_moment import LQRYawMoment, SlidingModeYawMoment
+from controllers.yaw_moment_mpc import MPCYawMoment
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, did_you_mean
 from vdc.params import VehicleParams
@@ -93,7 +94,6 @@ class ESC:
         if upper == "lqr":
             return LQRYawMoment(self.vehicle, self.dt)
         if upper == "mpc":
-            from controllers.yaw_moment_mpc import MPCYawMoment
             return MPCYawMoment(self.vehicle, self.dt)
         if upper == "sliding_mode":
             return SlidingModeYawMoment(self.vehicle, self.dt)

@@ -231,11 +231,16 @@ class LinearMPC:
         self._forget(previous_input)
         self._solver.restart()
 
+    def forget_plan(self) -> None:
+        """Drop the stored plan, so that a failed solve cannot fall back on it (the solver's
+        warm start and the log stay): for a controller that starts a new intervention."""
+        self._plan = None
+        self._plan_age = 0
+
     def _forget(self, previous_input: Mapping[str, float] | None = None) -> None:
         self.log = []
         self._tracking = True  # the next solve sets q
-        self._plan = None
-        self._plan_age = 0
+        self.forget_plan()
         given = dict(previous_input or {})
         self._previous = np.array([float(given.pop(n, 0.0)) for n in self.output_names])
         if given:

@@ -67,16 +67,22 @@ class MPCYawMoment(TrackingLawSettings):
         self.reset()
 
     def reset(self) -> None:
-        """Forget everything, the record of solver statuses included."""
+        """Forget everything: statuses, and each grid MPC's log and solver state."""
         self.statuses: list[str] = []
+        for controller in self.controllers:
+            controller.reset()
         self.start()
 
     def start(self) -> None:
-        """A new intervention: zero integral and moment, fresh MPCs (statuses kept)."""
+        """A new intervention: zero integral and moment, no old plan to fall back on.
+
+        The QPs are not set up again (that took 4.5 ms for the six grid MPCs, inside the
+        closed loop); their warm start from the last intervention is harmless.
+        """
         self._integral = 0.0
         self._previous = 0.0
         for controller in self.controllers:
-            controller.reset()
+            controller.forget_plan()
 
     def moment(self, signals: Mapping[str, float]) -> float:
         controller = self.controllers[int(np.argmin(np.abs(self._speeds - signals["vx"])))]

@@ -211,3 +211,16 @@ def test_previewed_reference_trajectory_moves_before_the_step(formulation):
                       reference_trajectory=lambda times: {"postion": times})
     with pytest.raises(ConfigError, match="postion"):
         wrong.step(0.0, y, {})
+
+
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_forgotten_plan_is_not_a_fallback(formulation):
+    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
+                    rate_bounds={"yaw_moment": (-100.0, 100.0)}, formulation=formulation)
+    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    mpc.solve(state, disturbance={"steer_front": 0.0})
+    mpc.forget_plan()
+    failed = mpc.solve(state, disturbance={"steer_front": 0.0},
+                       previous_input={"yaw_moment": 5000.0})
+    assert (failed.status, failed.source) == ("primal infeasible", "lqr")
+    assert len(mpc.log) == 2  # the log stays

@@ -125,7 +125,7 @@ class SeriesResult:
             "amplitude_deg": a, "ratio_at_1_00": r.ratio_at_1_00,
             "ratio_at_1_75": r.ratio_at_1_75, "lateral_displacement": r.lateral_displacement,
             "stable": r.stable,
-            "responsive": r.responsive() if self.responsive_required(abs(a)) else None,
+            "responsive": r.responsive() if self.responsive_required(a) else None,
         } for a, r in zip(self.amplitudes, self.results, strict=True)])
 
 
