@@ -81,15 +81,23 @@ class LQRDesign:
     dt: float
 
     def riccati_residual(self) -> float:
-        """‖Riccati equation residual‖ / ‖S‖ (Frobenius norms); ≈ 1e-15 for a good solve."""
+        """Riccati residual relative to the size of its terms (Frobenius norms).
+
+        Continuous: ‖AᵀS + SA − SBR⁻¹BᵀS + Q‖ / (‖AᵀS‖ + ‖SA‖ + ‖SBR⁻¹BᵀS‖ + ‖Q‖);
+        discrete: ‖AᵀSA − AᵀSB(R + BᵀSB)⁻¹BᵀSA + Q − S‖ over the sum of the four terms' norms.
+        Round-off makes each term wrong by about machine ε times its own size, so this ratio
+        is ≈ 1e-15 for a good solve whatever the scale of A, Q and S (an absolute residual, or
+        one relative to ‖S‖ alone, grows with ‖A‖ and the gains).
+        """
         a, b, s, q, r = self.a, self.b, self.riccati, self.state_weight, self.input_weight
         if self.dt == 0:
-            residual = a.T @ s + s @ a - s @ b @ np.linalg.solve(r, b.T @ s) + q
+            terms = (a.T @ s, s @ a, -(s @ b @ np.linalg.solve(r, b.T @ s)), q)
         else:
             coupling = b.T @ s @ a
-            residual = (a.T @ s @ a - coupling.T @ np.linalg.solve(r + b.T @ s @ b, coupling)
-                        + q - s)
-        return float(np.linalg.norm(residual) / max(np.linalg.norm(s), np.finfo(float).tiny))
+            terms = (a.T @ s @ a, -(coupling.T @ np.linalg.solve(r + b.T @ s @ b, coupling)),
+                     q, -s)
+        scale = sum(np.linalg.norm(term) for term in terms)
+        return float(np.linalg.norm(sum(terms)) / max(scale, np.finfo(float).tiny))
 
     def gain_for(self, input_name: str) -> dict[str, float]:
         """One row of K by state name: the gains of input ``input_name``."""

@@ -1,10 +1,24 @@
-"""Shared fixtures: every tyre model of the core, by name."""
+"""Shared fixtures (every tyre model of the core, by name) and the hypothesis profiles.
+
+Property tests are reproducible in CI: the "ci" profile (chosen when the CI variable is set)
+derives every example from the test's name, so a CI failure replays exactly. Elsewhere the
+"dev" profile draws new examples each run (``--hypothesis-seed=N`` replays one); the
+tolerances are relative to each problem's scale so that both hold.
+"""
 
 from __future__ import annotations
 
+import os
+
 import pytest
+from hypothesis import settings
 
 from vdc.tires import default_models
+
+settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
+settings.register_profile("dev", deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE",
+                                     "ci" if os.environ.get("CI") else "dev"))
 
 ALL_MODELS = default_models()
 """Every model (and variant) of the tyre core, by display name."""
