@@ -12,39 +12,59 @@ Every runtime controller has ``dt``, ``output_names``, ``reset()`` and ``step(t,
 (see :func:`vdc.simulate`).
 """
 
-from controllers.abs_rule import RuleBasedABS
-from controllers.brake_allocation import QPAllocation, SingleWheelAllocation
-from controllers.esc import ESC
-from controllers.friction_estimation import FrictionEstimator, PeakSlipTable
-from controllers.gain_schedule import GainSchedule, scheduled_lqr
-from controllers.lqr import LQRDesign, lqr
-from controllers.mpc import LinearMPC
-from controllers.nmpc import NonlinearMPC
-from controllers.slip_control import SlipPI, SlipSlidingMode, SlipTarget
-from controllers.state_feedback import StateFeedback
-from controllers.tcs import TractionControl
-from controllers.yaw_moment import LQRYawMoment, SlidingModeYawMoment
-from controllers.yaw_moment_mpc import MPCYawMoment
+import importlib
+import sys
+import types
 
-__all__ = [
-    "ESC",
-    "FrictionEstimator",
-    "GainSchedule",
-    "LQRDesign",
-    "LQRYawMoment",
-    "LinearMPC",
-    "MPCYawMoment",
-    "NonlinearMPC",
-    "PeakSlipTable",
-    "QPAllocation",
-    "RuleBasedABS",
-    "SingleWheelAllocation",
-    "SlidingModeYawMoment",
-    "SlipPI",
-    "SlipSlidingMode",
-    "SlipTarget",
-    "StateFeedback",
-    "TractionControl",
-    "lqr",
-    "scheduled_lqr",
-]
+_HOMES = {
+    "RuleBasedABS": "abs_rule",
+    "QPAllocation": "brake_allocation",
+    "SingleWheelAllocation": "brake_allocation",
+    "ESC": "esc",
+    "FrictionEstimator": "friction_estimation",
+    "PeakSlipTable": "friction_estimation",
+    "GainSchedule": "gain_schedule",
+    "scheduled_lqr": "gain_schedule",
+    "LQRDesign": "lqr",
+    "lqr": "lqr",
+    "LinearMPC": "mpc",
+    "NonlinearMPC": "nmpc",
+    "SlipPI": "slip_control",
+    "SlipSlidingMode": "slip_control",
+    "SlipTarget": "slip_control",
+    "StateFeedback": "state_feedback",
+    "TractionControl": "tcs",
+    "LQRYawMoment": "yaw_moment",
+    "SlidingModeYawMoment": "yaw_moment",
+    "MPCYawMoment": "yaw_moment_mpc",
+}
+"""Public name → the module that defines it. Loaded on first use (PEP 562), so that
+``from controllers import RuleBasedABS`` does not pay for python-control and OSQP."""
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name in _HOMES:
+        value = getattr(importlib.import_module(f"controllers.{_HOMES[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'controllers' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_HOMES})
+
+
+class _Package(types.ModuleType):
+    """The package module: the import system binds every loaded submodule on it, which
+    would hide the function ``lqr`` behind the module ``controllers.lqr``; the public name
+    keeps meaning the function, as ``from controllers import lqr`` always has."""
+
+    def __setattr__(self, name: str, value: object) -> None:
+        if name in _HOMES and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

@@ -1,42 +1,39 @@
-"""A dependency-free progress bar on standard error for long simulation runs."""
+"""Progress bars on standard error for long runs, drawn by tqdm.
+
+Quiet when standard error is not a terminal (CI logs, pipes), so a log never fills with
+redraws.
+"""
 
 from __future__ import annotations
 
-import sys
-import time
+from tqdm.auto import tqdm
 
 __all__ = ["ProgressBar"]
 
-REFRESH_INTERVAL = 0.2
-"""[s] Wall-clock time between redraws."""
-WIDTH = 30
-"""Characters of the bar."""
-
 
 class ProgressBar:
-    """``[#####-----]  42 % 4.2/10.0 s`` redrawn in place; does nothing when disabled."""
+    """A bar over ``total`` (simulated seconds, runs, ...) that is told how much is done.
+
+    Parameters
+    ----------
+    total
+        The amount at completion, in ``unit``.
+    enabled
+        ``False``: draws nothing. ``True``: draws when standard error is a terminal.
+    label, unit
+        Text before the bar and the unit of ``total``.
+    """
 
     def __init__(self, total: float, enabled: bool = True, label: str = "simulate",
                  unit: str = "s") -> None:
-        self.total, self.enabled, self.label, self.unit = float(total), enabled, label, unit
-        self._last_draw = 0.0
+        self._bar = tqdm(total=total, desc=label, unit=unit, leave=False,
+                         disable=None if enabled else True,
+                         bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} {unit} [{elapsed}]")
 
     def update(self, done: float) -> None:
-        """Redraw for ``done`` out of ``total`` (at most every REFRESH_INTERVAL)."""
-        now = time.monotonic()
-        if not self.enabled or (now - self._last_draw < REFRESH_INTERVAL and done < self.total):
-            return
-        self._last_draw = now
-        fraction = min(1.0, done / self.total) if self.total > 0 else 1.0
-        filled = round(WIDTH * fraction)
-        sys.stderr.write(
-            f"\r{self.label} [{'#' * filled}{'-' * (WIDTH - filled)}] {100 * fraction:3.0f} % "
-            f"{done:.1f}/{self.total:.1f} {self.unit}"
-        )
-        sys.stderr.flush()
+        """Move the bar to ``done`` out of ``total``."""
+        self._bar.update(done - self._bar.n)
 
     def close(self) -> None:
-        """End the line."""
-        if self.enabled:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+        """Remove the bar."""
+        self._bar.close()

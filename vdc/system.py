@@ -17,12 +17,15 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping, Sequence
 from types import SimpleNamespace
+from typing import TYPE_CHECKING
 
 import casadi as ca
-import control
 import numpy as np
 
 from vdc.errors import ConfigError, ParameterError, did_you_mean
+
+if TYPE_CHECKING:  # python-control takes seconds to import; loaded where it is used
+    import control
 
 __all__ = ["INTEGRATORS", "NamedValues", "NumericFunction", "Plant", "index_map", "named_vector"]
 
@@ -156,6 +159,8 @@ class Plant:
         x = self.state_vector(x0)
         u = self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None else named_vector(
             self.input_names, u0, "u0")
+        import control
+
         a, b, c, d = (np.array(m) for m in self._jacobians(x, u))
         return control.ss(
             a, b, c, d, states=list(self.state_names), inputs=list(self.input_names),
@@ -164,6 +169,8 @@ class Plant:
 
     def to_iosys(self) -> control.NonlinearIOSystem:
         """A ``control.NonlinearIOSystem`` view with the same named signals."""
+        import control
+
         return control.nlsys(
             lambda t, x, u, params: self.derivative(t, x, u),
             lambda t, x, u, params: self.output(t, x, u),

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal
 
 from vdc.errors import ParameterError
 
@@ -43,6 +42,8 @@ def weighted_rms_acceleration(time, acceleration) -> float:
     if time.size < 3 or np.ptp(steps) > 1e-9 * steps.mean():
         raise ParameterError("weighted_rms_acceleration needs uniformly sampled time")
     numerator, denominator = _wk_polynomials()
+    import scipy.signal  # imported here: scipy.signal takes a second to import
+
     digital = scipy.signal.bilinear(numerator, denominator, fs=1 / steps.mean())
     weighted = scipy.signal.lfilter(*digital, acceleration)
     return rms(weighted)

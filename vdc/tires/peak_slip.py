@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params.validation import positive_argument
@@ -102,6 +101,8 @@ def peak_slip(tire: TireModel | str, Fz: float, mu: float = 1.0,
     else:
         best = int(np.argmax(values))
         low, high = grid[max(best - 1, 0)], grid[min(best + 1, GRID_POINTS - 1)]
+        from scipy.optimize import minimize_scalar  # imported here: slow to import
+
         refined = minimize_scalar(lambda s: -float(magnitude(s)), bounds=(low, high),
                                   method="bounded", options={"xatol": SLIP_TOLERANCE})
         size = float(refined.x) if -refined.fun >= top else float(grid[best])
