@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.units import axis_label
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["SimResult"]
 
@@ -64,13 +68,26 @@ class SimResult:
         return pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
 
     def plot(self, signals: Sequence[str], path: str | Path | None = None,
-             title: str | None = None) -> Figure:
-        """One panel per signal against time; saved to ``path`` when given (never shown)."""
+             title: str | None = None,
+             limits: Mapping[str, Sequence[tuple[str, float]]] | None = None) -> Figure:
+        """One panel per signal against time, each labelled with its unit; saved to ``path``
+        when given (never shown).
+
+        ``limits``: signal → ``(label, value)`` pairs drawn as dashed horizontal lines (the
+        requirement limits of a scenario).
+        """
+        from matplotlib.figure import Figure  # imported here: matplotlib is slow to import
+
         figure = Figure(figsize=(9, 2.2 * len(signals)), layout="constrained")
         axes = np.atleast_1d(figure.subplots(len(signals), 1, sharex=True))
         for axis, name in zip(axes, signals, strict=True):
-            axis.plot(self.time, self[name])
-            axis.set_ylabel(name)
+            axis.plot(self.time, self[name], linewidth=1.0)
+            for label, value in (limits or {}).get(name, ()):
+                axis.axhline(value, color="tab:red", linestyle="--", linewidth=1.0,
+                             label=label)
+            if axis.get_legend_handles_labels()[0]:
+                axis.legend(fontsize="small", loc="best")
+            axis.set_ylabel(axis_label(name))
             axis.grid(True, alpha=0.3)
         axes[-1].set_xlabel("time [s]")
         if title:
