@@ -12,7 +12,7 @@ import scipy.signal
 from vdc.cycles import CYCLES, cycle_speed, drive_cycle
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import MANEUVERS, fmvss126_amplitudes, maneuver, sine_with_dwell_shape
-from vdc.plants import PlanarVehicle
+from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.roads import (
     ISO8608_BAND,
     bump,
@@ -86,8 +86,10 @@ def test_fmvss126_amplitude_series():
 
 @pytest.mark.parametrize("name", sorted(MANEUVERS))
 def test_every_maneuver_drives_only_planar_vehicle_inputs(name):
+    """Inputs of the planar vehicle, with the hydraulic brake in front of it (pedal braking)."""
     test = maneuver(name)
-    assert set(test.signals) <= set(PlanarVehicle().input_names)
+    braked = series(HydraulicBrake(), PlanarVehicle())
+    assert set(test.signals) <= set(PlanarVehicle().input_names) | set(braked.input_names)
     assert test.duration > 0 and test.initial_speed >= 0
     time = np.linspace(0.0, test.duration, 101)
     for schedule in test.signals.values():

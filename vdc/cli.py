@@ -1,137 +1,233 @@
-"""Command line: ``vdc suite``, ``vdc run NAME``, ``vdc scenarios``, ``vdc tires``."""
+"""Command line: ``vdc suite``, ``vdc regress``, ``vdc baseline``, ``vdc run``, ``vdc scenarios``,
+``vdc tires``.
+
+Exit status: 0 every requirement holds and (``regress``) nothing moved from the baseline; 1 a
+requirement failed or a metric moved; 2 a usage or configuration error, reported on one line
+before anything runs; 130 interrupted.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
 from vdc._version import __version__
+from vdc.errors import ConfigError
 
 __all__ = ["main"]
+
+OK, FAILED, USAGE, INTERRUPTED = 0, 1, 2, 130
+METRICS_NAME = "metrics.json"
+"""The suite's metrics in the output folder (the baseline format)."""
+
+
+class UsageError(Exception):
+    """A command-line error found before anything ran."""
 
 
 def _positive_float(text: str) -> float:
     """argparse type: a number > 0."""
-    value = float(text)
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
     if not value > 0:
         raise argparse.ArgumentTypeError(f"must be > 0; got {text}")
     return value
 
 
-def _tires(arguments: argparse.Namespace) -> int:
-    from vdc.tire_plots import write_tire_figures
+def _writable_folder(path: str, option: str) -> Path:
+    """Create ``path`` if needed and prove it writable, or raise UsageError naming ``option``."""
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise UsageError(f"{option} {path}: cannot write there ({error.strerror or error})"
+                         ) from None
+    return folder
 
-    for path in write_tire_figures(arguments.out, load=arguments.load):
-        sys.stdout.write(f"{path}\n")
-    return 0
+
+def _scenarios(arguments: argparse.Namespace):
+    from vdc.scenarios import collect
+
+    return collect(arguments.sources, getattr(arguments, "only", None))
 
 
-def _table(results) -> str:
-    rows = [f"{'scenario':<24}{'metric':<30}{'value':>12}  requirement      result"]
+def _results_table(results) -> str:
+    rows = [f"{'scenario':<26}{'metric':<30}{'value':>12} {'unit':<7} requirement  result"]
     for name, result in results.items():
-        checks = {c.metric: c for c in result.checks}
         for metric, value in result.metrics.items():
-            check = checks.get(metric)
-            requirement = f"{check.relation} {check.limit:g}" if check else ""
+            check = result.check_of(metric)
             verdict = ("pass" if check.passed else "FAIL") if check else ""
-            rows.append(f"{name:<24}{metric:<30}{value:>12.4g}  {requirement:<16} {verdict}")
+            rows.append(f"{name:<26}{metric:<30}{value.value:>12.4g} {value.unit:<7} "
+                        f"{str(check) if check else '':<12} {verdict}")
     return "\n".join(rows)
 
 
-def _run_and_report(names, out: str, figures: bool, golden: str | None = None) -> int:
-    from vdc.scenarios import run_suite
+def _run_suite(arguments, scenarios, figures: bool):
+    """Run with everything checked first; writes metrics, figures and the report."""
+    from vdc.scenarios import run_suite, write_baseline
 
-    results = run_suite(names, out_dir=out,
-                        progress=lambda name: sys.stderr.write(f"running {name} ...\n"))
-    sys.stdout.write(_table(results) + "\n")
+    out = _writable_folder(arguments.out, "--out")
+    report = _writable_folder(arguments.report, "--report") if arguments.report else None
+    stale = out / METRICS_NAME
+    stale.unlink(missing_ok=True)  # an interrupted run must not leave an older file behind
+    results = run_suite(scenarios, progress=sys.stderr.isatty())
+    write_baseline(results, stale)
+    sys.stdout.write(_results_table(results) + "\n")
     if figures:
+        from vdc.scenarios.figures import save_scenario_figures
+
         for result in results.values():
-            for path in result.save_figures(out):
+            for path in save_scenario_figures(result, out):
                 sys.stdout.write(f"{path}\n")
     failed = [name for name, result in results.items() if not result.passed]
     sys.stdout.write(f"{len(results) - len(failed)}/{len(results)} scenarios meet their "
-                     f"requirements; metrics in {out}/metrics.json\n")
-    if golden:
-        from vdc.scenarios import write_golden
+                     f"requirements; metrics in {stale}\n")
+    return results, failed, report
 
-        sys.stdout.write(f"recorded the metrics in {write_golden(results, golden)}\n")
-    return 1 if failed else 0
+
+def _write_report(results, report, comparison=None) -> None:
+    if report is not None:
+        from vdc.scenarios.report import write_report
+
+        sys.stdout.write(f"report: {write_report(results, report, comparison)}\n")
 
 
 def _suite(arguments: argparse.Namespace) -> int:
-    return _run_and_report(arguments.only or None, arguments.out, arguments.figures,
-                           arguments.write_golden)
-
-
-def _regress(arguments: argparse.Namespace) -> int:
-    from vdc.scenarios import compare_with_golden, run_suite
-
-    results = run_suite(progress=lambda name: sys.stderr.write(f"running {name} ...\n"))
-    regressions = compare_with_golden(results, arguments.golden, rtol=arguments.rtol)
-    for r in regressions:
-        sys.stdout.write(f"REGRESSION {r.scenario}.{r.metric}: recorded {r.recorded:.6g}, "
-                         f"now {r.now:.6g}\n")
-    failed = [name for name, result in results.items() if not result.passed]
-    sys.stdout.write(f"{len(regressions)} metrics moved beyond rtol {arguments.rtol:g}; "
-                     f"{len(failed)} scenarios fail their requirements\n")
-    return 1 if regressions or failed else 0
+    results, failed, report = _run_suite(arguments, _scenarios(arguments), arguments.figures)
+    _write_report(results, report)
+    return FAILED if failed else OK
 
 
 def _run(arguments: argparse.Namespace) -> int:
-    from vdc.scenarios import get_scenario
+    from vdc.scenarios import collect
 
-    try:
-        get_scenario(arguments.name)
-    except ValueError as error:
-        sys.stderr.write(f"vdc run: {error}\n")
-        return 2
-    return _run_and_report([arguments.name], arguments.out, True)
+    arguments.sources = [arguments.scenario]
+    results, failed, report = _run_suite(arguments, collect(arguments.sources), True)
+    _write_report(results, report)
+    return FAILED if failed else OK
+
+
+def _regress(arguments: argparse.Namespace) -> int:
+    from vdc.scenarios import compare, read_baseline
+
+    scenarios = _scenarios(arguments)
+    read_baseline(arguments.baseline)  # a missing or malformed baseline fails before the runs
+    results, failed, report = _run_suite(arguments, scenarios, False)
+    comparison = compare(results, arguments.baseline, only=arguments.only)
+    sys.stdout.write(comparison.table() + "\n")
+    _write_report(results, report, comparison)
+    sys.stdout.write(f"{len(comparison.failures)} differences from {arguments.baseline}; "
+                     f"{len(failed)} scenarios fail their requirements\n")
+    return FAILED if failed or not comparison.passed else OK
+
+
+def _baseline(arguments: argparse.Namespace) -> int:
+    from vdc.scenarios import run_suite, write_baseline
+
+    scenarios = _scenarios(arguments)
+    target = Path(arguments.write)
+    _writable_folder(str(target.parent), "--write")
+    results = run_suite(scenarios, progress=sys.stderr.isatty())
+    sys.stdout.write(_results_table(results) + "\n")
+    sys.stdout.write(f"recorded {len(results)} scenarios in {write_baseline(results, target)}\n")
+    return OK
 
 
 def _list(arguments: argparse.Namespace) -> int:
-    from vdc.scenarios import get_scenario, scenario_names
+    from vdc.scenarios import collect
 
-    for name in scenario_names():
-        sys.stdout.write(f"{name:<24}{get_scenario(name).description.splitlines()[0]}\n")
-    return 0
+    if arguments.export:
+        from vdc.params.toml_io import toml_text
+        from vdc.scenarios.baseline import write_atomically
+        from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+
+        folder = _writable_folder(arguments.export, "--export")
+        for name, table in BUILTIN_TABLES.items():
+            text = toml_text(table, f"vdc built-in scenario {name} (written by `vdc scenarios "
+                                    "--export`); format: docs/scenarios.md")
+            sys.stdout.write(f"{write_atomically(folder / f'{name}.toml', text)}\n")
+        return OK
+    for scenario in collect(arguments.sources):
+        sys.stdout.write(f"{scenario.name:<26}{scenario.description.splitlines()[0]}\n")
+    return OK
+
+
+def _tires(arguments: argparse.Namespace) -> int:
+    from vdc.tire_plots import write_tire_figures
+
+    _writable_folder(arguments.out, "--out")
+    for path in write_tire_figures(arguments.out, load=arguments.load):
+        sys.stdout.write(f"{path}\n")
+    return OK
+
+
+SOURCES_HELP = ("scenario files (.toml), folders of them, or built-in scenario names "
+                "(default: the built-in suite)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``vdc`` command."""
-    parser = argparse.ArgumentParser(
-        prog="vdc", description="Vehicle dynamics control toolbox."
-    )
+    from vdc.scenarios import BASELINE_FILE
+
+    parser = argparse.ArgumentParser(prog="vdc", description="Vehicle dynamics control toolbox.")
     parser.add_argument("--version", action="version", version=f"vdc {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    def output_options(command, figures: bool) -> None:
+        command.add_argument("--out", default="out", help="output folder (default: out)")
+        command.add_argument("--report", metavar="DIR",
+                             help="also write a self-contained HTML report to DIR/report.html")
+        if figures:
+            command.add_argument("--figures", action="store_true",
+                                 help="also save each scenario's figures")
+
+    suite = commands.add_parser("suite", help="run scenarios, judge each against its "
+                                "requirements, write metrics.json")
+    suite.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
+    suite.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
+    output_options(suite, figures=True)
+    suite.set_defaults(handler=_suite)
+
+    regress = commands.add_parser("regress", help="run scenarios and compare every metric and "
+                                  "verdict with a baseline; exit 1 on any difference")
+    regress.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
+    regress.add_argument("--baseline", default=str(BASELINE_FILE),
+                         help="baseline file (default: the built-in suite's)")
+    regress.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
+    output_options(regress, figures=False)
+    regress.set_defaults(handler=_regress)
+
+    baseline = commands.add_parser("baseline", help="run scenarios and record their metrics "
+                                   "as a baseline for `vdc regress`")
+    baseline.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
+    baseline.add_argument("--write", required=True, metavar="FILE", help="baseline file")
+    baseline.add_argument("--only", nargs="+", metavar="NAME", help="record only these")
+    baseline.set_defaults(handler=_baseline)
+
+    run = commands.add_parser("run", help="run one scenario and save its figures")
+    run.add_argument("scenario", help="a built-in name (see `vdc scenarios`) or a .toml file")
+    output_options(run, figures=False)
+    run.set_defaults(handler=_run)
+
+    listing = commands.add_parser("scenarios", help="list scenarios, or export the built-in "
+                                  "ones as TOML files")
+    listing.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
+    listing.add_argument("--export", metavar="DIR", help="write the built-in suite to DIR")
+    listing.set_defaults(handler=_list)
+
     tires = commands.add_parser(
-        "tires", help="write the tyre-curve figures (every model, μ families, combined slip)"
-    )
+        "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")
     tires.add_argument("--out", default="out", help="output folder (default: out)")
     tires.add_argument("--load", type=_positive_float, default=4000.0, help="normal load Fz [N]")
     tires.set_defaults(handler=_tires)
-    suite = commands.add_parser("suite", help="run the built-in scenario suite, judge each "
-                                "against its requirements, write metrics.json")
-    suite.add_argument("--out", default="out", help="output folder (default: out)")
-    suite.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
-    suite.add_argument("--figures", action="store_true", help="also save a figure per run")
-    suite.add_argument("--write-golden", metavar="FILE",
-                       help="record the metrics as the reference for `vdc regress`")
-    suite.set_defaults(handler=_suite)
-    regress = commands.add_parser("regress", help="run the suite and compare its metrics "
-                                  "with the recorded ones; exit 1 on any change")
-    from vdc.scenarios import GOLDEN_FILE, GOLDEN_RTOL
-
-    regress.add_argument("--golden", default=str(GOLDEN_FILE), help="recorded metrics (JSON)")
-    regress.add_argument("--rtol", type=_positive_float, default=GOLDEN_RTOL,
-                         help="relative change allowed")
-    regress.set_defaults(handler=_regress)
-    run = commands.add_parser("run", help="run one scenario and save its figures")
-    run.add_argument("name", help="scenario name (see `vdc scenarios`)")
-    run.add_argument("--out", default="out", help="output folder (default: out)")
-    run.set_defaults(handler=_run)
-    listing = commands.add_parser("scenarios", help="list the built-in scenarios")
-    listing.set_defaults(handler=_list)
     return parser
 
 
@@ -141,5 +237,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = parser.parse_args(argv)
     if arguments.command is None:
         parser.print_help()
-        return 0
-    return arguments.handler(arguments)
+        return OK
+    try:
+        return arguments.handler(arguments)
+    except (UsageError, ConfigError) as error:
+        sys.stderr.write(f"vdc {arguments.command}: error: {error}\n")
+        return USAGE
+    except KeyboardInterrupt:
+        sys.stderr.write(f"vdc {arguments.command}: interrupted; no metrics written\n")
+        return INTERRUPTED
+    except BrokenPipeError:  # pragma: no cover - output piped into a closed reader
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return FAILED

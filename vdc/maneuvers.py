@@ -46,6 +46,8 @@ SWD_LARGEST_AMPLITUDE_DEG = 300.0
 """Cap of the FMVSS 126 amplitude series [deg] (verify)."""
 STEER_START = 0.5
 """[s] Straight running before the steering input starts."""
+PASCAL_PER_BAR = 1e5
+"""[Pa] per bar."""
 BRAKE_RISE_TIME = 0.15
 """[s] Driver brake-torque ramp from zero to full."""
 
@@ -325,6 +327,37 @@ def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right
                     info={"mu_left": mu_left, "mu_right": mu_right, "launch_start": start})
 
 
+def pedal_braking(speed_kph: float = 100.0, pressure_bar: float = 150.0, start: float = 0.2,
+                  rise_time: float = BRAKE_RISE_TIME, duration: float = 25.0,
+                  lane_length: float = 400.0) -> Maneuver:
+    """Full braking through a hydraulic brake: the driver's pressure command
+    ``brake_pressure_command_<w>`` ramps to ``pressure_bar`` [bar] in ``rise_time`` [s].
+
+    An ABS overrides the commands and reads them as the driver's demand. The manoeuvre's path
+    is the straight lane along x (from 10 m behind the start to ``lane_length`` [m]) for a
+    path-keeping driver; road friction comes from the scenario's road.
+    """
+    pressure = positive_argument("pressure_bar", pressure_bar, "bar") * PASCAL_PER_BAR
+    rise = positive_argument("rise_time", rise_time, "s")
+    line = np.arange(-10.0, positive_argument("lane_length", lane_length, "m"), 0.1)
+    signals: dict[str, Schedule | float] = {
+        f"brake_pressure_command_{w}": (lambda t: pressure * _ramp(t, start, rise))
+        for w in WHEELS}
+    return Maneuver("pedal_braking", signals, positive_argument("duration", duration, "s"),
+                    _speed(speed_kph), path=Path(line, 0 * line, np.zeros((0, 2)), "lane"),
+                    info={"brake_start": start})
+
+
+def road_ride(speed_kph: float = 72.0, duration: float = 10.0) -> Maneuver:
+    """Driving at constant speed over the scenario's road profile (ride plants).
+
+    The road displacement under each wheel is added from the road profile, the rear wheels
+    lagging the front ones by the wheelbase over the speed (:func:`vdc.roads.wheel_road_inputs`).
+    """
+    return Maneuver("road_ride", {}, positive_argument("duration", duration, "s"),
+                    _speed(speed_kph))
+
+
 MANEUVERS: dict[str, Callable[..., Maneuver]] = {
     "step_steer": step_steer,
     "ramp_steer": ramp_steer,
@@ -341,6 +374,8 @@ MANEUVERS: dict[str, Callable[..., Maneuver]] = {
     "mu_jump": mu_jump,
     "brake_in_turn": brake_in_turn,
     "split_mu_launch": split_mu_launch,
+    "pedal_braking": pedal_braking,
+    "road_ride": road_ride,
 }
 """Every manoeuvre by name."""
 

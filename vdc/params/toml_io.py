@@ -20,7 +20,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
-__all__ = ["from_dict", "load_toml", "save_toml", "to_dict"]
+__all__ = ["from_dict", "load_toml", "save_toml", "to_dict", "toml_text"]
 
 T = TypeVar("T")
 
@@ -110,14 +110,21 @@ def _write_table(lines: list[str], table: Mapping[str, Any], prefix: str) -> Non
     for key, value in table.items():
         if isinstance(value, Mapping):
             name = f"{prefix}.{key}" if prefix else key
-            lines.extend(["", f"[{name}]"])
+            if not value or any(not isinstance(v, Mapping) for v in value.values()):
+                lines.extend(["", f"[{name}]"])  # a table of tables needs no header of its own
             _write_table(lines, value, name)
+
+
+def toml_text(table: Mapping[str, Any], header: str = "") -> str:
+    """TOML text of a mapping (nested mappings become tables); floats are written exactly."""
+    lines = [f"# {line}" for line in header.splitlines()]
+    _write_table(lines, table, "")
+    return "\n".join(lines).lstrip("\n") + "\n"
 
 
 def save_toml(params: object, path: str | Path) -> Path:
     """Write a parameter dataclass to a TOML file that :func:`load_toml` reads back exactly."""
-    lines = [f"# {type(params).__name__} (vdc)"]
-    _write_table(lines, to_dict(params), "")
     path = Path(path)
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    path.write_text(toml_text(to_dict(params), f"{type(params).__name__} (vdc)"),
+                    encoding="utf-8")
     return path

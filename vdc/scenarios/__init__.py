@@ -1,169 +1,202 @@
-"""Named scenarios: plant + controllers + manoeuvre + metrics, each judged by requirements.
+"""Scenarios: plant + controllers + manoeuvre + metrics, each judged by its requirements.
 
-The application layer of vdc (the one part of ``vdc`` that imports ``controllers``). A scenario
-runs, returns its metrics and the requirement checks stated on them, and keeps its runs for
-figures. ``vdc run NAME`` runs one, ``vdc suite`` all of them (see :mod:`vdc.cli`).
+The application layer of vdc (the one part of ``vdc`` that imports ``controllers``). A
+scenario is data — a TOML file (format in ``docs/scenarios.md``) or one of the built-in
+suite's, which are the same tables — checked strictly and assembled before anything runs.
+
+>>> from vdc import scenarios
+>>> suite = scenarios.collect(["my_scenarios/"])            # files, folders or built-in names
+>>> results = scenarios.run_suite(suite)
+>>> comparison = scenarios.compare(results, "my_scenarios/baseline.json")
+>>> assert comparison.passed, comparison.table(only_failures=True)
 """
 
 from __future__ import annotations
 
-import json
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.scenarios.baseline import Comparison, compare, read_baseline, write_baseline
+from vdc.scenarios.metric import Check, Metric, Tolerance
+from vdc.scenarios.result import ScenarioResult
+from vdc.scenarios.spec import ScenarioSpec, load_spec, parse_spec, read_toml
 
 __all__ = [
-    "GOLDEN_FILE",
+    "BASELINE_FILE",
     "Check",
-    "Regression",
+    "Comparison",
+    "Metric",
     "Scenario",
     "ScenarioResult",
-    "compare_with_golden",
-    "get_scenario",
+    "Tolerance",
+    "builtin",
+    "collect",
+    "compare",
+    "load",
+    "read_baseline",
+    "run",
     "run_suite",
     "scenario_names",
-    "write_golden",
+    "write_baseline",
 ]
 
-GOLDEN_FILE = Path(__file__).with_name("golden_metrics.json")
-"""The suite's metrics as recorded (regenerate with ``vdc suite --write-golden``)."""
-GOLDEN_RTOL = 1e-3
-"""Relative change of a metric that counts as a regression (platform round-off stays below)."""
-GOLDEN_ATOL = 1e-6
-"""Absolute slack for metrics that are zero (cone hits, lock time)."""
-
-
-@dataclass(frozen=True)
-class Check:
-    """One requirement: ``value`` compared with ``limit`` by ``relation`` ("<=" or ">=")."""
-
-    metric: str
-    value: float
-    relation: str
-    limit: float
-
-    @property
-    def passed(self) -> bool:
-        """Whether the requirement holds."""
-        return self.value <= self.limit if self.relation == "<=" else self.value >= self.limit
-
-
-@dataclass
-class ScenarioResult:
-    """Metrics, the requirement checks on them, and the runs (for figures)."""
-
-    name: str
-    metrics: dict[str, float]
-    checks: list[Check] = field(default_factory=list)
-    runs: dict = field(default_factory=dict)
-    plot_signals: tuple[str, ...] = ()
-
-    @property
-    def passed(self) -> bool:
-        """Every check holds (a scenario without checks is informational and passes)."""
-        return all(check.passed for check in self.checks)
-
-    def to_dict(self) -> dict:
-        """JSON-ready summary (metrics and checks)."""
-        return {
-            "metrics": {k: float(v) for k, v in self.metrics.items()},
-            "checks": [{"metric": c.metric, "value": float(c.value), "relation": c.relation,
-                        "limit": float(c.limit), "passed": bool(c.passed)} for c in self.checks],
-            "passed": bool(self.passed),
-        }
-
-    def save_figures(self, out_dir: str | Path) -> list[Path]:
-        """One figure per run with the scenario's plot signals."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = []
-        for label, run in self.runs.items():
-            path = out / f"{self.name}_{label}.png"
-            signals = [s for s in self.plot_signals if s in run]
-            run.plot(signals, path=path, title=f"{self.name}: {label}")
-            paths.append(path)
-        return paths
+BASELINE_FILE = Path(__file__).with_name("baseline.json")
+"""The built-in suite's metrics as recorded (``vdc baseline --write`` regenerates it)."""
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """A named, documented scenario."""
+    """A checked scenario, ready to be assembled and run."""
 
-    name: str
-    description: str
-    run: Callable[[], ScenarioResult]
+    spec: ScenarioSpec
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def description(self) -> str:
+        return self.spec.description
+
+    def assemble(self):
+        """Build plant, manoeuvre and controllers (raises ConfigError on a bad value)."""
+        from vdc.scenarios.assembly import assemble
+
+        return assemble(self.spec)
+
+    def run(self, progress: bool = False) -> ScenarioResult:
+        """Assemble and run; the metrics and requirement checks."""
+        from vdc.scenarios.runner import run_assembled
+
+        return run_assembled(self.assemble(), progress=progress)
 
 
-def _registry() -> dict[str, Scenario]:
-    from vdc.scenarios.builtin import BUILTIN
+def _builtin_tables() -> dict[str, dict]:
+    from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 
-    return BUILTIN
+    return BUILTIN_TABLES
 
 
 def scenario_names() -> tuple[str, ...]:
     """Names of the built-in scenarios."""
-    return tuple(_registry())
+    return tuple(_builtin_tables())
 
 
-def get_scenario(name: str) -> Scenario:
-    """The scenario ``name`` (with a suggestion when misspelt)."""
-    registry = _registry()
-    if name not in registry:
-        raise ConfigError(f"unknown scenario {name!r}; known: {sorted(registry)}."
-                          f"{did_you_mean(name, registry)}")
-    return registry[name]
+def builtin(name: str) -> Scenario:
+    """The built-in scenario ``name`` (with a suggestion when misspelt)."""
+    tables = _builtin_tables()
+    if name not in tables:
+        raise ConfigError(f"unknown scenario {name!r}.{did_you_mean(name, tables)} "
+                          f"Built-in: {', '.join(tables)}")
+    return Scenario(parse_spec(tables[name], f"built-in scenario {name!r}"))
 
 
-def run_suite(names: Sequence[str] | None = None, out_dir: str | Path | None = None,
-              progress: Callable[[str], None] | None = None) -> dict[str, ScenarioResult]:
-    """Run scenarios (all by default); with ``out_dir``, write ``metrics.json`` there."""
-    selected = [get_scenario(n) for n in (names or scenario_names())]
-    results = {}
-    for scenario in selected:
-        if progress:
-            progress(scenario.name)
-        results[scenario.name] = scenario.run()
-    if out_dir is not None:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        summary = {name: result.to_dict() for name, result in results.items()}
-        (out / "metrics.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-    return results
+def load(path: str | Path) -> Scenario:
+    """The scenario in the TOML file ``path`` (checked; ConfigError names file/table/key)."""
+    return Scenario(load_spec(path))
 
 
 @dataclass(frozen=True)
-class Regression:
-    """A metric that moved away from its recorded value."""
+class _Unparsed:
+    """A scenario's tables and where they came from, before the checks."""
 
-    scenario: str
-    metric: str
-    recorded: float
-    now: float
-
-
-def write_golden(results: dict[str, ScenarioResult], path: str | Path = GOLDEN_FILE) -> Path:
-    """Record the metrics of ``results`` as the reference for :func:`compare_with_golden`."""
-    target = Path(path)
-    data = {name: {k: float(v) for k, v in r.metrics.items()} for name, r in results.items()}
-    target.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
-    return target
+    name: str
+    tables: dict
+    source: str
+    folder: Path | None
 
 
-def compare_with_golden(results: dict[str, ScenarioResult], path: str | Path = GOLDEN_FILE,
-                        rtol: float = GOLDEN_RTOL, atol: float = GOLDEN_ATOL) -> list[Regression]:
-    """Metrics that differ from the recorded ones by more than rtol·|recorded| + atol.
+def _unparsed(sources: list[str | Path]) -> list[_Unparsed]:
+    if not sources:
+        return [_Unparsed(name, table, f"built-in scenario {name!r}", None)
+                for name, table in _builtin_tables().items()]
+    found = []
+    for source in sources:
+        path = Path(source)
+        if path.is_dir():
+            files = sorted(path.glob("*.toml"))
+            if not files:
+                raise ConfigError(f"{path}: folder has no scenario files (*.toml)")
+        elif path.suffix == ".toml" or path.exists():
+            files = [path]
+        else:
+            found.append(_Unparsed(builtin(str(source)).name, _builtin_tables()[str(source)],
+                                   f"built-in scenario {str(source)!r}", None))
+            continue
+        for file in files:
+            tables = read_toml(file)
+            name = tables.get("name")
+            if not isinstance(name, str):  # the full check says what is wrong
+                load(file)
+            found.append(_Unparsed(name, tables, str(file), file.parent))
+    return found
 
-    A scenario or metric missing from the recording is reported with ``recorded = nan``.
+
+def collect(sources: Iterable[str | Path] | None = None,
+            only: Sequence[str] | None = None) -> list[Scenario]:
+    """Scenarios from files (``.toml``), folders (their ``*.toml``) and built-in names.
+
+    Parameters
+    ----------
+    sources
+        ``None`` or empty: the built-in suite.
+    only
+        Keep these scenarios, in this order (an unknown name is an error, found before any
+        scenario is checked in full).
+
+    Two scenarios of the same name are an error.
     """
-    recorded = json.loads(Path(path).read_text(encoding="utf-8"))
-    regressions = []
-    for name, result in results.items():
-        for metric, value in result.metrics.items():
-            reference = recorded.get(name, {}).get(metric)
-            if reference is None:
-                regressions.append(Regression(name, metric, float("nan"), float(value)))
-            elif abs(value - reference) > rtol * abs(reference) + atol:
-                regressions.append(Regression(name, metric, float(reference), float(value)))
-    return regressions
+    found = _unparsed(list(sources or []))
+    names: dict[str, str] = {}
+    for item in found:
+        if item.name in names:
+            raise ConfigError(f"two scenarios are named {item.name!r}: {names[item.name]} "
+                              f"and {item.source}")
+        names[item.name] = item.source
+    if only:
+        by_name = {item.name: item for item in found}
+        for name in only:
+            if name not in by_name:
+                raise ConfigError(f"--only: no scenario named {name!r}."
+                                  f"{did_you_mean(name, by_name)} Known: {', '.join(by_name)}")
+        found = [by_name[name] for name in only]
+    return [Scenario(parse_spec(item.tables, item.source, item.folder)) for item in found]
+
+
+def run(scenario: Scenario | str | Path, progress: bool = False) -> ScenarioResult:
+    """Run one scenario: a :class:`Scenario`, a built-in name or a TOML file."""
+    if not isinstance(scenario, Scenario):
+        (scenario,) = collect([scenario])
+    return scenario.run(progress=progress)
+
+
+def run_suite(scenarios: Sequence[Scenario] | None = None, *, progress: bool = False,
+              on_start=None) -> dict[str, ScenarioResult]:
+    """Assemble every scenario first (all errors before any run), then run them in order.
+
+    Parameters
+    ----------
+    scenarios
+        Default: the built-in suite.
+    progress
+        Progress bars on standard error (quiet when it is not a terminal).
+    on_start
+        Called with each scenario's name before it runs.
+    """
+    from tqdm.auto import tqdm
+
+    from vdc.scenarios.runner import run_assembled
+
+    scenarios = collect() if scenarios is None else list(scenarios)
+    assembled = [(s.name, s.assemble()) for s in scenarios]
+    results = {}
+    bar = tqdm(assembled, desc="scenarios", unit="scenario", disable=not progress or None,
+               leave=False)
+    for name, item in bar:
+        bar.set_postfix_str(name)
+        if on_start:
+            on_start(name)
+        results[name] = run_assembled(item, progress=progress)
+    return results

@@ -1,0 +1,191 @@
+"""Scenario files: the strict format, every malformed case a one-line ConfigError naming the
+place, and the CLI's usage errors, all exit status 2 before anything runs."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from vdc.cli import main
+from vdc.errors import ConfigError
+from vdc.params.toml_io import toml_text
+from vdc.scenarios import builtin, collect, load, scenario_names
+from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+from vdc.scenarios.spec import parse_spec
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "scenarios"
+USAGE = 2
+
+
+def _abs_dry_text(**replacements: str) -> str:
+    text = (EXAMPLES / "abs_dry.toml").read_text(encoding="utf-8")
+    for old, new in replacements.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+MALFORMED = {
+    "unknown key": ({"rise_time = 0.15": "rise_time = 0.15\nrise_tme = 1.0"},
+                    r"\[maneuver\] rise_tme: unknown setting.*Did you mean 'rise_time'"),
+    "misspelt manoeuvre": ({'name = "pedal_braking"': 'name = "pedal_brakng"'},
+                           r"\[maneuver\] name: unknown 'pedal_brakng'.*'pedal_braking'"),
+    "string for a number": ({"speed_kph = 100.0": 'speed_kph = "100"'},
+                            r"\[maneuver\] speed_kph: expected a number; found the string"),
+    "negative duration": ({"stop_at_standstill = true":
+                           "stop_at_standstill = true\nduration_s = -1.0"},
+                          r"\[simulation\] duration_s: must be > 0"),
+    "unknown preset": ({'preset = "midsize_sedan"': 'preset = "midsize_sedn"'},
+                       r"\[vehicle\] preset: unknown preset.*Did you mean 'midsize_sedan'"),
+    "unknown controller setting": (
+        {'type = "rule_based_abs"': 'type = "rule_based_abs"\nslip_relase = 0.1'},
+        r"\[controllers\.abs\] slip_relase: unknown setting.*Did you mean 'slip_release'"),
+    "misspelt controller": ({'type = "rule_based_abs"': 'type = "rule_bsed_abs"'},
+                            r"\[controllers\.abs\] type: unknown.*'rule_based_abs'"),
+    "controller value out of range": (
+        {'type = "rule_based_abs"': 'type = "rule_based_abs"\nslip_release = -0.1'},
+        r"\[controllers\.abs\]: .*slip_release"),
+    "misspelt measure": ({'compute = "longest_wheel_lock"': 'compute = "longest_wheel_lck"'},
+                         r"\[metrics\.longest_lock_s\] compute: .*'longest_wheel_lock'"),
+    "unknown top-level table": ({"[figures]": "[figure]"},
+                                r"top level figure: unknown key.*Did you mean 'figures'"),
+    "integer for a boolean": ({"stop_at_standstill = true": "stop_at_standstill = 1"},
+                              r"\[simulation\] stop_at_standstill: expected true or false"),
+    "road friction of zero": ({"mu = 0.9": "mu = 0.0"}, r"\[road\] mu: must be > 0"),
+    "signal measure without a signal": (
+        {'compute = "longest_wheel_lock"': 'compute = "max_abs"'},
+        r"\[metrics\.longest_lock_s\] signal: measure 'max_abs' needs signal = \"NAME\""),
+    "series measure on one run": ({'compute = "stopping_distance"':
+                                   'compute = "series_runs"'},
+                                  r"\[metrics\] stopping_distance_m: measure 'series_runs' "
+                                  r"does not apply to one run"),
+    "not TOML": ({"[vehicle]": "[vehicle"}, r"not valid TOML"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED))
+def test_a_malformed_scenario_exits_2_with_one_line_naming_the_place(case, tmp_path, capsys):
+    replacements, message = MALFORMED[case]
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**replacements), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == USAGE
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1, error
+    assert str(path) in error
+    assert re.search(message, error), error
+    assert "Traceback" not in error
+
+
+def test_a_missing_scenario_file_exits_2(tmp_path, capsys):
+    missing = tmp_path / "nowhere.toml"
+    assert main(["run", str(missing), "--out", str(tmp_path)]) == USAGE
+    assert f"{missing}: no such scenario file" in capsys.readouterr().err
+
+
+def test_a_missing_vehicle_file_is_named(tmp_path):
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**{'preset = "midsize_sedan"': 'file = "car.toml"'}),
+                    encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"\[vehicle\] file: no such parameter file"):
+        load(path)
+
+
+def test_a_vehicle_parameter_file_and_field_overrides(tmp_path):
+    (tmp_path / "car.toml").write_text("mass = 1700.0\n", encoding="utf-8")
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**{'preset = "midsize_sedan"':
+                                     'file = "car.toml"\nlf = 1.2'}), encoding="utf-8")
+    assembled = load(path).assemble()
+    assert assembled.parameters.mass == 1700.0 and assembled.parameters.lf == 1.2
+
+
+def test_a_preset_of_the_wrong_kind_is_refused(tmp_path):
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**{'preset = "midsize_sedan"':
+                                     'preset = "passenger_full_car"'}), encoding="utf-8")
+    with pytest.raises(ConfigError, match="is a FullCarParams; plant 'planar' takes a "
+                                          "VehicleParams"):
+        load(path)
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["suite", "--only", "abs_dri"], "--only: no scenario named 'abs_dri'. Did you mean "
+                                     "'abs_dry'"),
+    (["regress", "--baseline", "{tmp}/none.json"], "no such baseline file"),
+    (["suite", "--only", "step_steer", "--out", "{tmp}/file/sub"], "--out {tmp}/file/sub: "
+                                                                    "cannot write there"),
+    (["regress", "--only", "step_steer", "--baseline", "{tmp}/file"], "not a JSON baseline"),
+    (["suite", "unknown_scenario"], "unknown scenario 'unknown_scenario'"),
+    (["baseline", "--write", "{tmp}/file/b.json"], "--write {tmp}/file: cannot write there"),
+])
+def test_cli_usage_errors_exit_2_before_running(arguments, message, tmp_path, capsys,
+                                               monkeypatch):
+    (tmp_path / "file").write_text("not a folder", encoding="utf-8")
+
+    def no_runs(*args, **kwargs):
+        raise AssertionError("a scenario ran before the usage error was found")
+
+    monkeypatch.setattr("vdc.scenarios.run_suite", no_runs)
+    filled = [a.replace("{tmp}", str(tmp_path)) for a in arguments]
+    assert main(filled) == USAGE
+    error = capsys.readouterr().err
+    assert message.replace("{tmp}", str(tmp_path)) in error
+    assert error.count("\n") == 1
+
+
+def test_two_scenarios_of_one_name_are_refused(tmp_path):
+    for copy in ("a.toml", "b.toml"):
+        (tmp_path / copy).write_text(_abs_dry_text(), encoding="utf-8")
+    with pytest.raises(ConfigError, match="two scenarios are named 'abs_dry'"):
+        collect([tmp_path])
+
+
+def test_every_builtin_scenario_is_its_example_file():
+    """The shipped files are the built-in tables: parsed, they give the same scenario."""
+    files = sorted(EXAMPLES.glob("*.toml"))
+    assert [f.stem for f in files] == sorted(scenario_names())
+    for file in files:
+        from_file = load(file).spec
+        from_table = builtin(file.stem).spec
+        assert {k: v for k, v in vars(from_file).items() if k != "source"} == {
+            k: v for k, v in vars(from_table).items() if k != "source"}, file.name
+
+
+def test_the_export_writes_exactly_the_shipped_files(tmp_path, capsys):
+    assert main(["scenarios", "--export", str(tmp_path)]) == 0
+    for name in scenario_names():
+        assert (tmp_path / f"{name}.toml").read_text(encoding="utf-8") == (
+            EXAMPLES / f"{name}.toml").read_text(encoding="utf-8"), name
+
+
+def test_toml_text_round_trips_floats_exactly():
+    from vdc.scenarios.spec import tomllib
+
+    table = {"a": 0.1 + 0.2, "b": {"c": 1e-300, "d": [1.0, 2]}, "e": "μ = 0.9 \"q\""}
+    assert tomllib.loads(toml_text(table)) == table
+
+
+def test_units_in_scenario_files_are_converted_once():
+    spec = parse_spec(BUILTIN_TABLES["abs_dry"], "abs_dry")
+    test = load(EXAMPLES / "abs_dry.toml").assemble().maneuver
+    assert spec.maneuver.settings["speed_kph"] == 100.0
+    assert test.initial_speed == 100.0 / 3.6
+    assert test.signals["brake_pressure_command_fl"](10.0) == 150.0 * 1e5
+
+
+def test_a_metric_may_override_its_measures_tolerance(tmp_path):
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**{'compute = "longest_wheel_lock"':
+                                     'compute = "longest_wheel_lock"\n'
+                                     'tolerance = { absolute = 0.02, relative = 0.1 }'}),
+                    encoding="utf-8")
+    (lock,) = [m for m in load(path).spec.metrics if m.name == "longest_lock_s"]
+    assert (lock.tolerance.absolute, lock.tolerance.relative) == (0.02, 0.1)
+    path.write_text(_abs_dry_text(**{'compute = "longest_wheel_lock"':
+                                     'compute = "longest_wheel_lock"\n'
+                                     'tolerance = { absolute = -0.02 }'}), encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"\[metrics\.longest_lock_s\.tolerance\] absolute: "
+                                          r"must be >= 0"):
+        load(path)

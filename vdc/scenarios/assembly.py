@@ -1,0 +1,184 @@
+"""From a checked :class:`~vdc.scenarios.spec.ScenarioSpec` to the objects that run it.
+
+Everything is built here once, before any scenario of a suite runs, so that a value out of its
+range anywhere (a negative gain, a friction of zero, a manoeuvre setting the manoeuvre refuses)
+stops the suite before the first run, with the file and table in the message. Controllers are
+made by a factory, so that every run (each run of an FMVSS 126 series) starts from fresh ones.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from vdc.conventions import WHEELS
+from vdc.errors import ConfigError
+from vdc.maneuvers import MANEUVERS, Maneuver
+from vdc.params import load_toml, preset
+from vdc.roads import iso8608_profile, wheel_road_inputs
+from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
+from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
+from vdc.tires import MODELS as TIRES
+
+__all__ = ["Assembled", "assemble"]
+
+BUILD_ERRORS = (ValueError, TypeError)
+"""What a constructor raises on a value out of range (ParameterError, ConfigError are
+ValueErrors)."""
+
+
+@dataclass
+class Assembled:
+    """A scenario ready to run."""
+
+    spec: ScenarioSpec
+    parameters: object
+    """The vehicle (``VehicleParams``) or ride (``FullCarParams``) parameters."""
+    tire: object | None
+    vehicle_plant: object
+    """The plant without actuators."""
+    plant: object
+    maneuver: Maneuver | None
+    """``None`` for a procedure of several runs."""
+    make_controllers: Callable[[], dict[str, object]]
+    procedure_options: dict[str, Any]
+
+
+def _fail(spec: ScenarioSpec, where: str, error: Exception | str) -> ConfigError:
+    table = f"[{where}]" if where else "top level"
+    return ConfigError(f"{spec.source}: {table}: {error}")
+
+
+def _parameters(spec: ScenarioSpec):
+    expected = resolve(PLANTS[spec.plant.kind].parameters)
+    try:
+        if spec.vehicle_file is not None:
+            parameters = load_toml(expected, spec.vehicle_file)
+        else:
+            parameters = preset(spec.vehicle_preset)
+        return dataclasses.replace(parameters, **spec.vehicle_settings)
+    except BUILD_ERRORS as error:
+        raise _fail(spec, "vehicle", error) from None
+
+
+def _tire(spec: ScenarioSpec, component: ComponentSpec | None):
+    if component is None:
+        return None
+    try:
+        return TIRES[component.kind](**component.settings)
+    except BUILD_ERRORS as error:
+        raise _fail(spec, component.where, error) from None
+
+
+def _plant(spec: ScenarioSpec, parameters):
+    plant_type = PLANTS[spec.plant.kind]
+    arguments = {plant_type.parameters_argument: parameters, **spec.plant.settings}
+    for key, component in (("tire", spec.tire), ("tire_rear", spec.tire_rear)):
+        tire = _tire(spec, component)
+        if tire is not None:
+            arguments[key] = tire
+    try:
+        vehicle_plant = resolve(plant_type.plant)(**arguments)
+    except BUILD_ERRORS as error:
+        raise _fail(spec, "plant", error) from None
+    from vdc.plants import series
+
+    plant = vehicle_plant
+    for name in reversed(spec.actuators):
+        plant = series(resolve(ACTUATORS[name])(), plant)
+    return vehicle_plant, plant
+
+
+def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
+    """The manoeuvre with the road's friction per wheel and its profile under the wheels."""
+    signals = dict(test.signals)
+    if spec.road_mu is not None:
+        missing = [f"mu_{w}" for w in WHEELS if f"mu_{w}" not in plant.input_names]
+        if missing:
+            raise _fail(spec, "road", f"the plant has no friction inputs {missing}")
+        signals.update({f"mu_{w}": spec.road_mu[w] for w in WHEELS})
+    if spec.road_profile is not None:
+        profile = spec.road_profile
+        try:
+            left, right = (iso8608_profile(profile["iso8608_class"], length=profile["length"],
+                                           seed=profile[seed])
+                           for seed in ("seed_left", "seed_right"))
+        except BUILD_ERRORS as error:
+            raise _fail(spec, "road.profile", error) from None
+        vehicle = getattr(parameters, "vehicle", parameters)
+        roads = wheel_road_inputs(left, test.initial_speed, vehicle.wheelbase, right)
+        absent = [name for name in roads if name not in plant.input_names]
+        if absent:
+            raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
+        signals.update(roads)
+    return dataclasses.replace(test, signals=signals)
+
+
+def _maneuver(spec: ScenarioSpec, plant, parameters) -> Maneuver | None:
+    component = spec.maneuver
+    if component.kind in PROCEDURES:
+        if spec.road_mu is not None and len(set(spec.road_mu.values())) != 1:
+            raise _fail(spec, "road", "the FMVSS 126 series runs on one friction under all "
+                                      "wheels")
+        return None
+    function = MANEUVERS[component.kind]
+    takes_vehicle = "vehicle" in inspect.signature(function).parameters
+    try:
+        test = function(**component.settings,
+                        **({"vehicle": parameters} if takes_vehicle else {}))
+    except BUILD_ERRORS as error:
+        raise _fail(spec, component.where, error) from None
+    return _on_road(spec, test, plant, parameters)
+
+
+def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
+    """A function that builds fresh controllers of ``spec`` at each call."""
+    classes = {name: resolve(CONTROLLERS[c.kind].cls) for name, c in spec.controllers.items()}
+
+    def wiring(name: str) -> dict[str, object]:
+        component = spec.controllers[name]
+        wired = CONTROLLERS[component.kind].wired
+        supplied: dict[str, object] = {}
+        if "vehicle" in wired:
+            supplied["vehicle"] = (vehicle_plant.bicycle_parameters() if component.kind == "esc"
+                                   else parameters)
+        if "path" in wired:
+            if test is None or test.path is None:
+                raise _fail(spec, component.where, "a path-following driver needs a "
+                                                   "manoeuvre with a path")
+            supplied["path"] = test.path
+        return supplied
+
+    def make() -> dict[str, object]:
+        controllers = {}
+        for name, cls in classes.items():
+            component = spec.controllers[name]
+            try:  # settings copied: a nested settings object may carry run-time state
+                controllers[name] = cls(**wiring(name), **copy.deepcopy(component.settings))
+            except BUILD_ERRORS as error:
+                raise _fail(spec, component.where, error) from None
+        return controllers
+
+    return make
+
+
+def assemble(spec: ScenarioSpec) -> Assembled:
+    """Build the parameters, tyres, plant, manoeuvre and controllers of ``spec``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file and table of the first thing that does not fit.
+    """
+    parameters = _parameters(spec)
+    vehicle_plant, plant = _plant(spec, parameters)
+    test = _maneuver(spec, plant, parameters)
+    make = _controller_factory(spec, parameters, vehicle_plant, test)
+    make()  # every controller once, so that a bad setting fails now, not in the run
+    options = dict(spec.maneuver.settings) if test is None else {}
+    return Assembled(spec, parameters, getattr(vehicle_plant, "tire", None), vehicle_plant,
+                     plant, test, make, options)

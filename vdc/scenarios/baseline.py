@@ -1,0 +1,198 @@
+"""Baselines: the recorded metrics of a suite, and the comparison a regression run makes.
+
+The comparison cannot be fooled by the usual holes: a NaN or an infinity on either side
+fails (``abs(a - b) > tol`` is False for NaN, so it is never asked that way), a metric or a
+scenario present on one side only fails (a new metric is reported as new, not silently
+accepted), and so does a changed pass/fail verdict. Each metric is compared with the tolerance
+its measure declares (:mod:`vdc.scenarios.measures`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from vdc.errors import ConfigError
+from vdc.scenarios.metric import Tolerance
+from vdc.scenarios.result import ScenarioResult
+
+__all__ = ["FORMAT", "Comparison", "Row", "compare", "read_baseline", "write_atomically",
+           "write_baseline"]
+
+FORMAT = "vdc-baseline/1"
+"""The ``format`` key of a baseline file."""
+VERDICT = "passed"
+"""Pseudo-metric name under which a scenario's pass/fail verdict is compared."""
+
+OK, MOVED, NEW, MISSING, NOT_FINITE, VERDICT_CHANGED = (
+    "ok", "moved", "new", "missing", "not finite", "verdict changed")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of the comparison."""
+
+    scenario: str
+    metric: str
+    baseline: float | None
+    now: float | None
+    tolerance: str
+    status: str
+    unit: str = ""
+
+    @property
+    def failed(self) -> bool:
+        return self.status != OK
+
+    @property
+    def change(self) -> float | None:
+        """now − baseline (``None`` when either is absent)."""
+        if self.baseline is None or self.now is None:
+            return None
+        return self.now - self.baseline
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Every metric of both sides, compared."""
+
+    rows: tuple[Row, ...]
+    baseline_file: str
+
+    @property
+    def failures(self) -> tuple[Row, ...]:
+        return tuple(r for r in self.rows if r.failed)
+
+    @property
+    def passed(self) -> bool:
+        """Nothing moved, appeared, disappeared or changed its verdict."""
+        return not self.failures
+
+    def table(self, only_failures: bool = False) -> str:
+        """A text table: scenario, metric, baseline, now, change, tolerance, status."""
+        rows = self.failures if only_failures else self.rows
+        header = (f"{'scenario':<26}{'metric':<30}{'baseline':>13}{'now':>13}{'change':>12}"
+                  f"  {'tolerance':<16}status")
+        return "\n".join([header] + [
+            f"{r.scenario:<26}{r.metric:<30}{_number(r.baseline):>13}{_number(r.now):>13}"
+            f"{_number(r.change):>12}  {r.tolerance:<16}{r.status.upper() if r.failed else 'ok'}"
+            for r in rows])
+
+    def to_pandas(self):
+        """One row per metric (pandas DataFrame)."""
+        import pandas as pd
+
+        return pd.DataFrame([{"scenario": r.scenario, "metric": r.metric, "unit": r.unit,
+                              "baseline": r.baseline, "now": r.now, "change": r.change,
+                              "tolerance": r.tolerance, "status": r.status}
+                             for r in self.rows])
+
+
+def _number(value: float | None) -> str:
+    return "—" if value is None else f"{value:.6g}"
+
+
+def write_atomically(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
+
+    An interrupted write leaves the old file (or none), never a half-written one.
+    """
+    target = Path(path)
+    handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
+                                         suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; keep the usual mode
+        os.replace(temporary, target)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
+
+
+def write_baseline(results: Mapping[str, ScenarioResult], path: str | Path) -> Path:
+    """Record ``results`` (metrics with units and tolerances, verdicts) as a baseline."""
+    data = {"format": FORMAT,
+            "scenarios": {name: r.to_dict() for name, r in sorted(results.items())}}
+    return write_atomically(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+
+
+def read_baseline(path: str | Path) -> dict[str, dict]:
+    """Scenario → {"passed": bool, "metrics": {name: value}} from a baseline file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such baseline file (write one with `vdc baseline "
+                          f"--write {path}`)")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise ConfigError(f"{path}: not a JSON baseline: {error}") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise ConfigError(f"{path}: expected a baseline of format {FORMAT!r}; found "
+                          f"{found!r}")
+    scenarios = {}
+    for name, entry in data.get("scenarios", {}).items():
+        try:
+            metrics = {k: float(v["value"]) for k, v in entry["metrics"].items()}
+            scenarios[name] = {"passed": bool(entry["passed"]), "metrics": metrics}
+        except (KeyError, TypeError, ValueError) as error:
+            raise ConfigError(f"{path}: scenario {name!r} is malformed ({error!r}); expected "
+                              "passed and metrics with a value each") from None
+    return scenarios
+
+
+def _metric_row(name: str, metric: str, baseline: float | None, now, tolerance: Tolerance,
+                unit: str) -> Row:
+    if baseline is None:
+        return Row(name, metric, None, now, str(tolerance), NEW, unit)
+    if now is None:
+        return Row(name, metric, baseline, None, str(tolerance), MISSING, unit)
+    if not (math.isfinite(baseline) and math.isfinite(now)):
+        return Row(name, metric, baseline, now, str(tolerance), NOT_FINITE, unit)
+    status = OK if tolerance.allows(baseline, now) else MOVED
+    return Row(name, metric, baseline, now, str(tolerance), status, unit)
+
+
+def compare(results: Mapping[str, ScenarioResult], baseline: str | Path,
+            only: Iterable[str] | None = None) -> Comparison:
+    """Compare ``results`` with the baseline file, metric by metric and verdict by verdict.
+
+    A scenario of the baseline that was not run is *missing*, unless ``only`` names the
+    scenarios that were meant to run (``vdc regress --only``): then the others are left out.
+    """
+    recorded = read_baseline(baseline)
+    if only:
+        wanted = set(only)
+        recorded = {name: entry for name, entry in recorded.items() if name in wanted}
+    rows: list[Row] = []
+    for name in sorted(set(recorded) | set(results)):
+        before, now = recorded.get(name), results.get(name)
+        if now is None:
+            rows.append(Row(name, "(scenario)", None, None, "", MISSING))
+            continue
+        if before is None:
+            rows.append(Row(name, "(scenario)", None, None, "", NEW))
+            continue
+        for metric in sorted(set(before["metrics"]) | set(now.metrics)):
+            current = now.metrics.get(metric)
+            tolerance = current.tolerance if current else Tolerance()
+            rows.append(_metric_row(name, metric, before["metrics"].get(metric),
+                                    current.value if current else None, tolerance,
+                                    current.unit if current else ""))
+        verdict_changed = before["passed"] != now.passed
+        rows.append(Row(name, VERDICT, float(before["passed"]), float(now.passed), "exact",
+                        VERDICT_CHANGED if verdict_changed else OK))
+    return Comparison(tuple(rows), str(baseline))

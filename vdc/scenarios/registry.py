@@ -1,0 +1,63 @@
+"""What a scenario file may name: plants, actuators, controller types, test procedures.
+
+Each entry points at its class by import path and is imported only when a scenario uses it,
+so that checking a scenario file stays fast (python-control alone takes seconds to import).
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+__all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "PROCEDURES", "ControllerType", "PlantType",
+           "resolve"]
+
+
+def resolve(path: str) -> type:
+    """The object at ``"package.module:Name"``."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+@dataclass(frozen=True)
+class PlantType:
+    """A plant model and the parameter set it is built from."""
+
+    plant: str
+    parameters: str
+    parameters_argument: str
+    """The constructor argument that takes the parameter set."""
+    takes_tires: bool
+
+
+@dataclass(frozen=True)
+class ControllerType:
+    """A controller class and the constructor arguments the scenario wires (never settings)."""
+
+    cls: str
+    wired: tuple[str, ...] = ()
+
+
+PLANTS: dict[str, PlantType] = {
+    "planar": PlantType("vdc.plants.planar:PlanarVehicle", "vdc.params:VehicleParams",
+                        "vehicle", takes_tires=True),
+    "full_car": PlantType("vdc.plants.ride:FullCar", "vdc.params:FullCarParams", "params",
+                          takes_tires=False),
+}
+"""Plant model name → its type."""
+ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicBrake"}
+"""Actuators that may stand in front of the plant (``series(actuator, plant)``)."""
+CONTROLLERS: dict[str, ControllerType] = {
+    "rule_based_abs": ControllerType("controllers.abs_rule:RuleBasedABS", ("vehicle",)),
+    "traction_control": ControllerType("controllers.tcs:TractionControl", ("vehicle",)),
+    "esc": ControllerType("controllers.esc:ESC", ("vehicle",)),
+    "preview_driver": ControllerType("vdc.driver:PreviewDriver", ("path", "vehicle")),
+    "speed_driver": ControllerType("vdc.driver:SpeedDriver"),
+}
+"""Controller type → class. ESC is designed on the plant's own bicycle parameters; a
+preview driver follows the manoeuvre's path."""
+PROCEDURES: dict[str, dict[str, object]] = {
+    "fmvss126_series": {"amplitudes_deg": (), "direction": 1},
+}
+"""Test procedures of several runs → their options (FMVSS 126: the amplitudes [deg], empty
+for the standard's series; +1 left first, −1 right first)."""

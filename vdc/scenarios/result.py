@@ -1,0 +1,54 @@
+"""What a scenario run gives: its metrics, the requirement checks on them and its runs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from vdc.scenarios.metric import Check, Metric
+
+__all__ = ["ScenarioResult"]
+
+
+@dataclass
+class ScenarioResult:
+    """Metrics by name, the requirement checks, and the runs (for figures and reports)."""
+
+    name: str
+    metrics: dict[str, Metric]
+    checks: list[Check] = field(default_factory=list)
+    runs: dict = field(default_factory=dict)
+    """Label → :class:`~vdc.results.SimResult`."""
+    plot_signals: tuple[str, ...] = ()
+    description: str = ""
+    source: str = ""
+    """The scenario file (or "built-in")."""
+    series: object | None = None
+    """The FMVSS 126 :class:`~vdc.fmvss126.SeriesResult` of a series scenario."""
+    signal_limits: dict = field(default_factory=dict)
+    """Signal → ``(label, value)`` requirement lines for its plot."""
+
+    @property
+    def passed(self) -> bool:
+        """Every check holds (a scenario without checks is informational and passes)."""
+        return all(check.passed for check in self.checks)
+
+    @property
+    def values(self) -> dict[str, float]:
+        """Metric name → value."""
+        return {name: metric.value for name, metric in self.metrics.items()}
+
+    def check_of(self, metric: str) -> Check | None:
+        """The requirement on ``metric`` (``None`` when it has none)."""
+        return next((c for c in self.checks if c.metric == metric), None)
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary: each metric with unit and tolerance, each check, the verdict."""
+        return {
+            "passed": bool(self.passed),
+            "metrics": {name: {"value": float(m.value), "unit": m.unit,
+                               "tolerance": m.tolerance.to_dict()}
+                        for name, m in self.metrics.items()},
+            "checks": [{"metric": c.metric, "value": float(c.value), "relation": c.relation,
+                        "limit": float(c.limit), "passed": bool(c.passed)}
+                       for c in self.checks],
+        }

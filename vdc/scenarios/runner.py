@@ -1,0 +1,66 @@
+"""Run an assembled scenario: simulate (one run, or the FMVSS 126 series), then measure."""
+
+from __future__ import annotations
+
+from vdc.closed_loop import Standstill, simulate
+from vdc.fmvss126 import sine_with_dwell_run, sine_with_dwell_series
+from vdc.maneuvers import maneuver
+from vdc.scenarios.assembly import Assembled
+from vdc.scenarios.measures import RunContext, get_measure
+from vdc.scenarios.metric import Check, Metric
+from vdc.scenarios.result import ScenarioResult
+
+__all__ = ["run_assembled"]
+
+
+def _series(scenario: Assembled, progress: bool):
+    spec, options = scenario.spec, scenario.procedure_options
+    mu = next(iter(spec.road_mu.values())) if spec.road_mu else None
+    direction = options.get("direction", 1)
+    result = sine_with_dwell_series(
+        scenario.plant, scenario.parameters, scenario.make_controllers, direction=direction,
+        amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu)
+    largest = direction * result.amplitudes[-1]
+    controllers = scenario.make_controllers()
+    _, run = sine_with_dwell_run(scenario.plant, scenario.parameters, largest, controllers,
+                                 mu=mu)
+    test = maneuver("sine_with_dwell", amplitude_deg=largest, vehicle=scenario.parameters)
+    return run, test, controllers, result
+
+
+def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult:
+    """Simulate ``scenario`` and compute its metrics and requirement checks.
+
+    A metric that comes out NaN or infinite stays in the result as it is: the comparison with a
+    baseline fails on it, and a requirement on it fails.
+    """
+    spec = scenario.spec
+    series = None
+    if scenario.maneuver is None:
+        run, test, controllers, series = _series(scenario, progress)
+    else:
+        test, controllers = scenario.maneuver, scenario.make_controllers()
+        run = simulate(scenario.plant, controllers, test, t_final=spec.duration,
+                       plant_dt=spec.plant_step, integrator=spec.integrator,
+                       stop=[Standstill("speed")] if spec.stop_at_standstill else (),
+                       progress=progress)
+    context = RunContext(run, test, scenario.plant, scenario.vehicle_plant,
+                         scenario.parameters, scenario.tire, controllers, series)
+    metrics, checks, limits = {}, [], {}
+    for item in spec.metrics:
+        measure = get_measure(item.compute)
+        value = float(measure.function(context, **item.options))
+        metrics[item.name] = Metric(value, measure.unit_for(item.options),
+                                    item.tolerance or measure.tolerance, measure.description)
+        for relation, limit in (("<=", item.at_most), (">=", item.at_least)):
+            if limit is None:
+                continue
+            checks.append(Check(item.name, value, relation, limit))
+            if measure.limit_drawn:
+                lines = limits.setdefault(item.options["signal"], [])
+                label = f"{item.name} {relation} {limit:g}{measure.condition(item.options)}"
+                lines.append((label, limit))
+                if measure.limit_drawn == "abs":
+                    lines.append((f"_{label}", -limit))  # "_": one legend entry for both
+    return ScenarioResult(spec.name, metrics, checks, {"run": run}, spec.figure_signals,
+                          spec.description, spec.source, series, limits)

@@ -1,0 +1,292 @@
+"""A scenario as data: what a scenario file (TOML) holds, read strictly.
+
+A scenario names its vehicle (a preset or a parameter file, with fields overridden), its
+tyres, plant and actuators, the manoeuvre (km/h and degrees, as the test standards give them,
+converted once by the manoeuvre), the road, the controllers with their settings, the
+simulation's duration and plant step, and the metrics with their requirements. Every key is
+checked here or when the scenario is assembled (:mod:`vdc.scenarios.assembly`), before
+anything runs; the file format is documented in ``docs/scenarios.md``.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from vdc.conventions import WHEELS
+from vdc.errors import ConfigError, did_you_mean
+from vdc.maneuvers import MANEUVERS
+from vdc.params import preset
+from vdc.scenarios.measures import get_measure
+from vdc.scenarios.metric import Tolerance
+from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
+from vdc.scenarios.tables import Table, check_options, settable_defaults
+from vdc.tires import MODELS as TIRES
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+__all__ = ["ComponentSpec", "MetricSpec", "ScenarioSpec", "load_spec", "parse_spec", "read_toml"]
+
+INTEGRATORS = ("rk4", "cvodes")
+"""Plant integrators of :func:`vdc.simulate`."""
+
+
+@dataclass(frozen=True)
+class ComponentSpec:
+    """A named kind of thing (a tyre model, a plant, a controller type) and its settings."""
+
+    kind: str
+    settings: dict[str, Any] = field(default_factory=dict)
+    """Checked and converted (a number is a float, a list a tuple, a sub-table a dataclass)."""
+    where: str = ""
+    """The table it was read from (for errors raised when it is built)."""
+
+
+@dataclass(frozen=True)
+class MetricSpec:
+    """One metric: the measure that computes it, its options, requirement and tolerance."""
+
+    name: str
+    compute: str
+    options: dict[str, Any] = field(default_factory=dict)
+    at_most: float | None = None
+    at_least: float | None = None
+    tolerance: Tolerance | None = None
+    """``None``: the measure's own tolerance."""
+
+
+@dataclass(frozen=True)
+class ScenarioSpec:
+    """Everything a scenario run needs, checked."""
+
+    name: str
+    description: str
+    source: str
+    vehicle_preset: str | None
+    vehicle_file: Path | None
+    vehicle_settings: dict[str, Any]
+    """Checked field overrides of the parameter set."""
+    tire: ComponentSpec | None
+    tire_rear: ComponentSpec | None
+    plant: ComponentSpec
+    actuators: tuple[str, ...]
+    maneuver: ComponentSpec
+    road_mu: dict[str, float] | None
+    road_profile: dict[str, Any] | None
+    controllers: dict[str, ComponentSpec]
+    duration: float | None
+    plant_step: float
+    integrator: str
+    stop_at_standstill: bool
+    metrics: tuple[MetricSpec, ...]
+    figure_signals: tuple[str, ...]
+
+
+def _component(table: Table | None, kind_key: str, valid, options_of, owner: str
+               ) -> ComponentSpec | None:
+    """``kind_key`` chosen from ``valid``; the other keys checked against ``options_of(kind)``."""
+    if table is None:
+        return None
+    kind = table.choice(kind_key, valid)
+    settings = check_options(table, table.rest(), options_of(kind), f"{owner} {kind!r}")
+    return ComponentSpec(kind, settings, table.path)
+
+
+def _road(table: Table | None):
+    if table is None:
+        return None, None
+    mu = None
+    if table.has("mu") and isinstance(table.data["mu"], dict):
+        wheels = table.table("mu")
+        mu = {w: wheels.positive(w) for w in WHEELS}
+        wheels.finish()
+    elif table.has("mu"):
+        mu = dict.fromkeys(WHEELS, table.positive("mu"))
+    profile = table.table("profile")
+    road_profile = None
+    if profile is not None:
+        road_profile = {
+            "iso8608_class": profile.choice("iso8608_class", "ABCDEFGH"),
+            "length": profile.positive("length", 400.0),
+            "seed_left": profile.get("seed_left", "integer", 1),
+            "seed_right": profile.get("seed_right", "integer", 2),
+        }
+        profile.finish()
+    table.finish()
+    return mu, road_profile
+
+
+def _metric(name: str, table: Table) -> MetricSpec:
+    compute = table.get("compute", "string", name)
+    try:
+        measure = get_measure(compute)
+    except ConfigError as error:
+        raise table.error("compute", str(error)) from None
+    at_most = table.get("at_most", "number", None)
+    at_least = table.get("at_least", "number", None)
+    tolerance = None
+    limits = table.table("tolerance")
+    if limits is not None:
+        absolute = limits.get("absolute", "number", 0.0)
+        relative = limits.get("relative", "number", 0.0)
+        for key, value in (("absolute", absolute), ("relative", relative)):
+            if value < 0:
+                raise limits.error(key, f"must be >= 0; found {value!r}")
+        limits.finish()
+        tolerance = Tolerance(absolute=absolute, relative=relative)
+    options = check_options(table, table.rest(), measure.options, f"measure {measure.name!r}")
+    if "signal" in measure.options and not options.get("signal", measure.options["signal"]):
+        raise table.error("signal", f"measure {measure.name!r} needs signal = \"NAME\" (a "
+                                    "signal of the run)")
+    return MetricSpec(name, measure.name, options, at_most, at_least, tolerance)
+
+
+def _vehicle(top: Table, plant_kind: str, folder: Path | None):
+    """(preset, file, checked field overrides) of the [vehicle] table."""
+    vehicle = top.table("vehicle", required=True)
+    name = vehicle.get("preset", "string", None)
+    file = vehicle.get("file", "string", None)
+    if (name is None) == (file is None):
+        raise vehicle.error(None, "give exactly one of preset = \"NAME\" or file = \"PATH\"")
+    expected = resolve(PLANTS[plant_kind].parameters)
+    path = None
+    if file is not None:
+        path = (folder or Path.cwd()) / file
+        if not path.is_file():
+            raise vehicle.error("file", f"no such parameter file {str(path)!r}")
+    else:
+        try:
+            found = preset(name)
+        except ConfigError as error:
+            raise vehicle.error("preset", str(error)) from None
+        if not isinstance(found, expected):
+            raise vehicle.error("preset", f"{name!r} is a {type(found).__name__}; plant "
+                                f"{plant_kind!r} takes a {expected.__name__}")
+    overrides = check_options(vehicle, vehicle.rest(), settable_defaults(expected),
+                              expected.__name__)
+    return name, path, overrides
+
+
+def _plant(top: Table) -> tuple[ComponentSpec, tuple[str, ...]]:
+    plant = top.table("plant", required=True)
+    kind = plant.choice("model", PLANTS)
+    actuators = plant.strings("actuators", ())
+    for actuator in actuators:
+        if actuator not in ACTUATORS:
+            raise plant.error("actuators", f"unknown actuator {actuator!r}."
+                              f"{did_you_mean(actuator, ACTUATORS)} Valid: "
+                              f"{', '.join(ACTUATORS)}")
+    plant_type = PLANTS[kind]
+    wired = (plant_type.parameters_argument, "tire", "tire_rear")
+    settings = check_options(plant, plant.rest(),
+                             settable_defaults(resolve(plant_type.plant), wired),
+                             f"plant {kind!r}")
+    return ComponentSpec(kind, settings, plant.path), actuators
+
+
+def _maneuver_options(kind: str) -> dict[str, object]:
+    if kind in PROCEDURES:
+        return PROCEDURES[kind]
+    return settable_defaults(MANEUVERS[kind], ("vehicle",))
+
+
+def _controller_options(kind: str) -> dict[str, object]:
+    controller = CONTROLLERS[kind]
+    return settable_defaults(resolve(controller.cls), controller.wired)
+
+
+def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) -> ScenarioSpec:
+    """Check a scenario's tables and return its :class:`ScenarioSpec`.
+
+    Parameters
+    ----------
+    data
+        The scenario file's content (as ``tomllib`` reads it).
+    source
+        Its name in error messages (the file path).
+    folder
+        Where relative paths (a vehicle ``file``) are resolved (default: the working folder).
+    """
+    top = Table(data, source)
+    name = top.get("name", "string")
+    description = top.get("description", "string", "")
+    plant, actuators = _plant(top)
+    preset_name, vehicle_file, vehicle_settings = _vehicle(top, plant.kind, folder)
+    tire = _component(top.table("tire"), "model", TIRES,
+                      lambda kind: settable_defaults(TIRES[kind]), "tyre model")
+    tire_rear = _component(top.table("tire_rear"), "model", TIRES,
+                           lambda kind: settable_defaults(TIRES[kind]), "tyre model")
+    if (tire or tire_rear) and not PLANTS[plant.kind].takes_tires:
+        raise top.error("tire", f"plant {plant.kind!r} has no tyre model; remove [tire] "
+                                "and [tire_rear]")
+    maneuver = _component(top.table("maneuver", required=True), "name",
+                          (*MANEUVERS, *PROCEDURES), _maneuver_options, "manoeuvre")
+    if maneuver.kind in PROCEDURES and maneuver.settings.get("direction", 1) not in (1, -1):
+        raise top.error("maneuver", "direction must be 1 (left first) or -1 (right first)")
+
+    controllers = {}
+    table = top.table("controllers")
+    if table is not None:
+        for key in list(table.data):
+            controllers[key] = _component(table.table(key, required=True), "type",
+                                          CONTROLLERS, _controller_options, "controller type")
+        table.finish()
+
+    simulation = top.table("simulation") or Table({}, source, "simulation")
+    duration = simulation.positive("duration_s", None)
+    plant_step = simulation.positive("plant_step_s", 1e-3)
+    integrator = simulation.choice("integrator", INTEGRATORS, "rk4")
+    standstill = simulation.get("stop_at_standstill", "boolean", False)
+    simulation.finish()
+
+    road_mu, road_profile = _road(top.table("road"))
+
+    metrics_table = top.table("metrics", required=True)
+    metrics = tuple(_metric(key, metrics_table.table(key, required=True))
+                    for key in list(metrics_table.data))
+    if not metrics:
+        raise metrics_table.error(None, "a scenario needs at least one metric")
+    for item in metrics:
+        if get_measure(item.compute).needs_series != (maneuver.kind in PROCEDURES):
+            applies = "an FMVSS 126 series" if maneuver.kind in PROCEDURES else "one run"
+            raise metrics_table.error(item.name, f"measure {item.compute!r} does not apply "
+                                                 f"to {applies}")
+    metrics_table.finish()
+
+    figures = top.table("figures")
+    signals = figures.strings("signals", ()) if figures is not None else ()
+    if figures is not None:
+        figures.finish()
+    top.finish()
+    return ScenarioSpec(
+        name=name, description=description, source=source, vehicle_preset=preset_name,
+        vehicle_file=vehicle_file, vehicle_settings=vehicle_settings, tire=tire,
+        tire_rear=tire_rear, plant=plant, actuators=actuators, maneuver=maneuver,
+        road_mu=road_mu, road_profile=road_profile, controllers=controllers,
+        duration=duration, plant_step=plant_step, integrator=integrator,
+        stop_at_standstill=standstill, metrics=metrics, figure_signals=signals)
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The tables of the TOML file ``path`` (ConfigError when missing or malformed)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such scenario file")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{path}: not valid TOML: {error}") from None
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"{path}: not a UTF-8 text file: {error}") from None
+    return data
+
+
+def load_spec(path: str | Path) -> ScenarioSpec:
+    """Read and check the scenario file ``path``."""
+    path = Path(path)
+    return parse_spec(read_toml(path), str(path), path.parent)

@@ -1,0 +1,205 @@
+"""Strict reading of one TOML table: every key checked for its type, unknown keys refused.
+
+Each error is a :class:`~vdc.errors.ConfigError` on one line that names the file, the table
+and the key, says what was expected and what was found, and suggests the nearest valid key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from vdc.errors import ConfigError, did_you_mean
+
+__all__ = ["REQUIRED", "Table", "check_options", "settable_defaults"]
+
+REQUIRED = object()
+"""Marks a key that must be present."""
+
+KINDS = {
+    "string": (str,),
+    "number": (int, float),
+    "integer": (int,),
+    "boolean": (bool,),
+    "table": (Mapping,),
+    "list": (list, tuple),
+}
+
+
+def _describe(value: object) -> str:
+    kind = {str: "the string", bool: "the boolean", int: "the integer", float: "the number",
+            list: "the list", dict: "a table"}.get(type(value), type(value).__name__)
+    shown = "" if isinstance(value, Mapping) else f" {value!r:.40}"
+    return f"{kind}{shown}"
+
+
+def _matches(value: object, kind: str) -> bool:
+    if isinstance(value, bool) and kind in ("number", "integer"):
+        return False
+    return isinstance(value, KINDS[kind])
+
+
+class Table:
+    """One table of a scenario file, read key by key.
+
+    Parameters
+    ----------
+    data
+        The table's content.
+    file
+        Where it came from (a path, or "built-in scenario NAME").
+    path
+        The table's dotted name ("" for the top level).
+    """
+
+    def __init__(self, data: Mapping[str, Any], file: str, path: str = "") -> None:
+        if not isinstance(data, Mapping):
+            raise ConfigError(f"{file}: {self._where(path)}: expected a table; found "
+                              f"{_describe(data)}")
+        self.data, self.file, self.path = dict(data), file, path
+        self._read: set[str] = set()
+
+    @staticmethod
+    def _where(path: str) -> str:
+        return f"[{path}]" if path else "top level"
+
+    def error(self, key: str | None, message: str) -> ConfigError:
+        """A ConfigError naming file, table and key."""
+        place = self._where(self.path) + (f" {key}" if key else "")
+        return ConfigError(f"{self.file}: {place}: {message}")
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def get(self, key: str, kind: str, default: Any = REQUIRED) -> Any:
+        """The value of ``key``, of ``kind`` (see :data:`KINDS`); ``default`` when absent."""
+        self._read.add(key)
+        if key not in self.data:
+            if default is REQUIRED:
+                raise self.error(key, f"missing; expected {kind_text(kind)}")
+            return default
+        value = self.data[key]
+        if not _matches(value, kind):
+            raise self.error(key, f"expected {kind_text(kind)}; found {_describe(value)}")
+        if kind == "number":
+            if not math.isfinite(value):
+                raise self.error(key, f"expected a finite number; found {value!r}")
+            return float(value)
+        return value
+
+    def positive(self, key: str, default: Any = REQUIRED) -> float | None:
+        """A number > 0."""
+        value = self.get(key, "number", default)
+        if value is not None and value is not default and not value > 0:
+            raise self.error(key, f"must be > 0; found {value!r}")
+        return value
+
+    def strings(self, key: str, default: Any = REQUIRED) -> tuple[str, ...]:
+        """A list of strings."""
+        value = self.get(key, "list", default)
+        if value is default:
+            return value
+        for item in value:
+            if not isinstance(item, str):
+                raise self.error(key, f"expected a list of strings; found {_describe(item)} "
+                                      "in it")
+        return tuple(value)
+
+    def choice(self, key: str, valid: Iterable[str], default: Any = REQUIRED) -> str:
+        """A string that is one of ``valid`` (with the nearest one suggested)."""
+        value = self.get(key, "string", default)
+        valid = tuple(valid)
+        if value is not default and value not in valid:
+            raise self.error(key, f"unknown {value!r}.{did_you_mean(value, valid)} "
+                                  f"Valid: {', '.join(valid)}")
+        return value
+
+    def table(self, key: str, required: bool = False) -> Table | None:
+        """A sub-table (``None`` when absent and not required)."""
+        if key not in self.data and not required:
+            self._read.add(key)
+            return None
+        data = self.get(key, "table")
+        return Table(data, self.file, f"{self.path}.{key}" if self.path else key)
+
+    def rest(self) -> dict[str, Any]:
+        """The keys not read yet (for settings checked against a function's options)."""
+        return {k: v for k, v in self.data.items() if k not in self._read}
+
+    def finish(self, extra: Iterable[str] = ()) -> None:
+        """Refuse any key that was not read."""
+        valid = sorted(self._read | set(extra))
+        for key in self.data:
+            if key not in self._read:
+                raise self.error(key, f"unknown key.{did_you_mean(key, valid)} "
+                                      f"Valid keys: {', '.join(valid)}")
+
+
+def kind_text(kind: str) -> str:
+    return {"integer": "an integer", "list": "a list", "boolean": "true or false"}.get(
+        kind, f"a {kind}")
+
+
+def _kind_of(default: object) -> str | None:
+    if isinstance(default, bool):
+        return "boolean"
+    if isinstance(default, int):
+        return "integer"
+    if isinstance(default, float):
+        return "number"
+    if isinstance(default, str):
+        return "string"
+    if isinstance(default, tuple | list):
+        return "list"
+    return None
+
+
+def check_options(table: Table, values: Mapping[str, Any], options: Mapping[str, object],
+                  owner: str) -> dict[str, Any]:
+    """Check ``values`` against ``options`` (option name → default) and convert them.
+
+    A number goes where the default is a float, an integer where it is an int, a list where
+    it is a tuple (converted to a tuple), a sub-table where the default is a dataclass (its
+    fields checked the same way, then ``dataclasses.replace`` on the default).
+    """
+    checked: dict[str, Any] = {}
+    for key in values:
+        if key not in options:
+            raise table.error(key, f"unknown setting of {owner}.{did_you_mean(key, options)} "
+                                   f"Valid: {', '.join(options)}")
+        default = options[key]
+        if dataclasses.is_dataclass(default) and not isinstance(default, type):
+            sub = table.table(key, required=True)
+            fields = {f.name: getattr(default, f.name) for f in dataclasses.fields(default)
+                      if f.init}
+            checked[key] = dataclasses.replace(
+                default, **check_options(sub, sub.data, fields, type(default).__name__))
+            continue
+        kind = _kind_of(default)
+        if kind is None:
+            raise table.error(key, f"{owner}.{key} cannot be set from a scenario file")
+        checked[key] = table.get(key, kind)
+        if kind == "list":
+            checked[key] = tuple(checked[key])
+    return checked
+
+
+def settable_defaults(owner: object, wired: Iterable[str] = ()) -> dict[str, object]:
+    """Setting → default of a dataclass (its init fields) or a function (its arguments with
+    defaults), leaving out the ``wired`` ones that a scenario supplies itself."""
+    wired = set(wired)
+    if dataclasses.is_dataclass(owner):
+        defaults = {}
+        for f in dataclasses.fields(owner):
+            if not f.init or f.name in wired:
+                continue
+            if f.default is not dataclasses.MISSING:
+                defaults[f.name] = f.default
+            elif f.default_factory is not dataclasses.MISSING:
+                defaults[f.name] = f.default_factory()
+        return defaults
+    return {p.name: p.default for p in inspect.signature(owner).parameters.values()
+            if p.name not in wired and p.default is not inspect.Parameter.empty}
