@@ -120,3 +120,13 @@ def test_readme_python_examples_run():
     assert namespace["design"].input_names == ("yaw_moment",)
     assert namespace["result"].passed
     assert list(namespace["table"]["stable"]) == [True, True]
+
+def test_the_users_own_pytest_example_passes_on_its_baseline():
+    """examples/my_suite: a user's scenario file, baseline and pytest check, as documented."""
+    import importlib.util
+
+    path = EXAMPLES / "my_suite" / "test_my_suite.py"
+    spec = importlib.util.spec_from_file_location("my_suite_example", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    module.test_my_scenarios_meet_their_requirements_and_have_not_moved()
