@@ -29,8 +29,8 @@ import time
 
 import numpy as np
 
-from controllers.mpc import LinearMPC
-from controllers.nmpc import NonlinearMPC
+from controllers.predictive.mpc import LinearMPC
+from controllers.predictive.nmpc import NonlinearMPC
 from linear_models import discretize, path_error_bicycle
 from vdc import simulate
 from vdc.maneuvers import Maneuver

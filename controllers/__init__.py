@@ -1,42 +1,44 @@
 """Controller design and runtime objects, on the vdc physics core and ``linear_models``.
 
-- Slip control (ABS/TCS): :mod:`controllers.abs_rule`, :mod:`controllers.slip_control`,
-  :mod:`controllers.friction_estimation`, :mod:`controllers.tcs`.
-- Optimal control: :func:`controllers.lqr.lqr` and :func:`controllers.gain_schedule.scheduled_lqr`
-  (design), :class:`controllers.state_feedback.StateFeedback` (run time),
-  :class:`controllers.mpc.LinearMPC` (OSQP), :class:`controllers.nmpc.NonlinearMPC` (CasADi).
-- Yaw stability: :class:`controllers.esc.ESC`, with the laws of :mod:`controllers.yaw_moment`
-  and the allocations of :mod:`controllers.brake_allocation`.
+The subpackages are the toolbox's layers (``docs/architecture.md``):
 
-Every runtime controller has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)``
-(see :func:`vdc.simulate`).
+- :mod:`controllers.optimal`: LQR design with its checks, gain schedules, and the run-time
+  state feedback;
+- :mod:`controllers.predictive`: linear MPC (OSQP) and nonlinear MPC (CasADi) on one
+  predictive runtime (solution and step records, bounds, fallback, the Controller step);
+- :mod:`controllers.slip`: slip control, ABS and TCS, and the friction estimate;
+- :mod:`controllers.yaw`: ESC, its yaw-rate reference and activation, the yaw-moment laws and
+  the brake allocations.
+
+Ride control (active suspension, active anti-roll bars) and estimation (sensors, observers)
+get their own subpackages when they are built. Every public name is importable flat,
+``from controllers import ESC, lqr``; each is loaded on first use. Every runtime controller
+has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)`` (see :func:`vdc.simulate`).
 """
 
 import importlib
-import sys
-import types
 
 _HOMES = {
-    "RuleBasedABS": "abs_rule",
-    "QPAllocation": "brake_allocation",
-    "SingleWheelAllocation": "brake_allocation",
-    "ESC": "esc",
-    "FrictionEstimator": "friction_estimation",
-    "PeakSlipTable": "friction_estimation",
-    "GainSchedule": "gain_schedule",
-    "scheduled_lqr": "gain_schedule",
-    "LQRDesign": "lqr",
-    "lqr": "lqr",
-    "LinearMPC": "mpc",
-    "NonlinearMPC": "nmpc",
-    "SlipPI": "slip_control",
-    "SlipSlidingMode": "slip_control",
-    "SlipTarget": "slip_control",
-    "StateFeedback": "state_feedback",
-    "TractionControl": "tcs",
-    "LQRYawMoment": "yaw_moment",
-    "SlidingModeYawMoment": "yaw_moment",
-    "MPCYawMoment": "yaw_moment_mpc",
+    "RuleBasedABS": "slip.abs_rule",
+    "QPAllocation": "yaw.brake_allocation",
+    "SingleWheelAllocation": "yaw.brake_allocation",
+    "ESC": "yaw.esc",
+    "FrictionEstimator": "slip.friction_estimation",
+    "PeakSlipTable": "slip.friction_estimation",
+    "GainSchedule": "optimal.gain_schedule",
+    "scheduled_lqr": "optimal.gain_schedule",
+    "LQRDesign": "optimal.lqr",
+    "lqr": "optimal.lqr",
+    "LinearMPC": "predictive.mpc",
+    "NonlinearMPC": "predictive.nmpc",
+    "SlipPI": "slip.slip_control",
+    "SlipSlidingMode": "slip.slip_control",
+    "SlipTarget": "slip.slip_control",
+    "StateFeedback": "optimal.state_feedback",
+    "TractionControl": "slip.tcs",
+    "LQRYawMoment": "yaw.yaw_moment",
+    "SlidingModeYawMoment": "yaw.yaw_moment",
+    "MPCYawMoment": "yaw.yaw_moment_mpc",
 }
 """Public name → the module that defines it. Loaded on first use (PEP 562), so that
 ``from controllers import RuleBasedABS`` does not pay for python-control and OSQP."""
@@ -54,17 +56,3 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted({*globals(), *_HOMES})
-
-
-class _Package(types.ModuleType):
-    """The package module: the import system binds every loaded submodule on it, which
-    would hide the function ``lqr`` behind the module ``controllers.lqr``; the public name
-    keeps meaning the function, as ``from controllers import lqr`` always has."""
-
-    def __setattr__(self, name: str, value: object) -> None:
-        if name in _HOMES and isinstance(value, types.ModuleType):
-            return
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

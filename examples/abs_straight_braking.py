@@ -12,8 +12,8 @@ import argparse
 import numpy as np
 from matplotlib.figure import Figure
 
-from controllers.abs_rule import RuleBasedABS
-from controllers.slip_control import SlipPI, SlipSlidingMode
+from controllers.slip.abs_rule import RuleBasedABS
+from controllers.slip.slip_control import SlipPI, SlipSlidingMode
 from vdc import simulate
 from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS

@@ -10,7 +10,7 @@ import argparse
 
 from matplotlib.figure import Figure
 
-from controllers.tcs import TractionControl
+from controllers.slip.tcs import TractionControl
 from vdc import simulate
 from vdc.conventions import traction_slip
 from vdc.figures import label_time_axes, save_figures

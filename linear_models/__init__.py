@@ -2,8 +2,9 @@
 
 Every builder returns a ``control.StateSpace`` whose states, inputs and outputs are named;
 disturbance inputs (steer, road, lateral acceleration) and control inputs (yaw moment, roll
-moment, actuator forces) are separate inputs, told apart by :func:`control_inputs` and
-:func:`disturbance_inputs`. See ``docs/linear_models.md``.
+moment, actuator forces) are separate inputs; every builder declares each input's role
+(:func:`input_roles`), which :func:`control_inputs` and :func:`disturbance_inputs` read.
+See ``docs/linear_models.md``.
 """
 
 from linear_models.augment import augment_with_reference
@@ -12,7 +13,12 @@ from linear_models.discrete import discretize
 from linear_models.path_error import path_error_bicycle
 from linear_models.reference import ReferenceModel, reference_side_slip, reference_yaw_rate
 from linear_models.roll import roll_1d
-from linear_models.signals import control_inputs, disturbance_inputs
+from linear_models.signals import (
+    control_inputs,
+    disturbance_inputs,
+    input_roles,
+    with_input_roles,
+)
 from linear_models.suspension import (
     HALF_CAR_ROLL_ACTUATORS,
     full_car,
@@ -31,6 +37,7 @@ __all__ = [
     "control_inputs",
     "discretize",
     "disturbance_inputs",
+    "input_roles",
     "full_car",
     "half_car_pitch",
     "half_car_roll",
@@ -40,4 +47,5 @@ __all__ = [
     "reference_yaw_rate",
     "roll_1d",
     "yaw_roll",
+    "with_input_roles",
 ]

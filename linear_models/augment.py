@@ -20,7 +20,7 @@ import control
 import numpy as np
 
 from linear_models.reference import ReferenceModel
-from linear_models.signals import named_state_space
+from linear_models.signals import control_inputs, named_state_space
 from vdc.errors import ConfigError, did_you_mean
 
 __all__ = ["augment_with_reference"]
@@ -128,6 +128,7 @@ def augment_with_reference(
     return named_state_space(
         a_stack, b_stack, c_all, d_all, states=states, inputs=model.input_labels,
         outputs=[*stacked_outputs, *error_names], name=f"{model.name}_tracking",
+        controls=control_inputs(model),
     )
 
 

@@ -21,9 +21,8 @@ import control
 import numpy as np
 
 from linear_models.signals import named_state_space
-from vdc.errors import ParameterError, did_you_mean
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
+from vdc.validation import choice_argument, instance_argument, positive_argument
 
 __all__ = ["BICYCLE_FORMS", "bicycle"]
 
@@ -40,6 +39,7 @@ OUTPUTS = (
 def bicycle(
     vehicle: VehicleParams, vx: float,
     form: Literal["lateral_velocity", "side_slip"] = "lateral_velocity",
+    rear_steer: bool = False,
 ) -> control.StateSpace:
     """Linear bicycle model at forward speed ``vx``.
 
@@ -52,11 +52,14 @@ def bicycle(
     form : {"lateral_velocity", "side_slip"}
         States (``lateral_velocity`` v_y [m/s], ``yaw_rate`` r [rad/s]) or
         (``side_slip`` β [rad], ``yaw_rate`` r [rad/s]).
+    rear_steer : bool
+        Add the input ``steer_rear`` δ_r [rad], a control input (active rear steering).
 
     Returns
     -------
     control.StateSpace
-        Inputs ``steer_front`` δ_f [rad] (disturbance) and ``yaw_moment`` M_z [N m] (control).
+        Inputs ``steer_front`` δ_f [rad] (disturbance) and ``yaw_moment`` M_z [N m] (control),
+        then ``steer_rear`` δ_r [rad] (control) with ``rear_steer``.
         Outputs ``yaw_rate`` [rad/s], ``side_slip`` β [rad], ``lateral_velocity`` [m/s],
         ``lateral_acceleration`` a_y = v̇_y + v_x r [m/s²], ``slip_angle_front`` α_f and
         ``slip_angle_rear`` α_r [rad].
@@ -72,12 +75,14 @@ def bicycle(
 
         β̇ = −Σ/(m v_x) β − (Δ/(m v_x²) + 1) r + C_f/(m v_x) δ_f
         ṙ  = −Δ/I_z β − Γ/(I_z v_x) r + l_f C_f/I_z δ_f + M_z/I_z
+
+    Rear steer adds the rear axle's force C_r δ_r: + C_r/m δ_r to v̇_y (C_r/(m v_x) δ_r to β̇),
+    − l_r C_r/I_z δ_r to ṙ, + C_r/m δ_r to a_y and δ_r to α_r (Rajamani 2006, sec. 2.3 with
+    α_r = δ_r − (v_y − l_r r)/v_x).
     """
     instance_argument("vehicle", vehicle, VehicleParams)
     speed = positive_argument("vx", vx, "m/s")
-    if form not in BICYCLE_FORMS:
-        hint = did_you_mean(str(form), BICYCLE_FORMS)
-        raise ParameterError(f"form must be one of {BICYCLE_FORMS}; got {form!r}{hint}")
+    choice_argument("form", form, BICYCLE_FORMS)
     m, iz = vehicle.mass, vehicle.yaw_inertia
     lf, lr = vehicle.lf, vehicle.lr
     cf, cr = vehicle.cornering_stiffness_front, vehicle.cornering_stiffness_rear
@@ -118,7 +123,15 @@ def bicycle(
     d = np.array([
         [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [cf / m, 0.0], [1.0, 0.0], [0.0, 0.0],
     ])
+    inputs, controls = INPUTS, ("yaw_moment",)
+    if rear_steer:
+        rear_force_per_mass = cr / m
+        first_row = (rear_force_per_mass if form == "lateral_velocity"
+                     else rear_force_per_mass / speed)
+        b = np.hstack([np.asarray(b), [[first_row], [-lr * cr / iz]]])
+        d = np.hstack([d, [[0.0], [0.0], [0.0], [rear_force_per_mass], [0.0], [1.0]]])
+        inputs, controls = (*INPUTS, "steer_rear"), ("yaw_moment", "steer_rear")
     return named_state_space(
-        a, b, c_vy_r @ state_map, d, states=states, inputs=INPUTS, outputs=OUTPUTS,
-        name=f"bicycle_{form}",
+        a, b, c_vy_r @ state_map, d, states=states, inputs=inputs, outputs=OUTPUTS,
+        name=f"bicycle_{form}", controls=controls,
     )

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import control
 
+from linear_models.signals import input_roles, with_input_roles
 from vdc.errors import ConfigError
-from vdc.params.validation import positive_argument
+from vdc.validation import positive_argument
 
 __all__ = ["discretize"]
 
@@ -31,4 +32,5 @@ def discretize(model: control.StateSpace, dt: float) -> control.StateSpace:
     sample_time = positive_argument("dt", dt, "s")
     if model.dt != 0:
         raise ConfigError(f"model must be continuous (dt = 0) to discretize; got dt = {model.dt!r}")
-    return control.c2d(model, sample_time, method="zoh", name=model.name)
+    discrete = control.c2d(model, sample_time, method="zoh", name=model.name)
+    return with_input_roles(discrete, input_roles(model))

@@ -49,4 +49,4 @@ def path_error_bicycle(vehicle: VehicleParams, vx: float) -> control.StateSpace:
     b[1, 1] = -vx
     return named_state_space(a, b, np.eye(4), np.zeros((4, 2)), states=STATES,
                              inputs=("steer_front", "path_curvature"), outputs=STATES,
-                             name="path_error_bicycle")
+                             name="path_error_bicycle", controls=("steer_front",))

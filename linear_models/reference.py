@@ -30,7 +30,7 @@ from linear_models.signals import named_state_space
 from vdc.conventions import GRAVITY
 from vdc.cornering import side_slip_gain, yaw_rate_gain
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
+from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["SIDE_SLIP_BOUND_FACTOR", "ReferenceModel", "reference_side_slip", "reference_yaw_rate"]
 
@@ -83,7 +83,7 @@ def _first_order(tracked: str, gain: float, tau: float, bound: float) -> Referen
     name = f"{tracked}_reference"
     model = named_state_space(
         [[-1.0 / tau]], [[gain / tau]], [[1.0]], [[0.0]],
-        states=(name,), inputs=("steer_front",), outputs=(name,), name=name,
+        states=(name,), inputs=("steer_front",), outputs=(name,), name=name, controls=(),
     )
     return ReferenceModel(model, tracked, gain, tau, bound)
 

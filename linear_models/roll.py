@@ -18,7 +18,7 @@ from linear_models.signals import named_state_space
 from vdc.conventions import GRAVITY
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument
+from vdc.validation import instance_argument
 
 __all__ = ["require_roll_stable", "roll_1d"]
 
@@ -69,5 +69,5 @@ def roll_1d(vehicle: VehicleParams) -> control.StateSpace:
         states=("roll_angle", "roll_rate"),
         inputs=("lateral_acceleration", "roll_moment"),
         outputs=("roll_angle", "roll_rate", "roll_acceleration"),
-        name="roll_1d",
+        name="roll_1d", controls=("roll_moment",),
     )

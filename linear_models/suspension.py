@@ -45,9 +45,9 @@ import numpy as np
 
 from linear_models.signals import named_state_space
 from vdc.conventions import WHEELS, corner_signal_names
-from vdc.errors import ParameterError, did_you_mean
+from vdc.errors import ParameterError
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams, SuspensionCorner
-from vdc.params.validation import instance_argument
+from vdc.validation import choice_argument, instance_argument
 
 __all__ = [
     "HALF_CAR_ROLL_ACTUATORS",
@@ -156,7 +156,7 @@ def _assemble(
     )
     return named_state_space(
         a, b, np.vstack(c_blocks), np.vstack(d_blocks), states=state_names, inputs=input_names,
-        outputs=output_names, name=name,
+        outputs=output_names, name=name, controls=inputs.control_names,
     )
 
 
@@ -276,14 +276,8 @@ def half_car_roll(
     uncontrollable (the couple has no net vertical force); it is stable.
     """
     instance_argument("params", params, FullCarParams)
-    if actuator not in HALF_CAR_ROLL_ACTUATORS:
-        hint = did_you_mean(str(actuator), HALF_CAR_ROLL_ACTUATORS)
-        raise ParameterError(
-            f"actuator must be one of {HALF_CAR_ROLL_ACTUATORS}; got {actuator!r}{hint}"
-        )
-    if axle not in ROLL_AXLES:
-        hint = did_you_mean(str(axle), ROLL_AXLES)
-        raise ParameterError(f"axle must be one of {ROLL_AXLES}; got {axle!r}{hint}")
+    choice_argument("actuator", actuator, HALF_CAR_ROLL_ACTUATORS)
+    choice_argument("axle", axle, ROLL_AXLES)
     vehicle = params.vehicle
     if axle == "front":
         corner, track, bar = params.front, vehicle.track_front, params.anti_roll_bar_front

@@ -28,7 +28,7 @@ from linear_models.roll import require_roll_stable
 from linear_models.signals import named_state_space
 from vdc.conventions import GRAVITY
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
+from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["descriptor_matrices", "yaw_roll"]
 
@@ -111,4 +111,5 @@ def yaw_roll(vehicle: VehicleParams, vx: float) -> control.StateSpace:
     ])
     return named_state_space(
         a_std, b_std, c, d, states=STATES, inputs=INPUTS, outputs=OUTPUTS, name="yaw_roll",
+        controls=("yaw_moment", "roll_moment"),
     )

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from controllers import RuleBasedABS, SlipPI, SlipSlidingMode, TractionControl
-from controllers.esc import ESC
-from controllers.nmpc import NonlinearMPC
+from controllers.predictive.nmpc import NonlinearMPC
+from controllers.yaw.esc import ESC
 from vdc.closed_loop import Controller
 from vdc.driver import PreviewDriver, SpeedDriver
 from vdc.paths import double_lane_change_path

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from controllers.brake_allocation import QPAllocation, SingleWheelAllocation, yaw_moment_arms
-from controllers.esc import ESC
-from controllers.esc_reference import ActivationLogic, YawRateReference
-from controllers.yaw_moment import LQRYawMoment, tracking_weights
+from controllers.yaw.brake_allocation import QPAllocation, SingleWheelAllocation, yaw_moment_arms
+from controllers.yaw.esc import ESC
+from controllers.yaw.esc_reference import ActivationLogic, YawRateReference
+from controllers.yaw.yaw_moment import LQRYawMoment, tracking_weights
 from vdc import simulate
 from vdc.conventions import GRAVITY, WHEELS
 from vdc.cornering import yaw_rate_gain
@@ -210,7 +210,7 @@ def test_esc_stays_out_of_a_gentle_manoeuvre(upper):
 def test_esc_needs_the_road_friction_it_is_told():
     """On μ = 0.5 the μ = 1 reference asks for more yaw rate than the road gives; told μ, the
     bounded reference keeps the car stable."""
-    make = lambda mu: (lambda: {"esc": ESC(PLANT.bicycle_parameters(), mu=mu)})  # noqa: E731
+    make = lambda mu: (lambda: {"esc": ESC(PLANT.bicycle_parameters(), assumed_mu=mu)})  # noqa: E731
     wet = dict(base=20.6, amplitudes=(60.0, 270.0), mu=0.5)
     assumed_dry = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make(1.0), **wet)
     told = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make(0.5), **wet)

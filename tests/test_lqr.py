@@ -10,10 +10,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from controllers.gain_schedule import GainSchedule, scheduled_lqr
-from controllers.lqr import lqr
-from controllers.state_feedback import StateFeedback
-from controllers.yaw_moment import yaw_tracking_model
+from controllers.optimal.gain_schedule import GainSchedule, scheduled_lqr
+from controllers.optimal.lqr import lqr
+from controllers.optimal.state_feedback import StateFeedback
+from controllers.yaw.yaw_moment import yaw_tracking_model
 from linear_models import augment_with_reference, bicycle, discretize, reference_yaw_rate
 from vdc.errors import ConfigError, ParameterError
 from vdc.params import VehicleParams

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from controllers.mpc import SOLVER_TOLERANCES, LinearMPC
+from controllers.predictive.mpc import SOLVER_TOLERANCES, LinearMPC
 from linear_models import bicycle, discretize
 from linear_models.signals import named_state_space
 from vdc.errors import ConfigError, ParameterError
@@ -27,7 +27,7 @@ def double_integrator(dt: float = 0.1):
     b = [[0.5 * dt * dt, 0.0], [dt, 1.0]]  # second input: a measured disturbance
     return named_state_space(a, b, np.eye(2), np.zeros((2, 2)), states=("position", "speed"),
                              inputs=("force", "gust"), outputs=("position", "speed"),
-                             name="double_integrator", dt=dt)
+                             name="double_integrator", controls=("force",), dt=dt)
 
 
 FORMULATIONS = ("sparse", "condensed")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from controllers.nmpc import NonlinearMPC
+from controllers.predictive.nmpc import NonlinearMPC
 from linear_models import bicycle, path_error_bicycle
 from vdc import simulate
 from vdc.compiled import compiler

@@ -7,10 +7,10 @@ import functools
 import numpy as np
 import pytest
 
-from controllers.abs_rule import RuleBasedABS
-from controllers.friction_estimation import FrictionEstimator
-from controllers.slip_control import SlipPI, SlipSlidingMode, SlipTarget
-from controllers.tcs import TractionControl
+from controllers.slip.abs_rule import RuleBasedABS
+from controllers.slip.friction_estimation import FrictionEstimator
+from controllers.slip.slip_control import SlipPI, SlipSlidingMode, SlipTarget
+from controllers.slip.tcs import TractionControl
 from vdc import simulate
 from vdc.closed_loop import Standstill
 from vdc.conventions import GRAVITY, WHEELS, traction_slip

@@ -177,6 +177,37 @@ def simulate(
     """
     if not isinstance(plant, Plant):
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
+    wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled)
+    return _run(wiring, stop, progress)
+
+
+@dataclass
+class _Wiring:
+    """Everything a run needs, checked and built once before the loop."""
+
+    plant: Plant
+    controllers: dict[str, Controller]
+    rates: dict[str, int]
+    """Controller name → its sample time in plant steps."""
+    references: dict[str, Schedule]
+    maneuver: object
+    x0: np.ndarray
+    plant_dt: float
+    total: int
+    period: int
+    open_loop: list[tuple[int, str, Schedule]]
+    """(input row, name, schedule) of the inputs no controller drives."""
+    overridden: dict[str, Schedule]
+    """Schedules of inputs a controller drives: its demand, read in ``r``."""
+    controlled: list[int]
+    """Input rows driven by controllers."""
+    inputs_index: dict[str, int]
+    outputs_index: dict[str, int]
+    functions: Callable[[int], object]
+    """Steps → the period function (the full period and the tail, compiled alike)."""
+
+
+def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled) -> _Wiring:
     named_controllers = _controllers(controllers)
     schedules, references, maneuver = _schedules(inputs)
     if t_final is None:
@@ -189,33 +220,56 @@ def simulate(
     if not (math.isfinite(plant_dt) and plant_dt > 0):
         raise ParameterError(f"plant_dt must be > 0 [s]; got {plant_dt!r}")
     _check_wiring(plant, named_controllers, schedules)
-    x = _initial_state(plant, x0, maneuver)
-
+    initial = _initial_state(plant, x0, maneuver)
     total = max(1, round(t_final / plant_dt))
     rates = {k: _steps(c.dt, plant_dt, f"controller {k!r} dt") for k, c in
              named_controllers.items()}
     period = math.gcd(*rates.values()) if rates else max(1, round(OPEN_LOOP_PERIOD / plant_dt))
     period = min(period, total)
     use_compiled = _want_compiled(compiled, total)
-
     inputs_index = index_map(plant.input_names)
-    outputs_index = index_map(plant.output_names)
-    held = plant.input_vector()
-    driven_by_controllers = {name for c in named_controllers.values() for name in c.output_names}
-    for controller in named_controllers.values():
-        controller.reset()
+    driven = {name for c in named_controllers.values() for name in c.output_names}
+    return _Wiring(
+        plant=plant, controllers=named_controllers, rates=rates, references=references,
+        maneuver=maneuver, x0=initial, plant_dt=plant_dt, total=total, period=period,
+        open_loop=[(inputs_index[n], n, s) for n, s in schedules.items() if n not in driven],
+        overridden={n: s for n, s in schedules.items() if n in driven},
+        controlled=[inputs_index[n] for n in driven], inputs_index=inputs_index,
+        outputs_index=index_map(plant.output_names),
+        functions=lambda steps: plant.period_function(plant_dt, steps, integrator,
+                                                      compiled=use_compiled))
 
+
+def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray,
+                        measured_now: np.ndarray, held: np.ndarray) -> None:
+    """Step every controller due at plant step ``k``; hold its commands in ``held`` and ``u``."""
+    measured = NamedValues(wiring.outputs_index, measured_now)
+    demands = {name: float(u[row, 0]) for row, name, _ in wiring.open_loop}
+    for name, schedule in wiring.overridden.items():
+        demands[name] = float(_evaluate(schedule, time[:1], name)[0])
+    for name, schedule in wiring.references.items():
+        demands[name] = float(_evaluate(schedule, time[:1], name)[0])
+    for name, controller in wiring.controllers.items():
+        if k % wiring.rates[name] == 0:
+            command = controller.step(float(time[0]), measured, demands)
+            _apply_command(held, wiring.inputs_index, controller, command, name, time[0])
+    for row in wiring.controlled:
+        u[row] = held[row]
+
+
+def _run(wiring: _Wiring, stop: Sequence, progress: bool) -> SimResult:
+    """The loop: one controller period per CasADi call, logging every plant step."""
+    plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
+    held = plant.input_vector()
+    for controller in wiring.controllers.values():
+        controller.reset()
+    x = wiring.x0
     measured_now = plant.output(0.0, x, held)
     log_time = np.arange(total) * plant_dt
     log_states = np.empty((total, len(plant.state_names)))
     log_inputs = np.empty((total, len(plant.input_names)))
     log_outputs = np.empty((total, len(plant.output_names)))
-    open_loop = [(inputs_index[n], n, s) for n, s in schedules.items()
-                 if n not in driven_by_controllers]
-    overridden = {n: s for n, s in schedules.items() if n in driven_by_controllers}
     stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
-    full_period = plant.period_function(plant_dt, period, integrator, compiled=use_compiled)
-    controlled = [(inputs_index[n], n) for n in driven_by_controllers]
     k = end = 0
     while k < total:
         steps = min(period, total - k)
@@ -223,24 +277,11 @@ def simulate(
         time = log_time[k:end]
         u = np.repeat(held[:, None], steps, axis=1)
         midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
-        for row, name, schedule in open_loop:
+        for row, name, schedule in wiring.open_loop:
             u[row] = _evaluate(schedule, midpoints, name)
-        if named_controllers:
-            measured = NamedValues(outputs_index, measured_now)
-            demands = {name: float(u[row, 0]) for row, name, _ in open_loop}
-            for name, schedule in overridden.items():
-                demands[name] = float(_evaluate(schedule, time[:1], name)[0])
-            for name, schedule in references.items():
-                demands[name] = float(_evaluate(schedule, time[:1], name)[0])
-            for name, controller in named_controllers.items():
-                if k % rates[name] == 0:
-                    command = controller.step(float(time[0]), measured, demands)
-                    _apply_command(held, inputs_index, controller, command, name, time[0])
-            for row, _ in controlled:
-                u[row] = held[row]
-        function = full_period if steps == period else plant.period_function(
-            plant_dt, steps, integrator)
-        x_next, y, measured_next = function.views(x, u)
+        if wiring.controllers:
+            _sample_controllers(wiring, k, time, u, measured_now, held)
+        x_next, y, measured_next = wiring.functions(steps).views(x, u)
         if not np.isfinite(x_next).all():
             _raise_non_finite(plant, x_next, time + plant_dt)
         log_states[k] = x
@@ -263,7 +304,7 @@ def simulate(
         time=log_time[:end], states=log_states[:end], inputs=log_inputs[:end],
         outputs=log_outputs[:end], state_names=plant.state_names,
         input_names=plant.input_names, output_names=plant.output_names,
-        stop_reason=stop_reason, info=dict(getattr(maneuver, "info", {}) or {}),
+        stop_reason=stop_reason, info=dict(getattr(wiring.maneuver, "info", {}) or {}),
     )
 
 

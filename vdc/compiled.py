@@ -22,7 +22,10 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["NativeFunction", "build_library", "cache_directory", "compile_function", "compiler"]
+__all__ = [
+    "NativeFunction", "NumericFunction", "build_library", "cache_directory", "compile_function",
+    "compiler",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -116,11 +119,23 @@ def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLA
     return library
 
 
+class NumericFunction:
+    """A CasADi function called on numpy arrays, returning numpy arrays."""
+
+    def __init__(self, function: ca.Function) -> None:
+        self.function = function
+
+    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
+        return tuple(np.array(value) for value in self.function.call(list(arguments)))
+
+    views = __call__
+    """Same as calling (the compiled variant returns views of its buffers instead)."""
+
+
+
 def compile_function(function: ca.Function):
     """The function compiled to C and wrapped by :class:`NativeFunction`, or, when that cannot
-    be done, a :class:`vdc.system.NumericFunction` on the CasADi virtual machine."""
-    from vdc.system import NumericFunction
-
+    be done, a :class:`NumericFunction` on the CasADi virtual machine."""
     with tempfile.TemporaryDirectory() as work:
         source_name = f"{function.name()}.c"
         generator = ca.CodeGenerator(source_name, {"with_header": False})

@@ -30,7 +30,11 @@ from typing import NamedTuple, Protocol
 from vdc import backend as bk
 
 __all__ = [
+    "CONTROL_INPUT",
     "GRAVITY",
+    "MEASURED_DISTURBANCE",
+    "PARAMETER",
+    "SIGNAL_ROLES",
     "V_MIN",
     "WHEELS",
     "CornerGeometry",
@@ -56,6 +60,17 @@ above it the definitions are exact.
 
 WHEELS = ("fl", "fr", "rl", "rr")
 """Wheel order: 0 front-left, 1 front-right, 2 rear-left, 3 rear-right."""
+
+CONTROL_INPUT = "control"
+"""Role of an input a controller commands (yaw moment, brake torque, rear steer)."""
+MEASURED_DISTURBANCE = "disturbance"
+"""Role of an input that acts on the system but is not commanded: the driver's steer, the road,
+the wind. A controller may measure it and feed it forward."""
+PARAMETER = "parameter"
+"""Role of an input that sets a condition of the model rather than a force: road friction μ."""
+SIGNAL_ROLES = (CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER)
+"""The roles an input can have. They are declared where a model is built (a plant's
+``input_roles``, a linear model's ``input_roles`` attribute), never inferred from a name."""
 
 
 def corner_signal_names(base: str, corners: Sequence[str] = WHEELS) -> tuple[str, ...]:

@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike
 from vdc.conventions import GRAVITY
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = [
     "ackermann_angle",

@@ -13,8 +13,8 @@ import numpy as np
 
 from vdc.conventions import WHEELS
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
 from vdc.paths import Path
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["PreviewDriver", "SpeedDriver"]
 

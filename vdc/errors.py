@@ -10,6 +10,7 @@ import difflib
 from collections.abc import Iterable
 
 __all__ = [
+    "ChoiceError",
     "ConfigError",
     "ParameterError",
     "SimulationError",
@@ -25,6 +26,11 @@ class ParameterError(ValueError):
 
 class ConfigError(ValueError):
     """A configuration (TOML file, preset name, keyword) is malformed or names something unknown."""
+
+
+class ChoiceError(ConfigError, ParameterError):
+    """A name that is not one of the valid choices (names the argument, the value, the valid
+    names and the nearest one). Both a ConfigError and a ParameterError, so either catches it."""
 
 
 class TirFormatError(ValueError):

@@ -31,10 +31,10 @@ from vdc.metrics import (
     sine_with_dwell_metrics,
 )
 from vdc.params import VehicleParams
-from vdc.params.validation import positive_argument
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
 from vdc.system import Plant
+from vdc.validation import positive_argument
 
 __all__ = [
     "SeriesResult", "base_amplitude", "on_road", "sine_with_dwell_run", "sine_with_dwell_series",

@@ -24,8 +24,8 @@ import numpy as np
 from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params import VehicleParams
-from vdc.params.validation import nonnegative_argument, positive_argument
 from vdc.paths import Path, circle, double_lane_change_path, obstacle_avoidance_path, slalom_path
+from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = [
     "MANEUVERS",

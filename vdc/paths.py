@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.params.validation import positive_argument
+from vdc.validation import positive_argument
 
 __all__ = ["Path", "circle", "double_lane_change_path", "obstacle_avoidance_path", "slalom_path"]
 

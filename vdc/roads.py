@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.errors import ConfigError, did_you_mean
-from vdc.params.validation import nonnegative_argument, positive_argument
+from vdc.errors import ConfigError
+from vdc.validation import choice_argument, nonnegative_argument, positive_argument
 
 __all__ = [
     "ISO8608_CLASSES",
@@ -65,13 +65,8 @@ class RoadProfile:
 
 
 def _class_value(road_class: str) -> float:
-    road_class = str(road_class).upper()
-    if road_class not in ISO8608_CLASSES:
-        raise ConfigError(
-            f"road_class must be one of {tuple(ISO8608_CLASSES)}; got {road_class!r}."
-            f"{did_you_mean(str(road_class), ISO8608_CLASSES)}"
-        )
-    return ISO8608_CLASSES[road_class]
+    return ISO8608_CLASSES[choice_argument("road_class", str(road_class).upper(),
+                                           ISO8608_CLASSES)]
 
 
 def iso8608_psd(road_class: str, frequency) -> np.ndarray:

@@ -22,12 +22,15 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
+from vdc.compiled import NumericFunction, compile_function
+from vdc.conventions import SIGNAL_ROLES
 from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.validation import choice_argument
 
 if TYPE_CHECKING:  # python-control takes seconds to import; loaded where it is used
     import control
 
-__all__ = ["INTEGRATORS", "NamedValues", "NumericFunction", "Plant", "index_map", "named_vector"]
+__all__ = ["INTEGRATORS", "NamedValues", "Plant", "index_map", "named_vector"]
 
 INTEGRATORS = ("rk4", "cvodes")
 """Fixed-step classic Runge–Kutta (default), or SUNDIALS CVODES (BDF, stiff) per plant step."""
@@ -77,8 +80,9 @@ class Plant:
     """Base class of every continuous-time nonlinear plant of vdc.
 
     A subclass provides ``state_names``, ``input_names`` and ``output_names`` (tuples of str),
-    :meth:`equations`, :meth:`default_input` and :meth:`initial_state`. Signals are always
-    addressed by name; the index maps are built from the names once.
+    :meth:`equations`, :meth:`declared_input_roles`, :meth:`default_input` and
+    :meth:`initial_state`. Signals are always addressed by name; the index maps are built from
+    the names once.
     """
 
     dt = 0.0
@@ -91,6 +95,29 @@ class Plant:
     def equations(self, x: SimpleNamespace, u: SimpleNamespace) -> tuple[dict, dict]:
         """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols."""
         raise NotImplementedError
+
+    def declared_input_roles(self) -> Mapping[str, str]:
+        """Role of every input (:data:`vdc.conventions.SIGNAL_ROLES`): what a controller
+        commands, what acts uncommanded, what sets a condition such as μ."""
+        raise NotImplementedError(f"{type(self).__name__} declares no input roles")
+
+    @functools.cached_property
+    def input_roles(self) -> dict[str, str]:
+        """Input name → role, as declared by the plant and checked against its inputs."""
+        roles = dict(self.declared_input_roles())
+        if set(roles) != set(self.input_names):
+            raise ConfigError(f"{type(self).__name__} declares roles for {sorted(roles)}; its "
+                              f"inputs are {list(self.input_names)}")
+        unknown = {n: r for n, r in roles.items() if r not in SIGNAL_ROLES}
+        if unknown:
+            raise ConfigError(f"{type(self).__name__}: unknown roles {unknown}; roles are "
+                              f"{SIGNAL_ROLES}")
+        return {name: roles[name] for name in self.input_names}
+
+    def inputs_with_role(self, role: str) -> tuple[str, ...]:
+        """The inputs of one role, in input order."""
+        choice_argument("role", role, SIGNAL_ROLES)
+        return tuple(n for n, r in self.input_roles.items() if r == role)
 
     def default_input(self) -> dict[str, float]:
         """Value of every input when nothing drives it (zero torques, μ = 1, ...)."""
@@ -154,7 +181,8 @@ class Plant:
 
         ``x0`` and ``u0`` are mappings by name (missing entries from the defaults) or vectors.
         The point need not be an equilibrium; the model is then the first-order expansion of
-        the deviations.
+        the deviations. The model carries the plant's ``input_roles``, so a design on it
+        commands the plant's control inputs by default.
         """
         x = self.state_vector(x0)
         u = self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None else named_vector(
@@ -162,10 +190,12 @@ class Plant:
         import control
 
         a, b, c, d = (np.array(m) for m in self._jacobians(x, u))
-        return control.ss(
+        model = control.ss(
             a, b, c, d, states=list(self.state_names), inputs=list(self.input_names),
             outputs=list(self.output_names), name=f"{type(self).__name__}_linearized",
         )
+        model.input_roles = dict(self.input_roles)  # read by linear_models.control_inputs
+        return model
 
     def to_iosys(self) -> control.NonlinearIOSystem:
         """A ``control.NonlinearIOSystem`` view with the same named signals."""
@@ -181,11 +211,7 @@ class Plant:
     # ----------------------------------------------------------------- integration
     def step_function(self, dt: float, integrator: str = "rk4") -> ca.Function:
         """One plant step (x_k, u_k) → (x_{k+1}, y_k) with the input held over the step."""
-        if integrator not in INTEGRATORS:
-            raise ConfigError(
-                f"integrator must be one of {INTEGRATORS}; got {integrator!r}."
-                f"{did_you_mean(str(integrator), INTEGRATORS)}"
-            )
+        choice_argument("integrator", integrator, INTEGRATORS)
         x, u, x_dot, y = self._symbols
         if integrator == "rk4":
             f = self.dynamics
@@ -230,8 +256,6 @@ class Plant:
             function = ca.Function("period", [x0, inputs], [states, outputs, measured],
                                    ["x0", "U"], ["X", "Y", "y_next"])
             if compiled:
-                from vdc.compiled import compile_function
-
                 cache[key] = compile_function(function)
             else:
                 cache[key] = NumericFunction(function)
@@ -254,19 +278,6 @@ class NamedValues(Mapping):
 
     def __len__(self) -> int:
         return len(self._index)
-
-
-class NumericFunction:
-    """A CasADi function called on numpy arrays, returning numpy arrays."""
-
-    def __init__(self, function: ca.Function) -> None:
-        self.function = function
-
-    def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
-        return tuple(np.array(value) for value in self.function.call(list(arguments)))
-
-    views = __call__
-    """Same as calling (the compiled variant returns views of its buffers instead)."""
 
 
 def _require_same_names(values: Mapping, names: Sequence[str], what: str) -> None:

@@ -6,8 +6,8 @@ import math
 from dataclasses import dataclass, field
 
 from vdc.conventions import GRAVITY
-from vdc.params.validation import require_finite_fields, require_nonnegative, require_positive
 from vdc.params.vehicle import VehicleParams
+from vdc.validation import require_finite_fields, require_nonnegative, require_positive
 
 __all__ = ["FullCarParams", "HalfCarParams", "QuarterCarParams", "SuspensionCorner"]
 

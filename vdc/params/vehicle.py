@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from vdc.conventions import GRAVITY
-from vdc.params.validation import (
+from vdc.validation import (
     require_finite_fields,
     require_in_range,
     require_nonnegative,

@@ -20,10 +20,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import WHEELS, corner_signal_names
+from vdc.conventions import (
+    CONTROL_INPUT,
+    WHEELS,
+    corner_signal_names,
+)
 from vdc.errors import ParameterError
-from vdc.params.validation import positive_argument
 from vdc.system import Plant
+from vdc.validation import positive_argument
 
 __all__ = ["EngineTorque", "HydraulicBrake", "SuspensionActuator"]
 
@@ -75,6 +79,10 @@ class HydraulicBrake(Plant):
     def output_names(self):
         return (*self.state_names, *corner_signal_names("brake_torque", self.wheels))
 
+    def declared_input_roles(self) -> dict[str, str]:
+        """Every input of an actuator is a command."""
+        return dict.fromkeys(self.input_names, CONTROL_INPUT)
+
     def equations(self, x, u):
         derivatives, outputs = {}, {}
         torques = corner_signal_names("brake_torque", self.wheels)
@@ -116,6 +124,10 @@ class EngineTorque(Plant):
     state_names = ("engine_torque",)
     input_names = ("drive_torque_command",)
     output_names = ("engine_torque", *corner_signal_names("drive_torque", WHEELS))
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Every input of an actuator is a command."""
+        return dict.fromkeys(self.input_names, CONTROL_INPUT)
 
     def __post_init__(self) -> None:
         for name in ("time_constant", "rate_limit", "max_torque"):
@@ -170,6 +182,10 @@ class SuspensionActuator(Plant):
     @functools.cached_property
     def output_names(self):
         return corner_signal_names("actuator_force", self.corners)
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Every input of an actuator is a command."""
+        return dict.fromkeys(self.input_names, CONTROL_INPUT)
 
     def equations(self, x, u):
         omega = 2 * np.pi * self.bandwidth

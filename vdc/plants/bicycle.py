@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import V_MIN
+from vdc.conventions import CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER, V_MIN
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
+from vdc.validation import instance_argument
 
 __all__ = ["NonlinearBicycle"]
 
@@ -71,6 +71,11 @@ class NonlinearBicycle(Plant):
 
     def default_input(self) -> dict[str, float]:
         return {"steer_front": 0.0, "yaw_moment": 0.0, "longitudinal_force": 0.0, "mu": 1.0}
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Steer and longitudinal force are the driver's, μ a parameter, M_z the control."""
+        return {"steer_front": MEASURED_DISTURBANCE, "yaw_moment": CONTROL_INPUT,
+                "longitudinal_force": MEASURED_DISTURBANCE, "mu": PARAMETER}
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
         state = np.zeros(len(self.state_names))

@@ -17,13 +17,20 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import GRAVITY, V_MIN, longitudinal_slip
+from vdc.conventions import (
+    CONTROL_INPUT,
+    GRAVITY,
+    MEASURED_DISTURBANCE,
+    PARAMETER,
+    V_MIN,
+    longitudinal_slip,
+)
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
 from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
+from vdc.validation import instance_argument, positive_argument
 from vdc.wheel import wheel_spin_acceleration
 
 __all__ = ["LongitudinalVehicle"]
@@ -81,6 +88,12 @@ class LongitudinalVehicle(Plant):
         values = dict.fromkeys(self.input_names, 0.0)
         values.update(mu_front=1.0, mu_rear=1.0)
         return values
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Drive and brake torques are commanded; wind and grade act; μ is a parameter."""
+        return {"drive_torque": CONTROL_INPUT, "brake_torque_front": CONTROL_INPUT,
+                "brake_torque_rear": CONTROL_INPUT, "mu_front": PARAMETER, "mu_rear": PARAMETER,
+                "wind_speed": MEASURED_DISTURBANCE, "grade": MEASURED_DISTURBANCE}
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
         spin = float(speed) / self.vehicle.wheel_radius

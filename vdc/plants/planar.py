@@ -31,7 +31,10 @@ import numpy as np
 
 from vdc import backend as bk
 from vdc.conventions import (
+    CONTROL_INPUT,
     GRAVITY,
+    MEASURED_DISTURBANCE,
+    PARAMETER,
     V_MIN,
     WHEELS,
     Corners,
@@ -41,9 +44,9 @@ from vdc.conventions import (
 )
 from vdc.conventions import slip_angles as corner_slip_angles
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
+from vdc.validation import instance_argument, positive_argument
 from vdc.wheel import wheel_loads, wheel_spin_acceleration
 
 __all__ = ["PlanarVehicle"]
@@ -107,8 +110,9 @@ class PlanarVehicle(Plant):
         positive_argument("v_min", self.v_min, "m/s")
         for name in ("tire", "tire_rear"):
             tire = getattr(self, name)
-            if tire is not None and not callable(getattr(tire, "forces", None)):
-                raise TypeError(f"{name} must be a tyre model with forces(); got {tire!r:.60}")
+            if tire is not None and not isinstance(tire, TireModel):
+                raise TypeError(f"{name} must be a tyre model with forces() and "
+                                f"slip_stiffness(); got {tire!r:.60}")
 
     # ------------------------------------------------------------------ signal names
     @functools.cached_property
@@ -139,6 +143,14 @@ class PlanarVehicle(Plant):
         values = {name: 0.0 for name in self.input_names}
         values.update({name: 1.0 for name in corner_signal_names("mu")})
         return values
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """The driver's steer is a measured disturbance, μ a parameter; torques, the yaw and
+        roll moments and the rear steer are control inputs."""
+        roles = dict.fromkeys(self.input_names, CONTROL_INPUT)
+        roles["steer_front"] = MEASURED_DISTURBANCE
+        roles.update(dict.fromkeys(corner_signal_names("mu"), PARAMETER))
+        return roles
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
         """Straight running at ``speed`` [m/s] with free-rolling wheels."""

@@ -22,11 +22,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import GRAVITY, WHEELS, corner_signal_names
+from vdc.conventions import (
+    CONTROL_INPUT,
+    GRAVITY,
+    MEASURED_DISTURBANCE,
+    WHEELS,
+    corner_signal_names,
+)
 from vdc.errors import ParameterError
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
 from vdc.system import Plant
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["FullCar", "HalfCar", "QuarterCar", "SuspensionNonlinearity"]
 
@@ -90,6 +96,11 @@ class _RidePlant(Plant):
     @functools.cached_property
     def input_names(self) -> tuple[str, ...]:
         return (*self._names("road_displacement"), *self._names("actuator_force"))
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """The road acts under each wheel; the actuator forces are commanded."""
+        return {**dict.fromkeys(self._names("road_displacement"), MEASURED_DISTURBANCE),
+                **dict.fromkeys(self._names("actuator_force"), CONTROL_INPUT)}
 
     @functools.cached_property
     def output_names(self) -> tuple[str, ...]:

@@ -52,6 +52,11 @@ class Series(Plant):
         upstream = self.upstream.input_names
         return (*upstream, *(n for n in free if n not in upstream))
 
+    def declared_input_roles(self) -> dict[str, str]:
+        """The upstream plant's roles for its inputs, the downstream plant's for the rest."""
+        roles = {**self.downstream.input_roles, **self.upstream.input_roles}
+        return {name: roles[name] for name in self.input_names}
+
     @functools.cached_property
     def output_names(self):
         downstream = self.downstream.output_names

@@ -15,11 +15,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import GRAVITY, V_MIN, longitudinal_slip
+from vdc.conventions import (
+    CONTROL_INPUT,
+    GRAVITY,
+    PARAMETER,
+    V_MIN,
+    longitudinal_slip,
+)
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
+from vdc.validation import instance_argument, positive_argument
 from vdc.wheel import wheel_spin_acceleration
 
 __all__ = ["SingleWheel"]
@@ -62,6 +68,10 @@ class SingleWheel(Plant):
         if self.corner_mass is not None:
             positive_argument("corner_mass", self.corner_mass, "kg")
         positive_argument("v_min", self.v_min, "m/s")
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Drive and brake torque are commanded, μ is a parameter."""
+        return {"drive_torque": CONTROL_INPUT, "brake_torque": CONTROL_INPUT, "mu": PARAMETER}
 
     @property
     def mass(self) -> float:

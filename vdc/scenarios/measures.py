@@ -35,6 +35,7 @@ from vdc.results import SimResult
 from vdc.scenarios.metric import EXACT, Tolerance
 from vdc.tires.peak_slip import peak_slip
 from vdc.units import signal_unit
+from vdc.validation import choice_argument
 
 __all__ = ["MEASURES", "Measure", "RunContext", "get_measure"]
 
@@ -235,7 +236,7 @@ def launch_acceleration(context: RunContext, settle_s: float = 0.3) -> float:
 @_measure("-", SHARE)
 def share_of_traction_limit(context: RunContext, settle_s: float = 0.3) -> float:
     """Launch acceleration over the front axle's peak traction (at the run's loads) / m."""
-    from controllers.tcs import TractionControl
+    from controllers.slip.tcs import TractionControl
 
     _, start = _launch(context, settle_s)
     left, right = context.controller_of_type(TractionControl).driven
@@ -252,7 +253,7 @@ def share_of_traction_limit(context: RunContext, settle_s: float = 0.3) -> float
 @_measure("-", SMALL_ERROR)
 def traction_slip_error(context: RunContext, settle_s: float = 0.3) -> float:
     """Largest deviation of the driven wheels' traction slip from the TCS target, settled."""
-    from controllers.tcs import TractionControl
+    from controllers.slip.tcs import TractionControl
 
     settled, _ = _launch(context, settle_s)
     controller = context.controller_of_type(TractionControl)
@@ -410,8 +411,6 @@ def weighted_rms_acceleration_wk(context: RunContext,
 @_measure("-", PHYSICAL)
 def dynamic_tire_load(context: RunContext, wheel: str = "fl") -> float:
     """RMS dynamic tyre force of a wheel over its static load."""
-    if wheel not in WHEELS:
-        raise ConfigError(f"wheel must be one of {WHEELS}; got {wheel!r}."
-                          f"{did_you_mean(wheel, WHEELS)}")
+    choice_argument("wheel", wheel, WHEELS)
     load = context.vehicle_plant.static_tire_loads[WHEELS.index(wheel)]
     return dynamic_tire_load_ratio(context.signal(f"dynamic_tire_force_{wheel}"), load)

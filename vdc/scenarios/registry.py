@@ -48,9 +48,9 @@ PLANTS: dict[str, PlantType] = {
 ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicBrake"}
 """Actuators that may stand in front of the plant (``series(actuator, plant)``)."""
 CONTROLLERS: dict[str, ControllerType] = {
-    "rule_based_abs": ControllerType("controllers.abs_rule:RuleBasedABS", ("vehicle",)),
-    "traction_control": ControllerType("controllers.tcs:TractionControl", ("vehicle",)),
-    "esc": ControllerType("controllers.esc:ESC", ("vehicle",)),
+    "rule_based_abs": ControllerType("controllers.slip.abs_rule:RuleBasedABS", ("vehicle",)),
+    "traction_control": ControllerType("controllers.slip.tcs:TractionControl", ("vehicle",)),
+    "esc": ControllerType("controllers.yaw.esc:ESC", ("vehicle",)),
     "preview_driver": ControllerType("vdc.driver:PreviewDriver", ("path", "vehicle")),
     "speed_driver": ControllerType("vdc.driver:SpeedDriver"),
 }

@@ -56,6 +56,11 @@ class TireModel(Protocol):
         camber γ [rad] and wheel travel speed [m/s] (used only by speed-dependent models)."""
         ...
 
+    def slip_stiffness(self, Fz):  # pragma: no cover - protocol
+        """(C_κ [N], C_α [N/rad]): the slopes of F_x(κ) and F_y(α) at zero slip, at load F_z [N]
+        (the planar plant's low-speed regularisation and the bicycle parameters use them)."""
+        ...
+
 
 def positive_load(Fz):
     """max(F_z, 0): the load a tyre can use; zero when it has lifted off [N]."""

@@ -21,10 +21,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vdc import backend as bk
-from vdc.errors import ConfigError, did_you_mean
-from vdc.params.validation import require_finite_fields, require_positive
 from vdc.tires.base import TireForces, check_friction, positive_load, theoretical_slip
 from vdc.tires.combined import FORCE_EPSILON, normalised_slip_forces
+from vdc.validation import choice_argument, require_finite_fields, require_positive
 
 __all__ = ["BrushTire", "PRESSURE_DISTRIBUTIONS"]
 
@@ -79,11 +78,7 @@ class BrushTire:
     """Contact-pressure distribution, one of :data:`PRESSURE_DISTRIBUTIONS`."""
 
     def __post_init__(self) -> None:
-        if self.pressure not in _SHAPES:
-            raise ConfigError(
-                f"BrushTire.pressure must be one of {PRESSURE_DISTRIBUTIONS}; got "
-                f"{self.pressure!r}.{did_you_mean(str(self.pressure), _SHAPES)}"
-            )
+        choice_argument("BrushTire.pressure", self.pressure, PRESSURE_DISTRIBUTIONS)
         require_finite_fields(self)
         require_positive(
             self, "cornering_stiffness", "longitudinal_stiffness", "contact_half_length"

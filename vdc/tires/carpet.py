@@ -19,9 +19,9 @@ import numpy as np
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.params.validation import require_finite_fields, require_positive
 from vdc.tires.base import TireForces, TireModel, check_friction, practical_slip
 from vdc.tires.combined import similarity_forces
+from vdc.validation import require_finite_fields, require_positive
 
 __all__ = ["CarpetTire"]
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vdc import backend as bk
-from vdc.params.validation import require_finite_fields, require_nonnegative, require_positive
 from vdc.tires.base import TireForces, check_friction, positive_load
 from vdc.tires.combined import normalised_slip_forces
+from vdc.validation import require_finite_fields, require_nonnegative, require_positive
 
 __all__ = ["LinearTire"]
 

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.params.validation import require_finite_fields, require_positive
 from vdc.tires.base import TireForces, check_friction, positive_load
 from vdc.tires.combined import similarity_forces
+from vdc.validation import require_finite_fields, require_positive
 
 __all__ = [
     "AligningCoefficients",

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.params.validation import positive_argument
+from vdc.errors import ConfigError, did_you_mean
 from vdc.tires.base import TireModel
+from vdc.validation import choice_argument, positive_argument
 
 __all__ = ["PeakSlip", "peak_slip"]
 
@@ -77,9 +77,7 @@ def peak_slip(tire: TireModel | str, Fz: float, mu: float = 1.0,
     model = _resolve(tire)
     load = positive_argument("Fz", Fz, "N")
     friction = positive_argument("mu", mu)
-    if direction not in DIRECTIONS:
-        raise ParameterError(f"direction must be one of {DIRECTIONS}; got {direction!r}."
-                             f"{did_you_mean(str(direction), DIRECTIONS)}")
+    choice_argument("direction", direction, DIRECTIONS)
     sign = -1.0 if direction == "braking" else 1.0
 
     def magnitude(slip_size):

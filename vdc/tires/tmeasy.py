@@ -38,8 +38,8 @@ from dataclasses import dataclass, field
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.params.validation import require_finite_fields, require_nonnegative, require_positive
 from vdc.tires.base import SLIP_EPSILON, TireForces, check_friction, positive_load, theoretical_slip
+from vdc.validation import require_finite_fields, require_nonnegative, require_positive
 
 __all__ = ["TMeasyDirection", "TMeasyTire"]
 

@@ -2,7 +2,8 @@
 
 Bounds by signal name, state/reference/disturbance vectors and trajectories (by name or as
 arrays, every entry finite), and the references over a horizon for a controller step. Shared
-by :class:`controllers.mpc.LinearMPC` and :class:`controllers.nmpc.NonlinearMPC`.
+by :class:`controllers.predictive.mpc.LinearMPC` and
+:class:`controllers.predictive.nmpc.NonlinearMPC`.
 """
 
 from __future__ import annotations

@@ -47,14 +47,20 @@ from time import perf_counter
 import casadi as ca
 import numpy as np
 
-from controllers.design_checks import weight_matrix
-from controllers.horizon_inputs import bounds_by_name, horizon_references, trajectory
-from controllers.mpc import DEFAULT_SLACK_WEIGHTS, StepRecord
-from controllers.state_feedback import signal_value
+from controllers.optimal.design_checks import weight_matrix
+from controllers.predictive.horizon_inputs import trajectory
+from controllers.predictive.runtime import (
+    DEFAULT_SLACK_WEIGHTS,
+    PlanMemory,
+    PredictiveController,
+    PredictiveSolution,
+    StepRecord,
+    horizon_bounds,
+)
 from vdc.compiled import build_library
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.params.validation import positive_argument
 from vdc.system import Plant
+from vdc.validation import choice_argument, positive_argument
 
 __all__ = ["NMPC_SOLVERS", "NMPCSolution", "NonlinearMPC"]
 
@@ -68,19 +74,12 @@ RTI_ACCEPTED = ("Solve_Succeeded", "Maximum_Iterations_Exceeded")
 """sqpmethod statuses of a real-time iteration that did its one step."""
 
 
-@dataclass(frozen=True)
-class NMPCSolution:
-    """One solve: (N+1, n) predicted states, (N, m) inputs, status, applied input, source."""
-
-    states: np.ndarray
-    inputs: np.ndarray
-    status: str
-    applied: np.ndarray
-    source: str
+NMPCSolution = PredictiveSolution
+"""One solve of the nonlinear MPC (:class:`controllers.predictive.runtime.PredictiveSolution`)."""
 
 
 @dataclass
-class NonlinearMPC:
+class NonlinearMPC(PredictiveController):
     """Nonlinear MPC for a vdc plant (also a Controller: ``step(t, y, r)``).
 
     Parameters
@@ -139,8 +138,8 @@ class NonlinearMPC:
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value < 1:
                 raise ParameterError(f"{name} must be a positive integer; got {value!r}")
-        _choice("solver", self.solver, NMPC_SOLVERS)
-        _choice("qp_solver", self.qp_solver, QP_SOLVERS)
+        choice_argument("solver", self.solver, NMPC_SOLVERS)
+        choice_argument("qp_solver", self.qp_solver, QP_SOLVERS)
         plant_inputs = self.plant.input_names
         self.output_names = tuple(self.inputs)
         if not self.output_names:
@@ -155,14 +154,12 @@ class NonlinearMPC:
         self._r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
         self._p = (self._q if self.terminal_weights is None else weight_matrix(
             "P (terminal weight)", self.terminal_weights, self.state_names, definite=False))
-        self._u_low, self._u_high = bounds_by_name("input_bounds", self.input_bounds,
-                                                   self.output_names)
-        self._x_low, self._x_high = bounds_by_name("soft_state_bounds", self.soft_state_bounds,
-                                                   self.state_names)
-        self._soft = [i for i in range(len(self.state_names))
-                      if np.isfinite(self._x_low[i]) or np.isfinite(self._x_high[i])]
-        for weight in self.slack_weights:
-            positive_argument("slack_weights", weight)
+        self.bounds = horizon_bounds(self.input_bounds, self.soft_state_bounds,
+                                     self.output_names, self.state_names, self.slack_weights)
+        self._u_low, self._u_high = self.bounds.input_low, self.bounds.input_high
+        self._x_low, self._x_high = self.bounds.state_low, self.bounds.state_high
+        self._soft = list(self.bounds.soft)
+        self.plans = PlanMemory(self.horizon)
         self._build()
         self.reset()
 
@@ -271,8 +268,7 @@ class NonlinearMPC:
         """Forget the warm start, the plan and the log."""
         self.log = []
         self._guess = None
-        self._plan = None
-        self._plan_age = 0
+        self.plans.forget()
         self._last_applied = np.clip(np.zeros(len(self.output_names)), self._u_low,
                                      self._u_high)
 
@@ -297,7 +293,8 @@ class NonlinearMPC:
     def solve(self, state, state_reference=None, input_reference=None, held=None, *,
               time: float = math.nan) -> NMPCSolution:
         """Solve from ``state`` (by name or vector); references as in
-        :meth:`controllers.mpc.LinearMPC.solve`; ``held``: the uncommanded plant inputs by
+        :meth:`controllers.predictive.mpc.LinearMPC.solve`; ``held``: the uncommanded plant
+        inputs by
         name (default the plant's defaults)."""
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
         x0 = trajectory("state", state, self.state_names, 1)[0]
@@ -332,24 +329,17 @@ class NonlinearMPC:
             applied = np.clip(inputs[0], self._u_low, self._u_high)
             self._guess = (w, np.array(result["lam_x"]).ravel(),
                            np.array(result["lam_g"]).ravel())
-            self._plan, self._plan_age, source = inputs, 0, "nmpc"
+            self.plans.remember(inputs)
+            source = "nmpc"
         else:
             states = np.full((horizon + 1, n), np.nan)
             inputs = np.full((horizon, m), np.nan)
             self._guess = None
-            applied, source = self._fallback()
+            applied, source = self.fallback(lambda: (self._last_applied, "hold"))
         self._last_applied = applied
         iterations = int(stats.get("iter_count", 0))
         self.log.append(StepRecord(float(time), status, source, iterations, elapsed))
-        return NMPCSolution(states, inputs, status, applied, source)
-
-    def _fallback(self) -> tuple[np.ndarray, str]:
-        """The shifted previous plan while one remains, else the last applied input."""
-        if self._plan is not None and self._plan_age + 1 < self.horizon:
-            self._plan_age += 1
-            return np.clip(self._plan[self._plan_age], self._u_low, self._u_high), "shifted_plan"
-        self._plan = None
-        return self._last_applied, "hold"
+        return PredictiveSolution(inputs, states, status, applied, source)
 
     def dynamics_residual(self, solution: NMPCSolution, held=None) -> float:
         """max |x_{k+1} − Φ(x_k, u_k, d)| over the horizon of a solution."""
@@ -361,19 +351,6 @@ class NonlinearMPC:
         return float(np.max(np.abs(solution.states[1:].T - predicted)))
 
     # -- Controller protocol --------------------------------------------------------------
-    def step(self, t, y, r) -> dict[str, float]:
-        """States from ``y`` (else ``r``); references from ``reference_trajectory`` at
-        t + k dt or constant ``<name>_reference`` in ``r``; held inputs from ``r``."""
-        state = {name: signal_value(name, y, r) for name in self.state_names}
-        state_ref, input_ref = horizon_references(
-            self.reference_trajectory, t, self.dt, self.horizon, self.state_names,
-            self.output_names, r)
-        held = {name: float(r[name]) for name in self.held_names if name in r}
-        solution = self.solve(state, state_ref or None, input_ref or None, held, time=t)
-        return dict(zip(self.output_names, map(float, solution.applied), strict=True))
-
-
-def _choice(name: str, value: str, valid: Sequence[str]) -> None:
-    if value not in valid:
-        raise ConfigError(f"{name} must be one of {tuple(valid)}; got {value!r}."
-                          f"{did_you_mean(str(value), valid)}")
+    def uncommanded_inputs(self, y, r) -> dict[str, float]:
+        """The held plant inputs given in ``r`` (the others keep the plant's defaults)."""
+        return {name: float(r[name]) for name in self.held_names if name in r}

@@ -26,10 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from controllers.slip_control import require_slip_target
-from vdc.conventions import V_MIN
+from controllers.slip.slip_control import require_slip_target
+from vdc.conventions import traction_slip
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["TractionControl"]
 
@@ -89,8 +89,8 @@ class TractionControl:
     def slips(self, y) -> dict[str, float]:
         """Traction slip of each driven wheel."""
         radius = self.vehicle.wheel_radius
-        return {w: (y[f"wheel_speed_{w}"] * radius - y["vx"])
-                / max(abs(y[f"wheel_speed_{w}"]) * radius, V_MIN) for w in self.driven}
+        return {w: float(traction_slip(y[f"wheel_speed_{w}"], radius, y["vx"]))
+                for w in self.driven}
 
     def step(self, t, y, r) -> dict[str, float]:
         demand = sum(max(r.get(f"drive_torque_{w}", 0.0), 0.0) for w in self.driven)

@@ -25,7 +25,7 @@ from vdc.conventions import GRAVITY, V_MIN
 from vdc.cornering import yaw_rate_gain
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["ActivationLogic", "YawRateReference"]
 

@@ -28,11 +28,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from controllers.slip_control import ABS_MIN_SPEED, require_slip_target
-from vdc.conventions import V_MIN, WHEELS
+from controllers.slip.slip_control import ABS_MIN_SPEED, require_slip_target
+from vdc.conventions import WHEELS, braking_slip
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
 from vdc.plants.actuators import BAR
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["RuleBasedABS"]
 
@@ -131,7 +131,7 @@ class RuleBasedABS:
         self._braking_time += self.dt
         command = {}
         for wheel in self.wheels:
-            slip = (vx - speeds[wheel] * radius) / max(vx, V_MIN)
+            slip = float(braking_slip(speeds[wheel], radius, vx))
             acceleration = 0.0 if previous is None else (
                 (speeds[wheel] - previous[wheel]) * radius / self.dt)
             self.phase[wheel] = self._next_phase(wheel, slip, acceleration)

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vdc.params.validation import positive_argument
 from vdc.tires.peak_slip import peak_slip
+from vdc.validation import positive_argument
 
 __all__ = ["FrictionEstimator", "PeakSlipTable"]
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from controllers.lqr import LQRDesign, lqr
+from controllers.optimal.lqr import LQRDesign, lqr
 from vdc.errors import ConfigError, ParameterError
 
 __all__ = ["GainSchedule", "scheduled_lqr"]

@@ -4,12 +4,12 @@ Three laws with one interface: ``reset()`` (forget everything), ``start()`` (a n
 intervention begins: integrals and rate memories to zero) and ``moment(signals) -> M_z``,
 where ``signals``
 holds ``vx``, ``lateral_velocity``, ``yaw_rate``, ``side_slip``, ``steer_front`` and the
-bounded ``yaw_rate_reference`` (see :class:`controllers.esc.ESC`):
+bounded ``yaw_rate_reference`` (see :class:`controllers.yaw.esc.ESC`):
 
 - :class:`LQRYawMoment`: gain-scheduled LQR on the bicycle model augmented with the reference
   filter and the integral of the yaw-rate error (:func:`linear_models.augment_with_reference`);
   states (v_y, r, r_d, ∫(r − r_d)), designed on a grid of speeds;
-- :class:`controllers.yaw_moment_mpc.MPCYawMoment`: linear MPC on the same augmented model
+- :class:`controllers.yaw.yaw_moment_mpc.MPCYawMoment`: linear MPC on the same augmented model
   (its own file);
 - :class:`SlidingModeYawMoment`: s = r − r_d and the reaching law
 
@@ -32,13 +32,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from controllers.gain_schedule import GainSchedule, scheduled_lqr
-from controllers.state_feedback import StateFeedback
+from controllers.optimal.gain_schedule import GainSchedule, scheduled_lqr
+from controllers.optimal.state_feedback import StateFeedback
 from linear_models import augment_with_reference, bicycle, reference_yaw_rate
 from linear_models.reference import DEFAULT_TIME_CONSTANT
 from vdc.errors import ConfigError, did_you_mean
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
+from vdc.validation import instance_argument, positive_argument
 
 __all__ = [
     "DEFAULT_MOMENT_WEIGHT", "DEFAULT_SPEEDS", "DEFAULT_TRACKING_WEIGHTS", "LQRYawMoment",

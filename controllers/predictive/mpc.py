@@ -38,14 +38,26 @@ import control
 import numpy as np
 import scipy.sparse as sparse
 
-from controllers.design_checks import weight_matrix
-from controllers.horizon_inputs import bounds_by_name, horizon_references, trajectory, vector
-from controllers.lqr import lqr, model_matrices, select_inputs
-from controllers.mpc_qp import CondensedQP, MPCProblem, SparseQP
-from controllers.osqp_session import OSQPSession
-from controllers.state_feedback import signal_value
-from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.params.validation import positive_argument
+from controllers.optimal.design_checks import weight_matrix
+from controllers.optimal.lqr import lqr, model_matrices, select_inputs
+from controllers.optimal.state_feedback import signal_value
+from controllers.predictive.horizon_inputs import (
+    bounds_by_name,
+    trajectory,
+    vector,
+)
+from controllers.predictive.mpc_qp import CondensedQP, MPCProblem, SparseQP
+from controllers.predictive.osqp_session import OSQPSession
+from controllers.predictive.runtime import (
+    DEFAULT_SLACK_WEIGHTS,
+    PlanMemory,
+    PredictiveController,
+    PredictiveSolution,
+    StepRecord,
+    horizon_bounds,
+)
+from vdc.errors import ConfigError, ParameterError
+from vdc.validation import choice_argument
 
 __all__ = ["LinearMPC", "MPCSolution", "StepRecord"]
 
@@ -58,48 +70,14 @@ CHECK_TERMINATION = 5
 """Iterations between OSQP's convergence checks (default 25): small problems converge in tens.
 Solution polishing stays off: it prints to stdout whenever no constraint is active."""
 FORMULATIONS = {"sparse": SparseQP, "condensed": CondensedQP}
-DEFAULT_SLACK_WEIGHTS = (1e4, 1e2)
-"""(ρ₂, ρ₁): quadratic and linear penalties on soft-bound violations."""
 
 
-@dataclass(frozen=True)
-class MPCSolution:
-    """One solve: the plan, its status and where the applied input came from.
-
-    Attributes
-    ----------
-    inputs : numpy.ndarray
-        (N, m) input plan (only meaningful when ``status == "solved"``).
-    states : numpy.ndarray
-        (N + 1, n) predicted states.
-    status : str
-        OSQP status (or ``"invalid_input"`` is never used: bad input raises).
-    applied : numpy.ndarray
-        The input actually applied, (m,).
-    source : str
-        ``"mpc"``, ``"shifted_plan"`` or ``"lqr"``.
-    """
-
-    inputs: np.ndarray
-    states: np.ndarray
-    status: str
-    applied: np.ndarray
-    source: str
-
-
-@dataclass(frozen=True)
-class StepRecord:
-    """Log entry of a controller step: time [s], OSQP status, source, iterations, solve time [s]."""
-
-    time: float
-    status: str
-    source: str
-    iterations: int
-    solve_time: float
+MPCSolution = PredictiveSolution
+"""One solve of the linear MPC (:class:`controllers.predictive.runtime.PredictiveSolution`)."""
 
 
 @dataclass
-class LinearMPC:
+class LinearMPC(PredictiveController):
     """Linear MPC for a discrete named model (also a Controller: ``step(t, y, r)``).
 
     Parameters
@@ -109,7 +87,7 @@ class LinearMPC:
     horizon : int
         N, prediction steps.
     state_weights, input_weights :
-        Q and R, by name or as matrices (see :func:`controllers.lqr.lqr`).
+        Q and R, by name or as matrices (see :func:`controllers.optimal.lqr.lqr`).
     terminal_weight : "dare", array or None
         P: the DARE solution (default), a matrix, or None for P = Q.
     inputs : sequence of str, optional
@@ -123,7 +101,8 @@ class LinearMPC:
     slack_weights : (float, float)
         (ρ₂, ρ₁) quadratic and linear slack penalties.
     formulation : {"sparse", "condensed"}
-        The QP form (:mod:`controllers.mpc_qp`): states as variables (sparse, scales with N)
+        The QP form (:mod:`controllers.predictive.mpc_qp`): states as variables (sparse,
+        scales with N)
         or eliminated (dense, faster for short horizons and few inputs). Same optimum.
     reference_trajectory : callable, optional
         ``f(times) -> {state or input name: values}``, sampled at t + k dt by :meth:`step`
@@ -163,20 +142,15 @@ class LinearMPC:
         self._r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
         self.lqr = lqr(self.model, self._q, self._r, inputs=self.output_names)
         self._terminal = self._terminal_weight()
-        self._u_low, self._u_high = bounds_by_name("input_bounds", self.input_bounds,
-                                                   self.output_names)
+        self.bounds = horizon_bounds(self.input_bounds, self.soft_state_bounds,
+                                     self.output_names, self.state_names, self.slack_weights)
+        self._u_low, self._u_high = self.bounds.input_low, self.bounds.input_high
+        self._x_low, self._x_high = self.bounds.state_low, self.bounds.state_high
+        self._soft = list(self.bounds.soft)
         self._du_low, self._du_high = bounds_by_name("rate_bounds", self.rate_bounds,
                                                      self.output_names)
-        self._x_low, self._x_high = bounds_by_name("soft_state_bounds",
-                                                   self.soft_state_bounds, self.state_names)
-        self._soft = [i for i in range(len(self.state_names))
-                      if np.isfinite(self._x_low[i]) or np.isfinite(self._x_high[i])]
-        for weight in self.slack_weights:
-            positive_argument("slack_weights", weight)
-        if self.formulation not in FORMULATIONS:
-            hint = did_you_mean(str(self.formulation), FORMULATIONS)
-            raise ConfigError(f"formulation must be one of {tuple(FORMULATIONS)}; got "
-                              f"{self.formulation!r}.{hint}")
+        self.plans = PlanMemory(self.horizon)
+        choice_argument("formulation", self.formulation, FORMULATIONS)
         self._scale = self._input_scale()
         self._setup()
         self._forget()
@@ -234,8 +208,7 @@ class LinearMPC:
     def forget_plan(self) -> None:
         """Drop the stored plan, so that a failed solve cannot fall back on it (the solver's
         warm start and the log stay): for a controller that starts a new intervention."""
-        self._plan = None
-        self._plan_age = 0
+        self.plans.forget()
 
     def _forget(self, previous_input: Mapping[str, float] | None = None) -> None:
         self.log = []
@@ -288,37 +261,21 @@ class LinearMPC:
             # u_0's constraints are boxes: project away the solver's tolerance-sized violations
             applied = np.clip(plan[0], np.maximum(self._u_low, self._previous + self._du_low),
                               np.minimum(self._u_high, self._previous + self._du_high))
-            self._plan, self._plan_age, source = plan, 0, "mpc"
+            self.plans.remember(plan)
+            source = "mpc"
         else:
             states = np.full((horizon + 1, n), np.nan)
             plan = np.full((horizon, m), np.nan)
-            applied, source = self._fallback(
-                x0, np.zeros(n) if x_ref is None else x_ref[0],
-                np.zeros(m) if u_ref is None else u_ref[0])
+            state_target = np.zeros(n) if x_ref is None else x_ref[0]
+            input_target = np.zeros(m) if u_ref is None else u_ref[0]
+            applied, source = self.fallback(lambda: (self.bounds.clip(
+                input_target - self.lqr.gain @ (x0 - state_target)), "lqr"))
         self._previous = applied
         self.log.append(StepRecord(float(time), status, source, result.iterations, elapsed))
-        return MPCSolution(plan, states, status, applied, source)
-
-    def _fallback(self, x0, x_ref, u_ref) -> tuple[np.ndarray, str]:
-        """Shifted previous plan while one remains, else the saturated DLQR move."""
-        if self._plan is not None and self._plan_age + 1 < self.horizon:
-            self._plan_age += 1
-            move, source = self._plan[self._plan_age], "shifted_plan"
-        else:
-            self._plan = None
-            move, source = u_ref - self.lqr.gain @ (x0 - x_ref), "lqr"
-        return np.clip(move, self._u_low, self._u_high), source
+        return PredictiveSolution(plan, states, status, applied, source)
 
     # -- Controller protocol --------------------------------------------------------------
-    def step(self, t, y, r) -> dict[str, float]:
-        """One sample: states from ``y`` (else ``r``); references from ``reference_trajectory``
-        at t + k dt, else constant ``<name>_reference`` in ``r``; disturbances from ``r`` (else
-        ``y``)."""
-        state = {name: signal_value(name, y, r) for name in self.state_names}
-        state_ref, input_ref = horizon_references(
-            self.reference_trajectory, t, self.dt, self.horizon, self.state_names,
-            self.output_names, r)
+    def uncommanded_inputs(self, y, r) -> dict[str, float] | None:
+        """The measured disturbances, from ``r`` (else ``y``)."""
         disturbance = {name: signal_value(name, r, y) for name in self.disturbance_names}
-        solution = self.solve(state, state_ref or None, input_ref or None, disturbance or None,
-                              time=t)
-        return dict(zip(self.output_names, map(float, solution.applied), strict=True))
+        return disturbance or None

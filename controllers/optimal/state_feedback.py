@@ -7,7 +7,7 @@ Each state of the design is found by name, in this order:
 - any other name: the measurement ``y[name]`` if the plant outputs it, else ``r[name]``
   (reference states such as ``yaw_rate_reference`` come from the manoeuvre's references).
 
-With a :class:`~controllers.gain_schedule.GainSchedule`, K is interpolated at the measured
+With a :class:`~controllers.optimal.gain_schedule.GainSchedule`, K is interpolated at the measured
 scheduling signal (``vx``) every sample. Inputs are clipped to optional limits; the integral is
 not advanced while an input is saturated in the direction that would wind it up further
 (conditional integration).
@@ -20,10 +20,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from controllers.gain_schedule import GainSchedule
-from controllers.lqr import LQRDesign
+from controllers.optimal.gain_schedule import GainSchedule
+from controllers.optimal.lqr import LQRDesign
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.params.validation import positive_argument
+from vdc.validation import positive_argument
 
 __all__ = ["INTEGRAL_SUFFIX", "StateFeedback", "signal_value"]
 

@@ -1,7 +1,7 @@
 """The two QP forms of a linear MPC problem, each built once with only vectors changing per step.
 
-Both minimise the cost of :mod:`controllers.mpc` in OSQP's form ½ zᵀPz + qᵀz, l ≤ Az ≤ u,
-over the scaled inputs ũ = u / σ (see :meth:`controllers.mpc.LinearMPC`):
+Both minimise the cost of :mod:`controllers.predictive.mpc` in OSQP's form ½ zᵀPz + qᵀz, l ≤ Az ≤ u,
+over the scaled inputs ũ = u / σ (see :meth:`controllers.predictive.mpc.LinearMPC`):
 
 - :class:`SparseQP` keeps the states as variables, z = (x_0 … x_N, ũ_0 … ũ_{N−1}, s): the
   dynamics are equality rows, x̂ and d enter only l and u, the references only q. Its size

@@ -1,14 +1,14 @@
 """ESC upper level by linear MPC: the yaw-tracking model of the LQR law, with moment bounds.
 
-The prediction model is :func:`controllers.yaw_moment.yaw_tracking_model` (bicycle + yaw-rate
+The prediction model is :func:`controllers.yaw.yaw_moment.yaw_tracking_model` (bicycle + yaw-rate
 reference filter + error integral) discretised at the controller rate; the driver's steer is
 the measured disturbance, held over the horizon. The MPC adds what LQR cannot state: the
 moment bound |M_z| ≤ M_max and a build-up rate bound (the brake hydraulics cannot change the
 moment faster than ``moment_rate`` [N m/s]).
 
 The speed dependence is handled as in the LQR law but without interpolation: one
-:class:`~controllers.mpc.LinearMPC` per grid speed (each set up once), and each sample uses the
-one nearest the measured v_x.
+:class:`~controllers.predictive.mpc.LinearMPC` per grid speed (each set up once), and each
+sample uses the one nearest the measured v_x.
 """
 
 from __future__ import annotations
@@ -18,11 +18,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from controllers.mpc import LinearMPC
-from controllers.yaw_moment import TrackingLawSettings, tracking_weights, yaw_tracking_model
+from controllers.predictive.mpc import LinearMPC
+from controllers.yaw.yaw_moment import TrackingLawSettings, tracking_weights, yaw_tracking_model
 from linear_models import discretize
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
+from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["MPCYawMoment"]
 
@@ -35,7 +35,7 @@ builds on one wheel (1500 bar/s × 25 N m/bar × 0.78 m / 0.31 m)."""
 class MPCYawMoment(TrackingLawSettings):
     """Linear-MPC yaw-moment law on a speed grid.
 
-    Parameters are those of :class:`~controllers.yaw_moment.TrackingLawSettings`, and
+    Parameters are those of :class:`~controllers.yaw.yaw_moment.TrackingLawSettings`, and
 
     Parameters
     ----------

@@ -1,18 +1,22 @@
-"""Checks used by parameter dataclasses in ``__post_init__`` and by functions on their arguments.
+"""The checks of every package: parameter dataclasses in ``__post_init__``, functions and
+controllers on their arguments.
 
 The field checks raise :class:`vdc.errors.ParameterError` naming the class, the field, the value
-found and the range expected; the argument checks (``*_argument``) name the argument instead.
+found and the range expected; the argument checks (``*_argument``) name the argument instead;
+:func:`choice_argument` raises :class:`vdc.errors.ChoiceError` with the nearest valid name.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable
 from numbers import Real
 
-from vdc.errors import ParameterError
+from vdc.errors import ChoiceError, ParameterError, did_you_mean
 
 __all__ = [
+    "choice_argument",
     "instance_argument",
     "nonnegative_argument",
     "positive_argument",
@@ -109,3 +113,15 @@ def instance_argument(name: str, value: object, expected: type) -> None:
         raise TypeError(
             f"{name} must be a {expected.__name__}; got {type(value).__name__} {value!r:.60}"
         )
+
+
+def choice_argument(name: str, value: object, valid: Iterable[str]) -> str:
+    """Return ``value`` if it is one of ``valid``, else raise ChoiceError naming ``name``.
+
+    The message: ``"{name} must be one of (...); got 'x'. Did you mean 'y'?"``.
+    """
+    valid = tuple(valid)
+    if not isinstance(value, str) or value not in valid:
+        raise ChoiceError(f"{name} must be one of {valid}; got {value!r}."
+                          f"{did_you_mean(str(value), valid)}")
+    return value

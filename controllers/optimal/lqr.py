@@ -11,13 +11,14 @@ discrete time (``dt > 0``): J = Σ (xᵀQx + uᵀRu) and
 
 with u = −K x. Weights are given per signal name or as matrices; Q ⪰ 0, R ≻ 0, (A, B)
 stabilisable and (A, Q) detectable are checked before solving
-(:mod:`controllers.design_checks`). The design only uses the model's control inputs
+(:mod:`controllers.optimal.design_checks`). The design only uses the model's control inputs
 (:func:`linear_models.control_inputs`, e.g. ``yaw_moment``) unless told otherwise: the driver's
 steer is a disturbance, not something the regulator may choose.
 
 Integral action and reference tracking come from the model: design on
 :func:`linear_models.augment_with_reference` and the states ``<x>_reference`` and
-``<x>_error_integral`` get gains like any other (:class:`controllers.state_feedback.StateFeedback`
+``<x>_error_integral`` get gains like any other
+(:class:`controllers.optimal.state_feedback.StateFeedback`
 rebuilds them at run time).
 
 References
@@ -36,7 +37,7 @@ import control
 import numpy as np
 import scipy.linalg
 
-from controllers.design_checks import (
+from controllers.optimal.design_checks import (
     require_detectable,
     require_stabilizable,
     unstable_modes,
@@ -109,10 +110,15 @@ class LQRDesign:
 
 
 def select_inputs(model: control.StateSpace, inputs: Sequence[str] | None) -> tuple[str, ...]:
-    """The inputs a design may use: ``inputs`` checked by name, or the model's control inputs."""
+    """The inputs a design may use: ``inputs`` checked by name, or the control inputs the
+    model declares (every input of a model that declares no roles)."""
     labels = tuple(model.input_labels)
     if inputs is None:
-        chosen = control_inputs(model) or labels
+        chosen = control_inputs(model)
+        if not chosen:
+            raise ConfigError(f"model {model.name!r} declares no control input (its inputs "
+                              f"{labels} are disturbances); name the inputs to design for "
+                              "with inputs=")
     else:
         chosen = (inputs,) if isinstance(inputs, str) else tuple(inputs)
         for name in chosen:

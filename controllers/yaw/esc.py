@@ -3,14 +3,14 @@
 Per sample (``dt``):
 
 1. the bounded yaw-rate reference r_d from the driver's steer and the speed
-   (:class:`controllers.esc_reference.YawRateReference`), side-slip limit β_max;
+   (:class:`controllers.yaw.esc_reference.YawRateReference`), side-slip limit β_max;
 2. activation with dead band, minimum speed and exit hysteresis
-   (:class:`controllers.esc_reference.ActivationLogic`);
+   (:class:`controllers.yaw.esc_reference.ActivationLogic`);
 3. while active, the upper level's yaw moment M_z (LQR, MPC or sliding mode,
-   :mod:`controllers.yaw_moment`), zero otherwise; each intervention starts the law afresh
+   :mod:`controllers.yaw.yaw_moment`), zero otherwise; each intervention starts the law afresh
    (``start()``: integral and rate memories to zero);
 4. the lower level's brake torques (single-wheel rule or QP allocation,
-   :mod:`controllers.brake_allocation`), added to the driver's brake demand and sent as
+   :mod:`controllers.yaw.brake_allocation`), added to the driver's brake demand and sent as
    ``brake_pressure_command_<w>`` = T_w / k_p to :class:`vdc.plants.HydraulicBrake`.
 
 The plant is ``series(HydraulicBrake(), PlanarVehicle(...))``. ESC reads ``vx``, ``vy``,
@@ -27,19 +27,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from controllers.brake_allocation import ALLOCATIONS, QPAllocation, SingleWheelAllocation
-from controllers.esc_reference import ActivationLogic, YawRateReference
-from controllers.yaw_moment import LQRYawMoment, SlidingModeYawMoment
-from controllers.yaw_moment_mpc import MPCYawMoment
+from controllers.yaw.brake_allocation import QPAllocation, SingleWheelAllocation
+from controllers.yaw.esc_reference import ActivationLogic, YawRateReference
+from controllers.yaw.interfaces import BrakeAllocation, YawMomentLaw
+from controllers.yaw.yaw_moment import LQRYawMoment, SlidingModeYawMoment
+from controllers.yaw.yaw_moment_mpc import MPCYawMoment
 from vdc.conventions import WHEELS
-from vdc.errors import ConfigError, did_you_mean
+from vdc.errors import ConfigError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, positive_argument
 from vdc.plants import HydraulicBrake
+from vdc.validation import choice_argument, instance_argument, positive_argument
 
-__all__ = ["ESC", "UPPER_LEVELS"]
+__all__ = ["ALLOCATIONS", "ESC", "UPPER_LEVELS"]
 
-UPPER_LEVELS = ("lqr", "mpc", "sliding_mode")
+UPPER_LEVELS: dict[str, type] = {
+    "lqr": LQRYawMoment, "mpc": MPCYawMoment, "sliding_mode": SlidingModeYawMoment}
+"""Yaw-moment laws by name, each built as ``law(vehicle, dt)``."""
+ALLOCATIONS: dict[str, type] = {"single_wheel": SingleWheelAllocation, "qp": QPAllocation}
+"""Brake allocations by name, each built as ``allocation(vehicle, max_torque, assumed_mu)``."""
 
 
 @dataclass
@@ -49,14 +54,17 @@ class ESC:
     Parameters
     ----------
     vehicle : VehicleParams
-    upper : {"lqr", "mpc", "sliding_mode"} or a yaw-moment law object
-        The yaw-moment law (an object with ``reset()``, ``start()`` and ``moment(signals)``).
-    allocation : {"single_wheel", "qp"} or an allocation object
-        The brake allocation (an object with ``reset()`` and ``torques(M_z, signals)``).
+    upper : {"lqr", "mpc", "sliding_mode"} or a YawMomentLaw
+        The yaw-moment law, by name (:data:`UPPER_LEVELS`) or any object of the
+        :class:`~controllers.yaw.interfaces.YawMomentLaw` protocol.
+    allocation : {"single_wheel", "qp"} or a BrakeAllocation
+        The brake allocation, by name (:data:`ALLOCATIONS`) or any object of the
+        :class:`~controllers.yaw.interfaces.BrakeAllocation` protocol.
     brake : HydraulicBrake
         The actuator model: its ``torque_gain`` converts torque to pressure command.
-    mu : float
-        Friction coefficient assumed for the reference bound and the wheel limits.
+    assumed_mu : float
+        The friction coefficient ESC assumes for its reference bound and the wheel limits; not
+        the road's, which ESC does not know (a μ estimate would set it).
     dt : float
         Sample time [s].
     activation : ActivationLogic
@@ -68,7 +76,7 @@ class ESC:
     upper: object = "lqr"
     allocation: object = "single_wheel"
     brake: HydraulicBrake = field(default_factory=HydraulicBrake)
-    mu: float = 1.0
+    assumed_mu: float = 1.0
     dt: float = 0.01
     activation: ActivationLogic = field(default_factory=ActivationLogic)
     max_torque: float = 3000.0
@@ -82,33 +90,29 @@ class ESC:
             raise ConfigError(f"ESC brakes the four wheels {WHEELS}; the brake actuator has "
                               f"{tuple(self.brake.wheels)}")
         positive_argument("dt", self.dt, "s")
-        self.reference = YawRateReference(self.vehicle, self.mu, dt=self.dt)
+        self.reference = YawRateReference(self.vehicle, self.assumed_mu, dt=self.dt)
         self.law = self._upper_level(self.upper)
         self.allocator = self._allocation(self.allocation)
         self.output_names = tuple(f"brake_pressure_command_{w}" for w in self.brake.wheels)
         self.reset()
 
-    def _upper_level(self, upper):
-        if not isinstance(upper, str):
-            return upper
-        if upper == "lqr":
-            return LQRYawMoment(self.vehicle, self.dt)
-        if upper == "mpc":
-            return MPCYawMoment(self.vehicle, self.dt)
-        if upper == "sliding_mode":
-            return SlidingModeYawMoment(self.vehicle, self.dt)
-        raise ConfigError(f"upper must be one of {UPPER_LEVELS} or a yaw-moment law; got "
-                          f"{upper!r}.{did_you_mean(upper, UPPER_LEVELS)}")
+    def _upper_level(self, upper) -> YawMomentLaw:
+        if isinstance(upper, str):
+            return UPPER_LEVELS[choice_argument("upper", upper, UPPER_LEVELS)](self.vehicle,
+                                                                              self.dt)
+        if not isinstance(upper, YawMomentLaw):
+            raise ConfigError(f"upper must be one of {tuple(UPPER_LEVELS)} or have reset(), "
+                              f"start() and moment(signals); got {type(upper).__name__}")
+        return upper
 
-    def _allocation(self, allocation):
-        if not isinstance(allocation, str):
-            return allocation
-        if allocation == "single_wheel":
-            return SingleWheelAllocation(self.vehicle, self.max_torque, self.mu)
-        if allocation == "qp":
-            return QPAllocation(self.vehicle, self.max_torque, self.mu)
-        raise ConfigError(f"allocation must be one of {ALLOCATIONS} or an allocation object; "
-                          f"got {allocation!r}.{did_you_mean(allocation, ALLOCATIONS)}")
+    def _allocation(self, allocation) -> BrakeAllocation:
+        if isinstance(allocation, str):
+            cls = ALLOCATIONS[choice_argument("allocation", allocation, ALLOCATIONS)]
+            return cls(self.vehicle, self.max_torque, self.assumed_mu)
+        if not isinstance(allocation, BrakeAllocation):
+            raise ConfigError(f"allocation must be one of {tuple(ALLOCATIONS)} or have reset() "
+                              f"and torques(yaw_moment, signals); got {type(allocation).__name__}")
+        return allocation
 
     def reset(self) -> None:
         """Reference, activation, upper and lower level to rest."""

@@ -39,14 +39,13 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sparse
 
-from controllers.osqp_session import OSQPSession
+from controllers.predictive.osqp_session import OSQPSession
 from vdc.conventions import WHEELS, corner_positions
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
-__all__ = ["ALLOCATIONS", "QPAllocation", "SingleWheelAllocation", "yaw_moment_arms"]
+__all__ = ["QPAllocation", "SingleWheelAllocation", "yaw_moment_arms"]
 
-ALLOCATIONS = ("single_wheel", "qp")
 UTILISATION_WEIGHT = 1e-4
 """ε [N² m²]: the friction-use term is a tie-breaker, far below the moment error."""
 QP_TOLERANCE = 1e-6

@@ -28,10 +28,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vdc.conventions import V_MIN, corner_signal_names
+from vdc.conventions import braking_slip, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.params.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["ABS_MIN_SPEED", "SlipPI", "SlipSlidingMode", "SlipTarget", "require_slip_target"]
 
@@ -79,6 +79,8 @@ class _SlipControllerBase:
     wheels: tuple[str, ...]
     dt: float
     min_speed: float
+    estimators: dict | None = field(default=None, kw_only=True)
+    """Wheel → FrictionEstimator: follow each wheel's peak slip instead of a fixed target."""
     output_names: tuple[str, ...] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -111,7 +113,7 @@ class _SlipControllerBase:
     def slips(self, y) -> dict[str, float]:
         """Braking slip of each wheel from its speed and the vehicle speed."""
         vx, radius = y["vx"], self.vehicle.wheel_radius
-        return {w: (vx - y[s] * radius) / max(abs(vx), V_MIN)
+        return {w: float(braking_slip(y[s], radius, vx))
                 for w, s in zip(self.wheels, self._speed_names, strict=True)}
 
     def step(self, t, y, r) -> dict[str, float]:
@@ -159,7 +161,7 @@ class SlipPI(_SlipControllerBase):
         [m/s] below which the driver's torque passes through.
     estimators : dict wheel → FrictionEstimator, optional
         When given, a wheel's target is the tyre's peak slip at its friction estimate
-        (:mod:`controllers.friction_estimation`) instead of ``target``.
+        (:mod:`controllers.slip.friction_estimation`) instead of ``target``.
 
     Reads ``vx``, ``wheel_speed_<w>``; drives ``brake_torque_<w>``; reads the driver's
     ``brake_torque_<w>`` demand from ``r``.
@@ -172,7 +174,6 @@ class SlipPI(_SlipControllerBase):
     wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
     dt: float = 0.002
     min_speed: float = ABS_MIN_SPEED
-    estimators: dict | None = None
 
     def __post_init__(self) -> None:
         nonnegative_argument("kp", self.kp)
@@ -213,7 +214,6 @@ class SlipSlidingMode(_SlipControllerBase):
     wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
     dt: float = 0.002
     min_speed: float = ABS_MIN_SPEED
-    estimators: dict | None = None
 
     def __post_init__(self) -> None:
         positive_argument("gain", self.gain, "1/s")
