@@ -111,7 +111,7 @@ def test_the_baseline_file_is_checked(tmp_path):
 def test_tolerances_are_checked():
     with pytest.raises(ConfigError, match="absolute must be a finite number >= 0"):
         Tolerance(absolute=-1.0)
-    with pytest.raises(ConfigError, match="relation must be one of"):
+    with pytest.raises(ConfigError, match="relation of the requirement on 'x' must be one of"):
         Check("x", 1.0, "<", 2.0)
     assert not Check("x", math.nan, "<=", 1.0).passed
     assert not Check("x", math.nan, ">=", 1.0).passed

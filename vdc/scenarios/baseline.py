@@ -21,8 +21,8 @@ from vdc.errors import ConfigError
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.result import ScenarioResult
 
-__all__ = ["FORMAT", "Comparison", "Row", "compare", "read_baseline", "write_atomically",
-           "write_baseline"]
+__all__ = ["FORMAT", "Comparison", "Row", "compare", "read_baseline", "row_values",
+           "write_atomically", "write_baseline"]
 
 FORMAT = "vdc-baseline/1"
 """The ``format`` key of a baseline file."""
@@ -78,10 +78,12 @@ class Comparison:
         rows = self.failures if only_failures else self.rows
         header = (f"{'scenario':<26}{'metric':<30}{'baseline':>13}{'now':>13}{'change':>12}"
                   f"  {'tolerance':<16}status")
-        return "\n".join([header] + [
-            f"{r.scenario:<26}{r.metric:<30}{_number(r.baseline):>13}{_number(r.now):>13}"
-            f"{_number(r.change):>12}  {r.tolerance:<16}{r.status.upper() if r.failed else 'ok'}"
-            for r in rows])
+        lines = [header]
+        for r in rows:
+            baseline, now, change = row_values(r)
+            lines.append(f"{r.scenario:<26}{r.metric:<30}{baseline:>13}{now:>13}{change:>12}  "
+                         f"{r.tolerance:<16}{r.status.upper() if r.failed else 'ok'}")
+        return "\n".join(lines)
 
     def to_pandas(self):
         """One row per metric (pandas DataFrame)."""
@@ -95,6 +97,14 @@ class Comparison:
 
 def _number(value: float | None) -> str:
     return "—" if value is None else f"{value:.6g}"
+
+
+def row_values(row: Row) -> tuple[str, str, str]:
+    """(baseline, now, change) as text; a verdict row reads pass / fail."""
+    if row.metric == VERDICT:
+        verdict = {None: "—", 1.0: "pass", 0.0: "fail"}
+        return verdict[row.baseline], verdict[row.now], "—"
+    return _number(row.baseline), _number(row.now), _number(row.change)
 
 
 def write_atomically(path: str | Path, text: str) -> Path:

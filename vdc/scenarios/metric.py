@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from vdc.errors import ConfigError
+from vdc.validation import choice_argument
 
 __all__ = ["EXACT", "Check", "Metric", "Tolerance"]
 
@@ -92,9 +93,8 @@ class Check:
     limit: float
 
     def __post_init__(self) -> None:
-        if self.relation not in RELATIONS:
-            raise ConfigError(f"requirement on {self.metric!r}: relation must be one of "
-                              f"{RELATIONS}; got {self.relation!r}")
+        choice_argument(f"relation of the requirement on {self.metric!r}", self.relation,
+                        RELATIONS)
 
     @property
     def passed(self) -> bool:

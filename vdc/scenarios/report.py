@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from vdc._version import __version__
-from vdc.scenarios.baseline import Comparison, write_atomically
+from vdc.scenarios.baseline import Comparison, row_values, write_atomically
 from vdc.scenarios.figures import scenario_figures
 from vdc.scenarios.result import ScenarioResult
 
@@ -71,10 +71,11 @@ def _rows(results: Mapping[str, ScenarioResult], comparison: Comparison | None) 
     for row in (comparison.rows if comparison else ()):
         if row.failed and (row.scenario not in results
                            or row.metric not in results[row.scenario].metrics):
+            baseline, now, _ = row_values(row)
             rows.append(
                 f'<tr class="moved"><td>{html.escape(row.scenario)}</td><td></td>'
-                f"<td>{html.escape(row.metric)}</td><td class=number>{_cell(row.now)}</td>"
-                f"<td></td><td></td><td class=number>{_cell(row.baseline)}</td><td></td>"
+                f"<td>{html.escape(row.metric)}</td><td class=number>{now}</td>"
+                f"<td></td><td></td><td class=number>{baseline}</td><td></td>"
                 f"<td>{html.escape(row.tolerance)}</td><td>{html.escape(row.status)}</td></tr>")
     return rows
 

@@ -23,6 +23,7 @@ from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
 from vdc.scenarios.tables import Table, check_options, settable_defaults
+from vdc.system import INTEGRATORS
 from vdc.tires import MODELS as TIRES
 
 if sys.version_info >= (3, 11):
@@ -31,10 +32,6 @@ else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
 __all__ = ["ComponentSpec", "MetricSpec", "ScenarioSpec", "load_spec", "parse_spec", "read_toml"]
-
-INTEGRATORS = ("rk4", "cvodes")
-"""Plant integrators of :func:`vdc.simulate`."""
-
 
 @dataclass(frozen=True)
 class ComponentSpec:
