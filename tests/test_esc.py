@@ -123,6 +123,28 @@ def test_esc_names_and_choices():
         LQRYawMoment(VEHICLE, state_weights={"yaw_rate_eror": 1.0})
     with pytest.raises(ParameterError, match="Q must be positive semi-definite"):
         LQRYawMoment(VEHICLE, state_weights={"lateral_velocity": -1.0})
+    with pytest.raises(ParameterError, match="assumed_mu"):
+        ESC(VEHICLE, assumed_mu=0.0)
+    with pytest.raises(ConfigError, match="upper must be one of .* or have reset"):
+        ESC(VEHICLE, upper=object())
+    with pytest.raises(ConfigError, match="allocation must be one of .* or have reset"):
+        ESC(VEHICLE, allocation=object())
+
+
+def test_esc_takes_any_law_and_allocation_of_the_protocols():
+    class ConstantLaw:
+        def reset(self): ...
+        def start(self): ...
+        def moment(self, signals):
+            return 500.0
+
+    class FrontLeftOnly:
+        def reset(self): ...
+        def torques(self, yaw_moment, signals):
+            return {"fl": 100.0, "fr": 0.0, "rl": 0.0, "rr": 0.0}
+
+    esc = ESC(VEHICLE, upper=ConstantLaw(), allocation=FrontLeftOnly())
+    assert isinstance(esc.law, ConstantLaw) and isinstance(esc.allocator, FrontLeftOnly)
 
 
 def test_tracking_weight_on_the_error_is_on_r_minus_reference():

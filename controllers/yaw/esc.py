@@ -90,6 +90,7 @@ class ESC:
             raise ConfigError(f"ESC brakes the four wheels {WHEELS}; the brake actuator has "
                               f"{tuple(self.brake.wheels)}")
         positive_argument("dt", self.dt, "s")
+        positive_argument("assumed_mu", self.assumed_mu)
         self.reference = YawRateReference(self.vehicle, self.assumed_mu, dt=self.dt)
         self.law = self._upper_level(self.upper)
         self.allocator = self._allocation(self.allocation)
