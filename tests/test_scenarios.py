@@ -21,8 +21,9 @@ from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "scenarios"
 SAME_RUN = 1e-12
 """Relative agreement of a scenario run from its file with the built-in run (same numbers)."""
-ROUND_OFF = 1e-12
-"""Relative perturbation of the vehicle mass that stands for another machine's round-off."""
+ROUND_OFF = 1e-9
+"""Relative change of the vehicle mass that stands for another machine's round-off: it moves
+the MPC-ESC ratio at 1.75 s from 8.58e-4 to 7.39e-4, exactly the two machines' values."""
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -140,7 +141,7 @@ round-off is amplified most."""
 
 @pytest.mark.slow
 def test_a_round_off_sized_change_stays_within_every_tolerance(tmp_path):
-    """Another machine's floating point, played by a 1e-12 relative change of the mass."""
+    """Another machine's floating point, played by a 1e-9 relative change of the mass."""
     for name in ROUND_OFF_SCENARIOS:
         def perturb(table):
             table["vehicle"] = {**table["vehicle"], "mass": 1500.0 * (1 + ROUND_OFF)}
