@@ -189,3 +189,35 @@ def test_a_metric_may_override_its_measures_tolerance(tmp_path):
     with pytest.raises(ConfigError, match=r"\[metrics\.longest_lock_s\.tolerance\] absolute: "
                                           r"must be >= 0"):
         load(path)
+
+
+MY_SUITE = EXAMPLES.parent / "my_suite"
+
+
+def test_an_lqr_is_designed_by_signal_names_in_the_file():
+    scenario = load(MY_SUITE / "side_slip_lqr.toml")
+    settings = scenario.spec.controllers["side_slip"].settings
+    assert settings["state_weights"] == {"side_slip": 1.0}
+    assert settings["limits"] == {"yaw_moment": (-4000.0, 4000.0)}
+    (feedback,) = scenario.assemble().make_controllers().values()
+    assert feedback.output_names == ("yaw_moment",)
+    assert feedback.design.state_names == ("side_slip", "yaw_rate")
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("state_weights = { side_slip = 1.0 }", 'state_weights = { side_slip = "1" }',
+     r"\[controllers\.side_slip\.state_weights\] side_slip: expected a number"),
+    ('model = "bicycle"', 'model = "bicycel"',
+     r"\[controllers\.side_slip\]: model must be one of \('bicycle',\).*Did you mean"),
+    ("limits = { yaw_moment = [-4000.0, 4000.0] }", 'limits = { yaw_moment = ["a", 1.0] }',
+     r"\[controllers\.side_slip\.limits\] yaw_moment: expected a list of numbers"),
+    ("input_weights = { yaw_moment = 1e-11 }", "input_weights = { yaw_momnt = 1e-11 }",
+     r"\[controllers\.side_slip\]: .*yaw_momnt"),
+])
+def test_a_bad_lqr_setting_names_its_place(tmp_path, old, new, message):
+    text = (MY_SUITE / "side_slip_lqr.toml").read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / "lqr.toml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    with pytest.raises(ConfigError, match=message):
+        load(path).assemble()

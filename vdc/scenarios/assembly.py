@@ -144,8 +144,8 @@ def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
         wired = CONTROLLERS[component.kind].wired
         supplied: dict[str, object] = {}
         if "vehicle" in wired:
-            supplied["vehicle"] = (vehicle_plant.bicycle_parameters() if component.kind == "esc"
-                                   else parameters)
+            design = CONTROLLERS[component.kind].design_vehicle
+            supplied["vehicle"] = vehicle_plant.bicycle_parameters() if design else parameters
         if "path" in wired:
             if test is None or test.path is None:
                 raise _fail(spec, component.where, "a path-following driver needs a "

@@ -36,6 +36,9 @@ class ControllerType:
 
     cls: str
     wired: tuple[str, ...] = ()
+    design_vehicle: bool = False
+    """``vehicle`` is the plant's own bicycle parameters (axle cornering stiffnesses of its
+    tyres), not the parameter set as given."""
 
 
 PLANTS: dict[str, PlantType] = {
@@ -50,12 +53,14 @@ ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicB
 CONTROLLERS: dict[str, ControllerType] = {
     "rule_based_abs": ControllerType("controllers.slip.abs_rule:RuleBasedABS", ("vehicle",)),
     "traction_control": ControllerType("controllers.slip.tcs:TractionControl", ("vehicle",)),
-    "esc": ControllerType("controllers.yaw.esc:ESC", ("vehicle",)),
+    "esc": ControllerType("controllers.yaw.esc:ESC", ("vehicle",), design_vehicle=True),
+    "lqr_state_feedback": ControllerType("vdc.scenarios.designs:lqr_state_feedback",
+                                         ("vehicle",), design_vehicle=True),
     "preview_driver": ControllerType("vdc.driver:PreviewDriver", ("path", "vehicle")),
     "speed_driver": ControllerType("vdc.driver:SpeedDriver"),
 }
-"""Controller type → class. ESC is designed on the plant's own bicycle parameters; a
-preview driver follows the manoeuvre's path."""
+"""Controller type → class (or design function). ESC and the LQR are designed on the plant's
+own bicycle parameters; a preview driver follows the manoeuvre's path."""
 PROCEDURES: dict[str, dict[str, object]] = {
     "fmvss126_series": {"amplitudes_deg": (), "direction": 1},
 }

@@ -144,6 +144,8 @@ def kind_text(kind: str) -> str:
 
 
 def _kind_of(default: object) -> str | None:
+    if isinstance(default, Mapping):
+        return "table"
     if isinstance(default, bool):
         return "boolean"
     if isinstance(default, int):
@@ -184,7 +186,24 @@ def check_options(table: Table, values: Mapping[str, Any], options: Mapping[str,
         checked[key] = table.get(key, kind)
         if kind == "list":
             checked[key] = tuple(checked[key])
+        elif kind == "table":
+            checked[key] = _numbers_by_name(table.table(key, required=True))
     return checked
+
+
+def _numbers_by_name(table: Table) -> dict[str, float | tuple[float, ...]]:
+    """A table of numbers or lists of numbers by signal name (weights, limits)."""
+    values: dict[str, float | tuple[float, ...]] = {}
+    for key, value in table.data.items():
+        if isinstance(value, list):
+            for item in value:
+                if isinstance(item, bool) or not isinstance(item, int | float):
+                    raise table.error(key, f"expected a list of numbers; found "
+                                           f"{_describe(item)} in it")
+            values[key] = tuple(float(item) for item in value)
+        else:
+            values[key] = table.get(key, "number")
+    return values
 
 
 def settable_defaults(owner: object, wired: Iterable[str] = ()) -> dict[str, object]:
