@@ -199,7 +199,7 @@ def test_a_non_finite_state_names_the_state_and_the_time():
         ({"t_final": -1.0}, ParameterError, "t_final"),
         ({"t_final": math.nan}, ParameterError, "t_final"),
         ({"x0": np.zeros(3)}, ConfigError, "x0 must have"),
-        ({"x0": {"vx": math.nan}}, ParameterError, "x0: vx must be finite"),
+        ({"x0": {"vx": math.nan}}, ParameterError, r"x0\['vx'\] must be a finite speed"),
         ({"x0": {"speed": 3.0}}, ConfigError, "x0: unknown signal 'speed'"),
         ({"integrator": "euler"}, ConfigError, "integrator"),
         ({"controllers": [object()]}, TypeError, "step"),
@@ -209,3 +209,66 @@ def test_bad_input_is_rejected_before_running(kwargs, error, message):
     arguments = {"t_final": 0.1, **kwargs}
     with pytest.raises(error, match=message):
         simulate(PlanarVehicle(), **arguments)
+
+
+# -- the loop's boundary: what controllers return and what schedules give ------------------
+class _Returns:
+    """A controller that returns ``value`` as its whole command."""
+
+    dt = 0.01
+    output_names = ("yaw_moment",)
+
+    def __init__(self, value):
+        self.value = value
+
+    def reset(self):
+        pass
+
+    def step(self, t, y, r):
+        return self.value
+
+
+@pytest.mark.parametrize(("command", "message"), [
+    (np.array([1.0]), r"controller 'bad' returned a ndarray .* mapping of its output names"),
+    (None, r"controller 'bad' returned a NoneType"),
+    ({"yaw_moment": "10"}, r"controller 'bad' commanded yaw_moment = '10' .* expected a number"),
+    ({"yaw_moment": None}, r"commanded yaw_moment = None"),
+    ({"yaw_moment": np.array([1.0, 2.0])}, r"commanded yaw_moment = array"),
+])
+def test_a_controller_output_that_is_no_mapping_of_numbers_is_named(command, message):
+    with pytest.raises(ConfigError, match=message):
+        simulate(PlanarVehicle(), {"bad": _Returns(command)}, t_final=0.05)
+
+
+def test_a_zero_dimensional_array_is_a_number():
+    run = simulate(PlanarVehicle(), {"ok": _Returns({"yaw_moment": np.array(5.0)})},
+                   t_final=0.05)
+    assert run["yaw_moment"][-1] == 5.0
+
+
+@pytest.mark.parametrize(("schedule", "error", "message"), [
+    (lambda t: np.ones(3), ConfigError, r"schedule 'steer_front' must give a number per time"),
+    (lambda t: "x", ConfigError, r"schedule 'steer_front' must give"),
+    ("left", ConfigError, r"schedule 'steer_front' must give"),
+])
+def test_a_schedule_of_the_wrong_shape_or_type_is_named(schedule, error, message):
+    with pytest.raises(error, match=message):
+        simulate(PlanarVehicle(), None, {"steer_front": schedule}, t_final=0.05)
+
+
+@pytest.mark.parametrize("mu", [-0.5, 0.0])
+def test_a_friction_schedule_must_stay_positive(mu):
+    with pytest.raises(SimulationError, match=rf"schedule 'mu_fl' is a parameter .* > 0; got "
+                                              rf"{mu}"):
+        simulate(PlanarVehicle(), None, {"mu_fl": lambda t: np.where(t < 0.02, 1.0, mu)},
+                 t_final=0.05)
+
+
+def test_a_partial_initial_state_rolls_the_wheels_at_the_given_speed():
+    car = PlanarVehicle()
+    run = simulate(car, None, t_final=0.01, x0={"vx": 20.0})
+    radius = car.vehicle.wheel_radius
+    assert run.states[0, list(car.state_names).index("wheel_speed_fl")] == 20.0 / radius
+    assert abs(run["longitudinal_slip_fl"][0]) < 1e-12
+    with pytest.raises(ParameterError, match=r"x0\['vx'\] must be a finite speed"):
+        simulate(car, None, t_final=0.01, x0={"vx": "fast"})

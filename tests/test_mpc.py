@@ -224,3 +224,22 @@ def test_forgotten_plan_is_not_a_fallback(formulation):
                        previous_input={"yaw_moment": 5000.0})
     assert (failed.status, failed.source) == ("primal infeasible", "lqr")
     assert len(mpc.log) == 2  # the log stays
+
+
+@pytest.mark.parametrize("formulation", FORMULATIONS)
+def test_the_fallback_respects_the_rate_bounds_like_a_solved_move(formulation):
+    rate = 1.0
+    mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
+                    rate_bounds={"yaw_moment": (-rate, rate)}, formulation=formulation,
+                    soft_state_bounds={"yaw_rate": (-1.0, 1.0)})
+    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    mpc.forget_plan()
+    mpc._solver.solve = lambda: type("Failed", (), {   # an OSQP that reports failure
+        "status": "maximum iterations reached", "x": None, "iterations": 4000})()
+    solution = mpc.solve(state, disturbance={"steer_front": 0.0},
+                         previous_input={"yaw_moment": 0.0})
+    assert solution.source == "lqr"
+    unconstrained = float(-(mpc.lqr.gain @ np.array([0.5, -0.2]))[0])
+    assert abs(unconstrained) > 10 * rate  # the rate bound is what limits this move
+    assert abs(solution.applied[0]) <= rate + 1e-12
+    assert solution.applied[0] == pytest.approx(np.sign(unconstrained) * rate)

@@ -25,10 +25,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from numbers import Real
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from vdc.conventions import PARAMETER
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
@@ -101,15 +103,31 @@ def _schedules(inputs) -> tuple[dict[str, Schedule], dict[str, Schedule], object
 
 
 def _evaluate(schedule: Schedule, time: np.ndarray, name: str) -> np.ndarray:
-    if not callable(schedule):
-        values = np.full(time.shape, float(schedule))
-    else:
-        values = np.asarray(schedule(time), dtype=float)
-        if values.shape != time.shape:
-            values = np.broadcast_to(values, time.shape)
+    """The schedule's values at ``time``: a number, or a function giving one value per time
+    (or one value for all); anything else is a ConfigError naming the schedule."""
+    try:
+        if not callable(schedule):
+            values = np.full(time.shape, float(schedule))
+        else:
+            values = np.asarray(schedule(time), dtype=float)
+            if values.shape != time.shape:
+                values = np.broadcast_to(values, time.shape)
+    except (TypeError, ValueError) as error:
+        raise ConfigError(f"schedule {name!r} must give a number per time of an array of "
+                          f"shape {time.shape}; it failed with: {error}") from None
     if not np.isfinite(values).all():
         raise SimulationError(f"schedule {name!r} is not finite at t = {time[0]:.4f} s")
     return values
+
+
+def _require_positive_parameter(values: np.ndarray, name: str, time: np.ndarray) -> None:
+    """A parameter input (road friction μ) must stay > 0: at μ ≤ 0 the tyres give no force
+    and the states fail far from the cause."""
+    bad = ~(values > 0)
+    if np.any(bad):
+        step = int(np.argmax(bad))
+        raise SimulationError(f"schedule {name!r} is a parameter of the plant and must be > 0; "
+                              f"got {float(values[step])!r} at t = {time[step]:.4f} s")
 
 
 def _check_wiring(plant: Plant, controllers: dict, schedules: dict) -> None:
@@ -157,7 +175,9 @@ def simulate(
     t_final : float
         End time [s] > 0 (default: the manoeuvre's duration).
     x0 : mapping or array, optional
-        Initial state by name (the rest from ``plant.initial_state(speed)``) or a full vector.
+        Initial state by name or a full vector. By name, the states left out are made
+        consistent with the given ones: ``plant.initial_state(speed)`` at the given ``vx``
+        (wheels rolling at that speed), else at the manoeuvre's initial speed.
     plant_dt : float
         Plant step [s]; every controller dt must be a multiple of it.
     integrator : {"rk4", "cvodes"}
@@ -201,6 +221,8 @@ class _Wiring:
     """Schedules of inputs a controller drives: its demand, read in ``r``."""
     controlled: list[int]
     """Input rows driven by controllers."""
+    parameters: frozenset[str]
+    """Inputs the plant declares as parameters (road friction): their schedules must be > 0."""
     inputs_index: dict[str, int]
     outputs_index: dict[str, int]
     functions: Callable[[int], object]
@@ -235,6 +257,8 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         open_loop=[(inputs_index[n], n, s) for n, s in schedules.items() if n not in driven],
         overridden={n: s for n, s in schedules.items() if n in driven},
         controlled=[inputs_index[n] for n in driven], inputs_index=inputs_index,
+        parameters=frozenset(() if plant.input_roles is None
+                             else plant.inputs_with_role(PARAMETER)),
         outputs_index=index_map(plant.output_names),
         functions=lambda steps: plant.period_function(plant_dt, steps, integrator,
                                                       compiled=use_compiled))
@@ -279,6 +303,8 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool) -> SimResult:
         midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
         for row, name, schedule in wiring.open_loop:
             u[row] = _evaluate(schedule, midpoints, name)
+            if name in wiring.parameters:
+                _require_positive_parameter(u[row], name, midpoints)
         if wiring.controllers:
             _sample_controllers(wiring, k, time, u, measured_now, held)
         x_next, y, measured_next = wiring.functions(steps).views(x, u)
@@ -309,10 +335,18 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool) -> SimResult:
 
 
 def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
+    """The full initial state. A partial ``x0`` by name is completed consistently: the states
+    it leaves out come from ``plant.initial_state`` at its ``vx`` if it gives one (wheels
+    rolling at that speed), else at the manoeuvre's initial speed."""
     speed = getattr(maneuver, "initial_speed", None) or 0.0
     if x0 is None:
         return plant.initial_state(speed)
     if isinstance(x0, Mapping):
+        if "vx" in x0:
+            value = x0["vx"]
+            if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
+                raise ParameterError(f"x0['vx'] must be a finite speed [m/s]; got {value!r}")
+            speed = float(value)
         defaults = dict(zip(plant.state_names, plant.initial_state(speed), strict=True))
         return named_vector(plant.state_names, x0, "x0", defaults)
     return named_vector(plant.state_names, x0, "x0")
@@ -331,12 +365,21 @@ AUTO_COMPILE_STEPS = 20_000
 
 
 def _apply_command(held, index, controller, command, name, t) -> None:
+    if not isinstance(command, Mapping):
+        raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
+                          f"t = {t:.4f} s; step() must return a mapping of its output names "
+                          f"{tuple(controller.output_names)} to numbers")
     for signal, value in command.items():
         if signal not in controller.output_names:
             raise ConfigError(
                 f"controller {name!r} returned {signal!r}, not one of its output_names "
                 f"{tuple(controller.output_names)}.{did_you_mean(signal, controller.output_names)}"
             )
+        if isinstance(value, np.ndarray) and value.ndim == 0:
+            value = value.item()
+        if isinstance(value, bool) or not isinstance(value, Real):
+            raise ConfigError(f"controller {name!r} commanded {signal} = {value!r:.60} at "
+                              f"t = {t:.4f} s; expected a number")
         value = float(value)
         if not math.isfinite(value):
             raise SimulationError(

@@ -96,15 +96,20 @@ class Plant:
         """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols."""
         raise NotImplementedError
 
-    def declared_input_roles(self) -> Mapping[str, str]:
+    def declared_input_roles(self) -> Mapping[str, str] | None:
         """Role of every input (:data:`vdc.conventions.SIGNAL_ROLES`): what a controller
-        commands, what acts uncommanded, what sets a condition such as μ."""
-        raise NotImplementedError(f"{type(self).__name__} declares no input roles")
+        commands, what acts uncommanded, what sets a condition such as μ. Every vdc plant
+        declares them; a plant of one's own may return ``None`` (declares none)."""
+        return None
 
     @functools.cached_property
-    def input_roles(self) -> dict[str, str]:
-        """Input name → role, as declared by the plant and checked against its inputs."""
-        roles = dict(self.declared_input_roles())
+    def input_roles(self) -> dict[str, str] | None:
+        """Input name → role, as declared by the plant and checked against its inputs
+        (``None`` for a plant that declares none)."""
+        declared = self.declared_input_roles()
+        if declared is None:
+            return None
+        roles = dict(declared)
         if set(roles) != set(self.input_names):
             raise ConfigError(f"{type(self).__name__} declares roles for {sorted(roles)}; its "
                               f"inputs are {list(self.input_names)}")
@@ -117,6 +122,9 @@ class Plant:
     def inputs_with_role(self, role: str) -> tuple[str, ...]:
         """The inputs of one role, in input order."""
         choice_argument("role", role, SIGNAL_ROLES)
+        if self.input_roles is None:
+            raise ConfigError(f"{type(self).__name__} declares no input roles "
+                              "(declared_input_roles)")
         return tuple(n for n, r in self.input_roles.items() if r == role)
 
     def default_input(self) -> dict[str, float]:
@@ -194,7 +202,8 @@ class Plant:
             a, b, c, d, states=list(self.state_names), inputs=list(self.input_names),
             outputs=list(self.output_names), name=f"{type(self).__name__}_linearized",
         )
-        model.input_roles = dict(self.input_roles)  # read by linear_models.control_inputs
+        if self.input_roles is not None:  # read by linear_models.control_inputs
+            model.input_roles = dict(self.input_roles)
         return model
 
     def to_iosys(self) -> control.NonlinearIOSystem:

@@ -210,6 +210,16 @@ class LinearMPC(PredictiveController):
         warm start and the log stay): for a controller that starts a new intervention."""
         self.plans.forget()
 
+    def admissible(self, move: np.ndarray) -> np.ndarray:
+        """``move`` inside the input bounds and the rate window around the last applied input,
+        u_{−1} + Δu_min ≤ u ≤ u_{−1} + Δu_max, as a solved move is. Where the two do not meet
+        (an infeasible step), the input bounds win: they are the actuator's."""
+        low = np.maximum(self._u_low, self._previous + self._du_low)
+        high = np.minimum(self._u_high, self._previous + self._du_high)
+        empty = low > high
+        low, high = np.where(empty, self._u_low, low), np.where(empty, self._u_high, high)
+        return np.clip(move, low, high)
+
     def _forget(self, previous_input: Mapping[str, float] | None = None) -> None:
         self.log = []
         self._tracking = True  # the next solve sets q
@@ -259,8 +269,7 @@ class LinearMPC(PredictiveController):
             states, plan = self._qp.unpack(result.x, x0, d)
             plan = plan * scale
             # u_0's constraints are boxes: project away the solver's tolerance-sized violations
-            applied = np.clip(plan[0], np.maximum(self._u_low, self._previous + self._du_low),
-                              np.minimum(self._u_high, self._previous + self._du_high))
+            applied = self.admissible(plan[0])
             self.plans.remember(plan)
             source = "mpc"
         else:
@@ -268,7 +277,7 @@ class LinearMPC(PredictiveController):
             plan = np.full((horizon, m), np.nan)
             state_target = np.zeros(n) if x_ref is None else x_ref[0]
             input_target = np.zeros(m) if u_ref is None else u_ref[0]
-            applied, source = self.fallback(lambda: (self.bounds.clip(
+            applied, source = self.fallback(lambda: (self.admissible(
                 input_target - self.lqr.gain @ (x0 - state_target)), "lqr"))
         self._previous = applied
         self.log.append(StepRecord(float(time), status, source, result.iterations, elapsed))

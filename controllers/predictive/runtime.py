@@ -144,13 +144,18 @@ class PredictiveController:
         """The model inputs the controller does not command, at this sample."""
         raise NotImplementedError
 
+    def admissible(self, move: np.ndarray) -> np.ndarray:
+        """``move`` inside what the controller may apply now (here: the input bounds; a
+        controller with rate bounds narrows it to the rate window as well)."""
+        return self.bounds.clip(move)
+
     def fallback(self, last_resort: Callable[[], tuple[np.ndarray, str]]
                  ) -> tuple[np.ndarray, str]:
-        """(applied input, source) of a step whose solve failed: the shifted plan, clipped to
-        the input bounds, while it lasts; else ``last_resort()``."""
+        """(applied input, source) of a step whose solve failed: the shifted plan, made
+        admissible, while it lasts; else ``last_resort()``."""
         move = self.plans.next_move()
         if move is not None:
-            return self.bounds.clip(move), SHIFTED_PLAN
+            return self.admissible(move), SHIFTED_PLAN
         return last_resort()
 
     def step(self, t, y, r) -> dict[str, float]:
