@@ -165,3 +165,22 @@ def test_oversteer_preset_oversteers_with_the_documented_critical_speed():
 def test_misspelt_preset_suggests_the_nearest_name():
     with pytest.raises(ConfigError, match="Did you mean 'midsize_sedan'"):
         preset("midsize_sedna")
+
+
+@pytest.mark.parametrize(("build", "message"), [
+    (lambda: VehicleParams(mas=1500.0), r"VehicleParams has no field 'mas'\. Did you mean "
+                                         r"'mass'\?"),
+    (lambda: dataclasses.replace(VehicleParams(), lff=1.2), r"Did you mean 'lf'\?"),
+])
+def test_a_misspelt_parameter_name_suggests_the_field(build, message):
+    with pytest.raises(TypeError, match=message):
+        build()
+
+
+def test_a_misspelt_tyre_coefficient_suggests_the_field():
+    from vdc.tires import MagicFormula, TMeasyTire
+
+    with pytest.raises(TypeError, match="MagicFormula has no field 'lateal'. Did you mean"):
+        MagicFormula(lateal=None)
+    with pytest.raises(TypeError, match="Did you mean"):
+        TMeasyTire(longitudnal=None)

@@ -9,6 +9,7 @@ found and the range expected; the argument checks (``*_argument``) name the argu
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Iterable
 from numbers import Real
@@ -17,6 +18,7 @@ from vdc.errors import ChoiceError, ParameterError, did_you_mean
 
 __all__ = [
     "choice_argument",
+    "known_fields",
     "instance_argument",
     "nonnegative_argument",
     "positive_argument",
@@ -125,3 +127,22 @@ def choice_argument(name: str, value: object, valid: Iterable[str]) -> str:
         raise ChoiceError(f"{name} must be one of {valid}; got {value!r}."
                           f"{did_you_mean(str(value), valid)}")
     return value
+
+
+def known_fields(cls: type) -> type:
+    """Class decorator for a parameter dataclass: an unknown keyword is a TypeError that names
+    the class, the keyword, the nearest field and the valid ones (``VehicleParams(mas=1500)``:
+    "Did you mean 'mass'?"), instead of Python's bare "unexpected keyword argument"."""
+    init = cls.__init__
+    names = tuple(f.name for f in dataclasses.fields(cls) if f.init)
+
+    @functools.wraps(init)
+    def checked_init(self, *args, **kwargs):
+        for key in kwargs:
+            if key not in names:
+                raise TypeError(f"{cls.__name__} has no field {key!r}.{did_you_mean(key, names)}"
+                                f" Fields: {', '.join(names)}")
+        init(self, *args, **kwargs)
+
+    cls.__init__ = checked_init
+    return cls

@@ -7,11 +7,17 @@ from dataclasses import dataclass, field
 
 from vdc.conventions import GRAVITY
 from vdc.params.vehicle import VehicleParams
-from vdc.validation import require_finite_fields, require_nonnegative, require_positive
+from vdc.validation import (
+    known_fields,
+    require_finite_fields,
+    require_nonnegative,
+    require_positive,
+)
 
 __all__ = ["FullCarParams", "HalfCarParams", "QuarterCarParams", "SuspensionCorner"]
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class QuarterCarParams:
     """Two-mass quarter-car model (lecture slides 109–115; Rajamani ch. 9).
@@ -67,6 +73,7 @@ class QuarterCarParams:
         return (self.sprung_mass + self.unsprung_mass) * GRAVITY / self.tire_stiffness
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class SuspensionCorner:
     """Suspension of one corner, used by the half- and full-car sets."""
@@ -88,6 +95,7 @@ class SuspensionCorner:
         require_nonnegative(self, "damping", "tire_damping")
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class HalfCarParams:
     """Half car in the pitch plane: one side of the vehicle, one front and one rear corner.
@@ -114,6 +122,7 @@ class HalfCarParams:
         return self.vehicle.pitch_inertia / 2
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class FullCarParams:
     """Full car: sprung body (heave, roll, pitch) on four corners (lecture slides 121–128).

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from vdc.conventions import GRAVITY
 from vdc.validation import (
+    known_fields,
     require_finite_fields,
     require_in_range,
     require_nonnegative,
@@ -16,6 +17,7 @@ from vdc.validation import (
 __all__ = ["VehicleParams"]
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class VehicleParams:
     """Parameters of a four-wheeled vehicle, SI units.

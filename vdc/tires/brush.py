@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from vdc import backend as bk
 from vdc.tires.base import TireForces, check_friction, positive_load, theoretical_slip
 from vdc.tires.combined import FORCE_EPSILON, normalised_slip_forces
-from vdc.validation import choice_argument, require_finite_fields, require_positive
+from vdc.validation import choice_argument, known_fields, require_finite_fields, require_positive
 
 __all__ = ["BrushTire", "PRESSURE_DISTRIBUTIONS"]
 
@@ -59,6 +59,7 @@ _SHAPES = {
 }
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class BrushTire:
     """Brush model with the theoretical slip (σ_x, σ_y) = (κ, tan α) / (1 + κ).

@@ -7,11 +7,17 @@ from dataclasses import dataclass
 from vdc import backend as bk
 from vdc.tires.base import LOCK_MARGIN, SLIP_EPSILON, TireForces, check_friction, positive_load
 from vdc.tires.combined import FORCE_EPSILON
-from vdc.validation import require_finite_fields, require_nonnegative, require_positive
+from vdc.validation import (
+    known_fields,
+    require_finite_fields,
+    require_nonnegative,
+    require_positive,
+)
 
 __all__ = ["DugoffTire"]
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class DugoffTire:
     """Dugoff, Fancher and Segel's combined-slip model.

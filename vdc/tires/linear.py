@@ -7,7 +7,12 @@ from dataclasses import dataclass
 from vdc import backend as bk
 from vdc.tires.base import TireForces, check_friction, positive_load
 from vdc.tires.combined import normalised_slip_forces
-from vdc.validation import require_finite_fields, require_nonnegative, require_positive
+from vdc.validation import (
+    known_fields,
+    require_finite_fields,
+    require_nonnegative,
+    require_positive,
+)
 
 __all__ = ["LinearTire"]
 
@@ -17,6 +22,7 @@ def _friction_circle_ratio(s):
     return bk.minimum(1.0, 1.0 / s)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class LinearTire:
     """F_x = C_κ κ, F_y = C_α α, M_z = −t F_y; optionally clipped to the friction circle.

@@ -23,7 +23,7 @@ from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.tires.base import TireForces, check_friction, positive_load
 from vdc.tires.combined import similarity_forces
-from vdc.validation import require_finite_fields, require_positive
+from vdc.validation import known_fields, require_finite_fields, require_positive
 
 __all__ = [
     "AligningCoefficients",
@@ -104,6 +104,7 @@ class _BakkerChannel:
             )
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class LongitudinalCoefficients(_BakkerChannel):
     """F_x0(κ): D = a1F_z² + a2F_z, BCD = (a3F_z² + a4F_z) e^(−a5F_z), E = a6F_z² + a7F_z + a8,
@@ -131,6 +132,7 @@ class LongitudinalCoefficients(_BakkerChannel):
         return (self.a3 * load_kn * load_kn + self.a4 * load_kn) * bk.exp(-self.a5 * load_kn)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class LateralCoefficients(_BakkerChannel):
     """F_y0(α): D = a1F_z² + a2F_z, BCD = a3 sin(a4 atan(a5F_z)), E = a6F_z² + a7F_z + a8,
@@ -157,6 +159,7 @@ class LateralCoefficients(_BakkerChannel):
         return self.a3 * bk.sin(self.a4 * bk.arctan(self.a5 * load_kn))
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class AligningCoefficients(_BakkerChannel):
     """M_z0(α): D = a1F_z² + a2F_z, BCD = (a3F_z² + a4F_z) e^(−a5F_z), E = a6F_z² + a7F_z + a8,
@@ -180,6 +183,7 @@ class AligningCoefficients(_BakkerChannel):
         return (self.a3 * load_kn * load_kn + self.a4 * load_kn) * bk.exp(-self.a5 * load_kn)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class LectureLateralFit:
     """The lecture's slide-65 lateral fit, F_z in N and α in degrees:
@@ -233,6 +237,7 @@ class LectureLateralFit:
         return _quadratic_peak_ratio(self.d2, self.d1, self.d0)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class MagicFormula:
     """The lecture's Magic Formula tyre: three pure-slip channels combined by σ normalisation.

@@ -20,7 +20,12 @@ from dataclasses import dataclass
 from vdc import backend as bk
 from vdc.tires.base import TireForces, check_friction, positive_load
 from vdc.tires.combined import FORCE_EPSILON, normalised_slip_forces
-from vdc.validation import require_finite_fields, require_nonnegative, require_positive
+from vdc.validation import (
+    known_fields,
+    require_finite_fields,
+    require_nonnegative,
+    require_positive,
+)
 
 __all__ = ["ExponentialTire", "SaturationTire", "TanhTire"]
 
@@ -83,6 +88,7 @@ class _SaturatingTire:
         )
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class ExponentialTire(_SaturatingTire):
     """Exponential model F = μ F_z (1 − e^(−s)) (lecture slide 66; the lecture's K = k_α,
@@ -91,6 +97,7 @@ class ExponentialTire(_SaturatingTire):
     _shape_ratio = staticmethod(_exponential_ratio)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class TanhTire(_SaturatingTire):
     """Hyperbolic-tangent model F = μ F_z tanh(s) (lecture slide 67)."""
@@ -98,6 +105,7 @@ class TanhTire(_SaturatingTire):
     _shape_ratio = staticmethod(_tanh_ratio)
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class SaturationTire(_SaturatingTire):
     """Linear up to the friction limit, then constant: F = μ F_z min(s, 1) (lecture slide 68)."""

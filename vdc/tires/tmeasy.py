@@ -39,11 +39,17 @@ from dataclasses import dataclass, field
 from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.tires.base import SLIP_EPSILON, TireForces, check_friction, positive_load, theoretical_slip
-from vdc.validation import require_finite_fields, require_nonnegative, require_positive
+from vdc.validation import (
+    known_fields,
+    require_finite_fields,
+    require_nonnegative,
+    require_positive,
+)
 
 __all__ = ["TMeasyDirection", "TMeasyTire"]
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class TMeasyDirection:
     """Characteristic values of one direction at F_zN (suffix 1) and 2 F_zN (suffix 2)."""
@@ -152,6 +158,7 @@ def _default_lateral() -> TMeasyDirection:
     )
 
 
+@known_fields
 @dataclass(frozen=True, kw_only=True)
 class TMeasyTire:
     """TMeasy tyre. Defaults: a passenger-car tyre of the size class of Rill (2012) Table 3.3
