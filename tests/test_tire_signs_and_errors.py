@@ -161,3 +161,17 @@ def test_carpet_interpolates_between_table_points():
     assert carpet.forces(0.0, 0.05, 1000.0).Fy == pytest.approx(250.0, rel=1e-9), (
         "below the first load the table falls linearly to zero force at Fz = 0"
     )
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    ({"Fz": np.nan}, r"tyre input Fz must be finite; got nan"),
+    ({"kappa": np.inf}, r"tyre input kappa must be finite; got inf"),
+    ({"alpha": np.array([0.0, np.nan])}, r"tyre input alpha must be finite"),
+    ({"gamma": -np.inf}, r"tyre input gamma must be finite"),
+    ({"kappa": np.zeros(3), "alpha": np.zeros(2)}, r"must broadcast together; got shapes"),
+])
+def test_a_non_finite_or_misshapen_tyre_input_is_named(model_name, arguments, message):
+    inputs = {"kappa": -0.05, "alpha": 0.02, "Fz": 4000.0, "mu": 0.9, "gamma": 0.0,
+              **arguments}
+    with pytest.raises(ParameterError, match=message):
+        ALL_MODELS[model_name].forces(**inputs)

@@ -81,6 +81,35 @@ def check_friction(mu) -> None:
         raise ParameterError(f"road friction mu must be a finite number > 0; got {found!r}")
 
 
+
+TIRE_INPUTS = ("kappa", "alpha", "Fz", "gamma")
+"""The tyre-model arguments besides μ that must be finite numbers."""
+
+
+def check_tire_inputs(kappa, alpha, Fz, mu, gamma) -> None:
+    """Raise ``ParameterError`` naming the argument unless the numeric tyre inputs are finite,
+    μ > 0, and the arrays broadcast together. CasADi symbols are not checked (no value yet).
+
+    A NaN load or an infinite slip would otherwise give NaN forces without a word.
+    """
+    check_friction(mu)
+    shapes = {}
+    for name, value in zip(TIRE_INPUTS, (kappa, alpha, Fz, gamma), strict=True):
+        if bk.is_symbolic(value):
+            continue
+        values = np.asarray(value, dtype=float)
+        if not np.all(np.isfinite(values)):
+            found = values[~np.isfinite(values)].flat[0]
+            raise ParameterError(f"tyre input {name} must be finite; got {float(found)!r}")
+        shapes[name] = values.shape
+    if not bk.is_symbolic(mu):
+        shapes["mu"] = np.shape(mu)
+    try:
+        np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        raise ParameterError(f"tyre inputs must broadcast together; got shapes {shapes}"
+                             ) from None
+
 def theoretical_slip(kappa, alpha):
     """Theoretical slips σ_x = κ / (1 + κ), σ_y = tan α / (1 + κ) [-].
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vdc import backend as bk
-from vdc.tires.base import TireForces, check_friction, positive_load, theoretical_slip
+from vdc.tires.base import TireForces, check_tire_inputs, positive_load, theoretical_slip
 from vdc.tires.combined import FORCE_EPSILON, normalised_slip_forces
 from vdc.validation import choice_argument, known_fields, require_finite_fields, require_positive
 
@@ -87,7 +87,7 @@ class BrushTire:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; see :class:`vdc.tires.base.TireModel` for the arguments."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         force_ratio, trail_shape = _SHAPES[self.pressure]
         peak = mu * positive_load(Fz)
         sigma_x, sigma_y = theoretical_slip(kappa, alpha)

@@ -19,7 +19,7 @@ import numpy as np
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.tires.base import TireForces, TireModel, check_friction, practical_slip
+from vdc.tires.base import TireForces, TireModel, check_tire_inputs, practical_slip
 from vdc.tires.combined import similarity_forces
 from vdc.validation import require_finite_fields, require_positive
 
@@ -135,7 +135,7 @@ class CarpetTire:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; see :class:`vdc.tires.base.TireModel` for the arguments."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         return similarity_forces(
             kappa,
             alpha,

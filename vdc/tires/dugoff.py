@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vdc import backend as bk
-from vdc.tires.base import LOCK_MARGIN, SLIP_EPSILON, TireForces, check_friction, positive_load
+from vdc.tires.base import LOCK_MARGIN, SLIP_EPSILON, TireForces, check_tire_inputs, positive_load
 from vdc.tires.combined import FORCE_EPSILON
 from vdc.validation import (
     known_fields,
@@ -59,7 +59,7 @@ class DugoffTire:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; ``speed`` is the wheel's travel speed v [m/s] for the reduction μ_e."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         tan_alpha = bk.tan(alpha)
         slip_norm = bk.hypot_smooth(kappa, tan_alpha, SLIP_EPSILON)
         effective_mu = mu * bk.maximum(

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vdc import backend as bk
-from vdc.tires.base import TireForces, check_friction, positive_load
+from vdc.tires.base import TireForces, check_tire_inputs, positive_load
 from vdc.tires.combined import normalised_slip_forces
 from vdc.validation import (
     known_fields,
@@ -52,7 +52,7 @@ class LinearTire:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; see :class:`vdc.tires.base.TireModel` for the arguments."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         load = positive_load(Fz)
         on_ground = bk.where(Fz > 0, 1.0, 0.0)
         # "+ 0 * other slip" broadcasts both forces to the common shape of the inputs

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.tires.base import TireForces, check_friction, positive_load
+from vdc.tires.base import TireForces, check_tire_inputs, positive_load
 from vdc.tires.combined import similarity_forces
 from vdc.validation import known_fields, require_finite_fields, require_positive
 
@@ -267,7 +267,7 @@ class MagicFormula:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; see :class:`vdc.tires.base.TireModel` for the arguments."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         return similarity_forces(
             kappa,
             alpha,

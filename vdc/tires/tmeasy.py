@@ -38,7 +38,13 @@ from dataclasses import dataclass, field
 
 from vdc import backend as bk
 from vdc.errors import ParameterError
-from vdc.tires.base import SLIP_EPSILON, TireForces, check_friction, positive_load, theoretical_slip
+from vdc.tires.base import (
+    SLIP_EPSILON,
+    TireForces,
+    check_tire_inputs,
+    positive_load,
+    theoretical_slip,
+)
 from vdc.validation import (
     known_fields,
     require_finite_fields,
@@ -191,7 +197,7 @@ class TMeasyTire:
 
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """Tyre forces; see :class:`vdc.tires.base.TireModel` for the arguments."""
-        check_friction(mu)
+        check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         (dFx0, sxM, FxM, sxS, FxS), (dFy0, syM, FyM, syS, FyS) = self._characteristics(Fz, mu)
         sx, sy = theoretical_slip(kappa, alpha)
         safe = bk.safe_positive
