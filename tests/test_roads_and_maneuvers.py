@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.signal
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from vdc.cycles import CYCLES, cycle_speed, drive_cycle
 from vdc.errors import ConfigError, ParameterError
@@ -117,3 +119,28 @@ def test_drive_cycles_match_their_published_summary():
     assert drive_cycle("NEDC").info["distance_m"] == pytest.approx(11013.2, abs=1.0)
     with pytest.raises(ConfigError, match="Did you mean 'NEDC'"):
         drive_cycle("NEDc")
+
+
+BAND_RMS_EXACT = 1e-9
+"""The bins tile the band and the record is periodic: the RMS is the band's to round-off."""
+
+
+@pytest.mark.parametrize(("band", "spacing"), [((0.05, 5.0), 0.1 * 0.2), ((0.02, 2.0), 0.1 * 0.3)])
+def test_iso8608_rms_is_the_band_value_when_an_edge_lies_on_a_bin_boundary(band, spacing):
+    """Both cases dropped the edge bin through rounding (RMS 0.5 % and 2.4 % low)."""
+    profile = iso8608_profile("C", length=1000.0, spacing=spacing, band=band, seed=4)
+    rms = np.sqrt(np.mean(profile.height**2))
+    assert rms == pytest.approx(iso8608_band_rms("C", band), rel=BAND_RMS_EXACT)
+
+
+@settings(max_examples=40, deadline=None)
+@given(low=st.floats(0.005, 0.5), ratio=st.floats(1.5, 100.0), spacing=st.floats(0.01, 0.1),
+       length=st.floats(50.0, 2000.0))
+def test_iso8608_rms_is_the_band_value_for_any_band_and_spacing(low, ratio, spacing, length):
+    samples = round(length / spacing)
+    resolution = 1 / (samples * spacing)
+    high = min(low * ratio, (samples // 2 - 0.5) * resolution)  # below the Nyquist bin
+    assume(high > low * 1.01 and low >= 2 * resolution)  # a band the record resolves
+    profile = iso8608_profile("B", length=length, spacing=spacing, band=(low, high), seed=1)
+    rms = np.sqrt(np.mean(profile.height**2))
+    assert rms == pytest.approx(iso8608_band_rms("B", (low, high)), rel=BAND_RMS_EXACT)

@@ -93,7 +93,9 @@ def iso8608_profile(road_class: str, length: float = 1000.0, spacing: float = 0.
     length, spacing : float
         [m]; the band's upper frequency must stay below the Nyquist frequency 1/(2 spacing).
     band : (float, float)
-        Spatial-frequency band [cycle/m].
+        Spatial-frequency band [cycle/m]. The profile's RMS is the class value over the band
+        exactly (to round-off) when the band lies between two frequency bins 1/length and the
+        last bin below the Nyquist frequency.
     seed : int, optional
         Random phases seed, for a reproducible road.
     """
@@ -108,9 +110,16 @@ def iso8608_profile(road_class: str, length: float = 1000.0, spacing: float = 0.
     n0, value = ISO8608_REFERENCE_FREQUENCY, _class_value(road_class)
     samples = round(length / spacing)
     resolution = 1 / (samples * spacing)  # the record is periodic: n_k = k / length
-    k = np.arange(math.ceil(low / resolution), math.floor(high / resolution) + 1)
+    # every bin [(k − ½) Δn, (k + ½) Δn] that overlaps the band, clipped to it: the bins tile
+    # the band exactly, so the RMS is the class value over the band for any band and spacing
+    # (rounding in low / Δn can no longer drop an edge bin)
+    first = max(1, math.floor(low / resolution + 0.5))
+    last = min(samples // 2 - 1, math.ceil(high / resolution - 0.5))
+    k = np.arange(first, last + 1)
     lower = np.maximum((k - 0.5) * resolution, low)
     upper = np.minimum((k + 0.5) * resolution, high)
+    inside = upper > lower
+    k, lower, upper = k[inside], lower[inside], upper[inside]
     bin_power = value * n0**2 * (1 / lower - 1 / upper)  # ∫ G_d dn over each bin
     amplitude = np.sqrt(2 * bin_power)
     phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, k.size)
