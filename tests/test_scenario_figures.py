@@ -7,6 +7,7 @@ import copy
 
 import pytest
 
+from vdc.params import VehicleParams
 from vdc.scenarios import Scenario
 from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 from vdc.scenarios.figures import scenario_figures
@@ -54,5 +55,8 @@ def test_every_registry_entry_resolves():
     for path in ACTUATORS.values():
         assert isinstance(resolve(path), type)
     for controller in CONTROLLERS.values():
-        cls = resolve(controller.cls)
-        assert callable(getattr(cls, "step", None)), controller.cls
+        target = resolve(controller.cls)
+        if not isinstance(target, type):  # a design function: what it designs is a controller
+            assert controller.wired == ("vehicle",)
+            target = type(target(vehicle=VehicleParams()))
+        assert callable(getattr(target, "step", None)), controller.cls
