@@ -25,7 +25,7 @@ from vdc.roads import (
     wheel_road_inputs,
 )
 
-DATA = Path(__file__).resolve().parent / "data"  # copies of ../shared/reference, see SOURCES.md
+DATA = Path(__file__).resolve().parent / "data"  # public reference data, sources in SOURCES.md
 RMS_TOLERANCE = 0.03    # acceptance: class RMS within 3 % over the band
 PSD_TOLERANCE_DB = 1.5  # acceptance: Welch PSD within 1.5 dB of the class line
 

@@ -10,7 +10,8 @@ of them by name.
 References
 ----------
 ISO 7401 (step steer), ISO 4138 (circle), ISO 3888-1/-2, NHTSA fishhook, FMVSS 126 (49 CFR
-571.126 S6.3), lecture slides 139–143; numbers in ``../shared/reference/standards``.
+571.126 S6.3), and the lecture's simulation slides 139–143 (step steer, fishhook, slalom,
+lane change with a preview driver).
 """
 
 from __future__ import annotations

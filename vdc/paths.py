@@ -7,8 +7,8 @@ over each transition section, so the curvature stays finite.
 References
 ----------
 ISO 3888-1:2018 (double lane change), ISO 3888-2:2011 (obstacle avoidance), ISO 4138 (circle);
-section lengths and widths as in ``../shared/reference/standards/standards.md`` (marked there
-"verify": they are named constants here).
+section lengths and widths from the standards' layouts (named constants here, to be checked
+against the current editions).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 ISO 8608 displacement PSD: G_d(n) = G_d(n₀) (n / n₀)^−w with n₀ = 0.1 cycle/m, w = 2, and the
 class values G_d(n₀) = 16·4^k × 10⁻⁶ m³ for classes A (k = 0) to H (k = 7), the geometric means
-of each class (``../shared/reference/standards/iso8608_classes.json``; the class limits are
+of each class (``tests/data/iso8608_classes.json``, with its source; the class limits are
 half and double these).
 
 A random profile is a sum of cosines on the frequency grid n_k = k / length with random phases
