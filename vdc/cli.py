@@ -78,7 +78,7 @@ def _run_suite(arguments, scenarios, figures: bool):
     report = _writable_folder(arguments.report, "--report") if arguments.report else None
     stale = out / METRICS_NAME
     stale.unlink(missing_ok=True)  # an interrupted run must not leave an older file behind
-    results = run_suite(scenarios, progress=sys.stderr.isatty())
+    results = run_suite(scenarios, progress=True)
     write_baseline(results, stale)
     sys.stdout.write(_results_table(results) + "\n")
     if figures:
@@ -135,7 +135,7 @@ def _baseline(arguments: argparse.Namespace) -> int:
     scenarios = _scenarios(arguments)
     target = Path(arguments.write)
     _writable_folder(str(target.parent), "--write")
-    results = run_suite(scenarios, progress=sys.stderr.isatty())
+    results = run_suite(scenarios, progress=True)
     sys.stdout.write(_results_table(results) + "\n")
     sys.stdout.write(f"recorded {len(results)} scenarios in {write_baseline(results, target)}\n")
     return OK

@@ -37,7 +37,8 @@ from vdc.system import Plant
 from vdc.validation import positive_argument
 
 __all__ = [
-    "SeriesResult", "base_amplitude", "on_road", "sine_with_dwell_run", "sine_with_dwell_series",
+    "SeriesResult", "base_amplitude", "judge", "on_road", "sine_with_dwell_run",
+    "sine_with_dwell_series", "sine_with_dwell_test",
 ]
 
 RESPONSIVENESS_FROM = 5.0
@@ -67,19 +68,29 @@ def on_road(test: Maneuver, plant: Plant, mu: float | None) -> Maneuver:
     return dataclasses.replace(test, signals={**test.signals, **friction})
 
 
+def sine_with_dwell_test(plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
+                         speed_kph: float = 80.0, mu: float | None = None) -> Maneuver:
+    """The sine with dwell at ``amplitude_deg`` (handwheel; negative: right first) on a road of
+    friction ``mu`` (default: the plant's)."""
+    return on_road(maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
+                            speed_kph=speed_kph), plant, mu)
+
+
+def judge(run: SimResult, test: Maneuver) -> SineWithDwellMetrics:
+    """The FMVSS 126 metrics of a sine-with-dwell run: ratios, displacement, verdicts."""
+    return sine_with_dwell_metrics(
+        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
+        test.info["beginning_of_steer"], test.info["completion_of_steer"])
+
+
 def sine_with_dwell_run(
     plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
     controllers: Mapping | None = None, speed_kph: float = 80.0, mu: float | None = None,
 ) -> tuple[SineWithDwellMetrics, SimResult]:
-    """One sine with dwell at ``amplitude_deg`` (handwheel; negative: right first), on a road
-    of friction ``mu`` (default: the plant's)."""
-    test = on_road(maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
-                            speed_kph=speed_kph), plant, mu)
+    """One sine with dwell (:func:`sine_with_dwell_test`), simulated and judged."""
+    test = sine_with_dwell_test(plant, vehicle, amplitude_deg, speed_kph, mu)
     run = simulate(plant, controllers, test)
-    metrics = sine_with_dwell_metrics(
-        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
-        test.info["beginning_of_steer"], test.info["completion_of_steer"])
-    return metrics, run
+    return judge(run, test), run
 
 
 @dataclass(frozen=True)

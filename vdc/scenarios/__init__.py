@@ -84,20 +84,6 @@ def scenario_names() -> tuple[str, ...]:
     return tuple(_builtin_tables())
 
 
-def builtin(name: str) -> Scenario:
-    """The built-in scenario ``name`` (with a suggestion when misspelt)."""
-    tables = _builtin_tables()
-    if name not in tables:
-        raise ConfigError(f"unknown scenario {name!r}.{did_you_mean(name, tables)} "
-                          f"Built-in: {', '.join(tables)}")
-    return Scenario(parse_spec(tables[name], f"built-in scenario {name!r}"))
-
-
-def load(path: str | Path) -> Scenario:
-    """The scenario in the TOML file ``path`` (checked; ConfigError names file/table/key)."""
-    return Scenario(load_spec(path))
-
-
 @dataclass(frozen=True)
 class _Unparsed:
     """A scenario's tables and where they came from, before the checks."""
@@ -107,11 +93,31 @@ class _Unparsed:
     source: str
     folder: Path | None
 
+    def parse(self) -> Scenario:
+        return Scenario(parse_spec(self.tables, self.source, self.folder))
+
+
+def _builtin_unparsed(name: str) -> _Unparsed:
+    tables = _builtin_tables()
+    if name not in tables:
+        raise ConfigError(f"unknown scenario {name!r}.{did_you_mean(name, tables)} "
+                          f"Built-in: {', '.join(tables)}")
+    return _Unparsed(name, tables[name], f"built-in scenario {name!r}", None)
+
+
+def builtin(name: str) -> Scenario:
+    """The built-in scenario ``name`` (with a suggestion when misspelt)."""
+    return _builtin_unparsed(name).parse()
+
+
+def load(path: str | Path) -> Scenario:
+    """The scenario in the TOML file ``path`` (checked; ConfigError names file/table/key)."""
+    return Scenario(load_spec(path))
+
 
 def _unparsed(sources: list[str | Path]) -> list[_Unparsed]:
     if not sources:
-        return [_Unparsed(name, table, f"built-in scenario {name!r}", None)
-                for name, table in _builtin_tables().items()]
+        return [_builtin_unparsed(name) for name in scenario_names()]
     found = []
     for source in sources:
         path = Path(source)
@@ -122,8 +128,7 @@ def _unparsed(sources: list[str | Path]) -> list[_Unparsed]:
         elif path.suffix == ".toml" or path.exists():
             files = [path]
         else:
-            found.append(_Unparsed(builtin(str(source)).name, _builtin_tables()[str(source)],
-                                   f"built-in scenario {str(source)!r}", None))
+            found.append(_builtin_unparsed(str(source)))
             continue
         for file in files:
             tables = read_toml(file)
@@ -162,7 +167,7 @@ def collect(sources: Iterable[str | Path] | None = None,
                 raise ConfigError(f"--only: no scenario named {name!r}."
                                   f"{did_you_mean(name, by_name)} Known: {', '.join(by_name)}")
         found = [by_name[name] for name in only]
-    return [Scenario(parse_spec(item.tables, item.source, item.folder)) for item in found]
+    return [item.parse() for item in found]
 
 
 def run(scenario: Scenario | str | Path, progress: bool = False) -> ScenarioResult:

@@ -13,7 +13,6 @@ import dataclasses
 import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError
@@ -45,7 +44,6 @@ class Assembled:
     maneuver: Maneuver | None
     """``None`` for a procedure of several runs."""
     make_controllers: Callable[[], dict[str, object]]
-    procedure_options: dict[str, Any]
 
 
 def _fail(spec: ScenarioSpec, where: str, error: Exception | str) -> ConfigError:
@@ -179,6 +177,5 @@ def assemble(spec: ScenarioSpec) -> Assembled:
     test = _maneuver(spec, plant, parameters)
     make = _controller_factory(spec, parameters, vehicle_plant, test)
     make()  # every controller once, so that a bad setting fails now, not in the run
-    options = dict(spec.maneuver.settings) if test is None else {}
     return Assembled(spec, parameters, getattr(vehicle_plant, "tire", None), vehicle_plant,
-                     plant, test, make, options)
+                     plant, test, make)

@@ -18,6 +18,7 @@ import numpy as np
 from vdc import cornering
 from vdc.conventions import GRAVITY, WHEELS, traction_slip
 from vdc.errors import ConfigError, did_you_mean
+from vdc.fmvss126 import judge
 from vdc.maneuvers import KPH, Maneuver
 from vdc.metrics import (
     cone_hits,
@@ -26,7 +27,6 @@ from vdc.metrics import (
     longest_lock,
     path_deviation,
     rms,
-    sine_with_dwell_metrics,
     step_response_metrics,
     weighted_rms_acceleration,
 )
@@ -70,6 +70,13 @@ class RunContext:
     series: object | None = None
     """The FMVSS 126 series result, for the series measures."""
     cache: dict = field(default_factory=dict)
+    """Analyses that several measures read (the FMVSS 126 metrics, the step response)."""
+
+    def once(self, key, compute: Callable[[], object]):
+        """``compute()`` the first time ``key`` is asked for, the stored result after."""
+        if key not in self.cache:
+            self.cache[key] = compute()
+        return self.cache[key]
 
     def signal(self, name: str) -> np.ndarray:
         """A signal of the run by name (ConfigError with the nearest name when absent)."""
@@ -265,16 +272,10 @@ def traction_slip_error(context: RunContext, settle_s: float = 0.3) -> float:
 
 # ---------------------------------------------------------------- sine with dwell
 def _sine_with_dwell(context: RunContext):
-    if "sine_with_dwell" not in context.cache:
-        info, run = context.maneuver.info, context.run
-        if "beginning_of_steer" not in info:
-            raise ConfigError("sine-with-dwell measures need the sine_with_dwell manoeuvre; "
-                              f"got {context.maneuver.name!r}")
-        context.cache["sine_with_dwell"] = sine_with_dwell_metrics(
-            run.time, context.signal("steer_front"), context.signal("yaw_rate"),
-            context.signal("x_position"), context.signal("y_position"),
-            info["beginning_of_steer"], info["completion_of_steer"])
-    return context.cache["sine_with_dwell"]
+    if "beginning_of_steer" not in context.maneuver.info:
+        raise ConfigError("sine-with-dwell measures need the sine_with_dwell manoeuvre; "
+                          f"got {context.maneuver.name!r}")
+    return context.once("sine_with_dwell", lambda: judge(context.run, context.maneuver))
 
 
 @_measure("-", RATIO_NEAR_ZERO)
@@ -358,14 +359,10 @@ def max_path_deviation(context: RunContext) -> float:
 def _circle(context: RunContext, from_s: float):
     from vdc.metrics import circle_understeer_gradient
 
-    key = ("circle", from_s)
-    if key not in context.cache:
-        run = context.run
-        context.cache[key] = circle_understeer_gradient(
-            context.signal("steer_front"), context.signal("yaw_rate"), context.signal("vx"),
-            context.signal("lateral_acceleration"), context.parameters.wheelbase,
-            mask=run.time > from_s)
-    return context.cache[key]
+    return context.once(("circle", from_s), lambda: circle_understeer_gradient(
+        context.signal("steer_front"), context.signal("yaw_rate"), context.signal("vx"),
+        context.signal("lateral_acceleration"), context.parameters.wheelbase,
+        mask=context.run.time > from_s))
 
 
 @_measure("deg/g", PHYSICAL)
@@ -382,10 +379,8 @@ def understeer_gradient_error(context: RunContext, from_s: float = 5.0) -> float
 
 
 def _step(context: RunContext):
-    if "step" not in context.cache:
-        context.cache["step"] = step_response_metrics(
-            context.run.time, context.signal("steer_front"), context.signal("yaw_rate"))
-    return context.cache["step"]
+    return context.once("step", lambda: step_response_metrics(
+        context.run.time, context.signal("steer_front"), context.signal("yaw_rate")))
 
 
 @_measure("s", SAMPLED_TIME)

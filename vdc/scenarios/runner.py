@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 from vdc.closed_loop import Standstill, simulate
-from vdc.fmvss126 import sine_with_dwell_run, sine_with_dwell_series
-from vdc.maneuvers import maneuver
+from vdc.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
 from vdc.scenarios.assembly import Assembled
 from vdc.scenarios.measures import RunContext, get_measure
 from vdc.scenarios.metric import Check, Metric
@@ -14,18 +13,17 @@ __all__ = ["run_assembled"]
 
 
 def _series(scenario: Assembled, progress: bool):
-    spec, options = scenario.spec, scenario.procedure_options
+    """The FMVSS 126 series, and its run at the largest amplitude kept for the figures."""
+    spec, options = scenario.spec, scenario.spec.maneuver.settings
     mu = next(iter(spec.road_mu.values())) if spec.road_mu else None
     direction = options.get("direction", 1)
     result = sine_with_dwell_series(
         scenario.plant, scenario.parameters, scenario.make_controllers, direction=direction,
         amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu)
-    largest = direction * result.amplitudes[-1]
+    test = sine_with_dwell_test(scenario.plant, scenario.parameters,
+                                direction * result.amplitudes[-1], mu=mu)
     controllers = scenario.make_controllers()
-    _, run = sine_with_dwell_run(scenario.plant, scenario.parameters, largest, controllers,
-                                 mu=mu)
-    test = maneuver("sine_with_dwell", amplitude_deg=largest, vehicle=scenario.parameters)
-    return run, test, controllers, result
+    return simulate(scenario.plant, controllers, test), test, controllers, result
 
 
 def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult:

@@ -19,6 +19,7 @@ from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, did_you_mean
 from vdc.maneuvers import MANEUVERS
 from vdc.params import preset
+from vdc.roads import ISO8608_CLASSES
 from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
@@ -108,7 +109,7 @@ def _road(table: Table | None):
     road_profile = None
     if profile is not None:
         road_profile = {
-            "iso8608_class": profile.choice("iso8608_class", "ABCDEFGH"),
+            "iso8608_class": profile.choice("iso8608_class", ISO8608_CLASSES),
             "length": profile.positive("length", 400.0),
             "seed_left": profile.get("seed_left", "integer", 1),
             "seed_right": profile.get("seed_right", "integer", 2),

@@ -93,14 +93,14 @@ class Table:
     def positive(self, key: str, default: Any = REQUIRED) -> float | None:
         """A number > 0."""
         value = self.get(key, "number", default)
-        if value is not None and value is not default and not value > 0:
+        if key in self.data and not value > 0:
             raise self.error(key, f"must be > 0; found {value!r}")
         return value
 
     def strings(self, key: str, default: Any = REQUIRED) -> tuple[str, ...]:
         """A list of strings."""
         value = self.get(key, "list", default)
-        if value is default:
+        if key not in self.data:
             return value
         for item in value:
             if not isinstance(item, str):
