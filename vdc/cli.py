@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from vdc._version import __version__
-from vdc.errors import ConfigError
+from vdc.errors import ConfigError, TirFormatError
 
 __all__ = ["main"]
 
@@ -161,10 +161,17 @@ def _list(arguments: argparse.Namespace) -> int:
 
 
 def _tires(arguments: argparse.Namespace) -> int:
-    from vdc.tire_plots import write_tire_figures
-
     _writable_folder(arguments.out, "--out")
-    for path in write_tire_figures(arguments.out, load=arguments.load):
+    if arguments.tir is not None:
+        from vdc.tir_plots import write_tir_figures
+        from vdc.tires import load_tir
+
+        paths = write_tir_figures(load_tir(arguments.tir), arguments.out)
+    else:
+        from vdc.tire_plots import write_tire_figures
+
+        paths = write_tire_figures(arguments.out, load=arguments.load)
+    for path in paths:
         sys.stdout.write(f"{path}\n")
     return OK
 
@@ -227,6 +234,10 @@ def build_parser() -> argparse.ArgumentParser:
         "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")
     tires.add_argument("--out", default="out", help="output folder (default: out)")
     tires.add_argument("--load", type=_positive_float, default=4000.0, help="normal load Fz [N]")
+    tires.add_argument("--tir", metavar="FILE",
+                       help="instead: the standard figures of a .tir tyre file (a path or the "
+                            "name of a built-in one, e.g. MagicFormula61_Parameters), at loads "
+                            "from its FNOMIN")
     tires.set_defaults(handler=_tires)
     return parser
 
@@ -240,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return OK
     try:
         return arguments.handler(arguments)
-    except (UsageError, ConfigError) as error:
+    except (UsageError, ConfigError, TirFormatError) as error:
         sys.stderr.write(f"vdc {arguments.command}: error: {error}\n")
         return USAGE
     except KeyboardInterrupt:

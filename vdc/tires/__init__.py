@@ -3,6 +3,8 @@
 Every model evaluates on floats, numpy arrays (broadcast) and CasADi symbols, returns finite
 forces at zero slip, zero load, negative load (zero force) and a locked wheel, and offers
 ``slip_stiffness(Fz) -> (C_kappa, C_alpha)``. :func:`tire_model` builds one by name.
+:func:`load_tir` reads a TNO ``.tir`` file (Magic Formula 5.2, 6.1, 6.2) into a
+:class:`MagicFormulaTire`, which also evaluates every output of the formula in ISO-W axes.
 """
 
 from vdc.errors import ConfigError, did_you_mean
@@ -19,6 +21,7 @@ from vdc.tires.magic_formula import (
     LongitudinalCoefficients,
     MagicFormula,
 )
+from vdc.tires.mf_tire import MagicFormulaTire, builtin_tir_files, load_tir, tir_tire
 from vdc.tires.saturating import ExponentialTire, SaturationTire, TanhTire
 from vdc.tires.tmeasy import TMeasyDirection, TMeasyTire
 
@@ -34,13 +37,16 @@ __all__ = [
     "LinearTire",
     "LongitudinalCoefficients",
     "MagicFormula",
+    "MagicFormulaTire",
     "SaturationTire",
     "TMeasyDirection",
     "TMeasyTire",
     "TanhTire",
     "TireForces",
     "TireModel",
+    "builtin_tir_files",
     "default_models",
+    "load_tir",
     "tire_model",
 ]
 
@@ -53,8 +59,10 @@ MODELS = {
     "exponential": ExponentialTire,
     "tanh": TanhTire,
     "saturation": SaturationTire,
+    "tir": tir_tire,
 }
-"""Model name → class, for models that have default parameters (the carpet plot needs data)."""
+"""Model name → class (or, for ``tir``, the function that reads a ``.tir`` file), for models
+that have default parameters (the carpet plot needs data)."""
 
 
 def tire_model(name: str, **parameters) -> TireModel:

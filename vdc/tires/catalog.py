@@ -2,16 +2,24 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from vdc.tires.base import TireModel
 from vdc.tires.brush import BrushTire
 from vdc.tires.carpet import CarpetTire
 from vdc.tires.dugoff import DugoffTire
 from vdc.tires.linear import LinearTire
 from vdc.tires.magic_formula import LectureLateralFit, MagicFormula
+from vdc.tires.mf_tire import load_tir
 from vdc.tires.saturating import ExponentialTire, SaturationTire, TanhTire
 from vdc.tires.tmeasy import TMeasyTire
 
 __all__ = ["default_models"]
+
+
+def _on_its_peak_friction(tire):
+    """The tyre with μ = 1 meaning its own peak friction, so that |F| <= μ F_z like the others."""
+    return dataclasses.replace(tire, reference_friction=tire.peak_friction)
 
 
 def default_models() -> dict[str, TireModel]:
@@ -23,6 +31,8 @@ def default_models() -> dict[str, TireModel]:
         "Dugoff": DugoffTire(),
         "Magic Formula": magic_formula,
         "Magic Formula, slide-65 lateral": MagicFormula(lateral=LectureLateralFit()),
+        "Magic Formula 6.1 (.tir), Pacejka defaults": _on_its_peak_friction(
+            load_tir("PacejkaBook_Defaults")),
         "Brush, parabolic": BrushTire(),
         "Brush, uniform": BrushTire(pressure="uniform"),
         "TMeasy": TMeasyTire(),

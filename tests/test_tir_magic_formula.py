@@ -1,0 +1,242 @@
+"""The Magic Formula of .tir files against an independent implementation (MFeval 4.3.1 outputs
+for the Pacejka-book tyre), numpy against CasADi, vdc's axes, mirroring, friction, limits, the
+radii, bad input, and a CasADi NMPC with a .tir tyre."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+import pytest
+
+from controllers.predictive.nmpc import NonlinearMPC
+from vdc.errors import ParameterError
+from vdc.plants import NonlinearBicycle
+from vdc.tires import MagicFormulaTire, load_tir
+from vdc.tires.mf_coefficients import MFCoefficients
+
+DATA = Path(__file__).parent / "data"
+REFERENCE = DATA / "magic_formula"
+PACEJKA = DATA / "tir" / "MFeval_PacejkaBook_Defaults.tir"
+RELATIVE, ABSOLUTE = 1e-6, 1e-3
+"""Acceptance: agreement with the reference within 1e-6 relative or 1e-3 N (N m) absolute."""
+BACKEND_TOLERANCE = 1e-12
+"""numpy and CasADi evaluate the same expression: only rounding differs (relative to 1 + |y|)."""
+CHANNELS = ("Fx", "Fy", "Mz", "Mx", "My")
+
+
+@pytest.fixture(scope="module")
+def pacejka():
+    return load_tir(PACEJKA)
+
+
+@pytest.mark.parametrize("table", ["grid", "puresweeps"])
+def test_forces_and_moments_match_mfeval_on_the_whole_reference(pacejka, table):
+    reference = pd.read_csv(REFERENCE / f"mfeval_ref_MFeval_PacejkaBook_Defaults_{table}.csv",
+                            comment="#")
+    result = pacejka.evaluate(reference["in_kappa"].to_numpy(), reference["in_alpha"].to_numpy(),
+                              reference["in_Fz"].to_numpy(), reference["in_gamma"].to_numpy(),
+                              reference["in_Vx"].to_numpy())
+    for name in (*CHANNELS, "t", "Mzr", "mux", "muy", "Kxk", "Kya", "Re", "omega"):
+        expected = reference[name].to_numpy()
+        error = np.abs(result[name] - expected)
+        bad = (error > ABSOLUTE) & (error > RELATIVE * np.abs(expected))
+        assert not bad.any(), f"{name}: {bad.sum()} points off, worst {error.max():.3e}"
+
+
+def test_the_reference_covers_camber_combined_slip_and_every_load():
+    grid = pd.read_csv(REFERENCE / "mfeval_ref_MFeval_PacejkaBook_Defaults_grid.csv",
+                       comment="#")
+    assert set(grid["in_gamma"]) == {0.0, 0.03, -0.03}
+    assert set(grid["in_Fz"]) == {2000.0, 4000.0, 6000.0, 8000.0}
+    combined = (grid["in_kappa"] != 0) & (grid["in_alpha"] != 0)
+    assert combined.sum() > 1000
+    assert np.abs(grid["Fx"]).max() > 7000 and np.abs(grid["Mz"]).max() > 200
+
+
+def _random_inputs(count: int, seed: int = 3):
+    rng = np.random.default_rng(seed)
+    return (rng.uniform(-1.2, 1.2, count), rng.uniform(-0.6, 0.6, count),
+            rng.uniform(-500.0, 12000.0, count), rng.uniform(-0.1, 0.1, count),
+            rng.uniform(-2.0, 40.0, count), rng.uniform(1.5e5, 3.5e5, count))
+
+
+@pytest.mark.parametrize("name", ["MagicFormula52_Parameters", "MagicFormula61_Parameters",
+                                  "MagicFormula62_Parameters"])
+def test_numpy_and_casadi_agree_on_every_output(name):
+    tire = load_tir(name)
+    inputs = _random_inputs(300)
+    if tire.coefficients.nominal_pressure is None:
+        inputs = inputs[:5] + (None,)
+    numeric = tire.evaluate(*inputs)
+    symbols = [ca.SX.sym(s) for s in ("kappa", "alpha", "Fz", "gamma", "vx", "p")]
+    used = symbols[:5] + ([symbols[5]] if inputs[5] is not None else [])
+    expression = tire.evaluate(*used, *([None] if inputs[5] is None else []))
+    names = sorted(expression)
+    function = ca.Function("tir", used, [expression[n] for n in names]).map(300)
+    symbolic = function(*[np.reshape(x, (1, -1)) for x in inputs if x is not None])
+    for output, value in zip(names, symbolic, strict=True):
+        reference = np.broadcast_to(numeric[output], (300,))
+        error = np.abs(np.asarray(value).ravel() - reference) / (1.0 + np.abs(reference))
+        assert error.max() < BACKEND_TOLERANCE, f"{name} {output}: {error.max():.2e}"
+
+
+def test_forces_are_in_vdc_axes_the_slip_angle_sign_flipped(pacejka):
+    kappa, alpha = np.meshgrid(np.linspace(-0.5, 0.5, 7), np.radians(np.linspace(-12, 12, 9)))
+    iso = pacejka.evaluate(kappa, -alpha, 5000.0, 0.02)
+    vdc_axes = pacejka.forces(kappa, alpha, 5000.0, 1.0, 0.02)
+    np.testing.assert_allclose(vdc_axes.Fx, iso["Fx"], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(vdc_axes.Fy, iso["Fy"], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(vdc_axes.Mz, iso["Mz"], rtol=1e-12, atol=1e-9)
+    # vdc's convention: positive α, positive F_y and an aligning (negative) M_z
+    small = pacejka.forces(0.0, 0.02, 4000.0)
+    assert small.Fy > 0 and small.Mz < 0
+
+
+def test_the_other_side_of_the_car_mirrors_the_lateral_channel():
+    fitted = load_tir("MagicFormula61_Parameters")  # fitted as a right tyre
+    assert fitted.coefficients.tyre_side == "right" and not fitted.mirrored
+    left = load_tir("MagicFormula61_Parameters", side="left")
+    assert left.mirrored
+    kappa, alpha = np.meshgrid(np.linspace(-0.3, 0.3, 5), np.radians(np.linspace(-10, 10, 7)))
+    mirrored = left.evaluate(kappa, alpha, 6000.0, 0.03)
+    original = fitted.evaluate(kappa, -alpha, 6000.0, -0.03)
+    for name, sign in (("Fx", 1), ("My", 1), ("Fy", -1), ("Mz", -1), ("Mx", -1)):
+        np.testing.assert_allclose(mirrored[name], sign * original[name], rtol=1e-12,
+                                   atol=1e-9, err_msg=name)
+    # the file has ply-steer: the mirror differs from the tyre itself at zero slip
+    assert fitted.evaluate(0.0, 0.0, 6000.0)["Fy"] == pytest.approx(
+        -left.evaluate(0.0, 0.0, 6000.0)["Fy"], rel=1e-12)
+    assert abs(fitted.evaluate(0.0, 0.0, 6000.0)["Fy"]) > 10.0
+    forces_left = left.forces(-0.1, 0.05, 6000.0)
+    forces_right = fitted.forces(-0.1, -0.05, 6000.0)
+    assert forces_left.Fy == pytest.approx(-forces_right.Fy, rel=1e-12)
+
+
+def test_road_friction_scales_the_peak_and_keeps_the_slip_stiffness(pacejka):
+    kappa = np.linspace(-1.0, 1.0, 4001)
+    dry = pacejka.forces(kappa, 0.0 * kappa, 4000.0, mu=1.0).Fx
+    wet = pacejka.forces(kappa, 0.0 * kappa, 4000.0, mu=0.5).Fx
+    # D_x = μ_x F_z: the peak halves (the Pacejka tyre has no shifts)
+    assert np.max(wet) == pytest.approx(0.5 * np.max(dry), rel=1e-5)
+    slope_dry = pacejka.forces(1e-7, 0.0, 4000.0, mu=1.0).Fx / 1e-7
+    slope_wet = pacejka.forces(1e-7, 0.0, 4000.0, mu=0.5).Fx / 1e-7
+    assert slope_wet == pytest.approx(slope_dry, rel=1e-5)
+
+
+def test_slip_stiffness_is_the_written_out_formula_for_the_pacejka_tyre(pacejka):
+    load, nominal = 4000.0, 4000.0
+    # K_xκ = F_z PKX1 (PKX2 = PKX3 = 0); K_yα = PKY1 F_z0 sin(PKY4 atan(F_z/(PKY2 F_z0)))
+    expected_kappa = 16.0 * load
+    expected_alpha = 15.0 * nominal * math.sin(2.0 * math.atan(load / (2.0 * nominal)))
+    stiffness_kappa, stiffness_alpha = pacejka.slip_stiffness(load)
+    assert stiffness_kappa == pytest.approx(expected_kappa, rel=1e-6)
+    assert stiffness_alpha == pytest.approx(expected_alpha, rel=1e-6)
+
+
+def test_slip_stiffness_of_a_tyre_with_shifts_is_the_slope_at_zero_slip():
+    tire = load_tir("MagicFormula61_Parameters")
+    step = 1e-6
+    for load in (2000.0, 6752.0):
+        slope_kappa = (tire.forces(step, 0.0, load).Fx - tire.forces(-step, 0.0, load).Fx) / (
+            2 * step)
+        slope_alpha = (tire.forces(0.0, step, load).Fy - tire.forces(0.0, -step, load).Fy) / (
+            2 * step)
+        stiffness_kappa, stiffness_alpha = tire.slip_stiffness(load)
+        assert stiffness_kappa == pytest.approx(slope_kappa, rel=1e-6)
+        assert stiffness_alpha == pytest.approx(slope_alpha, rel=1e-6)
+
+
+def test_a_lifted_tyre_gives_no_force_or_moment(pacejka):
+    for load in (0.0, -500.0):
+        forces = pacejka.forces(-0.2, 0.1, load)
+        assert (forces.Fx, forces.Fy, forces.Mz) == (0.0, 0.0, 0.0)
+        result = pacejka.evaluate(-0.2, 0.1, load)
+        assert all(result[name] == 0.0 for name in CHANNELS)
+
+
+def test_the_file_ranges_clip_the_inputs_unless_switched_off(pacejka):
+    # KPUMAX = 1.5 and ALPMAX = 1.5 rad in the file
+    assert pacejka.evaluate(3.0, 0.0, 4000.0)["Fx"] == pacejka.evaluate(1.5, 0.0, 4000.0)["Fx"]
+    assert pacejka.evaluate(0.0, 1.55, 4000.0)["Fy"] == pacejka.evaluate(0.0, 1.5, 4000.0)["Fy"]
+    free = dataclasses.replace(pacejka, apply_limits=False)
+    assert free.evaluate(3.0, 0.0, 4000.0)["Fx"] != pacejka.evaluate(1.5, 0.0, 4000.0)["Fx"]
+    # FZMAX = 10000 N
+    assert pacejka.evaluate(-0.1, 0.0, 12000.0)["Fx"] == pacejka.evaluate(-0.1, 0.0, 10000.0)["Fx"]
+
+
+def test_below_vxlow_the_forces_fade_to_zero_at_standstill(pacejka):
+    at_rest = pacejka.evaluate(-0.2, 0.1, 4000.0, 0.0, 0.0)
+    assert abs(at_rest["Fx"]) < 1e-9 and abs(at_rest["Fy"]) < 1e-9 and at_rest["My"] == 0.0
+    # above VXLOW (1 m/s) the steady-state forces do not depend on speed
+    slow = pacejka.evaluate(-0.2, 0.1, 4000.0, 0.0, 2.0)
+    nominal = pacejka.evaluate(-0.2, 0.1, 4000.0, 0.0, 16.7)
+    assert slow["Fx"] == pytest.approx(nominal["Fx"], rel=1e-12)
+    assert slow["Fy"] == pytest.approx(nominal["Fy"], rel=1e-12)
+
+
+def test_pressure_moves_the_slip_stiffness_by_the_written_out_law():
+    tire = load_tir("MagicFormula61_Parameters")
+    c = tire.coefficients
+    nominal = c["NOMPRES"]
+    higher = 1.2 * nominal
+    ratio = tire.evaluate(0.0, 0.0, 5000.0, pressure=higher)["Kxk"] / tire.evaluate(
+        0.0, 0.0, 5000.0)["Kxk"]
+    dpi = (higher - nominal) / nominal
+    assert ratio == pytest.approx(1 + c["PPX1"] * dpi + c["PPX2"] * dpi ** 2, rel=1e-12)
+    assert abs(ratio - 1.0) > 1e-3  # the file has a pressure effect to see
+
+
+def test_loaded_radius_of_a_linear_vertical_model_is_r0_minus_fz_over_cz(pacejka):
+    # Q_FZ2 = 0 and Q_FCX = Q_FCY = Q_V2 = 0: F_z = C_z ρ (MFeval 4.3 reports ρ = 0 here)
+    result = pacejka.evaluate(0.0, 0.0, 4000.0)
+    assert result["rho"] == pytest.approx(4000.0 / 200000.0, rel=1e-12)
+    assert result["Rl"] == pytest.approx(0.3135 - 0.02, rel=1e-12)
+
+
+def test_mf62_loaded_radius_by_bisection_equals_the_mf61_closed_form_without_camber():
+    tire = load_tir("MagicFormula62_Parameters")
+    values = dict(tire.coefficients, Q_FCY2=0.0)
+    as_62 = dataclasses.replace(tire, coefficients=MFCoefficients(
+        values, fittyp=62, source=tire.coefficients.source, tyre_side="right"))
+    as_61 = dataclasses.replace(tire, coefficients=MFCoefficients(
+        values, fittyp=61, source=tire.coefficients.source, tyre_side="right"))
+    loads = np.array([1000.0, 4000.0, 8000.0])
+    bisection = as_62.evaluate(-0.05, 0.03, loads)["Rl"]
+    closed_form = as_61.evaluate(-0.05, 0.03, loads)["Rl"]
+    np.testing.assert_allclose(bisection, closed_form, rtol=0, atol=1e-12)
+    assert np.all(np.diff(bisection) < 0)
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda t: t.evaluate(np.nan, 0.0, 4000.0), "kappa must be finite"),
+    (lambda t: t.evaluate(0.0, 0.0, 4000.0, pressure=-1.0), "pressure must be finite and > 0"),
+    (lambda t: t.forces(0.0, 0.0, 4000.0, mu=0.0), "mu must be a finite number > 0"),
+    (lambda t: dataclasses.replace(t, side="middle"), "side must be 'left', 'right' or None"),
+    (lambda t: dataclasses.replace(t, reference_friction=0.0), "reference_friction"),
+    (lambda t: MagicFormulaTire({"FNOMIN": 4000.0}), "coefficients must be MFCoefficients"),
+    (lambda t: load_tir("MagicFormula52_Parameters").evaluate(0.0, 0.0, 4000.0,
+                                                              pressure=2e5), "has no NOMPRES"),
+], ids=["NaN slip", "negative pressure", "zero friction", "side", "reference friction",
+        "raw dict", "pressure without NOMPRES"])
+def test_bad_input_is_refused_with_its_name(pacejka, call, message):
+    with pytest.raises(ParameterError, match=message):
+        call(pacejka)
+
+
+def test_a_casadi_nmpc_with_tir_tyres_solves():
+    tire = load_tir("MagicFormula61_Parameters")
+    plant = NonlinearBicycle(tire=tire, tire_rear=tire)
+    mpc = NonlinearMPC(plant, 0.05, 15, ("steer_front",),
+                       {"y_position": 1.0, "yaw_angle": 10.0, "vy": 0.1, "yaw_rate": 1.0},
+                       {"steer_front": 1.0},
+                       input_bounds={"steer_front": (-0.06, 0.06)}, solver="ipopt")
+    start = dict(zip(plant.state_names, plant.initial_state(25.0), strict=True))
+    solution = mpc.solve(start, {"y_position": 3.5})
+    assert solution.status == "Solve_Succeeded"
+    assert mpc.dynamics_residual(solution) < 1e-6
+    assert np.max(np.abs(solution.inputs)) > 0.01  # it steers towards the new lane
