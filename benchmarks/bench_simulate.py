@@ -18,11 +18,10 @@ Run:  python benchmarks/bench_simulate.py [--repeats 3] [--duration 10]
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from dataclasses import dataclass
 
 import numpy as np
+from timing import median_seconds
 
 from vdc import simulate
 from vdc.compiled import compiler
@@ -62,15 +61,6 @@ def python_rk4(plant: PlanarVehicle, duration: float) -> None:
         x = x + PLANT_DT / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def median_time(run, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -94,7 +84,7 @@ def main() -> None:
             open_loop(True, guard)()
             closed_loop(True, guard)()
     baseline_duration = min(duration, 1.0)  # the naive loop is slow: time 1 s, scale
-    baseline = median_time(lambda: python_rk4(plant, baseline_duration), repeats)
+    baseline = median_seconds(lambda: python_rk4(plant, baseline_duration), repeats)
     baseline_factor = baseline_duration / baseline
     rows = [("plain-Python RK4 (baseline)", baseline_factor)]
     cases = [("open loop, CasADi VM", open_loop(False)),
@@ -108,7 +98,7 @@ def main() -> None:
         cases += [("open loop, compiled, no guard", open_loop(True, guard=False)),
                   ("closed loop 100 Hz, compiled, no guard", closed_loop(True, guard=False))]
     for label, run in cases:
-        rows.append((label, duration / median_time(run, repeats)))
+        rows.append((label, duration / median_seconds(run, repeats)))
     print(f"PlanarVehicle + MagicFormula, plant step {PLANT_DT * 1e3:g} ms, {duration:g} s "
           f"simulated, median of {repeats}")
     print(f"{'case':<40}{'x real time':>12}{'vs baseline':>13}")

@@ -7,22 +7,12 @@ Run:  python benchmarks/bench_tires.py [--points N] [--repeats R]
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import casadi as ca
 import numpy as np
+from timing import median_seconds
 
 from vdc.tires import BrushTire, DugoffTire, MagicFormula, TMeasyTire
-
-
-def _median_seconds(function, repeats: int) -> float:
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
 
 
 def main() -> None:
@@ -50,10 +40,10 @@ def main() -> None:
             for i in range(loop_points):
                 model.forces(float(kappa[i]), float(alpha[i]), float(load[i]), 0.9)
 
-        loop_time = _median_seconds(loop, max(3, arguments.repeats // 2)) / loop_points
-        numpy_time = _median_seconds(lambda m=model: m.forces(kappa, alpha, load, 0.9),
+        loop_time = median_seconds(loop, max(3, arguments.repeats // 2)) / loop_points
+        numpy_time = median_seconds(lambda m=model: m.forces(kappa, alpha, load, 0.9),
                                      arguments.repeats) / n
-        casadi_time = _median_seconds(lambda f=mapped: f(stacked), arguments.repeats) / n
+        casadi_time = median_seconds(lambda f=mapped: f(stacked), arguments.repeats) / n
         print(f"{name:14s} {loop_time * 1e6:13.2f} {numpy_time * 1e6:14.3f} "
               f"{casadi_time * 1e6:11.3f} {loop_time / numpy_time:10.0f}x "
               f"{loop_time / casadi_time:11.0f}x")

@@ -44,6 +44,21 @@ def test_tires_command_rejects_a_non_positive_load(tmp_path):
     assert exit_info.value.code == 2
 
 
+def test_tires_command_draws_a_tir_file(tmp_path, capsys):
+    assert main(["tires", "--tir", "MagicFormula61_Parameters", "--out", str(tmp_path)]) == 0
+    printed = [Path(p).name for p in capsys.readouterr().out.split()]
+    assert printed == [f"MagicFormula61_Parameters_{kind}.png"
+                       for kind in ("pure_slip", "combined_slip", "moments")]
+    for name in printed:
+        assert (tmp_path / name).read_bytes().startswith(PNG_SIGNATURE)
+        assert (tmp_path / name).stat().st_size > 30_000, f"{name} looks empty"
+
+
+def test_tires_command_names_a_missing_tir_file(tmp_path, capsys):
+    assert main(["tires", "--tir", "no_such.tir", "--out", str(tmp_path)]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
 def test_no_command_prints_help(capsys):
     assert main([]) == 0
     assert "tires" in capsys.readouterr().out
@@ -107,10 +122,17 @@ def _readme_python_blocks() -> list[str]:
 
 
 def test_readme_python_examples_run():
-    tyre_block, linear_block, simulation_block, control_block = _readme_python_blocks()
+    tyre_block, tir_block, linear_block, simulation_block, control_block = (
+        _readme_python_blocks())
     namespace: dict = {}
     exec(compile(tyre_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["forces"].Fx < 0, "the README's wheel is braking"
+    namespace = {}
+    exec(compile(tir_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    out = namespace["out"]
+    assert out["Fx"] < 0 and out["Fy"] < 0, "ISO-W: braking, and positive α gives negative F_y"
+    assert {"Mx", "My", "Re", "Rl"} <= set(out)
+    assert namespace["car"].rear_tire is namespace["mf61"]
     namespace = {}
     exec(compile(linear_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["yaw_gain"] == pytest.approx(

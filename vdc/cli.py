@@ -60,12 +60,15 @@ def _scenarios(arguments: argparse.Namespace):
 
 
 def _results_table(results) -> str:
-    rows = [f"{'scenario':<26}{'metric':<30}{'value':>12} {'unit':<7} requirement  result"]
+    from vdc.scenarios.baseline import name_width
+
+    width = name_width(results)
+    rows = [f"{'scenario':<{width}}{'metric':<30}{'value':>12} {'unit':<7} requirement  result"]
     for name, result in results.items():
         for metric, value in result.metrics.items():
             check = result.check_of(metric)
             verdict = ("pass" if check.passed else "FAIL") if check else ""
-            rows.append(f"{name:<26}{metric:<30}{value.value:>12.4g} {value.unit:<7} "
+            rows.append(f"{name:<{width}}{metric:<30}{value.value:>12.4g} {value.unit:<7} "
                         f"{str(check) if check else '':<12} {verdict}")
     return "\n".join(rows)
 
@@ -155,8 +158,12 @@ def _list(arguments: argparse.Namespace) -> int:
                                     "--export`); format: docs/scenarios.md")
             sys.stdout.write(f"{write_atomically(folder / f'{name}.toml', text)}\n")
         return OK
-    for scenario in collect(arguments.sources):
-        sys.stdout.write(f"{scenario.name:<26}{scenario.description.splitlines()[0]}\n")
+    from vdc.scenarios.baseline import name_width
+
+    scenarios = collect(arguments.sources)
+    width = name_width(scenario.name for scenario in scenarios)
+    for scenario in scenarios:
+        sys.stdout.write(f"{scenario.name:<{width}}{scenario.description.splitlines()[0]}\n")
     return OK
 
 

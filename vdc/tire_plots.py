@@ -33,7 +33,10 @@ def _model_grid(count: int, columns: int = 4):
     """A figure with one panel per model, ``columns`` panels wide: (figure, axes)."""
     rows = -(-count // columns)
     figure = Figure(figsize=(16, 3.2 * rows), layout="constrained")
-    return figure, figure.subplots(rows, columns, squeeze=False).ravel()[:count]
+    axes = figure.subplots(rows, columns, squeeze=False).ravel()
+    for unused in axes[count:]:
+        unused.set_axis_off()
+    return figure, axes[:count]
 
 
 def plot_friction_families(

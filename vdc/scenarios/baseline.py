@@ -21,8 +21,8 @@ from vdc.errors import ConfigError
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.result import ScenarioResult
 
-__all__ = ["FORMAT", "Comparison", "Row", "compare", "read_baseline", "row_values",
-           "write_atomically", "write_baseline"]
+__all__ = ["FORMAT", "Comparison", "Row", "compare", "name_width", "read_baseline",
+           "row_values", "write_atomically", "write_baseline"]
 
 FORMAT = "vdc-baseline/1"
 """The ``format`` key of a baseline file."""
@@ -31,6 +31,16 @@ VERDICT = "passed"
 
 OK, MOVED, NEW, MISSING, NOT_FINITE, VERDICT_CHANGED = (
     "ok", "moved", "new", "missing", "not finite", "verdict changed")
+
+
+SCENARIO_COLUMN = 26
+"""Narrowest scenario-name column of the text tables [characters]."""
+
+
+def name_width(names) -> int:
+    """Width of a text table's scenario column: the longest name plus two spaces, at least
+    :data:`SCENARIO_COLUMN`."""
+    return max([SCENARIO_COLUMN, *(len(name) + 2 for name in names)])
 
 
 @dataclass(frozen=True)
@@ -76,13 +86,14 @@ class Comparison:
     def table(self, only_failures: bool = False) -> str:
         """A text table: scenario, metric, baseline, now, change, tolerance, status."""
         rows = self.failures if only_failures else self.rows
-        header = (f"{'scenario':<26}{'metric':<30}{'baseline':>13}{'now':>13}{'change':>12}"
-                  f"  {'tolerance':<16}status")
+        width = name_width(r.scenario for r in rows)
+        header = (f"{'scenario':<{width}}{'metric':<30}{'baseline':>13}{'now':>13}"
+                  f"{'change':>12}  {'tolerance':<16}status")
         lines = [header]
         for r in rows:
             baseline, now, change = row_values(r)
-            lines.append(f"{r.scenario:<26}{r.metric:<30}{baseline:>13}{now:>13}{change:>12}  "
-                         f"{r.tolerance:<16}{r.status.upper() if r.failed else 'ok'}")
+            lines.append(f"{r.scenario:<{width}}{r.metric:<30}{baseline:>13}{now:>13}"
+                         f"{change:>12}  {r.tolerance:<16}{r.status.upper() if r.failed else 'ok'}")
         return "\n".join(lines)
 
     def to_pandas(self):

@@ -27,6 +27,8 @@ STIFF_REAR_A3 = 1.5 * LateralCoefficients().a3
 
 SEDAN = {"preset": "midsize_sedan"}
 MAGIC_FORMULA = {"model": "magic_formula"}
+MF61_TIR = {"model": "tir", "file": "MagicFormula61_Parameters"}
+"""The MF 6.1 tyre of MFeval's sample .tir file, shipped with vdc (vdc/tires/data/SOURCES.md)."""
 PLANAR = {"model": "planar"}
 PLANAR_WITH_BRAKES = {"model": "planar", "actuators": ["hydraulic_brake"]}
 
@@ -147,6 +149,24 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                 "5 A on.", "lqr", "single_wheel"),
     _esc_series("esc_mpc_sine_with_dwell", "FMVSS 126 series with MPC ESC and the QP brake "
                 "allocation: the same requirements.", "mpc", "qp"),
+    {
+        "name": "esc_lqr_sine_with_dwell_mf61",
+        "description": "FMVSS 126 sine with dwell at 270° with LQR ESC on MF 6.1 tyres read "
+                       "from a .tir file: ratios ≤ 35 %/20 %, lateral displacement ≥ 1.83 m.",
+        "vehicle": SEDAN, "tire": MF61_TIR, "plant": PLANAR_WITH_BRAKES,
+        "maneuver": {"name": "sine_with_dwell", "amplitude_deg": 270.0},
+        "controllers": {"esc": {"type": "esc", "upper": "lqr", "allocation": "single_wheel"}},
+        "metrics": {
+            "ratio_at_1_00": {"compute": "yaw_rate_ratio_at_1_00",
+                              "at_most": FMVSS126_RATIO_LIMITS[1.00]},
+            "ratio_at_1_75": {"compute": "yaw_rate_ratio_at_1_75",
+                              "at_most": FMVSS126_RATIO_LIMITS[1.75]},
+            "lateral_displacement_m": {"compute": "lateral_displacement",
+                                       "at_least": FMVSS126_DISPLACEMENT_LIMIT},
+        },
+        "figures": {"signals": ["steer_front", "yaw_rate", "brake_pressure_fl",
+                                "brake_pressure_fr"]},
+    },
     _cone_test("double_lane_change", "ISO 3888-1 at 80 km/h with the 20 m preview driver: no "
                "cone may be hit.", 80.0),
     _cone_test("slalom", "18 m pylon slalom, 9 cones, at 60 km/h with the 20 m preview driver: "

@@ -1,0 +1,81 @@
+"""Magic Formula 6.1 from a .tir file: evaluation of 10⁶ (κ, α, F_z, γ) points (F_x, F_y, M_z,
+M_x, M_y) as a per-point Python loop (the naive baseline, timed on a sample), one vectorised
+numpy call, a CasADi function mapped over the batch on the virtual machine, and the same
+function compiled to C (when a compiler is present). Not a test: prints medians and ratios.
+
+Run:  python benchmarks/bench_tir.py [--points N] [--repeats R] [--tir FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import casadi as ca
+import numpy as np
+from timing import median_seconds
+
+from vdc.compiled import NativeFunction, compile_function
+from vdc.tires import load_tir
+
+OUTPUTS = ("Fx", "Fy", "Mz", "Mx", "My")
+CHUNK = 10_000
+"""Points per call of the mapped CasADi functions (the batch is a loop over chunks)."""
+LOOP_POINTS = 2_000
+"""Points of the per-point Python loop (its time is scaled per point)."""
+
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=1_000_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--tir", default="MagicFormula61_Parameters")
+    arguments = parser.parse_args()
+    tire = load_tir(arguments.tir)
+    n = arguments.points - arguments.points % CHUNK
+    rng = np.random.default_rng(0)
+    kappa, alpha = rng.uniform(-0.5, 0.5, n), rng.uniform(-0.3, 0.3, n)
+    load, camber = rng.uniform(1000.0, 9000.0, n), rng.uniform(-0.05, 0.05, n)
+    stacked = np.vstack([kappa, alpha, load, camber])
+
+    x = ca.SX.sym("x", 4)
+    result = tire.evaluate(x[0], x[1], x[2], x[3])
+    point = ca.Function("tir_point", [x], [ca.vertcat(*(result[name] for name in OUTPUTS))])
+    mapped = point.map(CHUNK, "serial")
+    compiled = compile_function(mapped)
+
+    def over_chunks(function):
+        for start in range(0, n, CHUNK):
+            function(stacked[:, start:start + CHUNK])
+
+    def loop():
+        for i in range(LOOP_POINTS):
+            tire.evaluate(float(kappa[i]), float(alpha[i]), float(load[i]), float(camber[i]))
+
+    rows = {
+        "Python loop (per point)": median_seconds(loop, 3) / LOOP_POINTS,
+        "numpy, one call": median_seconds(
+            lambda: tire.evaluate(kappa, alpha, load, camber), arguments.repeats) / n,
+        "CasADi VM, mapped": median_seconds(lambda: over_chunks(mapped),
+                                             arguments.repeats) / n,
+    }
+    if isinstance(compiled, NativeFunction):
+        rows["compiled C, mapped"] = median_seconds(lambda: over_chunks(compiled.views),
+                                                     arguments.repeats) / n
+    else:
+        print("no C compiler: the compiled row is left out")
+    check = np.asarray(compiled(stacked[:, :CHUNK])[0])
+    numeric = tire.evaluate(kappa[:CHUNK], alpha[:CHUNK], load[:CHUNK], camber[:CHUNK])
+    worst = max(np.max(np.abs(check[i] - numeric[name]) / (1 + np.abs(numeric[name])))
+                for i, name in enumerate(OUTPUTS))
+    print(f"{tire.coefficients.source}: MF {tire.version}, {n} points, "
+          f"median of {arguments.repeats} runs; outputs {', '.join(OUTPUTS)}")
+    print(f"{'path':26s} {'[ns/point]':>11s} {'[s per 1e6]':>12s} {'vs loop':>9s}")
+    baseline = rows["Python loop (per point)"]
+    for name, seconds in rows.items():
+        print(f"{name:26s} {seconds * 1e9:11.1f} {seconds * 1e6:12.3f} {baseline / seconds:8.0f}x")
+    print(f"compiled vs numpy agreement (relative to 1 + |y|): {worst:.1e}")
+
+
+if __name__ == "__main__":
+    main()
