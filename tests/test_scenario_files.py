@@ -221,3 +221,32 @@ def test_a_bad_lqr_setting_names_its_place(tmp_path, old, new, message):
     path.write_text(text.replace(old, new), encoding="utf-8")
     with pytest.raises(ConfigError, match=message):
         load(path).assemble()
+
+
+TIR_DATA = Path(__file__).parent / "data" / "tir"
+
+
+def test_a_tir_file_is_found_next_to_the_scenario_file(tmp_path, monkeypatch):
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    (folder / "my_tyre.tir").write_bytes(
+        (TIR_DATA / "MFeval_PacejkaBook_Defaults.tir").read_bytes())
+    text = (EXAMPLES / "esc_lqr_sine_with_dwell_mf61.toml").read_text(encoding="utf-8")
+    (folder / "scenario.toml").write_text(
+        text.replace('file = "MagicFormula61_Parameters"', 'file = "my_tyre.tir"'),
+        encoding="utf-8")
+    monkeypatch.chdir(tmp_path)  # the working folder is not the scenario's
+    tire = load(folder / "scenario.toml").assemble().tire
+    assert tire.coefficients.source == str(folder / "my_tyre.tir")
+    assert tire.version == "6.1" and tire.coefficients["FNOMIN"] == 4000.0
+
+
+def test_an_unknown_tir_file_in_a_scenario_names_the_table_and_the_nearest_shipped_one(
+        tmp_path):
+    text = (EXAMPLES / "esc_lqr_sine_with_dwell_mf61.toml").read_text(encoding="utf-8")
+    path = tmp_path / "scenario.toml"
+    path.write_text(text.replace('"MagicFormula61_Parameters"', '"MagicFormula61_Parameter"'),
+                    encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"\[tire\] file: no such \.tir file.*Did you mean "
+                                          r"'MagicFormula61_Parameters'"):
+        load(path)

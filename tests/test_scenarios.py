@@ -1,5 +1,5 @@
 """The scenario suite: `vdc regress` on the committed baseline passes and meets every
-requirement; the shipped scenario files are the built-in suite to 1e-12; a changed controller
+requirement; scenario files run the built-in numbers to 1e-12; a changed controller
 or a doctored baseline fails by name; round-off-sized changes stay within the tolerances."""
 
 from __future__ import annotations
@@ -45,10 +45,16 @@ def test_regress_on_the_committed_baseline_passes_every_requirement(regress_run,
     assert not failing
 
 
-def test_each_scenario_file_gives_the_builtin_metrics(regress_run):
+FROM_FILES = ("step_steer", "ride_class_c", "esc_lqr_sine_with_dwell_mf61")
+"""Scenario files run here, one per plant and tyre kind; every other file parses to the spec of
+its built-in table (test_scenario_files.py), so it runs the same numbers."""
+
+
+def test_scenario_files_give_the_builtin_metrics(regress_run):
     _, folder = regress_run
     builtin = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))["scenarios"]
-    from_files = run_suite(collect([EXAMPLES]))
+    from_files = run_suite(collect([EXAMPLES / f"{name}.toml" for name in FROM_FILES]))
+    assert set(from_files) == set(FROM_FILES)
     for name, result in from_files.items():
         for metric, value in result.metrics.items():
             expected = builtin[name]["metrics"][metric]["value"]

@@ -240,3 +240,25 @@ def test_a_casadi_nmpc_with_tir_tyres_solves():
     assert solution.status == "Solve_Succeeded"
     assert mpc.dynamics_residual(solution) < 1e-6
     assert np.max(np.abs(solution.inputs)) > 0.01  # it steers towards the new lane
+
+
+def test_overturning_and_rolling_resistance_moments_follow_the_published_equations():
+    """M_x (Besselink's eq. 49) and M_y (eq. A48) of the MF 6.1 file written out by hand: the
+    Pacejka-book reference has M_x = 0 and no pressure terms, this file has both."""
+    tire = load_tir("MagicFormula61_Parameters")
+    q = tire.coefficients
+    load, camber, pressure, speed = 5000.0, 0.03, 1.2 * q["NOMPRES"], 25.0
+    out = tire.evaluate(-0.05, 0.06, load, camber, speed, pressure)
+    Fx, Fy, R0, Fz0 = out["Fx"], out["Fy"], q["UNLOADED_RADIUS"], q["FNOMIN"]
+    dpi = 0.2
+    expected_mx = R0 * load * (
+        q["QSX1"] - q["QSX2"] * camber * (1 + q["PPMX1"] * dpi) + q["QSX3"] * Fy / Fz0
+        + q["QSX4"] * math.cos(q["QSX5"] * math.atan((q["QSX6"] * load / Fz0) ** 2))
+        * math.sin(q["QSX7"] * camber + q["QSX8"] * math.atan(q["QSX9"] * Fy / Fz0))
+        + q["QSX10"] * math.atan(q["QSX11"] * load / Fz0) * camber)
+    expected_my = -R0 * Fz0 * (
+        q["QSY1"] + q["QSY2"] * Fx / Fz0 + q["QSY3"] * speed / q["LONGVL"]
+        + q["QSY4"] * (speed / q["LONGVL"]) ** 4) * (load / Fz0) ** q["QSY7"] * 1.2 ** q["QSY8"]
+    assert out["Mx"] == pytest.approx(expected_mx, rel=1e-12)
+    assert out["My"] == pytest.approx(expected_my, rel=1e-12)
+    assert abs(out["Mx"]) > 1.0 and out["My"] < -1.0  # both moments are there to compare

@@ -26,6 +26,7 @@ from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, r
 from vdc.scenarios.tables import Table, check_options, settable_defaults
 from vdc.system import INTEGRATORS
 from vdc.tires import MODELS as TIRES
+from vdc.tires import builtin_tir_files
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -93,6 +94,25 @@ def _component(table: Table | None, kind_key: str, valid, options_of, owner: str
     kind = table.choice(kind_key, valid)
     settings = check_options(table, table.rest(), options_of(kind), f"{owner} {kind!r}")
     return ComponentSpec(kind, settings, table.path)
+
+
+def _tire(table: Table | None, folder: Path | None) -> ComponentSpec | None:
+    """A [tire] table; a ``.tir`` file is found relative to the scenario's folder, else it
+    must be the name of a file shipped with vdc."""
+    component = _component(table, "model", TIRES, lambda kind: settable_defaults(TIRES[kind]),
+                           "tyre model")
+    if component is None or component.kind != "tir":
+        return component
+    file = component.settings.get("file", settable_defaults(TIRES["tir"])["file"])
+    path = (folder or Path.cwd()) / file
+    if path.is_file():
+        file = str(path)
+    elif Path(file).stem not in builtin_tir_files() or Path(file).parent != Path("."):
+        shipped = builtin_tir_files()
+        raise table.error("file", f"no such .tir file {str(path)!r}, and not the name of a "
+                                  f"shipped one.{did_you_mean(Path(file).stem, shipped)} "
+                                  f"Shipped: {', '.join(shipped)}")
+    return ComponentSpec(component.kind, {**component.settings, "file": file}, component.where)
 
 
 def _road(table: Table | None):
@@ -215,10 +235,8 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
     description = top.get("description", "string", "")
     plant, actuators = _plant(top)
     preset_name, vehicle_file, vehicle_settings = _vehicle(top, plant.kind, folder)
-    tire = _component(top.table("tire"), "model", TIRES,
-                      lambda kind: settable_defaults(TIRES[kind]), "tyre model")
-    tire_rear = _component(top.table("tire_rear"), "model", TIRES,
-                           lambda kind: settable_defaults(TIRES[kind]), "tyre model")
+    tire, tire_rear = (
+        _tire(top.table(key), folder) for key in ("tire", "tire_rear"))
     if (tire or tire_rear) and not PLANTS[plant.kind].takes_tires:
         raise top.error("tire", f"plant {plant.kind!r} has no tyre model; remove [tire] "
                                 "and [tire_rear]")
