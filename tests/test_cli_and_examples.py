@@ -96,6 +96,9 @@ def test_tire_curves_example_runs_headless(tmp_path):
         ("tcs_launch.py", ("tcs_launch.png",), "mean acceleration"),
         ("esc_sine_with_dwell.py", ("esc_swd_ratios.png", "esc_swd_traces.png"), "LQR"),
         ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),
+        ("tir_tyre.py", tuple(f"MagicFormula61_Parameters_{kind}.png" for kind in
+                              ("pure_slip", "combined_slip", "moments")),
+         "understeer gradient [deg/g]"),
     ],
 )
 def test_analysis_examples_run_headless(tmp_path, script, figures, printed):
