@@ -24,7 +24,15 @@ ALL_MODELS = default_models()
 """Every model (and variant) of the tyre core, by display name."""
 
 SATURATING = [name for name in ALL_MODELS if name != "Linear"]
-"""Models whose force is bounded by the friction circle."""
+"""Models whose force saturates (the locked wheel slides)."""
+
+TIR_MODEL = "Magic Formula 6.1 (.tir), Pacejka defaults"
+"""The catalogue's .tir tyre: its fitted combined-slip weighting functions let the resultant
+exceed the pure-slip peak (by 10 % at most for the Pacejka-book set, as MFeval computes it
+too), so it is held to its own bound (test_tir_magic_formula.py), not to the friction circle."""
+
+FRICTION_CIRCLE = [name for name in SATURATING if name != TIR_MODEL]
+"""Models whose force is bounded by the friction circle |F| <= μ F_z."""
 
 ODD_IN_KAPPA = ["Linear", "Linear, friction circle", "Exponential", "tanh", "Saturation"]
 """Models written in the practical slip κ (the others use κ/(1+κ) and are not odd in κ)."""

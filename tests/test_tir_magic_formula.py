@@ -14,9 +14,12 @@ import pandas as pd
 import pytest
 
 from controllers.predictive.nmpc import NonlinearMPC
+from vdc import simulate
 from vdc.errors import ParameterError
-from vdc.plants import NonlinearBicycle
-from vdc.tires import MagicFormulaTire, load_tir
+from vdc.maneuvers import Maneuver
+from vdc.plants import NonlinearBicycle, PlanarVehicle
+from vdc.tires import MagicFormula, MagicFormulaTire, load_tir
+from vdc.tires.base import mounted
 from vdc.tires.mf_coefficients import MFCoefficients
 
 DATA = Path(__file__).parent / "data"
@@ -262,3 +265,54 @@ def test_overturning_and_rolling_resistance_moments_follow_the_published_equatio
     assert out["Mx"] == pytest.approx(expected_mx, rel=1e-12)
     assert out["My"] == pytest.approx(expected_my, rel=1e-12)
     assert abs(out["Mx"]) > 1.0 and out["My"] < -1.0  # both moments are there to compare
+
+
+def test_the_plants_mount_a_handed_tyre_as_mirror_images_left_and_right():
+    """A file fitted on one side has ply-steer: F_y ≠ 0 at zero slip. Mounted left and right,
+    the car's tyres are mirror images, so a car running straight stays straight."""
+    tire = load_tir("MagicFormula61_Parameters")
+    left, right = mounted(tire, "left"), mounted(tire, "right")
+    assert left.mirrored and not right.mirrored  # the file is a right tyre
+    assert left.forces(0.0, 0.0, 4000.0).Fy == pytest.approx(
+        -right.forces(0.0, 0.0, 4000.0).Fy, rel=1e-12)
+    assert abs(right.forces(0.0, 0.0, 4000.0).Fy) > 10.0
+    straight = Maneuver("straight", {}, 2.0, 25.0)
+    for plant in (PlanarVehicle(tire=tire), NonlinearBicycle(tire=tire)):
+        run = simulate(plant, None, straight)
+        assert abs(run["y_position"][-1]) < 1e-9 and abs(run["yaw_rate"][-1]) < 1e-12
+    # one side only (the tyre forced onto the right at all four wheels) would drift
+    one_sided = PlanarVehicle(tire=_RightEverywhere(tire))
+    assert abs(simulate(one_sided, None, straight)["y_position"][-1]) > 0.01
+    # a model without a handed fit is the same tyre on both sides
+    symmetric = MagicFormula()
+    assert mounted(symmetric, "left") is symmetric is mounted(symmetric, "right")
+    with pytest.raises(ParameterError, match="side must be 'left' or 'right'"):
+        mounted(tire, "centre")
+
+
+@dataclasses.dataclass(frozen=True)
+class _RightEverywhere:
+    """A tyre that ignores the side it is mounted on (for the test above)."""
+
+    tire: MagicFormulaTire
+
+    def forces(self, *arguments, **options):
+        return self.tire.on_side("right").forces(*arguments, **options)
+
+    def slip_stiffness(self, Fz):
+        return self.tire.slip_stiffness(Fz)
+
+
+def test_road_friction_scales_the_combined_envelope_as_a_whole(pacejka):
+    """Similarity on the combined formula: the resultant over all (κ, α), relative to μ F_z, is
+    the same on every road (with λ_μ alone it grew from 1.03 to 1.25 at μ = 0.2, 4 kN), and
+    it stays within 11 % of the pure-slip peak, as the file's combined formula gives it."""
+    kappa, alpha = np.meshgrid(np.linspace(-1, 1, 201), np.linspace(-0.6, 0.6, 121))
+    envelopes = []
+    for mu in (1.0, 0.5, 0.2):
+        combined = pacejka.forces(kappa, alpha, 4000.0, mu)
+        resultant = np.max(np.hypot(combined.Fx, combined.Fy)) / (mu * 4000.0)
+        pure = np.max(np.abs(pacejka.forces(np.linspace(-1, 1, 2001), 0.0, 4000.0, mu).Fx))
+        envelopes.append(resultant)
+        assert resultant <= 1.11 * pure / (mu * 4000.0)
+    assert max(envelopes) - min(envelopes) < 0.01

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ALL_MODELS, ODD_IN_KAPPA, SATURATING
+from conftest import ALL_MODELS, FRICTION_CIRCLE, ODD_IN_KAPPA, SATURATING
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -44,7 +44,7 @@ def test_longitudinal_force_is_odd_in_slip(name, kappa, load, mu):
     assert abs(plus.Fx + minus.Fx) <= SYMMETRY_TOLERANCE * (1 + abs(plus.Fx))
 
 
-@pytest.mark.parametrize("name", SATURATING)
+@pytest.mark.parametrize("name", FRICTION_CIRCLE)
 @EXAMPLES
 @given(kappa=kappas, alpha=alphas, load=loads, mu=frictions)
 def test_combined_force_stays_inside_the_friction_circle(name, kappa, alpha, load, mu):

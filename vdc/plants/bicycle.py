@@ -26,7 +26,7 @@ from vdc.conventions import CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER, V_MI
 from vdc.params import VehicleParams
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
-from vdc.tires.base import tire_slip_limits
+from vdc.tires.base import axle_lateral_force, tire_slip_limits
 from vdc.validation import instance_argument
 from vdc.validity import ValidityLimit
 
@@ -106,8 +106,8 @@ class NonlinearBicycle(Plant):
         speed = bk.maximum(x.vx, V_MIN)
         alpha_front = u.steer_front - bk.arctan2(x.vy + v.lf * x.yaw_rate, speed)
         alpha_rear = -bk.arctan2(x.vy - v.lr * x.yaw_rate, speed)
-        front = 2 * self.tire.forces(0.0, alpha_front, v.static_load_front / 2, u.mu).Fy
-        rear = 2 * self.rear_tire.forces(0.0, alpha_rear, v.static_load_rear / 2, u.mu).Fy
+        front = axle_lateral_force(self.tire, alpha_front, v.static_load_front / 2, u.mu)
+        rear = axle_lateral_force(self.rear_tire, alpha_rear, v.static_load_rear / 2, u.mu)
         cos_d, sin_d = bk.cos(u.steer_front), bk.sin(u.steer_front)
         vy_dot = (front * cos_d + rear) / v.mass - x.vx * x.yaw_rate
         cos_psi, sin_psi = bk.cos(x.yaw_angle), bk.sin(x.yaw_angle)

@@ -46,7 +46,7 @@ from vdc.conventions import slip_angles as corner_slip_angles
 from vdc.params import VehicleParams
 from vdc.system import Plant
 from vdc.tires import MagicFormula, TireModel
-from vdc.tires.base import tire_slip_limits
+from vdc.tires.base import mounted, tire_slip_limits
 from vdc.validation import instance_argument, positive_argument
 from vdc.validity import ValidityLimit
 from vdc.wheel import standstill_spin_rate, wheel_loads, wheel_spin_acceleration
@@ -190,7 +190,8 @@ class PlanarVehicle(Plant):
     # ------------------------------------------------------------------ physics
     def equations(self, x, u):
         v = self.vehicle
-        tires = Corners(self.tire, self.tire, self.rear_tire, self.rear_tire)
+        tires = Corners(mounted(self.tire, "left"), mounted(self.tire, "right"),
+                        mounted(self.rear_tire, "left"), mounted(self.rear_tire, "right"))
         steer_rear = u.steer_rear if self.rear_steer else 0.0
         steer = Corners(u.steer_front, u.steer_front, steer_rear, steer_rear)
         positions_x, positions_y = corner_positions(v)

@@ -20,10 +20,13 @@ from vdc.validity import ValidityLimit
 
 __all__ = [
     "LOCK_MARGIN",
+    "SIDES",
     "SLIP_EPSILON",
     "TireForces",
     "TireModel",
+    "axle_lateral_force",
     "check_friction",
+    "mounted",
     "positive_load",
     "practical_slip",
     "theoretical_slip",
@@ -81,6 +84,33 @@ def tire_slip_limits(tire, longitudinal: Sequence[str], lateral: Sequence[str]):
     reason = f"{type(tire).__name__} holds for small slip only"
     return (*(ValidityLimit(name, -bounds[0], bounds[0], reason) for name in longitudinal),
             *(ValidityLimit(name, -bounds[1], bounds[1], reason) for name in lateral))
+
+
+SIDES = ("left", "right")
+"""The sides of the car a tyre is mounted on."""
+
+
+def mounted(tire, side: str):
+    """The tyre as mounted on the ``side`` ("left" or "right") of the car.
+
+    A model fitted for one side (a ``.tir`` file's TYRESIDE, with its ply-steer and conicity)
+    offers ``on_side(side)``, its mirror image on the other side; every other model is the same
+    on both sides. The plants mount each axle's tyre on both sides with it, so that a handed fit
+    gives a car whose left and right tyres are mirror images, as on a real car.
+    """
+    if side not in SIDES:
+        raise ParameterError(f"side must be 'left' or 'right'; got {side!r}")
+    on_side = getattr(tire, "on_side", None)
+    return tire if on_side is None else on_side(side)
+
+
+def axle_lateral_force(tire, alpha, wheel_load, mu):
+    """F_y of an axle's two tyres at slip angle α [rad], each under ``wheel_load`` [N]: the
+    single-track model's axle force. A handed fit adds its left and right mirror images (their
+    ply-steer and conicity cancel); every other model gives twice one tyre."""
+    if getattr(tire, "on_side", None) is None:
+        return 2 * tire.forces(0.0, alpha, wheel_load, mu).Fy
+    return sum(mounted(tire, side).forces(0.0, alpha, wheel_load, mu).Fy for side in SIDES)
 
 
 def positive_load(Fz):

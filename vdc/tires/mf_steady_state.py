@@ -113,18 +113,18 @@ def _operating_point(c: MFCoefficients, kappa, alpha, Fz, gamma, vx, pressure, l
     return op
 
 
-def _pure_longitudinal(c, op, lmux):
+def _pure_longitudinal(c, op):
     """F_x0(κ) (4.E9–4.E18): returns (F_x0, μ_x, K_xκ)."""
     Fz, dfz, dpi = op.Fz, op.dfz, op.dpi
     Cx = c["PCX1"] * c["LCX"]
     mux = ((c["PDX1"] + c["PDX2"] * dfz) * (1 + c["PPX3"] * dpi + c["PPX4"] * dpi ** 2)
-           * (1 - c["PDX3"] * op.gamma ** 2) * lmux)
+           * (1 - c["PDX3"] * op.gamma ** 2) * c["LMUX"])
     Dx = mux * Fz
     Kxk = (Fz * (c["PKX1"] + c["PKX2"] * dfz) * bk.exp(c["PKX3"] * dfz)
            * (1 + c["PPX1"] * dpi + c["PPX2"] * dpi ** 2) * c["LKX"])
     Bx = Kxk / (Cx * Dx + EPSILON * _sign_or_one(Dx))
     SHx = (c["PHX1"] + c["PHX2"] * dfz) * c["LHX"] * op.smooth
-    SVx = Fz * (c["PVX1"] + c["PVX2"] * dfz) * c["LVX"] * lmux * op.smooth
+    SVx = Fz * (c["PVX1"] + c["PVX2"] * dfz) * c["LVX"] * c["LMUX"] * op.smooth
     kappa_x = op.kappa + SHx
     Ex = ((c["PEX1"] + c["PEX2"] * dfz + c["PEX3"] * dfz ** 2)
           * (1 - c["PEX4"] * bk.sign(kappa_x)) * c["LEX"])
@@ -134,7 +134,7 @@ def _pure_longitudinal(c, op, lmux):
     return Fx0, bk.where(Fz > 0, mux, 0.0), Kxk
 
 
-def _pure_lateral(c, op, gamma, lmuy):
+def _pure_lateral(c, op, gamma):
     """F_y0(α) at camber γ (4.E19–4.E30) and the factors M_z reuses."""
     Fz, dfz, dpi, Fz0s = op.Fz, op.dfz, op.dpi, op.Fz0_scaled
     out = SimpleNamespace()
@@ -142,7 +142,7 @@ def _pure_lateral(c, op, gamma, lmuy):
                * bk.sin(c["PKY4"] * bk.arctan(
                    (Fz / Fz0s) / ((c["PKY2"] + c["PKY5"] * gamma ** 2) * (1 + c["PPY2"] * dpi))))
                * c["LKY"])
-    SVyg = Fz * (c["PVY3"] + c["PVY4"] * dfz) * gamma * c["LKYC"] * lmuy
+    SVyg = Fz * (c["PVY3"] + c["PVY4"] * dfz) * gamma * c["LKYC"] * c["LMUY"]
     sign_kya = _sign_or_one(out.Kya)
     if c.is_mf52:
         SHy = (c["PHY1"] + c["PHY2"] * dfz) * c["LHY"] + c["PHY3"] * gamma * c["LKYC"]
@@ -151,11 +151,11 @@ def _pure_lateral(c, op, gamma, lmuy):
         SHy = ((c["PHY1"] + c["PHY2"] * dfz) * c["LHY"]
                + (Kyg0 * gamma - SVyg) / (out.Kya + EPSILON * sign_kya))
     out.SHy = SHy * op.smooth
-    out.SVy = (Fz * (c["PVY1"] + c["PVY2"] * dfz) * c["LVY"] * lmuy + SVyg) * op.smooth
+    out.SVy = (Fz * (c["PVY1"] + c["PVY2"] * dfz) * c["LVY"] * c["LMUY"] + SVyg) * op.smooth
     alpha_y = op.alpha + out.SHy
     out.Cy = c["PCY1"] * c["LCY"]
     muy = ((c["PDY1"] + c["PDY2"] * dfz) * (1 + c["PPY3"] * dpi + c["PPY4"] * dpi ** 2)
-           * (1 - c["PDY3"] * gamma ** 2) * lmuy)
+           * (1 - c["PDY3"] * gamma ** 2) * c["LMUY"])
     Dy = muy * Fz
     Ey = ((c["PEY1"] + c["PEY2"] * dfz)
           * (1 + c["PEY5"] * gamma ** 2 - (c["PEY3"] + c["PEY4"] * gamma) * _sign_or_one(alpha_y))
@@ -238,7 +238,7 @@ def _rolling_resistance_moment(c, op, Fx):
     return bk.where(vx == 0, 0.0, My)
 
 
-def _aligning_moment(c, op, lateral, lateral_uncambered, Kxk, Fx, Fy, Gyk, lmuy):
+def _aligning_moment(c, op, lateral, lateral_uncambered, Kxk, Fx, Fy, Gyk):
     """M_z = −t F_y' + M_zr + s F_x (4.E31–4.E48, 4.E71–4.E78, A54–A60); returns (M_z, t, M_zr)."""
     R0, Fz, dfz, dpi, gamma = c["UNLOADED_RADIUS"], op.Fz_moment, op.dfz, op.dpi, op.gamma
     SHt = c["QHZ1"] + c["QHZ2"] * dfz + (c["QHZ3"] + c["QHZ4"] * dfz) * gamma
@@ -249,7 +249,7 @@ def _aligning_moment(c, op, lateral, lateral_uncambered, Kxk, Fx, Fy, Gyk, lmuy)
           * (1 + c["QDZ3"] * gamma + c["QDZ4"] * gamma ** 2)
           * Fz * (R0 / op.Fz0_scaled) * c["LTR"])
     Bt = ((c["QBZ1"] + c["QBZ2"] * dfz + c["QBZ3"] * dfz ** 2)
-          * (1 + c["QBZ4"] * gamma + c["QBZ5"] * bk.abs_(gamma)) * c["LKY"] / lmuy)
+          * (1 + c["QBZ4"] * gamma + c["QBZ5"] * bk.abs_(gamma)) * c["LKY"] / c["LMUY"])
     Ct = c["QCZ1"]
     Et = ((c["QEZ1"] + c["QEZ2"] * dfz + c["QEZ3"] * dfz ** 2)
           * (1 + (c["QEZ4"] + c["QEZ5"] * gamma) * (2 / math.pi) * bk.arctan(Bt * Ct * alpha_t)))
@@ -257,8 +257,8 @@ def _aligning_moment(c, op, lateral, lateral_uncambered, Kxk, Fx, Fy, Gyk, lmuy)
     Dr = (Fz * R0 * ((c["QDZ6"] + c["QDZ7"] * dfz) * c["LRES"]
                      + ((c["QDZ8"] + c["QDZ9"] * dfz) * (1 + c["PPZ2"] * dpi)
                         + (c["QDZ10"] + c["QDZ11"] * dfz) * bk.abs_(gamma)) * gamma * c["LKZC"])
-          * lmuy * bk.sign(op.vx) * bk.cos(op.alpha))
-    Br = c["QBZ9"] * c["LKY"] / lmuy + c["QBZ10"] * lateral.By * lateral.Cy
+          * c["LMUY"] * bk.sign(op.vx) * bk.cos(op.alpha))
+    Br = c["QBZ9"] * c["LKY"] / c["LMUY"] + c["QBZ10"] * lateral.By * lateral.Cy
     stiffness_ratio_sq = (Kxk / Kya_prime) ** 2 * op.kappa ** 2
 
     def equivalent(angle):
@@ -285,8 +285,7 @@ MOMENTS = ("Mx", "My", "Mz")
 
 
 def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressure=None, *,
-                 limits: bool = True, low_speed: bool = True, friction_scale=1.0,
-                 moments=MOMENTS) -> dict:
+                 limits: bool = True, low_speed: bool = True, moments=MOMENTS) -> dict:
     """Steady-state forces and moments of a Magic Formula tyre in ISO-W axes.
 
     Parameters
@@ -309,8 +308,6 @@ def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressu
         Clip the inputs to the file's ranges (and hold E <= 1).
     low_speed : bool
         Apply the low-speed model below VXLOW.
-    friction_scale : float or casadi.SX
-        Factor on λ_μx and λ_μy (road friction relative to the test surface) [-].
     moments : sequence of str
         The moments to compute, of :data:`MOMENTS` (they need UNLOADED_RADIUS).
 
@@ -325,10 +322,8 @@ def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressu
     if pressure is None:
         pressure = c.inflation_pressure
     op = _operating_point(c, kappa, alpha, Fz, gamma, vx, pressure, limits, low_speed)
-    lmux = c["LMUX"] * friction_scale
-    lmuy = c["LMUY"] * friction_scale
-    Fx0, mux, Kxk = _pure_longitudinal(c, op, lmux)
-    lateral = _pure_lateral(c, op, op.gamma, lmuy)
+    Fx0, mux, Kxk = _pure_longitudinal(c, op)
+    lateral = _pure_lateral(c, op, op.gamma)
     Gyk = _lateral_weighting(c, op)
     Fx = _longitudinal_weighting(c, op) * Fx0
     Fy = Gyk * lateral.Fy0 + _kappa_induced_side_force(c, op, lateral.muy)
@@ -336,9 +331,9 @@ def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressu
               "alpha": op.alpha, "gamma": op.gamma, "mux": mux, "muy": lateral.muy,
               "Kxk": Kxk, "Kya": lateral.Kya}
     if "Mz" in moments:
-        uncambered = _pure_lateral(c, op, 0.0 * op.gamma, lmuy)
+        uncambered = _pure_lateral(c, op, 0.0 * op.gamma)
         result["Mz"], result["t"], result["Mzr"] = _aligning_moment(
-            c, op, lateral, uncambered, Kxk, Fx, Fy, Gyk, lmuy)
+            c, op, lateral, uncambered, Kxk, Fx, Fy, Gyk)
     if "Mx" in moments:
         result["Mx"] = _overturning_moment(c, op, Fy)
     if "My" in moments:

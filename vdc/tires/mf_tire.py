@@ -7,18 +7,20 @@ Two views of the same equations (:mod:`vdc.tires.mf_steady_state`):
   Magic Formula tools (MFeval use mode 111: combined slip, limits applied, no turn slip);
 - :meth:`MagicFormulaTire.forces` in vdc's tyre axes (``docs/conventions.md``): vdc's slip angle
   is α_vdc = −α_ISO-W (positive α gives positive F_y); κ, F_x, F_y, M_z and the inclination γ
-  are the same in both. The road friction μ scales the file's λ_μx and λ_μy by
-  μ / :attr:`~MagicFormulaTire.reference_friction` (the friction of the surface the tyre was
-  measured on; μ = reference_friction reproduces the file), which keeps the slip stiffness
-  (the similarity method, Pacejka 2012 sec. 4.3.2). The plants regularise slip at standstill
-  themselves, so :meth:`~MagicFormulaTire.forces` evaluates at the file's speed LONGVL without
-  the low-speed model (``speed`` is not used: the steady-state F_x, F_y, M_z of the formula do
-  not depend on it above VXLOW).
+  are the same in both. Road friction μ is the similarity method (Pacejka 2012 sec. 4.3.2)
+  on the combined formula: with λ = μ / :attr:`~MagicFormulaTire.reference_friction` (the
+  friction of the surface the tyre was measured on; μ = reference_friction reproduces the
+  file), F(κ, α; μ) = λ F_file(κ/λ, atan(tan α/λ)), which keeps the slip stiffness. The plants
+  regularise slip at standstill themselves, so :meth:`~MagicFormulaTire.forces` evaluates at
+  the file's speed LONGVL without the low-speed model (``speed`` is not used: the
+  steady-state F_x, F_y, M_z of the formula do not depend on it above VXLOW).
 
 TYRESIDE: a file is fitted for a left or a right tyre. A tyre mounted on the other side is its
 mirror image: ``MagicFormulaTire(coefficients, side="right")`` for a file fitted on the left
 gives F_y(α, γ) = −F_y,file(−α, −γ), M_z and M_x likewise, F_x and M_y unchanged (TNO MF-Tyre
-user manual, sec. "tyre side"). By default the tyre is on the side its file was fitted for.
+user manual, sec. "tyre side"). By default the tyre is on the side its file was fitted for;
+the plants mount it on both sides of an axle with :meth:`MagicFormulaTire.on_side`
+(:func:`vdc.tires.base.mounted`), so the left and right tyres are mirror images.
 
 The same code evaluates numpy arrays (broadcast) and CasADi symbols, so a ``.tir`` tyre can be
 the tyre of :class:`~vdc.plants.PlanarVehicle` and of an NMPC prediction model.
@@ -26,6 +28,7 @@ the tyre of :class:`~vdc.plants.PlanarVehicle` and of an NMPC prediction model.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -34,16 +37,13 @@ import numpy as np
 
 from vdc import backend as bk
 from vdc.errors import ParameterError, TirFormatError, did_you_mean
-from vdc.tires.base import TireForces, check_tire_inputs
+from vdc.tires.base import SIDES, TireForces, check_tire_inputs
 from vdc.tires.mf_coefficients import MFCoefficients, coefficients_from_tir
 from vdc.tires.mf_radius import effective_rolling_radius, loaded_radius
 from vdc.tires.mf_steady_state import MOMENTS, steady_state
-from vdc.tires.tir_format import read_tir
+from vdc.tires.tir_format import MF_VERSIONS, read_tir
 
 __all__ = ["MagicFormulaTire", "builtin_tir_files", "load_tir", "tir_tire"]
-
-SIDES = ("left", "right")
-"""The sides of the car a tyre can be mounted on."""
 
 _MIRRORED = ("Fy", "Mx", "Mz", "alpha", "gamma")
 """Outputs that change sign in the mirror image of a tyre (the others are unchanged)."""
@@ -87,7 +87,7 @@ class MagicFormulaTire:
     @property
     def version(self) -> str:
         """Magic Formula version of the file ("5.2", "6.1" or "6.2")."""
-        return {6: "5.2", 52: "5.2", 61: "6.1", 62: "6.2"}[self.coefficients.fittyp]
+        return MF_VERSIONS[self.coefficients.fittyp]
 
     @property
     def mirrored(self) -> bool:
@@ -110,6 +110,11 @@ class MagicFormulaTire:
     def has_moments(self) -> bool:
         """True when the file gives the free radius UNLOADED_RADIUS, which the moments need."""
         return "UNLOADED_RADIUS" in self.coefficients
+
+    def on_side(self, side: str) -> MagicFormulaTire:
+        """This tyre mounted on the ``side`` of the car (mirrored where that is not the side
+        its file was fitted for; see :func:`vdc.tires.base.mounted`)."""
+        return self if side == self.side else dataclasses.replace(self, side=side)
 
     def evaluate(self, kappa, alpha, Fz, gamma=0.0, vx=None, pressure=None) -> dict:
         """Every steady-state output of the formula in TNO ISO-W axes.
@@ -160,17 +165,28 @@ class MagicFormulaTire:
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """F_x, F_y, M_z in vdc's tyre axes; see :class:`vdc.tires.base.TireModel`.
 
-        ``speed`` is not used (see the module docstring); μ scales λ_μx, λ_μy by μ/μ_ref.
+        Road friction by the similarity method (Pacejka 2012, sec. 4.3.2), on the combined
+        formula as a whole: with λ = μ/μ_ref,
+
+            F(κ, α; μ) = λ F_file(κ/λ, atan(tan α / λ)),   and M_z likewise,
+
+        so peaks scale by λ, the slips where they occur by λ, and the slip stiffness is kept.
+        For pure slip this is exactly λ_μx, λ_μy = λ in the file; unlike those scaling factors
+        alone, it also narrows the combined-slip weighting functions G_xα, G_yκ with the slip
+        range, which the file fitted on the test surface (with λ_μ alone, the Pacejka-book tyre
+        at 4 kN and μ/μ_ref = 0.2 gave a combined resultant 37 % above its pure-slip peak).
+        ``speed`` is not used (see the module docstring).
         """
         check_tire_inputs(kappa, alpha, Fz, mu, gamma)
         self._require_moments("Mz")
         c = self.coefficients
         mirror = -1.0 if self.mirrored else 1.0
-        result = steady_state(c, kappa, -mirror * alpha, Fz, mirror * gamma,
-                              c["LONGVL"] + 0.0 * Fz, None, limits=self.apply_limits,
-                              low_speed=False, friction_scale=mu / self.reference_friction,
-                              moments=("Mz",))
-        return TireForces(result["Fx"], mirror * result["Fy"], mirror * result["Mz"])
+        ratio = mu / self.reference_friction
+        result = steady_state(c, kappa / ratio, -mirror * bk.arctan(bk.tan(alpha) / ratio), Fz,
+                              mirror * gamma, c["LONGVL"] + 0.0 * Fz, None,
+                              limits=self.apply_limits, low_speed=False, moments=("Mz",))
+        return TireForces(ratio * result["Fx"], mirror * ratio * result["Fy"],
+                          mirror * ratio * result["Mz"])
 
     def slip_stiffness(self, Fz):
         """(C_κ [N], C_α [N/rad]): the slopes ∂F_x/∂κ and ∂F_y/∂α (vdc axes) at zero slip and
