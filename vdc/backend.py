@@ -48,7 +48,10 @@ _CASADI_TYPES = (ca.SX, ca.MX, ca.DM)
 
 def is_symbolic(*values: Any) -> bool:
     """True when any argument is a CasADi ``SX``, ``MX`` or ``DM``."""
-    return any(isinstance(value, _CASADI_TYPES) for value in values)
+    for value in values:  # a loop, not any(generator): it runs on every scalar operation
+        if isinstance(value, _CASADI_TYPES):
+            return True
+    return False
 
 
 def _unary(numpy_function, casadi_function):

@@ -9,6 +9,7 @@ A load F_z <= 0 means the wheel has lifted off: every force is zero.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import NamedTuple, Protocol, runtime_checkable
 
@@ -145,6 +146,9 @@ def check_tire_inputs(kappa, alpha, Fz, mu, gamma) -> None:
     A NaN load or an infinite slip would otherwise give NaN forces without a word, and
     symbols of two shapes a "Dimension mismatch" from deep inside CasADi.
     """
+    if _all_plain_numbers(kappa, alpha, Fz, gamma, mu):
+        _check_plain_numbers(kappa, alpha, Fz, gamma, mu)
+        return
     check_friction(mu)
     _check_symbol_shapes(dict(zip((*TIRE_INPUTS, "mu"), (kappa, alpha, Fz, gamma, mu),
                                   strict=True)))
@@ -164,6 +168,24 @@ def check_tire_inputs(kappa, alpha, Fz, mu, gamma) -> None:
     except ValueError:
         raise ParameterError(f"tyre inputs must broadcast together; got shapes {shapes}"
                              ) from None
+
+_PLAIN_NUMBERS = (float, int)
+
+
+def _all_plain_numbers(*values) -> bool:
+    """True when every value is a Python float or int (the scalar calls of the sampled loop)."""
+    return all(type(value) in _PLAIN_NUMBERS for value in values)
+
+
+def _check_plain_numbers(kappa, alpha, Fz, gamma, mu) -> None:
+    """:func:`check_tire_inputs` for Python numbers: the same errors, without numpy (a scalar
+    call spent most of its time building arrays to check)."""
+    if not (math.isfinite(mu) and mu > 0):
+        raise ParameterError(f"road friction mu must be a finite number > 0; got {mu!r}")
+    for name, value in zip(TIRE_INPUTS, (kappa, alpha, Fz, gamma), strict=True):
+        if not math.isfinite(value):
+            raise ParameterError(f"tyre input {name} must be finite; got {float(value)!r}")
+
 
 def _check_symbol_shapes(inputs: dict) -> None:
     """With any CasADi symbol among the inputs, every non-scalar input (a numpy vector counts
