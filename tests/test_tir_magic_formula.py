@@ -13,10 +13,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import linear_models as lm
 from controllers.predictive.nmpc import NonlinearMPC
 from vdc import simulate
 from vdc.errors import ParameterError
 from vdc.maneuvers import Maneuver
+from vdc.params import preset
 from vdc.plants import NonlinearBicycle, PlanarVehicle
 from vdc.tires import MagicFormula, MagicFormulaTire, load_tir
 from vdc.tires.base import mounted
@@ -316,3 +318,21 @@ def test_road_friction_scales_the_combined_envelope_as_a_whole(pacejka):
         envelopes.append(resultant)
         assert resultant <= 1.11 * pure / (mu * 4000.0)
     assert max(envelopes) - min(envelopes) < 0.01
+
+
+@pytest.mark.parametrize("speed", [10.0, 25.0])
+def test_planar_vehicle_on_tir_tyres_linearises_to_the_bicycle_of_their_stiffness(speed):
+    """Axes, mounting and slip stiffness together: the narrow-track planar car on the MF 6.1
+    file, linearised exactly, is the bicycle model with C_f, C_r from slip_stiffness. What is
+    left is the file's free-rolling F_x shift (about 33 N per tyre, 0.04 % of C_α), which the
+    steer turns sideways: 1e-4 on A, 1e-3 on B."""
+    car = dataclasses.replace(preset("midsize_sedan"), rolling_resistance=0.0,
+                              drag_coefficient=0.0, track_front=1e-3, track_rear=1e-3)
+    plant = PlanarVehicle(vehicle=car, tire=load_tir("MagicFormula61_Parameters"))
+    linear = plant.linearize(plant.initial_state(speed), {})
+    bicycle = lm.bicycle(plant.bicycle_parameters(), speed)
+    rows = [linear.state_labels.index(s) for s in ("vy", "yaw_rate")]
+    columns = [linear.input_labels.index(u) for u in ("steer_front", "yaw_moment")]
+    np.testing.assert_allclose(linear.A[np.ix_(rows, rows)], bicycle.A, rtol=1e-4)
+    np.testing.assert_allclose(linear.B[np.ix_(rows, columns)], bicycle.B, rtol=1e-3,
+                               atol=1e-12)
