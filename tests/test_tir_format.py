@@ -179,3 +179,20 @@ def test_a_file_in_mm_kn_and_degrees_gives_the_same_tyre(tmp_path):
     b = converted.evaluate(kappa, alpha, 5000.0, 0.03)
     for name in ("Fx", "Fy", "Mx", "My", "Mz", "Re", "Rl"):
         np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12, err_msg=name)
+
+
+def test_windows_line_ends_and_a_dollar_inside_quotes_are_read(tmp_path):
+    text = PACEJKA_TEXT.replace("PROPERTY_FILE_FORMAT     =    'USER'",
+                                "PROPERTY_FILE_FORMAT     =    'US$ER'   $ a comment")
+    path = tmp_path / "windows.tir"
+    path.write_bytes(text.replace("\n", "\r\n").encode("utf-8"))
+    tir = read_tir(path)
+    assert tir.sections["MODEL"]["PROPERTY_FILE_FORMAT"] == "US$ER"
+    assert tir.values() == {**read_tir(PACEJKA).values(), "PROPERTY_FILE_FORMAT": "US$ER"}
+
+
+def test_fortran_exponents_and_signs_are_numbers(tmp_path):
+    text, _ = _with_line(PACEJKA_TEXT, "PKY1 ", "PKY1 = -1.5D+01")
+    text, _ = _with_line(text, "PKY2 ", "PKY2 = +2.0e0")
+    values = read_tir(_write(tmp_path, text)).values()
+    assert (values["PKY1"], values["PKY2"]) == (-15.0, 2.0)

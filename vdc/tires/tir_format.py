@@ -194,7 +194,7 @@ def _parse(lines, path):
         if line.startswith("{"):
             tables.setdefault(section, [])
             continue
-        assignment = _ASSIGNMENT.match(line.split("$", 1)[0].strip())
+        assignment = _ASSIGNMENT.match(_without_comment(line))
         if assignment is None:
             tables.setdefault(section, []).append(_table_row(line, path, number, section))
             continue
@@ -208,6 +208,17 @@ def _parse(lines, path):
             sections[section][name] = value
             where[section, name] = number
     return sections, tables, where
+
+
+def _without_comment(line: str) -> str:
+    """The line up to its ``$`` comment (a ``$`` inside a 'quoted string' is text)."""
+    quoted = False
+    for position, character in enumerate(line):
+        if character == "'":
+            quoted = not quoted
+        elif character == "$" and not quoted:
+            return line[:position].strip()
+    return line.strip()
 
 
 def _value(text):
@@ -224,7 +235,7 @@ def _value(text):
 
 def _table_row(line, path, number, section):
     try:
-        return [float(item) for item in line.split("$", 1)[0].split()]
+        return [float(item) for item in _without_comment(line).split()]
     except ValueError:
         raise TirFormatError(f"expected NAME = value or a row of numbers; got {line!r}",
                              file=path, line=number, section=section) from None
