@@ -46,9 +46,11 @@ def test_forces_and_moments_match_mfeval_on_the_whole_reference(pacejka, table):
     result = pacejka.evaluate(reference["in_kappa"].to_numpy(), reference["in_alpha"].to_numpy(),
                               reference["in_Fz"].to_numpy(), reference["in_gamma"].to_numpy(),
                               reference["in_Vx"].to_numpy())
-    for name in (*CHANNELS, "t", "Mzr", "mux", "muy", "Kxk", "Kya", "Re", "omega"):
-        expected = reference[name].to_numpy()
-        error = np.abs(result[name] - expected)
+    for name, column in (*((n, n) for n in (*CHANNELS, "t", "Mzr", "mux", "muy", "Kxk", "Kya",
+                                             "Re", "omega", "Cx", "Cy", "sigmax", "sigmay")),
+                         ("contact_length", "2a"), ("contact_width", "2b")):
+        expected = reference[column].to_numpy()
+        error = np.abs(np.broadcast_to(result[name], expected.shape) - expected)
         bad = (error > ABSOLUTE) & (error > RELATIVE * np.abs(expected))
         assert not bad.any(), f"{name}: {bad.sum()} points off, worst {error.max():.3e}"
 
@@ -336,3 +338,19 @@ def test_planar_vehicle_on_tir_tyres_linearises_to_the_bicycle_of_their_stiffnes
     np.testing.assert_allclose(linear.A[np.ix_(rows, rows)], bicycle.A, rtol=1e-4)
     np.testing.assert_allclose(linear.B[np.ix_(rows, columns)], bicycle.B, rtol=1e-3,
                                atol=1e-12)
+
+
+def test_mf52_relaxation_lengths_follow_the_tno_manual():
+    tire = load_tir("MagicFormula52_Parameters")
+    q = tire.coefficients
+    load, camber = 6000.0, 0.02
+    out = tire.evaluate(0.0, 0.0, load, camber)
+    dfz = (load - q["FNOMIN"]) / q["FNOMIN"]
+    R0 = q["UNLOADED_RADIUS"]
+    sigma_kappa = (q["PTX1"] + q["PTX2"] * dfz) * math.exp(-q["PTX3"] * dfz) * R0 * load / q[
+        "FNOMIN"]
+    sigma_alpha = (q["PTY1"] * math.sin(2 * math.atan(load / (q["PTY2"] * q["FNOMIN"])))
+                   * (1 - q["PKY3"] * camber) * R0)
+    assert out["sigmax"] == pytest.approx(sigma_kappa, rel=1e-12)
+    assert out["sigmay"] == pytest.approx(sigma_alpha, rel=1e-12)
+    assert 0.05 < out["sigmax"] < 0.5 and 0.05 < out["sigmay"] < 1.0  # tyre-sized lengths

@@ -27,7 +27,7 @@ __all__ = ["REQUIRED", "MFCoefficients", "coefficients_from_tir"]
 
 _SCALING = ("LFZO", "LCX", "LMUX", "LEX", "LKX", "LHX", "LVX", "LCY", "LMUY", "LEY", "LKY",
             "LHY", "LVY", "LTR", "LRES", "LXAL", "LYKA", "LVYKA", "LS", "LKYC", "LKZC", "LVMX",
-            "LMX", "LMY")
+            "LMX", "LMY", "LSGKP", "LSGAL")
 
 _FORMULA = (
     # longitudinal force
@@ -51,6 +51,9 @@ _FORMULA = (
     # vertical model: effective rolling radius and loaded radius
     "Q_V1", "Q_V2", "Q_FZ2", "Q_FCX", "Q_FCY", "Q_FCY2", "PFZ1", "BREFF", "DREFF", "FREFF",
     "Q_CAM1", "Q_CAM2", "Q_CAM3", "Q_FYS1", "Q_FYS2", "Q_FYS3",
+    # contact patch and relaxation lengths
+    "Q_RA1", "Q_RA2", "Q_RB1", "Q_RB2", "Q_A1", "Q_A2",
+    "PCFX1", "PCFX2", "PCFX3", "PCFY1", "PCFY2", "PCFY3", "PTX1", "PTX2", "PTX3", "PTY1", "PTY2",
 )
 
 _DEFAULTS = {
@@ -81,7 +84,8 @@ _POSITIVE = ("FNOMIN", "LFZO", "LONGVL", "VXLOW", "UNLOADED_RADIUS", "NOMPRES",
 """Coefficients that divide: each must be > 0 where given."""
 
 _OPTIONAL_NUMBERS = ("UNLOADED_RADIUS", "NOMPRES", "INFLPRES", "VERTICAL_STIFFNESS", "WIDTH",
-                     "ASPECT_RATIO")
+                     "ASPECT_RATIO", "RIM_RADIUS", "BOTTOM_OFFST", "LONGITUDINAL_STIFFNESS",
+                     "LATERAL_STIFFNESS")
 """Physical values used where the file gives them (no default stands in for them)."""
 
 _SECTION_OF = {

@@ -316,7 +316,8 @@ def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressu
     dict
         Fx, Fy, Fz [N]; Mx, My, Mz [N m] (those asked for); kappa, alpha, gamma [-, rad, rad]
         as used after the limits; mux, muy [-]; Kxk [N], Kya [N/rad] (slip stiffnesses,
-        K_yα < 0 in ISO-W); t [m] (pneumatic trail) and Mzr [N m] (residual torque).
+        K_yα < 0 in ISO-W); dfz, dpi [-] (the normalised load and pressure changes after the
+        limits, 4.E2); t [m] (pneumatic trail) and Mzr [N m] (residual torque).
     """
     vx = c["LONGVL"] + 0.0 * Fz if vx is None else vx
     if pressure is None:
@@ -329,7 +330,7 @@ def steady_state(c: MFCoefficients, kappa, alpha, Fz, gamma=0.0, vx=None, pressu
     Fy = Gyk * lateral.Fy0 + _kappa_induced_side_force(c, op, lateral.muy)
     result = {"Fx": Fx, "Fy": Fy, "Fz": op.Fz_input, "kappa": op.kappa_output,
               "alpha": op.alpha, "gamma": op.gamma, "mux": mux, "muy": lateral.muy,
-              "Kxk": Kxk, "Kya": lateral.Kya}
+              "Kxk": Kxk, "Kya": lateral.Kya, "dfz": op.dfz, "dpi": op.dpi}
     if "Mz" in moments:
         uncambered = _pure_lateral(c, op, 0.0 * op.gamma)
         result["Mz"], result["t"], result["Mzr"] = _aligning_moment(

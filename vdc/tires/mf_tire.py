@@ -39,7 +39,9 @@ from vdc import backend as bk
 from vdc.errors import ParameterError, TirFormatError, did_you_mean
 from vdc.tires.base import SIDES, TireForces, check_tire_inputs
 from vdc.tires.mf_coefficients import MFCoefficients, coefficients_from_tir
+from vdc.tires.mf_contact import contact_patch, has_contact_patch
 from vdc.tires.mf_radius import effective_rolling_radius, loaded_radius
+from vdc.tires.mf_relaxation import relaxation_lengths
 from vdc.tires.mf_steady_state import MOMENTS, steady_state
 from vdc.tires.tir_format import MF_VERSIONS, read_tir
 
@@ -140,9 +142,13 @@ class MagicFormulaTire:
             ``Fx, Fy, Fz`` [N], ``Mx, My, Mz`` [N m] (with UNLOADED_RADIUS in the file),
             ``kappa, alpha, gamma`` after the low-speed model and the limits [-, rad, rad],
             ``vx`` [m/s], ``pressure`` [Pa] (files with pressure), ``mux, muy`` [-],
-            ``Kxk`` [N], ``Kya`` [N/rad] (slip stiffnesses), ``t`` [m], ``Mzr`` [N m] and, with
-            VERTICAL_STIFFNESS in the file, ``Re`` (effective rolling radius) [m], ``omega``
-            (spin) [rad/s], ``Rl`` (loaded radius) [m] and ``rho`` (deflection) [m].
+            ``Kxk`` [N], ``Kya`` [N/rad] (slip stiffnesses), ``dfz``, ``dpi`` [-], ``t`` [m],
+            ``Mzr`` [N m]; with VERTICAL_STIFFNESS in the file, ``Re`` (effective rolling
+            radius) [m], ``omega`` (spin) [rad/s], ``Rl`` (loaded radius) [m], ``rho``
+            (deflection) [m]; with the contact-patch law, ``contact_length`` and
+            ``contact_width`` (MFeval's 2a, 2b) [m]; with the carcass stiffnesses, ``Cx``,
+            ``Cy`` [N/m] and the relaxation lengths ``sigmax``, ``sigmay`` [m] (MF 5.2: from
+            PTX*, PTY*).
         """
         self._check(kappa, alpha, Fz, gamma, pressure)
         c = self.coefficients
@@ -157,6 +163,12 @@ class MagicFormulaTire:
             result["pressure"] = pressure
         if self.has_moments and "VERTICAL_STIFFNESS" in c:
             result.update(self._radii(kappa, Fz, vx, pressure, result))
+        if has_contact_patch(c):
+            result["contact_length"], result["contact_width"] = contact_patch(
+                c, Fz, result["dpi"])
+        load = (1 + result["dfz"]) * c["LFZO"] * c["FNOMIN"]
+        result.update(relaxation_lengths(c, load, result["gamma"], result["dfz"],
+                                         result["dpi"], result["Kxk"], result["Kya"]))
         for name in _MIRRORED:
             if name in result:
                 result[name] = mirror * result[name]
