@@ -1,7 +1,9 @@
 """Magic Formula 6.1 from a .tir file: evaluation of 10⁶ (κ, α, F_z, γ) points (F_x, F_y, M_z,
 M_x, M_y) as a per-point Python loop (the naive baseline, timed on a sample), one vectorised
 numpy call, a CasADi function mapped over the batch on the virtual machine, and the same
-function compiled to C (when a compiler is present). Not a test: prints medians and ratios.
+function compiled to C (when a compiler is present). The numpy call computes every output of
+``evaluate`` (radii, contact patch, relaxation lengths too), the CasADi functions only the five.
+Not a test: prints medians and ratios.
 
 Run:  python benchmarks/bench_tir.py [--points N] [--repeats R] [--tir FILE]
 """
