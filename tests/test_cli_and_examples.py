@@ -56,7 +56,7 @@ def test_tires_command_draws_a_tir_file(tmp_path, capsys):
 
 def test_tires_command_names_a_missing_tir_file(tmp_path, capsys):
     assert main(["tires", "--tir", "no_such.tir", "--out", str(tmp_path)]) == 2
-    assert "no such file" in capsys.readouterr().err
+    assert "no such .tir file" in capsys.readouterr().err
 
 
 def test_no_command_prints_help(capsys):

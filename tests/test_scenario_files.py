@@ -14,6 +14,7 @@ from vdc.params.toml_io import toml_text
 from vdc.scenarios import builtin, collect, load, scenario_names
 from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 from vdc.scenarios.spec import parse_spec
+from vdc.tires import builtin_tir_files
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "scenarios"
 USAGE = 2
@@ -223,14 +224,11 @@ def test_a_bad_lqr_setting_names_its_place(tmp_path, old, new, message):
         load(path).assemble()
 
 
-TIR_DATA = Path(__file__).parent / "data" / "tir"
-
-
 def test_a_tir_file_is_found_next_to_the_scenario_file(tmp_path, monkeypatch):
     folder = tmp_path / "suite"
     folder.mkdir()
     (folder / "my_tyre.tir").write_bytes(
-        (TIR_DATA / "MFeval_PacejkaBook_Defaults.tir").read_bytes())
+        builtin_tir_files()["PacejkaBook_Defaults"].read_bytes())
     text = (EXAMPLES / "esc_lqr_sine_with_dwell_mf61.toml").read_text(encoding="utf-8")
     (folder / "scenario.toml").write_text(
         text.replace('file = "MagicFormula61_Parameters"', 'file = "my_tyre.tir"'),

@@ -78,6 +78,15 @@ def _largest_gap(coarse, fine, signal: str) -> float:
     return float(np.max(np.abs(coarse[signal] - fine[signal][::ratio][:rows])))
 
 
+def _run_or_refused(run, plant_dt: float):
+    """``run(plant_dt)``, or None where the RK4 guard refused the step with its error."""
+    try:
+        return run(plant_dt)
+    except SimulationError as error:
+        assert "RK4 is unstable" in str(error)
+        return None
+
+
 def test_a_locked_wheel_at_a_large_step_is_integrated_right():
     """At 20 ms, without the guard the wheel spins backwards at 23.7 rad/s; with it the run
     agrees with one at 0.1 ms, and says which mode needed the substeps."""
@@ -99,10 +108,8 @@ def test_no_step_up_to_five_times_the_limit_gives_a_silent_wrong_answer(plant_dt
     """Either the guard stops the run with an error, or the run is within 1e-3 (of the start
     speed) of one at a ten times finer step, in speed and in wheel speed times radius."""
     radius = VehicleParams().wheel_radius
-    try:
-        coarse = _braked_wheel(plant_dt)
-    except SimulationError as error:
-        assert "RK4 is unstable" in str(error)
+    coarse = _run_or_refused(_braked_wheel, plant_dt)
+    if coarse is None:
         return
     fine = _braked_wheel(plant_dt / 10)
     assert _largest_gap(coarse, fine, "vx") < 1e-3 * START_SPEED
@@ -188,10 +195,8 @@ def _braked_turn(plant_dt: float):
 def test_the_planar_vehicle_braked_in_a_turn_is_right_at_any_step(plant_dt):
     """The same property on the four-wheel plant: speeds (and ωR) within 1e-3 of the start
     speed, yaw rate and lateral position within 1e-3 of their largest values."""
-    try:
-        coarse = _braked_turn(plant_dt)
-    except SimulationError as error:
-        assert "RK4 is unstable" in str(error)
+    coarse = _run_or_refused(_braked_turn, plant_dt)
+    if coarse is None:
         return
     fine = _braked_turn(plant_dt / 10)
     radius = VehicleParams().wheel_radius

@@ -1,5 +1,6 @@
-"""Reading .tir files: every published file of tests/data/tir loads; units are applied; each
-malformed file raises a TirFormatError naming file, line and section."""
+"""Reading .tir files: every published reference file loads (MFeval's samples, shipped with vdc,
+and the FSAE fits of tests/data/tir); units are applied; each malformed file raises a
+TirFormatError naming file, line and section."""
 
 from __future__ import annotations
 
@@ -10,16 +11,17 @@ import numpy as np
 import pytest
 
 from vdc.errors import TirFormatError
-from vdc.tires import load_tir
+from vdc.tires import builtin_tir_files, load_tir
 from vdc.tires.tir_format import read_tir
 
 DATA = Path(__file__).parent / "data" / "tir"
-PACEJKA = DATA / "MFeval_PacejkaBook_Defaults.tir"
-FILES = sorted(DATA.glob("*.tir"))
+SHIPPED = builtin_tir_files()
+PACEJKA = SHIPPED["PacejkaBook_Defaults"]
+FILES = sorted([*SHIPPED.values(), *DATA.glob("*.tir")])
 EXPECTED_VERSIONS = {
-    "MFeval_FSAE_Defaults": "6.1", "MFeval_MagicFormula52_Parameters": "5.2",
-    "MFeval_MagicFormula61_Parameters": "6.1", "MFeval_MagicFormula62_Parameters": "6.2",
-    "MFeval_PacejkaBook_Defaults": "6.1", "NUS_LTS_HoosierR20": "6.1",
+    "FSAE_Defaults": "6.1", "MagicFormula52_Parameters": "5.2",
+    "MagicFormula61_Parameters": "6.1", "MagicFormula62_Parameters": "6.2",
+    "PacejkaBook_Defaults": "6.1", "NUS_LTS_HoosierR20": "6.1",
     "NUS_LTS_Hoosier_20.5_6_13_R25B": "6.1", "teasit_ttc_obfuscated_mf61": "6.1",
     "teasit_ttc_obfuscated_v52": "5.2",
 }

@@ -20,13 +20,13 @@ from vdc.errors import ParameterError
 from vdc.maneuvers import Maneuver
 from vdc.params import preset
 from vdc.plants import NonlinearBicycle, PlanarVehicle
-from vdc.tires import MagicFormula, MagicFormulaTire, load_tir
+from vdc.tires import MagicFormula, MagicFormulaTire, builtin_tir_files, load_tir
 from vdc.tires.base import mounted
 from vdc.tires.mf_coefficients import MFCoefficients
 
 DATA = Path(__file__).parent / "data"
 REFERENCE = DATA / "magic_formula"
-PACEJKA = DATA / "tir" / "MFeval_PacejkaBook_Defaults.tir"
+PACEJKA = builtin_tir_files()["PacejkaBook_Defaults"]
 RELATIVE, ABSOLUTE = 1e-6, 1e-3
 """Acceptance: agreement with the reference within 1e-6 relative or 1e-3 N (N m) absolute."""
 BACKEND_TOLERANCE = 1e-12

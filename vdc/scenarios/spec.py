@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from vdc.conventions import WHEELS
-from vdc.errors import ConfigError, did_you_mean
+from vdc.errors import ConfigError, TirFormatError, did_you_mean
 from vdc.maneuvers import MANEUVERS
 from vdc.params import preset
 from vdc.roads import ISO8608_CLASSES
@@ -26,7 +26,7 @@ from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, r
 from vdc.scenarios.tables import Table, check_options, settable_defaults
 from vdc.system import INTEGRATORS
 from vdc.tires import MODELS as TIRES
-from vdc.tires import builtin_tir_files
+from vdc.tires.mf_tire import tir_path
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -104,15 +104,13 @@ def _tire(table: Table | None, folder: Path | None) -> ComponentSpec | None:
     if component is None or component.kind != "tir":
         return component
     file = component.settings.get("file", settable_defaults(TIRES["tir"])["file"])
-    path = (folder or Path.cwd()) / file
-    if path.is_file():
-        file = str(path)
-    elif Path(file).stem not in builtin_tir_files() or Path(file).parent != Path("."):
-        shipped = builtin_tir_files()
-        raise table.error("file", f"no such .tir file {str(path)!r}, and not the name of a "
-                                  f"shipped one.{did_you_mean(Path(file).stem, shipped)} "
-                                  f"Shipped: {', '.join(shipped)}")
-    return ComponentSpec(component.kind, {**component.settings, "file": file}, component.where)
+    beside = (folder or Path.cwd()) / file
+    try:
+        path = tir_path(beside if beside.is_file() else file)
+    except TirFormatError as error:
+        raise table.error("file", str(error)) from None
+    return ComponentSpec(component.kind, {**component.settings, "file": str(path)},
+                         component.where)
 
 
 def _road(table: Table | None):

@@ -108,10 +108,12 @@ def mounted(tire, side: str):
 def axle_lateral_force(tire, alpha, wheel_load, mu):
     """F_y of an axle's two tyres at slip angle α [rad], each under ``wheel_load`` [N]: the
     single-track model's axle force. A handed fit adds its left and right mirror images (their
-    ply-steer and conicity cancel); every other model gives twice one tyre."""
-    if getattr(tire, "on_side", None) is None:
-        return 2 * tire.forces(0.0, alpha, wheel_load, mu).Fy
-    return sum(mounted(tire, side).forces(0.0, alpha, wheel_load, mu).Fy for side in SIDES)
+    ply-steer and conicity cancel); a tyre that is the same on both sides is evaluated once."""
+    left, right = (mounted(tire, side) for side in SIDES)
+    if left is right:
+        return 2 * left.forces(0.0, alpha, wheel_load, mu).Fy
+    return (left.forces(0.0, alpha, wheel_load, mu).Fy
+            + right.forces(0.0, alpha, wheel_load, mu).Fy)
 
 
 def positive_load(Fz):
@@ -168,6 +170,7 @@ def check_tire_inputs(kappa, alpha, Fz, mu, gamma) -> None:
     except ValueError:
         raise ParameterError(f"tyre inputs must broadcast together; got shapes {shapes}"
                              ) from None
+
 
 _PLAIN_NUMBERS = (float, int)
 

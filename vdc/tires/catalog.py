@@ -18,7 +18,8 @@ __all__ = ["default_models"]
 
 
 def _on_its_peak_friction(tire):
-    """The tyre with μ = 1 meaning its own peak friction, so that |F| <= μ F_z like the others."""
+    """The tyre with μ = 1 meaning its own peak friction, so that its pure-slip peaks stay
+    within μ F_z like the other models' (its fitted combined slip may exceed it by up to 10 %)."""
     return dataclasses.replace(tire, reference_friction=tire.peak_friction)
 
 

@@ -31,7 +31,7 @@ def contact_patch(c: MFCoefficients, Fz, dpi):
     load = bk.maximum(Fz, 0.0)
     if c.is_mf52:
         ratio = load / c["FNOMIN"]
-        return 2 * R0 * (c["Q_A2"] * ratio + c["Q_A1"] * bk.sqrt(ratio)), 2 * (width / 2) + 0 * load
+        return 2 * R0 * (c["Q_A2"] * ratio + c["Q_A1"] * bk.sqrt(ratio)), width + 0.0 * load
     stiffness = c["VERTICAL_STIFFNESS"] * (1 + c["PFZ1"] * dpi)
     if "RIM_RADIUS" in c:
         bottoming = (R0 - c["RIM_RADIUS"] - c.get("BOTTOM_OFFST", 0.0)) * stiffness

@@ -34,21 +34,15 @@ _BISECTION_STEPS = 50
 """Halvings of [0, R_Ω] for the MF 6.2 loaded radius (R_Ω / 2⁵⁰ < 1e-15 m)."""
 
 
-def _pressure_change(c: MFCoefficients, pressure):
-    nominal = c.nominal_pressure
-    if pressure is None or nominal is None:
-        return 0.0
-    return (pressure - nominal) / nominal
-
-
 def _free_radius(c, omega):
     return c["UNLOADED_RADIUS"] * (c["Q_RE0"] + c["Q_V1"] * (omega * c["UNLOADED_RADIUS"]
                                                               / c["LONGVL"]) ** 2)
 
 
-def effective_rolling_radius(c: MFCoefficients, kappa, Fz, vx, pressure=None):
-    """(R_e [m], Ω [rad/s], R_Ω [m]) at slip κ, load F_z [N] and speed V_x [m/s]."""
-    vertical_stiffness = c["VERTICAL_STIFFNESS"] * (1 + c["PFZ1"] * _pressure_change(c, pressure))
+def effective_rolling_radius(c: MFCoefficients, kappa, Fz, vx, dpi=0.0):
+    """(R_e [m], Ω [rad/s], R_Ω [m]) at slip κ, load F_z [N], speed V_x [m/s] and pressure
+    change dp_i [-] (the ``dpi`` of :func:`~vdc.tires.mf_steady_state.steady_state`)."""
+    vertical_stiffness = c["VERTICAL_STIFFNESS"] * (1 + c["PFZ1"] * dpi)
     load_ratio = bk.maximum(Fz, 0.0) / c["FNOMIN"]
     compression = (c["FNOMIN"] / vertical_stiffness) * (
         c["DREFF"] * bk.arctan(c["BREFF"] * load_ratio) + c["FREFF"] * load_ratio)
@@ -61,10 +55,10 @@ def effective_rolling_radius(c: MFCoefficients, kappa, Fz, vx, pressure=None):
     return radius, omega, _free_radius(c, omega)
 
 
-def loaded_radius(c: MFCoefficients, Fz, Fx, Fy, gamma, omega, free_radius, pressure=None):
-    """(R_l [m], ρ_z [m]): loaded radius and vertical deflection under load F_z [N]."""
+def loaded_radius(c: MFCoefficients, Fz, Fx, Fy, gamma, omega, free_radius, dpi=0.0):
+    """(R_l [m], ρ_z [m]): loaded radius and vertical deflection under load F_z [N] and
+    pressure change dp_i [-]."""
     R0, Fz0 = c["UNLOADED_RADIUS"], c["FNOMIN"]
-    dpi = _pressure_change(c, pressure)
     q_fz1 = ((c["VERTICAL_STIFFNESS"] * R0 / Fz0) ** 2 - 4 * c["Q_FZ2"]) ** 0.5
     load = bk.maximum(Fz, 0.0)
     if c.fittyp == 61:

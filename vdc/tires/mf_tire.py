@@ -45,7 +45,7 @@ from vdc.tires.mf_relaxation import relaxation_lengths
 from vdc.tires.mf_steady_state import MOMENTS, steady_state
 from vdc.tires.tir_format import MF_VERSIONS, read_tir
 
-__all__ = ["MagicFormulaTire", "builtin_tir_files", "load_tir", "tir_tire"]
+__all__ = ["MagicFormulaTire", "builtin_tir_files", "load_tir", "tir_path", "tir_tire"]
 
 _MIRRORED = ("Fy", "Mx", "Mz", "alpha", "gamma")
 """Outputs that change sign in the mirror image of a tyre (the others are unchanged)."""
@@ -162,7 +162,7 @@ class MagicFormulaTire:
         if pressure is not None:
             result["pressure"] = pressure
         if self.has_moments and "VERTICAL_STIFFNESS" in c:
-            result.update(self._radii(kappa, Fz, vx, pressure, result))
+            result.update(self._radii(kappa, Fz, vx, result))
         if has_contact_patch(c):
             result["contact_length"], result["contact_width"] = contact_patch(
                 c, Fz, result["dpi"])
@@ -195,8 +195,8 @@ class MagicFormulaTire:
         mirror = -1.0 if self.mirrored else 1.0
         ratio = mu / self.reference_friction
         result = steady_state(c, kappa / ratio, -mirror * bk.arctan(bk.tan(alpha) / ratio), Fz,
-                              mirror * gamma, c["LONGVL"] + 0.0 * Fz, None,
-                              limits=self.apply_limits, low_speed=False, moments=("Mz",))
+                              mirror * gamma, limits=self.apply_limits, low_speed=False,
+                              moments=("Mz",))
         return TireForces(ratio * result["Fx"], mirror * ratio * result["Fy"],
                           mirror * ratio * result["Mz"])
 
@@ -229,11 +229,11 @@ class MagicFormulaTire:
         """None: the Magic Formula holds at every slip (the file's ranges clip its inputs)."""
         return None
 
-    def _radii(self, kappa, Fz, vx, pressure, forces) -> dict:
+    def _radii(self, kappa, Fz, vx, forces) -> dict:
         c = self.coefficients
-        Re, omega, free = effective_rolling_radius(c, kappa, Fz, vx, pressure)
+        Re, omega, free = effective_rolling_radius(c, kappa, Fz, vx, forces["dpi"])
         Rl, rho = loaded_radius(c, Fz, forces["Fx"], forces["Fy"], forces["gamma"], omega, free,
-                                pressure)
+                                forces["dpi"])
         return {"Re": Re, "omega": omega, "Rl": Rl, "rho": rho}
 
     def _check(self, kappa, alpha, Fz, gamma, pressure) -> None:
@@ -282,7 +282,7 @@ def load_tir(path, *, side: str | None = None, apply_limits: bool = True,
         A file that does not exist, a malformed file, an unknown FITTYP or a missing required
         coefficient (naming file, line and section).
     """
-    return MagicFormulaTire(coefficients_from_tir(read_tir(_resolve(path))), side=side,
+    return MagicFormulaTire(coefficients_from_tir(read_tir(tir_path(path))), side=side,
                             apply_limits=apply_limits, reference_friction=reference_friction)
 
 
@@ -293,13 +293,22 @@ def tir_tire(file: str = "MagicFormula61_Parameters", apply_limits: bool = True,
     return load_tir(file, apply_limits=apply_limits, reference_friction=reference_friction)
 
 
-def _resolve(path) -> Path:
+def tir_path(path) -> Path:
+    """The ``.tir`` file ``path`` names: the file itself, or, where no such file exists, the
+    shipped file of that name (with or without ``.tir``; see :func:`builtin_tir_files`).
+
+    Raises
+    ------
+    TirFormatError
+        Neither exists (with the nearest shipped name).
+    """
     candidate = Path(path)
     if candidate.is_file():
         return candidate
-    builtin = builtin_tir_files()
+    shipped = builtin_tir_files()
     name = candidate.name[:-4] if candidate.name.lower().endswith(".tir") else candidate.name
-    if candidate.parent == Path(".") and name in builtin:
-        return builtin[name]
-    raise TirFormatError(f"no such file, and not a built-in .tir file.{did_you_mean(name, builtin)}"
-                         f" Built-in: {', '.join(builtin)}", file=str(path))
+    if candidate.parent == Path(".") and name in shipped:
+        return shipped[name]
+    raise TirFormatError(f"no such .tir file, and not the name of a shipped one."
+                         f"{did_you_mean(name, shipped)} Shipped: {', '.join(shipped)}",
+                         file=str(path))
