@@ -4,6 +4,8 @@ The subpackages are the toolbox's layers (``docs/architecture.md``):
 
 - :mod:`controllers.optimal`: LQR design with its checks, gain schedules, and the run-time
   state feedback;
+- :mod:`controllers.reference`: reference sources (a linear reference filter that publishes
+  ``yaw_rate_reference`` to the controllers after it);
 - :mod:`controllers.predictive`: linear MPC (OSQP) and nonlinear MPC (CasADi) on one
   predictive runtime (solution and step records, bounds, fallback, the Controller step);
 - :mod:`controllers.slip`: slip control, ABS and TCS, and the friction estimate;
@@ -13,7 +15,8 @@ The subpackages are the toolbox's layers (``docs/architecture.md``):
 Ride control (active suspension, active anti-roll bars) and estimation (sensors, observers)
 get their own subpackages when they are built. Every public name is importable flat,
 ``from controllers import ESC, lqr``; each is loaded on first use. Every runtime controller
-has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)`` (see :func:`vdc.simulate`).
+has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)``, and may publish signals
+(``published_names``: references, activation, phase, solver status; see :func:`vdc.simulate`).
 """
 
 import importlib
@@ -27,6 +30,7 @@ _HOMES = {
     "PeakSlipTable": "slip.friction_estimation",
     "GainSchedule": "optimal.gain_schedule",
     "scheduled_lqr": "optimal.gain_schedule",
+    "LinearFilter": "reference.linear_filter",
     "LQRDesign": "optimal.lqr",
     "lqr": "optimal.lqr",
     "LinearMPC": "predictive.mpc",

@@ -18,12 +18,14 @@ from vdc import simulate
 from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS
 from vdc.driver import PreviewDriver
+from vdc.errors import MetricError
 from vdc.figures import label_time_axes, save_figures
 from vdc.maneuvers import Maneuver, maneuver
 from vdc.metrics import stopping_distance
 from vdc.paths import Path
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
+from vdc.plots import braking_figure
 from vdc.tires.peak_slip import peak_slip
 
 SURFACES = {"dry": 0.9, "wet": 0.6, "snow": 0.35, "ice": 0.2}
@@ -35,7 +37,7 @@ def pressure_test(mu: dict) -> Maneuver:
     signals = {f"brake_pressure_command_{w}": (
         lambda t: 150 * BAR * np.clip((t - BRAKE_START) / 0.15, 0, 1)) for w in WHEELS}
     signals.update({f"mu_{w}": mu[w] for w in WHEELS})
-    return Maneuver("braking", signals, 25.0, SPEED)
+    return Maneuver("braking", signals, 25.0, SPEED, info={"brake_start": BRAKE_START})
 
 
 def runs(car: PlanarVehicle, surface: dict) -> dict:
@@ -44,7 +46,8 @@ def runs(car: PlanarVehicle, surface: dict) -> dict:
     driver = {"driver": PreviewDriver(straight)}
     torque_test = maneuver("straight_braking", speed_kph=100, mu=1.0, duration=25.0)
     torque_test = Maneuver("braking", {**torque_test.signals, **{f"mu_{w}": surface[w]
-                                                               for w in WHEELS}}, 25.0, SPEED)
+                                                               for w in WHEELS}}, 25.0, SPEED,
+                           info={"brake_start": BRAKE_START})
     low = min(surface.values())
     target = peak_slip(car.tire, car.vehicle.static_load_front / 2, low).braking_slip
     stop = [Standstill("speed")]  # a spinning car's v_x is not its speed
@@ -62,23 +65,31 @@ def runs(car: PlanarVehicle, surface: dict) -> dict:
     }
 
 
-def figure(results: dict, title: str, wheel_radius: float) -> Figure:
+def comparison(results: dict, title: str) -> Figure:
+    """The variants side by side: path speed, yaw rate, lateral drift and travelled distance
+    (each variant's wheels: its standard braking figure, :func:`vdc.plots.braking_figure`)."""
     fig = Figure(figsize=(12, 8), layout="constrained")
     axes = fig.subplots(2, 2)
     for label, run in results.items():
-        axes[0, 0].plot(run.time, run["vx"] * 3.6, label=label)
-        axes[1, 0].plot(run.time, run["braking_slip_fl"], label=label)
-        axes[1, 1].plot(run.time, run["yaw_rate"], label=label)
-    rule = results["rule-based ABS"]
-    for wheel in WHEELS:
-        axes[0, 1].plot(rule.time, rule[f"brake_pressure_{wheel}"] / BAR, label=wheel)
-    axes[0, 1].plot(rule.time, rule["wheel_speed_fl"] * wheel_radius * 3.6, "k:",
-                    label="ωR fl [km/h]")
-    titles = ["speed [km/h]", "rule-based ABS: brake pressure [bar]", "braking slip, front left",
-              "yaw rate [rad/s]"]
-    label_time_axes(axes, titles)
+        axes[0, 0].plot(run.time, run["speed"] * 3.6, label=label)
+        axes[0, 1].plot(run.time, np.degrees(run["yaw_rate"]), label=label)
+        axes[1, 0].plot(run.time, run["y_position"], label=label)
+        travelled = np.concatenate([[0.0], np.cumsum(np.diff(run.time) * run["speed"][1:])])
+        axes[1, 1].plot(run.time, travelled, label=label)
+    label_time_axes(axes, ["speed [km/h]", "yaw rate [deg/s]", "lateral position y [m]",
+                           "distance travelled [m]"],
+                    ["path speed", "yaw rate", "drift from the lane centre",
+                     "distance since the start"])
     fig.suptitle(title)
     return fig
+
+
+def distance(run) -> str:
+    """The stopping distance [m], or why there is none (a car still sliding at the end)."""
+    try:
+        return f"{stopping_distance(run):.1f}"
+    except MetricError:
+        return f"no stop ({run['speed'][-1] * 3.6:.0f} km/h)"
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -96,12 +107,15 @@ def main(argv: list[str] | None = None) -> None:
         "locked", "rule-based ABS", "slip PI", "sliding mode")) + "   stopping distance [m]")
     for name, surface in cases.items():
         results = runs(car, surface)
-        print(f"{name:<10}" + "".join(
-            f"{stopping_distance(r.time, r['speed'], BRAKE_START):>16.1f}"
-            for r in results.values()))
-        file_name = f"abs_{name.replace(' μ', '_mu')}.png"
-        figures[file_name] = figure(results, f"Braking from 100 km/h, {name}",
-                                   car.vehicle.wheel_radius)
+        print(f"{name:<10}" + "".join(f"{distance(r):>16}" for r in results.values()))
+        stem = f"abs_{name.replace(' μ', '_mu')}"
+        figures[f"{stem}.png"] = comparison(results, f"Braking from 100 km/h, {name}")
+        low = min(surface.values())
+        target = peak_slip(car.tire, car.vehicle.static_load_front / 2, low).braking_slip
+        for label, run in results.items():
+            figures[f"{stem}_{label.replace(' ', '_').replace('-', '_')}.png"] = braking_figure(
+                run, car.vehicle.wheel_radius, peak_slip=target, road_mu=low,
+                title=f"{label}, braking from 100 km/h, {name}")
     for path in save_figures(figures, arguments.out, dpi=100):
         print(f"wrote {path}")
 

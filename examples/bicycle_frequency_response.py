@@ -67,7 +67,8 @@ def step_figure(car: VehicleParams, duration: float, samples: int) -> Figure:
             line, = axis.plot(time, np.ravel(response.outputs), label=f"{speed_kph:.0f} km/h")
             axis.axhline(steady_state[output](car, speed), color=line.get_color(),
                          linestyle="--", linewidth=0.8)
-            axis.set_title(f"step response {label}")
+            axis.set_title(f"step response {label.split(' [')[0]}")
+            axis.set_ylabel(label)
             axis.set_xlabel("time [s]")
     for axis in axes:
         axis.grid(True, alpha=0.3)

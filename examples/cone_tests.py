@@ -71,9 +71,9 @@ def main() -> None:
         ax.set_ylim(min(test.path.cones[:, 1].min(), y[shown].min()) - 1.5,
                     max(test.path.cones[:, 1].max(), y[shown].max()) + 1.5)
         ax.set_aspect(STRETCH)
-        ax.set_ylabel(f"y [m] (×{STRETCH:g})")
+        ax.set_ylabel(f"y (stretched ×{STRETCH:g}) [m]")
+        ax.set_xlabel("x [m]")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("x [m]")
     axes[-1].legend(loc="upper center", bbox_to_anchor=(0.5, -0.35), ncol=3, fontsize=9)
     for path in save_figures({"cone_tests.png": figure}, arguments.out, dpi=100):
         print(f"wrote {path}")

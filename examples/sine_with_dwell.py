@@ -37,9 +37,7 @@ def main(argv: list[str] | None = None) -> None:
     for value in series:
         test = maneuver("sine_with_dwell", amplitude_deg=value, vehicle=plant.vehicle)
         run = simulate(plant, None, test)
-        result = sine_with_dwell_metrics(
-            run.time, run["steer_front"], run["yaw_rate"], run["x_position"],
-            run["y_position"], test.info["beginning_of_steer"], test.info["completion_of_steer"])
+        result = sine_with_dwell_metrics(run, test)
         rows.append((value, result))
         trace_axis.plot(run.time, np.degrees(run["yaw_rate"]), label=f"{value:.0f}°")
     trace_axis.set_xlabel("time [s]")

@@ -49,7 +49,8 @@ def quarter_car_figure(params: QuarterCarParams, frequencies_hz: np.ndarray) -> 
         for axis, (output, label) in zip(axes, QUARTER_CHANNELS, strict=True):
             axis.loglog(frequencies_hz, _magnitude(model, output, "road_displacement", omega),
                         label=f"c_s × {factor:g}")
-            axis.set_title(label)
+            axis.set_title(label.split(" [")[0])
+            axis.set_ylabel(label)
     for axis in axes:
         for frequency, name in ((params.body_frequency, "body"),
                                 (params.wheel_hop_frequency, "wheel hop")):
@@ -118,6 +119,7 @@ def full_car_figure(params: FullCarParams, frequencies_hz: np.ndarray) -> Figure
         response_axis.loglog(frequencies_hz, np.abs(total), label=f"{motion} {unit}")
     response_axis.set_title("full car: body response to heave/roll/pitch road patterns")
     response_axis.set_xlabel("frequency [Hz]")
+    response_axis.set_ylabel("body acceleration / road [(m/s²)/m, (rad/s²)/m]")
     response_axis.grid(True, which="both", alpha=0.3)
     response_axis.legend()
     modes = full_car_modes(model, params)

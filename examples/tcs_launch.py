@@ -45,9 +45,9 @@ def main(argv: list[str] | None = None) -> None:
     tcs = runs["TCS"]
     for name in ("drive_torque_fl", "brake_torque_fl", "brake_torque_fr"):
         axes[1, 1].plot(tcs.time, tcs[name], label=name)
-    titles = ["speed [km/h]", "wheel circumferential speed [km/h]", "traction slip",
-              "TCS torques [N m]"]
-    label_time_axes(axes, titles)
+    label_time_axes(axes, ["speed [km/h]", "ωR [km/h]", "traction slip [-]", "torque [N m]"],
+                    ["vehicle speed", "wheel circumferential speed", "traction slip, front",
+                     "TCS torques"])
     axes[1, 0].set_ylim(-0.1, 1.05)
     fig.suptitle("Launch on split μ (0.2 left / 0.9 right), front drive")
     for path in save_figures({"tcs_launch.png": fig}, arguments.out):

@@ -58,7 +58,7 @@ def on_the_car(tires: dict) -> pd.DataFrame:
     for name, tire in tires.items():
         car = PlanarVehicle(vehicle=preset("midsize_sedan"), tire=tire)
         run = simulate(car, None, test)
-        step = step_response_metrics(run.time, run["steer_front"], run["yaw_rate"])
+        step = step_response_metrics(run)
         rows.append({
             "tyre": name,
             "understeer gradient [deg/g]":

@@ -26,19 +26,19 @@ from vdc.validation import choice_argument, instance_argument, positive_argument
 
 __all__ = ["BICYCLE_FORMS", "bicycle"]
 
-BICYCLE_FORMS = ("lateral_velocity", "side_slip")
+BICYCLE_FORMS = ("vy", "side_slip")
 """State choices: (v_y, r) or (β, r) with β = v_y / v_x."""
 
 INPUTS = ("steer_front", "yaw_moment")
 OUTPUTS = (
-    "yaw_rate", "side_slip", "lateral_velocity", "lateral_acceleration",
+    "yaw_rate", "side_slip", "vy", "lateral_acceleration",
     "slip_angle_front", "slip_angle_rear",
 )
 
 
 def bicycle(
     vehicle: VehicleParams, vx: float,
-    form: Literal["lateral_velocity", "side_slip"] = "lateral_velocity",
+    form: Literal["vy", "side_slip"] = "vy",
     rear_steer: bool = False,
 ) -> control.StateSpace:
     """Linear bicycle model at forward speed ``vx``.
@@ -49,8 +49,8 @@ def bicycle(
         Mass m, yaw inertia I_z, axle distances l_f, l_r, axle cornering stiffnesses C_f, C_r.
     vx : float
         Forward speed v_x [m/s] > 0 (the model divides by it).
-    form : {"lateral_velocity", "side_slip"}
-        States (``lateral_velocity`` v_y [m/s], ``yaw_rate`` r [rad/s]) or
+    form : {"vy", "side_slip"}
+        States (``vy`` v_y [m/s], ``yaw_rate`` r [rad/s]) or
         (``side_slip`` β [rad], ``yaw_rate`` r [rad/s]).
     rear_steer : bool
         Add the input ``steer_rear`` δ_r [rad], a control input (active rear steering).
@@ -60,7 +60,7 @@ def bicycle(
     control.StateSpace
         Inputs ``steer_front`` δ_f [rad] (disturbance) and ``yaw_moment`` M_z [N m] (control),
         then ``steer_rear`` δ_r [rad] (control) with ``rear_steer``.
-        Outputs ``yaw_rate`` [rad/s], ``side_slip`` β [rad], ``lateral_velocity`` [m/s],
+        Outputs ``yaw_rate`` [rad/s], ``side_slip`` β [rad], ``vy`` [m/s],
         ``lateral_acceleration`` a_y = v̇_y + v_x r [m/s²], ``slip_angle_front`` α_f and
         ``slip_angle_rear`` α_r [rad].
 
@@ -90,32 +90,32 @@ def bicycle(
     moment = lf * cf - lr * cr
     inertia_term = lf**2 * cf + lr**2 * cr
 
-    if form == "lateral_velocity":
+    if form == "vy":
         a = [
             [-total / (m * speed), -moment / (m * speed) - speed],
             [-moment / (iz * speed), -inertia_term / (iz * speed)],
         ]
         b = [[cf / m, 0.0], [lf * cf / iz, 1.0 / iz]]
-        to_lateral_velocity = 1.0  # v_y per unit of the first state
-        states = ("lateral_velocity", "yaw_rate")
+        to_vy = 1.0  # v_y per unit of the first state
+        states = ("vy", "yaw_rate")
     else:
         a = [
             [-total / (m * speed), -moment / (m * speed**2) - 1.0],
             [-moment / iz, -inertia_term / (iz * speed)],
         ]
         b = [[cf / (m * speed), 0.0], [lf * cf / iz, 1.0 / iz]]
-        to_lateral_velocity = speed
+        to_vy = speed
         states = ("side_slip", "yaw_rate")
 
     # Slip angles in terms of (v_y, r), then mapped to the chosen first state.
     slip_front = np.array([-1.0 / speed, -lf / speed])
     slip_rear = np.array([-1.0 / speed, lr / speed])
     lateral_force_per_mass = (cf * slip_front + cr * slip_rear) / m  # a_y without the δ term
-    state_map = np.diag([to_lateral_velocity, 1.0])  # (v_y, r) = state_map @ x
+    state_map = np.diag([to_vy, 1.0])  # (v_y, r) = state_map @ x
     c_vy_r = np.array([
         [0.0, 1.0],                       # yaw_rate
         [1.0 / speed, 0.0],               # side_slip
-        [1.0, 0.0],                       # lateral_velocity
+        [1.0, 0.0],                       # vy
         lateral_force_per_mass,           # lateral_acceleration
         slip_front,                       # slip_angle_front
         slip_rear,                        # slip_angle_rear
@@ -126,7 +126,7 @@ def bicycle(
     inputs, controls = INPUTS, ("yaw_moment",)
     if rear_steer:
         rear_force_per_mass = cr / m
-        first_row = (rear_force_per_mass if form == "lateral_velocity"
+        first_row = (rear_force_per_mass if form == "vy"
                      else rear_force_per_mass / speed)
         b = np.hstack([np.asarray(b), [[first_row], [-lr * cr / iz]]])
         d = np.hstack([d, [[0.0], [0.0], [0.0], [rear_force_per_mass], [0.0], [1.0]]])

@@ -8,7 +8,7 @@ constant v_x (Rajamani 2012, sec. 2.5, written in v_y instead of ė_y):
     ė_ψ = r − v_x κ
     (v̇_y, ṙ) = the bicycle model (:func:`linear_models.bicycle`)
 
-States ``lateral_error`` [m], ``heading_error`` [rad], ``lateral_velocity`` [m/s],
+States ``lateral_error`` [m], ``heading_error`` [rad], ``vy`` [m/s],
 ``yaw_rate`` [rad/s]. Inputs ``steer_front`` [rad] (here the controller's command, e.g. of a
 lane-keeping MPC: pass ``inputs=("steer_front",)`` to the design) and ``path_curvature``
 [1/m] (a measured disturbance). Outputs: the states.
@@ -25,7 +25,7 @@ from vdc.params import VehicleParams
 
 __all__ = ["path_error_bicycle"]
 
-STATES = ("lateral_error", "heading_error", "lateral_velocity", "yaw_rate")
+STATES = ("lateral_error", "heading_error", "vy", "yaw_rate")
 
 
 def path_error_bicycle(vehicle: VehicleParams, vx: float) -> control.StateSpace:

@@ -35,7 +35,7 @@ __all__ = ["descriptor_matrices", "yaw_roll"]
 STATES = ("side_slip", "yaw_rate", "roll_rate", "roll_angle")
 INPUTS = ("steer_front", "yaw_moment", "roll_moment")
 OUTPUTS = (
-    "side_slip", "yaw_rate", "roll_rate", "roll_angle", "lateral_velocity",
+    "side_slip", "yaw_rate", "roll_rate", "roll_angle", "vy",
     "lateral_acceleration",
 )
 
@@ -93,7 +93,7 @@ def yaw_roll(vehicle: VehicleParams, vx: float) -> control.StateSpace:
         States ``side_slip`` β [rad], ``yaw_rate`` r [rad/s], ``roll_rate`` φ̇ [rad/s],
         ``roll_angle`` φ [rad]. Inputs ``steer_front`` δ_f [rad] (disturbance), ``yaw_moment``
         M_z [N m] and ``roll_moment`` M_φ [N m] (control: brakes, active suspension or an
-        active anti-roll bar). Outputs the states, ``lateral_velocity`` v_x β [m/s] and
+        active anti-roll bar). Outputs the states, ``vy`` v_x β [m/s] and
         ``lateral_acceleration`` a_y = v_x (β̇ + r) [m/s²] of the roll-axis point below the
         centre of gravity.
     """

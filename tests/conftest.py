@@ -11,7 +11,9 @@ from __future__ import annotations
 import os
 
 import pytest
+from figure_checks import axes_without_units
 from hypothesis import settings
+from matplotlib.figure import Figure
 
 from vdc.tires import default_models
 
@@ -36,6 +38,24 @@ FRICTION_CIRCLE = [name for name in SATURATING if name != TIR_MODEL]
 
 ODD_IN_KAPPA = ["Linear", "Linear, friction circle", "Exponential", "tanh", "Saturation"]
 """Models written in the practical slip κ (the others use κ/(1+κ) and are not odd in κ)."""
+
+
+@pytest.fixture(autouse=True, scope="session")
+def every_saved_figure_names_its_units():
+    """Check the axes of every figure written during the session (``figure_checks``)."""
+    save = Figure.savefig
+
+    def checked_save(figure, *args, **kwargs):
+        result = save(figure, *args, **kwargs)
+        problems = axes_without_units(figure)
+        if problems:
+            raise AssertionError(f"a figure written to {args[0] if args else '?'} has axes "
+                                 f"without a unit: {problems}")
+        return result
+
+    Figure.savefig = checked_save
+    yield
+    Figure.savefig = save
 
 
 @pytest.fixture(params=list(ALL_MODELS))

@@ -115,7 +115,7 @@ def test_a_rear_steer_input_is_a_control_input_of_lqr_and_mpc_by_declaration_alo
                 -vehicle.lr * vehicle.cornering_stiffness_rear / vehicle.yaw_inertia)
     np.testing.assert_allclose(column, expected, rtol=1e-15)
     tracking = lm.augment_with_reference(model, lm.reference_yaw_rate(vehicle, 20.0))
-    weights = {"yaw_rate_error_integral": 10.0, "lateral_velocity": 1.0}
+    weights = {"yaw_rate_error_integral": 10.0, "vy": 1.0}
     design = lqr(tracking, weights, {"yaw_moment": 1e-8, "steer_rear": 10.0})
     assert design.input_names == ("yaw_moment", "steer_rear")
     mpc = LinearMPC(lm.discretize(tracking, 0.01), 10, weights,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import runpy
 import subprocess
 import sys
 from pathlib import Path
@@ -13,7 +14,8 @@ from vdc import __version__
 from vdc.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-FIGURES = ("tire_lateral.png", "tire_longitudinal.png", "tire_combined.png")
+FIGURES = ("tire_lateral.png", "tire_longitudinal.png", "tire_aligning_moment.png",
+           "tire_combined.png", "tire_friction_ellipse.png")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -78,9 +80,20 @@ def test_python_dash_m_vdc_runs(tmp_path):
     assert __version__ in completed.stdout
 
 
-def test_tire_curves_example_runs_headless(tmp_path):
-    completed = _run([str(EXAMPLES / "tire_curves.py"), "--out", str(tmp_path)], tmp_path)
-    assert completed.returncode == 0, completed.stderr
+def _run_example(script: str, arguments: list[str], capsys) -> str:
+    """Run an example as its own ``__main__`` in this process (so that every figure it saves
+    is checked for units, conftest.py); its standard output."""
+    argv = sys.argv
+    sys.argv = [str(EXAMPLES / script), *arguments]
+    try:
+        runpy.run_path(str(EXAMPLES / script), run_name="__main__")
+    finally:
+        sys.argv = argv
+    return capsys.readouterr().out
+
+
+def test_tire_curves_example_runs_headless(tmp_path, capsys):
+    _run_example("tire_curves.py", ["--out", str(tmp_path)], capsys)
     _assert_figures(tmp_path)
 
 
@@ -101,20 +114,18 @@ def test_tire_curves_example_runs_headless(tmp_path):
          "understeer gradient [deg/g]"),
     ],
 )
-def test_analysis_examples_run_headless(tmp_path, script, figures, printed):
-    completed = _run([str(EXAMPLES / script), "--out", str(tmp_path), "--quick"], tmp_path)
-    assert completed.returncode == 0, completed.stderr
-    assert printed in completed.stdout
+def test_analysis_examples_run_headless(tmp_path, script, figures, printed, capsys):
+    printed_out = _run_example(script, ["--out", str(tmp_path), "--quick"], capsys)
+    assert printed in printed_out
     for name in figures:
         path = tmp_path / name
         assert path.read_bytes().startswith(PNG_SIGNATURE), name
         assert path.stat().st_size > 20_000, f"{name} looks empty"
 
 
-def test_cone_tests_example_runs_headless(tmp_path):
-    completed = _run([str(EXAMPLES / "cone_tests.py"), "--out", str(tmp_path)], tmp_path)
-    assert completed.returncode == 0, completed.stderr
-    rows = [line for line in completed.stdout.splitlines() if "km/h" in line]
+def test_cone_tests_example_runs_headless(tmp_path, capsys):
+    printed = _run_example("cone_tests.py", ["--out", str(tmp_path)], capsys)
+    rows = [line for line in printed.splitlines() if "km/h" in line]
     assert len(rows) == 3 and all(line.split()[-3] == "0" for line in rows)  # no cone hit
     assert (tmp_path / "cone_tests.png").stat().st_size > 20_000
 
@@ -151,8 +162,13 @@ def test_readme_python_examples_run():
     namespace = {}
     exec(compile(control_block, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["design"].input_names == ("yaw_moment",)
+    assert namespace["swd"].stable and namespace["swd"].responsive()
+    frame = namespace["frame"]
+    assert frame.attrs["units"]["yaw_rate_reference"] == "rad/s"
+    assert frame["yaw_rate_reference"].abs().max() > 0.3  # the filter followed the steer
     assert namespace["result"].passed
     assert list(namespace["table"]["stable"]) == [True, True]
+
 
 def test_the_users_own_pytest_example_passes_on_its_baseline():
     """examples/my_suite: a user's scenario file, baseline and pytest check, as documented."""

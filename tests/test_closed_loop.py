@@ -173,6 +173,7 @@ class Exploding(Plant):
     state_names = ("blow_up",)
     input_names = ("unused",)
     output_names = ("blow_up",)
+    signal_units = {"blow_up": "-", "unused": "-"}
 
     def equations(self, x, u):
         return {"blow_up": x.blow_up**2}, {"blow_up": x.blow_up}

@@ -1,4 +1,5 @@
-"""Every runtime controller follows the protocol: dt, output_names, reset, step on mappings."""
+"""Every runtime controller follows the protocol: dt, output_names, reset, step on mappings,
+and returns exactly its commands and the signals it publishes."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from vdc.closed_loop import Controller
 from vdc.driver import PreviewDriver, SpeedDriver
 from vdc.paths import double_lane_change_path
 from vdc.plants import HydraulicBrake, NonlinearBicycle, PlanarVehicle, series
+from vdc.signals import signal_unit
 
 PLANT = PlanarVehicle()
 HYDRAULIC = series(HydraulicBrake(), PLANT)
@@ -42,8 +44,11 @@ def test_controller_protocol_at_the_nominal_point(controller, plant):
     controller.reset()
     first = controller.step(0.0, y, r)
     second = controller.step(controller.dt, y, r)
+    published = tuple(getattr(controller, "published_names", ()))
+    assert not set(published) & {*plant.input_names, *plant.output_names}
+    assert all(signal_unit(name) for name in published)
     for command in (first, second):
-        assert set(command) == set(controller.output_names)
+        assert set(command) == {*controller.output_names, *published}
         assert all(math.isfinite(v) for v in command.values())
     assert y == before_y and r == before_r  # inputs not mutated
     controller.reset()

@@ -122,7 +122,7 @@ def test_esc_names_and_choices():
     with pytest.raises(ConfigError, match="Did you mean 'yaw_rate_error'"):
         LQRYawMoment(VEHICLE, state_weights={"yaw_rate_eror": 1.0})
     with pytest.raises(ParameterError, match="Q must be positive semi-definite"):
-        LQRYawMoment(VEHICLE, state_weights={"lateral_velocity": -1.0})
+        LQRYawMoment(VEHICLE, state_weights={"vy": -1.0})
     with pytest.raises(ParameterError, match="assumed_mu"):
         ESC(VEHICLE, assumed_mu=0.0)
     with pytest.raises(ConfigError, match="upper must be one of .* or have reset"):

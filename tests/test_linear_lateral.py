@@ -53,8 +53,8 @@ def test_bicycle_dc_gains_equal_the_closed_forms(car, oversteer, form, speed):
 
 
 @pytest.mark.parametrize("speed", SPEEDS)
-def test_side_slip_and_lateral_velocity_forms_agree(car, speed):
-    velocity_form = lm.bicycle(car, speed, form="lateral_velocity")
+def test_side_slip_and_vy_forms_agree(car, speed):
+    velocity_form = lm.bicycle(car, speed, form="vy")
     slip_form = lm.bicycle(car, speed, form="side_slip")
     # State map: (β, r) = T (v_y, r), T = diag(1/v_x, 1).
     transform = np.diag([1.0 / speed, 1.0])

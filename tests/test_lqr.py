@@ -105,7 +105,7 @@ def test_single_input_lqr_margins(system):
 
 def test_named_weights_equal_matrix_weights():
     model = bicycle(VehicleParams(), 20.0)
-    named = lqr(model, {"yaw_rate": 5.0, "lateral_velocity": 2.0}, {"yaw_moment": 1e-6})
+    named = lqr(model, {"yaw_rate": 5.0, "vy": 2.0}, {"yaw_moment": 1e-6})
     matrix = lqr(model, np.diag([2.0, 5.0]), [[1e-6]])
     assert named.input_names == ("yaw_moment",)  # the steer is a disturbance
     np.testing.assert_allclose(named.gain, matrix.gain, rtol=1e-12)
@@ -116,7 +116,7 @@ def _settled_yaw_rate_error(integral_weight: float) -> float:
     """Relative r − r_d after 20 s of constant steer, StateFeedback on the discrete plant."""
     vehicle, vx, dt = VehicleParams(), 25.0, 0.01
     reference = reference_yaw_rate(vehicle, vx)
-    weights = {"lateral_velocity": 1.0, "yaw_rate_error_integral": integral_weight}
+    weights = {"vy": 1.0, "yaw_rate_error_integral": integral_weight}
     if integral_weight:
         design = lqr(yaw_tracking_model(vehicle, vx), weights, {"yaw_moment": 1e-8})
     else:
@@ -158,10 +158,10 @@ def test_gain_schedule_interpolates_and_holds_its_ends():
 def test_state_feedback_saturates_and_reads_by_name():
     design = lqr(bicycle(VehicleParams(), 20.0), {"yaw_rate": 1.0}, {"yaw_moment": 1e-9})
     feedback = StateFeedback(design, 0.01, limits={"yaw_moment": (-100.0, 100.0)})
-    command = feedback.step(0.0, {"lateral_velocity": 0.0, "yaw_rate": 1.0}, {})
+    command = feedback.step(0.0, {"vy": 0.0, "yaw_rate": 1.0}, {})
     assert command == {"yaw_moment": -100.0}
     with pytest.raises(ConfigError, match="yaw_rate"):
-        feedback.step(0.0, {"lateral_velocity": 0.0, "yaw_rat": 1.0}, {})
+        feedback.step(0.0, {"vy": 0.0, "yaw_rat": 1.0}, {})
 
 
 # -- bad input: each a clear error before any solver runs ---------------------------------
@@ -206,7 +206,7 @@ def test_undetectable_weight_names_the_mode():
 def test_unknown_input_and_limits():
     with pytest.raises(ConfigError, match="Did you mean 'yaw_moment'"):
         lqr(MODEL, inputs=("yaw_momnet",))
-    design = lqr(MODEL, {"yaw_rate_error_integral": 1.0, "lateral_velocity": 1.0})
+    design = lqr(MODEL, {"yaw_rate_error_integral": 1.0, "vy": 1.0})
     with pytest.raises(ParameterError, match="lower 1.0 must not exceed upper -1.0"):
         StateFeedback(design, limits={"yaw_moment": (1.0, -1.0)})
     with pytest.raises(ConfigError, match="not a commanded input"):

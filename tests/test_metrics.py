@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from vdc.errors import ParameterError
+from vdc.errors import MetricError, ParameterError
 from vdc.maneuvers import sine_with_dwell_shape
 from vdc.metrics import (
+    circle_understeer_gradient,
     cone_hits,
     dynamic_tire_load_ratio,
     handwheel_angle_at,
@@ -24,6 +25,7 @@ from vdc.metrics import (
     wheel_lift_time,
 )
 from vdc.paths import double_lane_change_path
+from vdc.results import SimResult
 
 DT = 1e-3
 ISO2631_WK_TABLE = {1.0: 0.482, 2.0: 0.531, 4.0: 0.967, 6.3: 1.054, 8.0: 1.036, 16.0: 0.768,
@@ -47,10 +49,16 @@ def _synthetic_sine_with_dwell():
     return time, steer, yaw_rate, x, y, cos, heading
 
 
+def _swd_run(time, steer, yaw_rate, x, y, bos, cos) -> SimResult:
+    return SimResult.from_signals(
+        time, {"steer_front": steer, "yaw_rate": yaw_rate, "x_position": x, "y_position": y},
+        info={"beginning_of_steer": bos, "completion_of_steer": cos})
+
+
 def test_sine_with_dwell_ratios_and_displacement_by_hand():
     time, steer, yaw_rate, x, y, cos, _ = _synthetic_sine_with_dwell()
     bos = 0.5 + np.arcsin(5.0 / 100.0) / (2 * np.pi * 0.7)
-    result = sine_with_dwell_metrics(time, steer, yaw_rate, x, y, bos, cos)
+    result = sine_with_dwell_metrics(_swd_run(time, steer, yaw_rate, x, y, bos, cos))
     assert result.peak_yaw_rate == pytest.approx(-0.5, abs=1e-3)
     assert result.ratio_at_1_00 == pytest.approx(0.1 / 0.5, abs=1e-3)
     assert result.ratio_at_1_75 == pytest.approx(0.05 / 0.5, abs=1e-3)
@@ -58,12 +66,31 @@ def test_sine_with_dwell_ratios_and_displacement_by_hand():
     assert result.lateral_displacement == pytest.approx(expected, rel=1e-3)
     assert result.stable and result.responsive(limit=0.9 * expected)
     assert not result.responsive(limit=1.1 * expected)
+    record = result.to_dict()
+    assert record["ratio_at_1_00"] == result.ratio_at_1_00 and record["stable"] is True
+    assert record["responsive"] is bool(expected >= 1.83)
+    assert result.to_pandas()["ratio_at_1_75"] == result.ratio_at_1_75
+
+
+def test_sine_with_dwell_refuses_what_it_cannot_judge():
+    time, steer, yaw_rate, x, y, cos, _ = _synthetic_sine_with_dwell()
+    signals = {"steer_front": steer, "yaw_rate": yaw_rate, "x_position": x, "y_position": y}
+    with pytest.raises(MetricError, match="needs 'beginning_of_steer'"):
+        sine_with_dwell_metrics(SimResult.from_signals(time, signals))
+    short = time < cos + 1.5
+    with pytest.raises(MetricError, match=r"before COS \+ 1.75 s"):
+        sine_with_dwell_metrics(_swd_run(time[short], steer[short], yaw_rate[short], x[short],
+                                         y[short], 0.55, cos))
+    del signals["yaw_rate"]
+    with pytest.raises(MetricError, match="needs the signal 'yaw_rate'"):
+        sine_with_dwell_metrics(SimResult.from_signals(
+            time, signals, info={"beginning_of_steer": 0.55, "completion_of_steer": cos}))
 
 
 def test_sine_with_dwell_flags_a_spin():
     time, steer, yaw_rate, x, y, cos, _ = _synthetic_sine_with_dwell()
     spinning = np.where(time > 1.8, -0.5, yaw_rate)  # the yaw rate never comes back
-    result = sine_with_dwell_metrics(time, steer, spinning, x, y, 0.55, cos)
+    result = sine_with_dwell_metrics(_swd_run(time, steer, spinning, x, y, 0.55, cos))
     assert result.ratio_at_1_00 == pytest.approx(1.0) and not result.stable
 
 
@@ -75,23 +102,43 @@ def test_step_response_metrics_of_a_second_order_response():
     damped = omega * np.sqrt(1 - zeta**2)
     response = 1 - np.exp(-zeta * omega * tau) * (np.cos(damped * tau) + zeta / np.sqrt(
         1 - zeta**2) * np.sin(damped * tau))
-    result = step_response_metrics(time, steer, 0.2 * response)
+    run = SimResult.from_signals(time, {"steer_front": steer, "yaw_rate": 0.2 * response})
+    result = step_response_metrics(run)
     assert result.steady_state == pytest.approx(0.2, rel=1e-3)
     assert result.overshoot == pytest.approx(np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2)),
                                              rel=1e-2)
     assert result.peak_response_time == pytest.approx(np.pi / damped, abs=2 * DT)
     assert 0 < result.response_time < result.peak_response_time
+    assert set(result.to_dict()) == {"steady_state", "response_time", "peak_response_time",
+                                     "overshoot"}
 
 
 def test_braking_metrics_for_a_constant_deceleration():
     deceleration, v0 = 8.0, 30.0
     time = np.arange(0.0, v0 / deceleration, DT)
     vx = v0 - deceleration * time
-    assert stopping_distance(time, vx) == pytest.approx(v0**2 / (2 * deceleration), rel=1e-3)
-    assert mean_fully_developed_deceleration(time, vx) == pytest.approx(deceleration, rel=1e-3)
+    run = SimResult.from_signals(time, {"vx": vx}, info={"brake_start": 0.0})
+    assert stopping_distance(run) == pytest.approx(v0**2 / (2 * deceleration), rel=1e-3)
+    assert mean_fully_developed_deceleration(run) == pytest.approx(deceleration, rel=1e-3)
     assert ideal_stopping_distance(100 / 3.6, 0.9) == pytest.approx(43.7, abs=0.05)
     with pytest.raises(ParameterError):
         ideal_stopping_distance(10.0, 0.0)
+
+
+def test_a_stop_that_did_not_stop_has_no_stopping_distance():
+    """A locked car on ice that still slides at 8 km/h when the run ends (the issue's case)."""
+    time = np.arange(0.0, 12.0, DT)
+    speed = np.maximum(100 / 3.6 - 0.3 * 9.80665 * np.maximum(time - 0.2, 0), 8 / 3.6)
+    run = SimResult.from_signals(time, {"speed": speed, "vx": speed}, info={"brake_start": 0.2})
+    with pytest.raises(MetricError, match="did not stop: 8.0 km/h at the end"):
+        stopping_distance(run)
+    sliding = SimResult.from_signals(time, {"speed": np.maximum(speed, 15 / 3.6)})
+    with pytest.raises(MetricError, match="from 0.8 v0 to 0.1 v0"):
+        mean_fully_developed_deceleration(sliding)  # never below 0.1 v0 = 10 km/h
+    stopped = SimResult.from_signals(time, {"speed": np.maximum(
+        100 / 3.6 - 9.0 * np.maximum(time - 0.2, 0), 0.0)}, info={"brake_start": 0.2})
+    v0 = 100 / 3.6  # from the brake start: v0² / (2 · 9) [m]
+    assert stopping_distance(stopped) == pytest.approx(v0**2 / (2 * 9.0), rel=1e-3)
 
 
 def test_lock_detection_counts_only_above_the_speed_limit():
@@ -140,3 +187,18 @@ def test_handwheel_angle_at_point_three_g_and_wheel_lift():
     loads = np.full((time.size, 4), 3000.0)
     loads[(time > 0.4) & (time < 0.6), 1] = 0.0
     assert wheel_lift_time(time, loads) == pytest.approx(0.2, abs=2 * DT)
+
+
+def test_step_and_circle_metrics_refuse_runs_they_cannot_judge():
+    time = np.arange(0.0, 2.0, DT)
+    straight = SimResult.from_signals(time, {
+        "steer_front": np.zeros_like(time), "yaw_rate": np.zeros_like(time),
+        "vx": np.full_like(time, 20.0), "lateral_acceleration": np.zeros_like(time)})
+    with pytest.raises(MetricError, match="needs a step steer"):
+        step_response_metrics(straight)
+    with pytest.raises(MetricError, match="at least 10 samples .* after 5 s; the run has 0"):
+        circle_understeer_gradient(straight, wheelbase=2.7, after=5.0)
+    without_ay = SimResult.from_signals(time, {"steer_front": time, "yaw_rate": time,
+                                               "vx": time})
+    with pytest.raises(MetricError, match="needs the signal 'lateral_acceleration'"):
+        circle_understeer_gradient(without_ay, wheelbase=2.7)

@@ -19,7 +19,7 @@ BOUND_SLACK = 10 * max(SOLVER_TOLERANCES.values())
 """A bounded input may exceed its bound by the solver's tolerance, relative to the bound."""
 DT = 0.01
 BICYCLE = discretize(bicycle(VehicleParams(), 20.0), DT)
-WEIGHTS = ({"lateral_velocity": 1.0, "yaw_rate": 10.0}, {"yaw_moment": 1e-7})
+WEIGHTS = ({"vy": 1.0, "yaw_rate": 10.0}, {"yaw_moment": 1e-7})
 
 
 def double_integrator(dt: float = 0.1):
@@ -36,9 +36,9 @@ FORMULATIONS = ("sparse", "condensed")
 @pytest.mark.parametrize("formulation", FORMULATIONS)
 @settings(max_examples=30, deadline=None)
 @given(st.floats(-1, 1), st.floats(-0.5, 0.5), st.sampled_from([5, 20, 40]))
-def test_unconstrained_first_move_equals_dlqr(formulation, lateral_velocity, yaw_rate, horizon):
+def test_unconstrained_first_move_equals_dlqr(formulation, vy, yaw_rate, horizon):
     mpc = LinearMPC(BICYCLE, horizon, *WEIGHTS, formulation=formulation)
-    state = np.array([lateral_velocity, yaw_rate])
+    state = np.array([vy, yaw_rate])
     solution = mpc.solve(state, disturbance={"steer_front": 0.0})
     expected = -mpc.lqr.gain @ state
     assert solution.status == "solved"
@@ -84,7 +84,7 @@ def test_closed_loop_respects_input_and_rate_bounds(formulation):
     x, previous, applied = np.array([0.8, -0.4]), 0.0, []
     for k in range(100):
         steer = 0.03 * np.sin(0.2 * k)
-        moment = mpc.step(k * DT, {"lateral_velocity": x[0], "yaw_rate": x[1]},
+        moment = mpc.step(k * DT, {"vy": x[0], "yaw_rate": x[1]},
                           {"steer_front": steer})["yaw_moment"]
         assert abs(moment - previous) <= rate * (1 + BOUND_SLACK)
         previous = moment
@@ -98,7 +98,7 @@ def test_closed_loop_respects_input_and_rate_bounds(formulation):
 
 @pytest.mark.parametrize("formulation", FORMULATIONS)
 def test_soft_state_bound_lowers_the_peak(formulation):
-    state = {"lateral_velocity": 0.5, "yaw_rate": -0.4}
+    state = {"vy": 0.5, "yaw_rate": -0.4}
     free = LinearMPC(BICYCLE, 20, *WEIGHTS, formulation=formulation).solve(
         state, disturbance={"steer_front": 0.0})
     soft = LinearMPC(BICYCLE, 20, *WEIGHTS, soft_state_bounds={"yaw_rate": (-0.1, 0.1)},
@@ -115,7 +115,7 @@ def test_infeasible_problem_falls_back_and_records_the_status(formulation):
     bound, rate = 500.0, 100.0
     mpc = LinearMPC(BICYCLE, 20, *WEIGHTS, input_bounds={"yaw_moment": (-bound, bound)},
                     rate_bounds={"yaw_moment": (-rate, rate)}, formulation=formulation)
-    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    state = {"vy": 0.5, "yaw_rate": -0.2}
     # u_{-1} = 5000 with |Δu| ≤ 100 and |u| ≤ 500: no feasible first move
     mpc.reset(previous_input={"yaw_moment": 5000.0})
     solution = mpc.solve(state, disturbance={"steer_front": 0.0})
@@ -131,7 +131,7 @@ def test_infeasible_problem_falls_back_and_records_the_status(formulation):
 def test_fallback_uses_the_shifted_plan_while_it_lasts(formulation):
     mpc = LinearMPC(BICYCLE, 3, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
                     rate_bounds={"yaw_moment": (-100.0, 100.0)}, formulation=formulation)
-    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    state = {"vy": 0.5, "yaw_rate": -0.2}
     plan = mpc.solve(state, disturbance={"steer_front": 0.0}).inputs
     sources = []
     for _ in range(3):
@@ -185,7 +185,7 @@ def test_continuous_model_and_bad_shapes(formulation):
         mpc.solve([0.0, 0.0], state_reference={"yaw_rate": [0.0, 1.0]},
                   disturbance={"steer_front": 0.0})
     with pytest.raises(ConfigError, match="signal 'steer_front' is not available"):
-        mpc.step(0.0, {"lateral_velocity": 0.0, "yaw_rate": 0.0}, {})
+        mpc.step(0.0, {"vy": 0.0, "yaw_rate": 0.0}, {})
 
 
 @pytest.mark.parametrize("formulation", FORMULATIONS)
@@ -217,7 +217,7 @@ def test_previewed_reference_trajectory_moves_before_the_step(formulation):
 def test_forgotten_plan_is_not_a_fallback(formulation):
     mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
                     rate_bounds={"yaw_moment": (-100.0, 100.0)}, formulation=formulation)
-    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    state = {"vy": 0.5, "yaw_rate": -0.2}
     mpc.solve(state, disturbance={"steer_front": 0.0})
     mpc.forget_plan()
     failed = mpc.solve(state, disturbance={"steer_front": 0.0},
@@ -232,7 +232,7 @@ def test_the_fallback_respects_the_rate_bounds_like_a_solved_move(formulation):
     mpc = LinearMPC(BICYCLE, 10, *WEIGHTS, input_bounds={"yaw_moment": (-500.0, 500.0)},
                     rate_bounds={"yaw_moment": (-rate, rate)}, formulation=formulation,
                     soft_state_bounds={"yaw_rate": (-1.0, 1.0)})
-    state = {"lateral_velocity": 0.5, "yaw_rate": -0.2}
+    state = {"vy": 0.5, "yaw_rate": -0.2}
     mpc.forget_plan()
     mpc._solver.solve = lambda: type("Failed", (), {   # an OSQP that reports failure
         "status": "maximum iterations reached", "x": None, "iterations": 4000})()

@@ -55,7 +55,7 @@ def _augmented(car, integral_action=True):
 
 def test_augmented_model_names_and_error_definition(car):
     model = _augmented(car)
-    assert model.state_labels == ["lateral_velocity", "yaw_rate", "yaw_rate_reference",
+    assert model.state_labels == ["vy", "yaw_rate", "yaw_rate_reference",
                                   "yaw_rate_error_integral"]
     assert model.input_labels == ["steer_front", "yaw_moment"]
     assert model.output_labels[-2:] == ["yaw_rate_reference", "yaw_rate_error"]
@@ -69,7 +69,7 @@ def test_augmented_model_names_and_error_definition(car):
 
 def _lqr_closed_loop(model):
     control_column = model.input_labels.index("yaw_moment")
-    weights = {"yaw_rate_error_integral": 1e5, "lateral_velocity": 1.0, "yaw_rate": 10.0,
+    weights = {"yaw_rate_error_integral": 1e5, "vy": 1.0, "yaw_rate": 10.0,
                "yaw_rate_reference": 0.0}
     q = np.diag([weights.get(name, 0.0) for name in model.state_labels])
     b = model.B[:, [control_column]]

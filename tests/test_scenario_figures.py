@@ -4,6 +4,7 @@ signal unit table; every registry entry a scenario can name resolves to a real c
 from __future__ import annotations
 
 import copy
+import math
 
 import pytest
 
@@ -13,16 +14,17 @@ from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 from vdc.scenarios.figures import scenario_figures
 from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, resolve
 from vdc.scenarios.spec import parse_spec
-from vdc.units import axis_label, signal_unit
+from vdc.signals import axis_label, signal_unit
 
 
 def test_signal_units_come_from_the_base_name_and_are_never_guessed():
-    assert axis_label("yaw_rate") == "yaw_rate [rad/s]"
-    assert axis_label("brake_torque_fl") == "brake_torque_fl [N m]"
+    assert axis_label("yaw_rate") == "yaw rate [deg/s]"
+    assert axis_label("yaw_rate", display=False) == "yaw rate [rad/s]"
+    assert axis_label("brake_torque_fl") == "brake torque fl [N m]"
     assert signal_unit("suspension_travel_rear") == "m"
     assert signal_unit("lateral_acceleration") == "m/s²"
     assert signal_unit("made_up_signal") is None
-    assert axis_label("made_up_signal") == "made_up_signal"
+    assert axis_label("made_up_signal") == "made up signal"
     assert signal_unit("made_up_fl") is None
 
 
@@ -38,11 +40,12 @@ def step_steer_result():
 def test_run_figures_label_units_and_draw_the_requirement_limits(step_steer_result):
     figure = scenario_figures(step_steer_result)["step_steer_run.png"]
     axes = {axis.get_ylabel(): axis for axis in figure.axes}
-    assert set(axes) == {"steer_front [rad]", "yaw_rate [rad/s]",
-                         "lateral_acceleration [m/s²]"}
-    yaw_lines = {tuple(line.get_ydata()) for line in axes["yaw_rate [rad/s]"].lines[1:]}
-    assert yaw_lines == {(0.25, 0.25), (-0.25, -0.25)}  # |yaw rate| ≤ 0.25 either side
-    acceleration = axes["lateral_acceleration [m/s²]"].lines[1:]
+    assert set(axes) == {"steer front [deg]", "yaw rate [deg/s]",
+                         "lateral acceleration [m/s²]"}
+    yaw_lines = sorted(tuple(line.get_ydata()) for line in axes["yaw rate [deg/s]"].lines[1:])
+    limit = math.degrees(0.25)  # |yaw rate| ≤ 0.25 rad/s either side, drawn in deg/s
+    assert yaw_lines == [pytest.approx((-limit, -limit)), pytest.approx((limit, limit))]
+    acceleration = axes["lateral acceleration [m/s²]"].lines[1:]
     assert [tuple(line.get_ydata()) for line in acceleration] == [(3.0, 3.0)]
     assert "steady_lateral_acceleration >= 3" in acceleration[0].get_label()
     assert figure.axes[-1].get_xlabel() == "time [s]"

@@ -62,6 +62,12 @@ def test_scenario_files_give_the_builtin_metrics(regress_run):
                 name, metric)
 
 
+MANEUVERS_WITH_A_STANDARD_FIGURE = {
+    "pedal_braking", "straight_braking", "split_mu_braking", "sine_with_dwell",
+    "fmvss126_series", "double_lane_change", "slalom", "obstacle_avoidance", "road_ride"}
+"""The manoeuvres of the braking, sine-with-dwell, path and ride families (vdc.plots)."""
+
+
 class _ReportParser(HTMLParser):
     def __init__(self):
         super().__init__()
@@ -87,7 +93,9 @@ def test_the_report_is_self_contained_with_the_table_and_every_figure(regress_ru
     assert parser.rows == metrics + 1  # the header and one row per metric
     assert not parser.links  # no style sheet, script or page outside the file
     series = sum(t["maneuver"]["name"] == "fmvss126_series" for t in BUILTIN_TABLES.values())
-    assert len(parser.images) == len(BUILTIN_TABLES) + series
+    standard = sum(t["maneuver"]["name"] in MANEUVERS_WITH_A_STANDARD_FIGURE
+                   for t in BUILTIN_TABLES.values())
+    assert len(parser.images) == len(BUILTIN_TABLES) + series + standard
     for source in parser.images:
         prefix = "data:image/png;base64,"
         assert source.startswith(prefix)

@@ -49,7 +49,8 @@ def _pressure_braking(mu: dict, duration: float = 25.0) -> Maneuver:
     signals = {f"brake_pressure_command_{w}": (
         lambda t: 150 * BAR * np.clip((t - BRAKE_START) / 0.15, 0, 1)) for w in WHEELS}
     signals.update({f"mu_{w}": mu[w] for w in WHEELS})
-    return Maneuver("pressure_braking", signals, duration, SPEED)
+    return Maneuver("pressure_braking", signals, duration, SPEED,
+                    info={"brake_start": BRAKE_START})
 
 
 @functools.cache
@@ -74,10 +75,12 @@ def test_abs_stops_near_the_friction_limit_without_locking(variant, mu):
     result = _brake(variant, mu)
     locked = _brake("locked", mu)
     assert result.stop_reason.startswith("standstill") and np.all(np.isfinite(result.states))
-    distance = stopping_distance(result.time, result["vx"], BRAKE_START)
+    distance = stopping_distance(result, signal="vx")
     ideal = ideal_stopping_distance(SPEED, _peak_friction(mu))
     assert distance <= STOPPING_BOUND * ideal
-    assert distance < stopping_distance(locked.time, locked["vx"], BRAKE_START)
+    locked_travel = np.trapezoid(locked["vx"][locked.time >= BRAKE_START],
+                                 locked.time[locked.time >= BRAKE_START])
+    assert distance < locked_travel  # the locked car went farther (it may not have stopped)
     for wheel in WHEELS:
         assert longest_lock(result.time, result[f"longitudinal_slip_{wheel}"],
                             result["vx"]) <= LOCK_LIMIT, wheel
@@ -99,7 +102,7 @@ def test_split_mu_abs_keeps_the_car_in_lane_and_stops_between_the_two_surfaces()
     moving = split["vx"] > 15 * KPH
     assert np.max(np.abs(split["yaw_rate"][moving])) < SPLIT_MU_YAW_RATE
     assert np.max(np.abs(split["y_position"])) < 1.5  # still in its lane
-    distances = {name: stopping_distance(r.time, r["vx"], BRAKE_START) for name, r in (
+    distances = {name: stopping_distance(r, signal="vx") for name, r in (
         ("split", split), ("high", run(dict.fromkeys(WHEELS, 0.9), False)),
         ("low", run(dict.fromkeys(WHEELS, 0.2), False)))}
     assert distances["high"] < distances["split"] < distances["low"]

@@ -146,6 +146,7 @@ class StiffLag(Plant):
     state_names = ("fast", "slow")
     input_names = ("unused",)
     output_names = ("fast",)
+    signal_units = {"fast": "-", "slow": "-", "unused": "-"}
 
     def equations(self, x, u):
         return {"fast": -self.rate * (x.fast - x.slow), "slow": -x.slow}, {"fast": x.fast}

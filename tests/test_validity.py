@@ -85,6 +85,7 @@ class WrongLimit(Plant):
     state_names = ("position",)
     input_names = ("force",)
     output_names = ("position",)
+    signal_units = {"position": "m", "force": "m/s"}
 
     def equations(self, x, u):
         return {"position": u.force}, {"position": x.position}

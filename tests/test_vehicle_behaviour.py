@@ -44,7 +44,7 @@ def test_locked_wheels_stop_at_the_friction_limit_without_chatter(bench):
         test = maneuver("straight_braking", speed_kph=100, mu=MU, rise_time=1e-3, wheels=())
         test = dataclasses.replace(test, signals={
             "brake_torque_front": 5000.0, "brake_torque_rear": 5000.0,
-            "mu_front": MU, "mu_rear": MU})
+            "mu_front": MU, "mu_rear": MU}, info={**test.info, "brake_start": 0.0})
         start = 0.0
     else:
         plant, wheels = plants[bench]
@@ -54,7 +54,8 @@ def test_locked_wheels_stop_at_the_friction_limit_without_chatter(bench):
     result = simulate(plant, None, test, stop=[Standstill()])
     assert result.stop_reason.startswith("standstill")
     assert np.all(np.isfinite(result.states))
-    distance = stopping_distance(result.time, result["vx"], start)
+    assert result.info.get("brake_start", 0.0) == start
+    distance = stopping_distance(result, signal="vx")
     assert distance == pytest.approx(ideal_stopping_distance(100 * KPH, MU),
                                      rel=STOPPING_TOLERANCE)
     for name in result.state_names:
@@ -111,10 +112,8 @@ def test_constant_radius_test_gives_the_linear_understeer_gradient():
                     duration=60.0)
     result = simulate(plant, {"driver": PreviewDriver(test.path), "speed": SpeedDriver()}, test)
     assert result["lateral_acceleration"].max() > 0.3 * 9.80665  # the range was covered
-    gradient = circle_understeer_gradient(
-        result["steer_front"], result["yaw_rate"], result["vx"], result["lateral_acceleration"],
-        plant.vehicle.wheelbase, mask=result.time > 5.0,
-    )
+    gradient = circle_understeer_gradient(result, test, wheelbase=plant.vehicle.wheelbase,
+                                          after=5.0)
     expected = cornering.understeer_gradient(plant.bicycle_parameters())
     assert gradient.linear_range == pytest.approx(expected, rel=UNDERSTEER_TOLERANCE)
     assert gradient.mean > gradient.linear_range  # load transfer adds understeer with a_y

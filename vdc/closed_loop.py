@@ -10,7 +10,15 @@ Wiring rule (by name, checked before anything runs):
   a plant input driven by two controllers;
 - controllers read the plant outputs ``y`` (a name → value mapping, measured at their sample
   instant with the inputs held until then) and ``r``: every schedule value (the driver's
-  demands) and the manoeuvre's ``references``, at the same instant.
+  demands), the manoeuvre's ``references`` and every signal a controller publishes, at the
+  same instant;
+- a controller **publishes** the signals it names in ``published_names`` (its reference, its
+  activation, its phase, its solver status) by returning them from ``step`` beside its
+  commands. They are held between its samples, logged in the result beside the plant's
+  signals, and read by the controllers after it in ``r``: a reference filter listed before a
+  state feedback feeds it ``yaw_rate_reference`` by name. A published name that is also a
+  plant signal, a schedule or another controller's is an error, and so is one whose unit
+  neither the signal table (:mod:`vdc.signals`) nor the controller's ``signal_units`` gives.
 
 Timing: each controller runs at its own ``dt`` (an integer multiple of ``plant_dt``), its outputs
 held between samples (zero-order hold). Open-loop schedules are held over each plant step at
@@ -34,8 +42,9 @@ from vdc.conventions import PARAMETER
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
+from vdc.signals import signal_unit
 from vdc.step_guard import StepGuard
-from vdc.system import NamedValues, Plant, index_map, named_vector
+from vdc.system import NamedValues, Plant, index_map
 from vdc.validity import ValidityCheck
 
 __all__ = ["Controller", "Standstill", "simulate"]
@@ -50,7 +59,12 @@ Schedule = float | Callable[[np.ndarray], np.ndarray]
 
 @runtime_checkable
 class Controller(Protocol):
-    """A sampled controller: ``dt`` [s], the plant inputs it drives, ``reset()`` and ``step``."""
+    """A sampled controller: ``dt`` [s], the plant inputs it drives, ``reset()`` and ``step``.
+
+    Optional: ``published_names``, the signals ``step`` also returns for the log and for the
+    controllers after it, and ``signal_units`` (name → unit) for those the signal table does
+    not know.
+    """
 
     dt: float
     output_names: tuple[str, ...]
@@ -152,6 +166,32 @@ def _check_wiring(plant: Plant, controllers: dict, schedules: dict) -> None:
                 driven[name] = source
 
 
+def published_names(controller) -> tuple[str, ...]:
+    """The signals a controller publishes (none unless it names them)."""
+    return tuple(getattr(controller, "published_names", ()) or ())
+
+
+def _published_units(plant: Plant, controllers: dict, schedules: dict,
+                     references: dict) -> dict[str, str]:
+    """Unit of every published signal; ConfigError for a clash or a signal without a unit."""
+    taken = {name: f"{type(plant).__name__}" for name in plant.units}
+    taken.update({name: "the schedule" for name in (*schedules, *references)})
+    units = {}
+    for key, controller in controllers.items():
+        declared = dict(getattr(controller, "signal_units", {}) or {})
+        for name in published_names(controller):
+            if name in taken or name in controller.output_names:
+                owner = taken.get(name, f"controller {key!r}'s commands")
+                raise ConfigError(f"controller {key!r} publishes {name!r}, which is already a "
+                                  f"signal of {owner}")
+            unit = declared.get(name) or signal_unit(name)
+            if unit is None:
+                raise ConfigError(f"controller {key!r} publishes {name!r} without a unit; "
+                                  "declare it in its signal_units = {name: unit}")
+            taken[name], units[name] = f"controller {key!r}", unit
+    return units
+
+
 def _steps(value: float, plant_dt: float, what: str) -> int:
     steps = round(value / plant_dt)
     if steps < 1 or abs(steps * plant_dt - value) > TIMING_TOLERANCE * value:
@@ -239,6 +279,8 @@ class _Wiring:
     """Inputs the plant declares as parameters (road friction): their schedules must be > 0."""
     inputs_index: dict[str, int]
     outputs_index: dict[str, int]
+    published_units: dict[str, str]
+    """Published signal → unit, in the order of the controllers."""
     functions: Callable[[int, int, tuple[int, ...]], object]
     """(steps, substeps, guard's rate columns) → the period function (the full period and the
     tail compiled alike; substepped periods, rare and short, on the CasADi virtual machine)."""
@@ -257,6 +299,7 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
     if not (math.isfinite(plant_dt) and plant_dt > 0):
         raise ParameterError(f"plant_dt must be > 0 [s]; got {plant_dt!r}")
     _check_wiring(plant, named_controllers, schedules)
+    published = _published_units(plant, named_controllers, schedules, references)
     initial = _initial_state(plant, x0, maneuver)
     total = max(1, round(t_final / plant_dt))
     rates = {k: _steps(c.dt, plant_dt, f"controller {k!r} dt") for k, c in
@@ -274,15 +317,17 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         controlled=[inputs_index[n] for n in driven], inputs_index=inputs_index,
         parameters=frozenset(() if plant.input_roles is None
                              else plant.inputs_with_role(PARAMETER)),
-        outputs_index=index_map(plant.output_names),
+        outputs_index=index_map(plant.output_names), published_units=published,
         functions=lambda steps, substeps, rate_columns: plant.period_function(
             plant_dt, steps, integrator, compiled=use_compiled and substeps == 1,
             substeps=substeps, rate_columns=rate_columns))
 
 
 def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray,
-                        measured_now: np.ndarray, held: np.ndarray) -> None:
-    """Step every controller due at plant step ``k``; hold its commands in ``held`` and ``u``."""
+                        measured_now: np.ndarray, held: np.ndarray,
+                        published: dict[str, float]) -> None:
+    """Step every controller due at plant step ``k``; hold its commands in ``held`` and ``u``
+    and its published signals in ``published`` (read by the controllers after it)."""
     measured = NamedValues(wiring.outputs_index, measured_now)
     demands = {name: float(u[row, 0]) for row, name, _ in wiring.open_loop}
     for name, schedule in wiring.overridden.items():
@@ -291,8 +336,9 @@ def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray
         demands[name] = float(_evaluate(schedule, time[:1], name)[0])
     for name, controller in wiring.controllers.items():
         if k % wiring.rates[name] == 0:
-            command = controller.step(float(time[0]), measured, demands)
-            _apply_command(held, wiring.inputs_index, controller, command, name, time[0])
+            command = controller.step(float(time[0]), measured, {**demands, **published})
+            _apply_command(held, wiring.inputs_index, controller, command, name, time[0],
+                           published)
     for row in wiring.controlled:
         u[row] = held[row]
 
@@ -333,6 +379,8 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
     log_inputs = np.empty((total, len(plant.input_names)))
     log_outputs = np.empty((total, len(plant.output_names)))
     log_substeps = np.ones(total, dtype=int)
+    published = dict.fromkeys(wiring.published_units, 0.0)
+    log_published = np.zeros((total, len(published)))
     stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
     k = end = 0
     substeps = None
@@ -348,7 +396,7 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
             if name in wiring.parameters:
                 _require_positive_parameter(u[row], name, midpoints)
         if wiring.controllers:
-            _sample_controllers(wiring, k, time, u, measured_now, held)
+            _sample_controllers(wiring, k, time, u, measured_now, held, published)
         if substeps is None:
             substeps = 1 if guard is None else guard.at_start(x, u[:, 0])
         x_next, y, measured_next, used, substeps = _integrate(wiring, guard, k, x, u, substeps)
@@ -359,6 +407,7 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         log_inputs[k:end] = u.T
         log_outputs[k:end] = y.T
         log_substeps[k:end] = used
+        log_published[k:end] = list(published.values())
         x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
         if progress:
             bar.update(end * plant_dt)
@@ -379,6 +428,8 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         input_names=plant.input_names, output_names=plant.output_names,
         stop_reason=stop_reason, info=dict(getattr(wiring.maneuver, "info", {}) or {}),
         substeps=log_substeps[:end], stability_limit=None if guard is None else guard.limit,
+        published=log_published[:end], published_names=tuple(published),
+        units={**plant.units, **wiring.published_units},
     )
 
 
@@ -389,15 +440,9 @@ def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
     speed = getattr(maneuver, "initial_speed", None) or 0.0
     if x0 is None:
         return plant.initial_state(speed)
-    if isinstance(x0, Mapping):
-        if "vx" in x0:
-            value = x0["vx"]
-            if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
-                raise ParameterError(f"x0['vx'] must be a finite speed [m/s]; got {value!r}")
-            speed = float(value)
-        defaults = dict(zip(plant.state_names, plant.initial_state(speed), strict=True))
-        return named_vector(plant.state_names, x0, "x0", defaults)
-    return named_vector(plant.state_names, x0, "x0")
+    if isinstance(x0, Mapping) and "vx" in x0:
+        return plant.state_vector(x0)
+    return plant.state_vector(x0, speed)
 
 
 def _want_compiled(compiled: bool | str, total_steps: int) -> bool:
@@ -412,16 +457,20 @@ AUTO_COMPILE_STEPS = 20_000
 """Plant steps from which "auto" compiles: a compile (~1 s) pays off only on long runs."""
 
 
-def _apply_command(held, index, controller, command, name, t) -> None:
+def _apply_command(held, index, controller, command, name, t,
+                   published: dict[str, float]) -> None:
     if not isinstance(command, Mapping):
         raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
                           f"t = {t:.4f} s; step() must return a mapping of its output names "
                           f"{tuple(controller.output_names)} to numbers")
+    own = published_names(controller)
     for signal, value in command.items():
-        if signal not in controller.output_names:
+        if signal not in controller.output_names and signal not in own:
+            valid = (*controller.output_names, *own)
             raise ConfigError(
                 f"controller {name!r} returned {signal!r}, not one of its output_names "
-                f"{tuple(controller.output_names)}.{did_you_mean(signal, controller.output_names)}"
+                f"{tuple(controller.output_names)} or published_names {own}."
+                f"{did_you_mean(signal, valid)}"
             )
         if isinstance(value, np.ndarray) and value.ndim == 0:
             value = value.item()
@@ -431,9 +480,13 @@ def _apply_command(held, index, controller, command, name, t) -> None:
         value = float(value)
         if not math.isfinite(value):
             raise SimulationError(
-                f"controller {name!r} commanded {signal} = {value} at t = {t:.4f} s"
+                f"controller {name!r} {'published' if signal in own else 'commanded'} "
+                f"{signal} = {value} at t = {t:.4f} s"
             )
-        held[index[signal]] = value
+        if signal in own:
+            published[signal] = value
+        else:
+            held[index[signal]] = value
 
 
 def _raise_non_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:

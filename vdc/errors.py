@@ -12,6 +12,7 @@ from collections.abc import Iterable
 __all__ = [
     "ChoiceError",
     "ConfigError",
+    "MetricError",
     "ParameterError",
     "SimulationError",
     "SolverError",
@@ -32,6 +33,12 @@ class ConfigError(ValueError):
 class ChoiceError(ConfigError, ParameterError):
     """A name that is not one of the valid choices (names the argument, the value, the valid
     names and the nearest one). Both a ConfigError and a ParameterError, so either catches it."""
+
+
+class MetricError(ValueError):
+    """A metric cannot judge the run it was given (a stop that did not stop, a manoeuvre
+    without the instants the metric needs): it says what it needed and what it found, rather
+    than return a number that means nothing."""
 
 
 class TirFormatError(ValueError):

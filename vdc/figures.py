@@ -15,10 +15,14 @@ from matplotlib.figure import Figure
 __all__ = ["label_time_axes", "save_figures"]
 
 
-def label_time_axes(axes, titles) -> None:
-    """Title, time label, light grid and a small legend on each axis of a time-series grid."""
-    for axis, title in zip(np.ravel(axes), titles, strict=True):
-        axis.set_title(title)
+def label_time_axes(axes, ylabels, titles=None) -> None:
+    """Y label (with its unit: ``"speed [km/h]"``), title, time label, light grid and a small
+    legend on each axis of a time-series grid."""
+    titles = titles if titles is not None else [None] * len(ylabels)
+    for axis, ylabel, title in zip(np.ravel(axes), ylabels, titles, strict=True):
+        axis.set_ylabel(ylabel)
+        if title:
+            axis.set_title(title)
         axis.set_xlabel("time [s]")
         axis.grid(True, alpha=0.3)
         if axis.get_legend_handles_labels()[0]:

@@ -78,9 +78,7 @@ def sine_with_dwell_test(plant: Plant, vehicle: VehicleParams, amplitude_deg: fl
 
 def judge(run: SimResult, test: Maneuver) -> SineWithDwellMetrics:
     """The FMVSS 126 metrics of a sine-with-dwell run: ratios, displacement, verdicts."""
-    return sine_with_dwell_metrics(
-        run.time, run["steer_front"], run["yaw_rate"], run["x_position"], run["y_position"],
-        test.info["beginning_of_steer"], test.info["completion_of_steer"])
+    return sine_with_dwell_metrics(run, test)
 
 
 def sine_with_dwell_run(

@@ -1,7 +1,8 @@
-"""Simulation results with signals by name, a pandas view and quick-look plots."""
+"""Simulation results with signals by name and unit, a pandas view, files and quick-look plots."""
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,12 +11,20 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
-from vdc.units import axis_label
+from vdc.signals import axis_label, display_unit, signal_unit
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = ["SimResult"]
+
+FILE_FORMATS = (".npz", ".parquet")
+"""What :meth:`SimResult.save` writes: numpy's archive (always), Parquet (with pyarrow)."""
+METADATA_KEY = b"vdc"
+"""Key of the Parquet schema metadata that holds the names, units and info."""
+TABLES = {"states": "state_names", "inputs": "input_names", "outputs": "output_names",
+          "published": "published_names"}
+"""The logged tables and the attribute that names their columns."""
 
 
 @dataclass(frozen=True)
@@ -23,7 +32,9 @@ class SimResult:
     """The logged run: one row per plant step.
 
     ``result["yaw_rate"]`` returns a signal by name, looked up among the outputs, then the
-    states, then the inputs (an input is logged as applied, after the zero-order hold).
+    states, then the inputs (an input is logged as applied, after the zero-order hold), then
+    the signals the controllers published (their references, activation, phase, solver
+    status, held between their samples). ``result.units[name]`` is its SI unit.
     """
 
     time: np.ndarray
@@ -43,16 +54,60 @@ class SimResult:
     stability_limit: object = None
     """The stiffest point that needed substeps (a :class:`vdc.step_guard.StabilityLimit`:
     time, state, eigenvalue, largest stable step), ``None`` if none did."""
+    published: np.ndarray | None = None
+    """The controllers' published signals, one column per name of ``published_names``."""
+    published_names: tuple[str, ...] = ()
+    units: Mapping[str, str] = field(default_factory=dict)
+    """Signal name → SI unit, for every signal (from the signal table where not given)."""
+
+    def __post_init__(self) -> None:
+        if self.published is None:
+            object.__setattr__(self, "published", np.empty((self.time.size, 0)))
+        units = dict(self.units)
+        for name in self.signal_names:
+            if name not in units:
+                unit = signal_unit(name)
+                if unit is None:
+                    raise ConfigError(f"signal {name!r} has no unit: vdc's signal table does "
+                                      "not know it, so its plant or controller must declare "
+                                      "it (signal_units)")
+                units[name] = unit
+        object.__setattr__(self, "units", {name: units[name] for name in self.signal_names})
+
+    @classmethod
+    def from_signals(cls, time, signals: Mapping[str, Sequence[float]], *,
+                     units: Mapping[str, str] | None = None, info: Mapping | None = None,
+                     stop_reason: str = "time") -> SimResult:
+        """A result from measured or synthetic signals (a test track's log, a hand-made run):
+        every signal is an output, each of the shape of ``time``."""
+        time = np.asarray(time, dtype=float)
+        names = tuple(signals)
+        columns = []
+        for name in names:
+            values = np.asarray(signals[name], dtype=float)
+            if values.shape != time.shape:
+                raise ConfigError(f"signal {name!r} has shape {values.shape}; time has "
+                                  f"{time.shape}")
+            columns.append(values)
+        outputs = np.column_stack(columns) if columns else np.empty((time.size, 0))
+        empty = np.empty((time.size, 0))
+        return cls(time=time, states=empty, inputs=empty, outputs=outputs, state_names=(),
+                   input_names=(), output_names=names, stop_reason=stop_reason,
+                   info=dict(info or {}), units=dict(units or {}))
 
     @property
     def signal_names(self) -> tuple[str, ...]:
         """Every name ``result[name]`` accepts."""
-        seen = dict.fromkeys((*self.output_names, *self.state_names, *self.input_names))
+        seen = dict.fromkeys((*self.output_names, *self.state_names, *self.input_names,
+                              *self.published_names))
         return tuple(seen)
 
+    def _tables(self):
+        return ((self.output_names, self.outputs), (self.state_names, self.states),
+                (self.input_names, self.inputs), (self.published_names, self.published))
+
     def __getitem__(self, name: str) -> np.ndarray:
-        for names, table in ((self.output_names, self.outputs), (self.state_names, self.states),
-                             (self.input_names, self.inputs)):
+        for names, table in self._tables():
             if name in names:
                 return table[:, names.index(name)]
         hint = did_you_mean(name, self.signal_names)
@@ -67,37 +122,132 @@ class SimResult:
         return dict(zip(self.state_names, self.states[-1], strict=True))
 
     def to_pandas(self):
-        """A ``pandas.DataFrame`` indexed by time [s] with one column per signal."""
+        """A ``pandas.DataFrame`` indexed by time [s] with one column per signal (SI units);
+        ``frame.attrs["units"]`` maps each column to its unit."""
         import pandas as pd
 
         columns = {name: self[name] for name in self.signal_names}
-        return pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
+        frame = pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
+        frame.attrs["units"] = {"time": "s", **self.units}
+        return frame
 
+    # ----------------------------------------------------------------- files
+    def save(self, path: str | Path) -> Path:
+        """Write the run to ``path``: ``.npz`` (numpy) or ``.parquet`` (needs pyarrow:
+        ``pip install "vdc[parquet]"``), with names, units, stop reason and info.
+
+        The info is stored as JSON: tuples come back as lists, arrays as lists of numbers.
+        """
+        path = Path(path)
+        suffix = _file_format(path)
+        meta = json.dumps(self._metadata(), default=_json_value)
+        if suffix == ".npz":
+            np.savez_compressed(path, time=self.time, substeps=_or_empty(self.substeps),
+                                metadata=np.array(meta), **{t: getattr(self, t) for t in TABLES})
+            return path
+        pa, pq = _pyarrow()
+        table = pa.Table.from_pandas(self.to_pandas(), preserve_index=True)
+        schema = table.schema.with_metadata({**(table.schema.metadata or {}),
+                                             METADATA_KEY: meta.encode()})
+        pq.write_table(table.cast(schema), path)
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> SimResult:
+        """Read a run written by :meth:`save`."""
+        path = Path(path)
+        suffix = _file_format(path)
+        if not path.is_file():
+            raise ConfigError(f"no result file {str(path)!r}")
+        if suffix == ".npz":
+            with np.load(path, allow_pickle=False) as archive:
+                meta = json.loads(str(archive["metadata"]))
+                arrays = {name: archive[name] for name in (*TABLES, "time", "substeps")}
+        else:
+            _, pq = _pyarrow()
+            table = pq.read_table(path)
+            metadata = table.schema.metadata or {}
+            if METADATA_KEY not in metadata:
+                raise ConfigError(f"{str(path)!r} is a Parquet file but no vdc result (no "
+                                  "'vdc' metadata)")
+            meta = json.loads(metadata[METADATA_KEY])
+            frame = table.to_pandas()
+            arrays = {"time": frame.index.to_numpy(dtype=float), "substeps": np.array([])}
+            for table, names_key in TABLES.items():
+                names = meta[names_key]
+                arrays[table] = (frame[names].to_numpy(dtype=float) if names
+                                 else np.empty((len(frame), 0)))
+        substeps = arrays.pop("substeps")
+        return cls(
+            time=arrays["time"], states=arrays["states"], inputs=arrays["inputs"],
+            outputs=arrays["outputs"], published=arrays["published"],
+            **{names_key: tuple(meta[names_key]) for names_key in TABLES.values()},
+            stop_reason=meta["stop_reason"], info=meta["info"], units=meta["units"],
+            substeps=substeps.astype(int) if substeps.size else None,
+        )
+
+    def _metadata(self) -> dict:
+        return {**{key: list(getattr(self, key)) for key in TABLES.values()},
+                "units": dict(self.units), "stop_reason": self.stop_reason, "info": self.info}
+
+    # ----------------------------------------------------------------- figures
     def plot(self, signals: Sequence[str], path: str | Path | None = None,
              title: str | None = None,
              limits: Mapping[str, Sequence[tuple[str, float]]] | None = None) -> Figure:
-        """One panel per signal against time, each labelled with its unit; saved to ``path``
-        when given (never shown).
+        """One panel per signal against time, each in its display unit (deg, km/h, bar; see
+        :func:`vdc.signals.display_unit`); saved to ``path`` when given (never shown).
 
-        ``limits``: signal → ``(label, value)`` pairs drawn as dashed horizontal lines (the
-        requirement limits of a scenario).
+        ``limits``: signal → ``(label, value in SI)`` pairs drawn as dashed horizontal lines
+        (the requirement limits of a scenario).
         """
         from matplotlib.figure import Figure  # imported here: matplotlib is slow to import
 
         figure = Figure(figsize=(9, 2.2 * len(signals)), layout="constrained")
         axes = np.atleast_1d(figure.subplots(len(signals), 1, sharex=True))
         for axis, name in zip(axes, signals, strict=True):
-            axis.plot(self.time, self[name], linewidth=1.0)
+            unit = self.units.get(name) if name in self else None
+            _, scale = display_unit(name, unit)
+            axis.plot(self.time, self[name] * scale, linewidth=1.0)
             for label, value in (limits or {}).get(name, ()):
-                axis.axhline(value, color="tab:red", linestyle="--", linewidth=1.0,
+                axis.axhline(value * scale, color="tab:red", linestyle="--", linewidth=1.0,
                              label=label)
             if axis.get_legend_handles_labels()[0]:
                 axis.legend(fontsize="small", loc="best")
-            axis.set_ylabel(axis_label(name))
+            axis.set_ylabel(axis_label(name, unit))
             axis.grid(True, alpha=0.3)
+            axis.ticklabel_format(axis="y", useOffset=False)
         axes[-1].set_xlabel("time [s]")
         if title:
             figure.suptitle(title)
         if path is not None:
             figure.savefig(path, dpi=100)
         return figure
+
+
+def _file_format(path: Path) -> str:
+    if path.suffix not in FILE_FORMATS:
+        raise ConfigError(f"a result file is {' or '.join(FILE_FORMATS)}; got {str(path)!r}")
+    return path.suffix
+
+
+def _pyarrow():
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" "
+                          "(or save to .npz)") from None
+    return pa, pq
+
+
+def _or_empty(values: np.ndarray | None) -> np.ndarray:
+    return np.array([], dtype=int) if values is None else values
+
+
+def _json_value(value):
+    """JSON form of the numpy values a manoeuvre's info holds."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"info value {value!r:.60} cannot be stored in a result file")

@@ -15,7 +15,9 @@ symbols addressed by name. From that one expression the base class generates
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping, Sequence
+from numbers import Real
 from types import SimpleNamespace
 from typing import TYPE_CHECKING
 
@@ -23,8 +25,9 @@ import casadi as ca
 import numpy as np
 
 from vdc.compiled import NumericFunction, compile_function
-from vdc.conventions import SIGNAL_ROLES
-from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.conventions import PARAMETER, SIGNAL_ROLES
+from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
+from vdc.signals import signal_unit
 from vdc.validation import choice_argument
 from vdc.validity import ValidityLimit
 
@@ -91,6 +94,9 @@ class Plant:
     state_names: tuple[str, ...] = ()
     input_names: tuple[str, ...] = ()
     output_names: tuple[str, ...] = ()
+    signal_units: Mapping[str, str] = {}
+    """SI units of the plant's signals that vdc's signal table (:mod:`vdc.signals`) does not
+    know; a plant of one's own declares them here."""
 
     # ----------------------------------------------------------------- to be provided
     def equations(self, x: SimpleNamespace, u: SimpleNamespace) -> tuple[dict, dict]:
@@ -119,6 +125,18 @@ class Plant:
             raise ConfigError(f"{type(self).__name__}: unknown roles {unknown}; roles are "
                               f"{SIGNAL_ROLES}")
         return {name: roles[name] for name in self.input_names}
+
+    @functools.cached_property
+    def units(self) -> dict[str, str]:
+        """Signal name → SI unit for every state, input and output: the plant's
+        ``signal_units``, else the signal table's; ``ConfigError`` naming those with none."""
+        names = dict.fromkeys((*self.state_names, *self.input_names, *self.output_names))
+        units = {name: self.signal_units.get(name) or signal_unit(name) for name in names}
+        unknown = [name for name, unit in units.items() if unit is None]
+        if unknown:
+            raise ConfigError(f"{type(self).__name__}: signals {unknown} have no unit; declare "
+                              "them in signal_units = {name: unit}")
+        return units
 
     def inputs_with_role(self, role: str) -> tuple[str, ...]:
         """The inputs of one role, in input order."""
@@ -212,9 +230,22 @@ class Plant:
             [ca.jacobian(x_dot, x), ca.jacobian(x_dot, u), ca.jacobian(y, x), ca.jacobian(y, u)],
         )
 
-    def state_vector(self, values) -> np.ndarray:
-        """A state vector from a mapping by name (missing names from :meth:`initial_state`)."""
-        defaults = dict(zip(self.state_names, self.initial_state(), strict=True))
+    def state_vector(self, values, speed: float | None = None) -> np.ndarray:
+        """A state vector from a mapping by name or a full vector.
+
+        A mapping is completed consistently: the states it leaves out come from
+        :meth:`initial_state` at ``speed``, else at the mapping's ``vx``, else at rest (a
+        vehicle's wheels then roll at its speed instead of standing still under it).
+        """
+        if not isinstance(values, Mapping):
+            return named_vector(self.state_names, values, "x0")
+        what = "speed" if speed is not None else "x0['vx']"
+        if speed is None:
+            speed = values.get("vx", 0.0)
+        if isinstance(speed, bool) or not isinstance(speed, Real) or not math.isfinite(speed):
+            raise ParameterError(f"{what} must be a finite speed [m/s]; got {speed!r}")
+        speed = float(speed)
+        defaults = dict(zip(self.state_names, self.initial_state(speed), strict=True))
         return named_vector(self.state_names, values, "x0", defaults)
 
     def input_vector(self, values=None) -> np.ndarray:
@@ -233,20 +264,25 @@ class Plant:
         """The outputs at (x, u) as a name → value mapping."""
         return dict(zip(self.output_names, self.output(0.0, x, u), strict=True))
 
-    def linearize(self, x0, u0) -> control.StateSpace:
+    def linearize(self, x0=None, u0=None, *, speed: float | None = None) -> control.StateSpace:
         """Exact Jacobian linearisation at (x0, u0), with every signal named.
 
-        ``x0`` and ``u0`` are mappings by name (missing entries from the defaults) or vectors.
-        The point need not be an equilibrium; the model is then the first-order expansion of
-        the deviations. The model carries the plant's ``input_roles``, so a design on it
-        commands the plant's control inputs by default.
+        ``x0`` and ``u0`` are mappings by name or full vectors. States left out of a mapping
+        are the consistent rolling trim (:meth:`state_vector`) at ``speed`` [m/s] (or the
+        mapping's ``vx``): ``linearize(speed=25)`` is straight running at 25 m/s with the wheels
+        rolling, not locked. Inputs left out are :meth:`default_input`. The point need not be
+        an equilibrium (drag decelerates the car); the model is then the first-order expansion
+        of the deviations. For steady cornering use :func:`vdc.trim.cornering_trim`. The model
+        carries the plant's ``input_roles``, so a design on it commands the plant's control
+        inputs by default.
         """
-        x = self.state_vector(x0)
-        u = self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None else named_vector(
-            self.input_names, u0, "u0")
+        x = self.state_vector({} if x0 is None else x0, speed)
+        u = (self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None
+             else named_vector(self.input_names, u0, "u0"))
         import control
 
         a, b, c, d = (np.array(m) for m in self._jacobians(x, u))
+        _require_finite_jacobians(self, (a, b, c, d), u)
         model = control.ss(
             a, b, c, d, states=list(self.state_names), inputs=list(self.input_names),
             outputs=list(self.output_names), name=f"{type(self).__name__}_linearized",
@@ -256,15 +292,38 @@ class Plant:
         return model
 
     def to_iosys(self) -> control.NonlinearIOSystem:
-        """A ``control.NonlinearIOSystem`` view with the same named signals."""
+        """A ``control.NonlinearIOSystem`` view with the same named signals.
+
+        Start it from the consistent rolling state, ``X0 = plant.initial_state(speed)`` with
+        ``U = plant.input_vector()`` held (μ = 1, no torques), as :meth:`linearize` does.
+        Its update and output functions raise :class:`~vdc.errors.SimulationError` naming the
+        inputs where they are not finite, instead of handing NaN to a solver that would then
+        run for minutes: an all-zero input vector means μ = 0, no tyre force at all (start
+        from :meth:`input_vector`, whose defaults hold μ = 1).
+        """
         import control
 
+        def update(t, x, u, params):
+            return self._checked(t, x, u, 0, "derivatives")
+
+        def output(t, x, u, params):
+            return self._checked(t, x, u, 1, "outputs")
+
         return control.nlsys(
-            lambda t, x, u, params: self.derivative(t, x, u),
-            lambda t, x, u, params: self.output(t, x, u),
-            states=list(self.state_names), inputs=list(self.input_names),
+            update, output, states=list(self.state_names), inputs=list(self.input_names),
             outputs=list(self.output_names), name=type(self).__name__,
         )
+
+    def _checked(self, t: float, x, u, which: int, what: str) -> np.ndarray:
+        """ẋ (``which`` 0) or y (1) at (x, u); SimulationError naming the cause if not finite."""
+        x, u = np.asarray(x, float), np.asarray(u, float)
+        values = np.array(self.dynamics(x, u)[which]).ravel()
+        if not np.isfinite(values).all():
+            names = self.state_names if which == 0 else self.output_names
+            bad = [n for n, v in zip(names, values, strict=True) if not np.isfinite(v)]
+            raise SimulationError(f"{type(self).__name__}: {what} {bad} are not finite at "
+                                  f"t = {t:.4f} s; {_suspect_inputs(self, u)}")
+        return values
 
     # ----------------------------------------------------------------- integration
     def step_function(self, dt: float, integrator: str = "rk4", substeps: int = 1) -> ca.Function:
@@ -360,6 +419,24 @@ class NamedValues(Mapping):
 
     def __len__(self) -> int:
         return len(self._index)
+
+
+def _suspect_inputs(plant: Plant, u: np.ndarray) -> str:
+    """Which inputs make the model singular: a parameter (μ) at or below zero, a non-finite
+    input; else the state is to blame."""
+    roles = plant.input_roles or {}
+    suspects = [f"{name} = {value:g}" for name, value in zip(plant.input_names, u, strict=True)
+                if not np.isfinite(value) or (roles.get(name) == PARAMETER and value <= 0)]
+    if suspects:
+        return (f"the inputs {suspects} are outside the model (a parameter such as mu must be "
+                "> 0: start from plant.input_vector(), whose defaults are valid)")
+    return "the inputs are finite and valid, so the state is outside the model"
+
+
+def _require_finite_jacobians(plant: Plant, matrices, u: np.ndarray) -> None:
+    if not all(np.isfinite(m).all() for m in matrices):
+        raise SimulationError(f"{type(plant).__name__}: the linearisation is not finite; "
+                              f"{_suspect_inputs(plant, u)}")
 
 
 def _require_same_names(values: Mapping, names: Sequence[str], what: str) -> None:

@@ -15,8 +15,8 @@ the disturbance and u_{−1} enter only through the constraint bounds and the re
 through the linear cost, so OSQP's P and A never change: ``setup`` once, then
 ``update(q=, l=, u=)`` and a warm-started ``solve`` per step.
 
-Fallback (DESIGN §5): a solve whose status is not ``solved`` never reaches the plant. The
-controller applies the previous solved plan shifted by the samples since it was computed,
+Fallback (docs/optimal_control.md): a solve whose status is not ``solved`` never reaches the
+plant. The controller applies the previous solved plan shifted by the samples since it was computed,
 while one remains; after that, the saturated DLQR move (clipped to the input bounds). Each
 step's status and the source of the applied input are kept in :attr:`LinearMPC.log`.
 

@@ -6,7 +6,7 @@ weights, the shifted-plan fallback and the Controller step.
 NLP on CasADi) and in their last resort when no solved plan is left (the saturated DLQR move,
 the last applied input); everything around the solve is here, once.
 
-Fallback rule (DESIGN of both): an unsolved step never reaches the plant. The controller
+Fallback rule (docs/optimal_control.md): an unsolved step never reaches the plant. The controller
 applies the last solved plan shifted by the samples since it was solved, clipped to the input
 bounds, while the plan lasts (``age + 1 < N``); then its last resort.
 """
@@ -36,6 +36,11 @@ DEFAULT_SLACK_WEIGHTS = (1e4, 1e2)
 """(ρ₂, ρ₁): quadratic and linear penalties on soft-bound violations."""
 SHIFTED_PLAN = "shifted_plan"
 """Source of an input taken from the last solved plan."""
+SOLVED_SOURCES = ("mpc", "nmpc")
+"""Sources of an input this sample's solve gave."""
+SOLVED, FROM_PLAN, LAST_RESORT = 0.0, 1.0, 2.0
+"""The published ``solver_status``: this sample's solve applied, the shifted plan of an earlier
+one, the last resort."""
 
 
 @dataclass(frozen=True)
@@ -137,7 +142,10 @@ class PredictiveController:
     inputs), ``reference_trajectory``, ``bounds`` (:class:`HorizonBounds`), ``plans``
     (:class:`PlanMemory`) and ``solve(state, state_reference, input_reference, uncommanded,
     time=...)``, and says how it reads its uncommanded inputs (:meth:`uncommanded_inputs`).
+    It publishes ``solver_status`` (:data:`SOLVED`, :data:`FROM_PLAN`, :data:`LAST_RESORT`).
     """
+
+    published_names = ("solver_status",)
 
     def uncommanded_inputs(self, y: Mapping[str, float],
                            r: Mapping[str, float]) -> Mapping[str, float] | None:
@@ -168,4 +176,7 @@ class PredictiveController:
             self.output_names, r)
         solution = self.solve(state, state_ref or None, input_ref or None,
                               self.uncommanded_inputs(y, r), time=t)
-        return dict(zip(self.output_names, map(float, solution.applied), strict=True))
+        status = (FROM_PLAN if solution.source == SHIFTED_PLAN else
+                  SOLVED if solution.source in SOLVED_SOURCES else LAST_RESORT)
+        return {**dict(zip(self.output_names, map(float, solution.applied), strict=True)),
+                "solver_status": status}

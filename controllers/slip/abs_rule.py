@@ -37,6 +37,8 @@ from vdc.validation import instance_argument, nonnegative_argument, positive_arg
 __all__ = ["RuleBasedABS"]
 
 APPLY, HOLD, RELEASE = "apply", "hold", "release"
+PHASE_CODES = {APPLY: 0.0, HOLD: 1.0, RELEASE: 2.0}
+"""The published ``abs_phase_<w>``: 0 apply (or ABS idle), 1 hold, 2 release."""
 
 
 @dataclass
@@ -97,6 +99,7 @@ class RuleBasedABS:
         positive_argument("dt", self.dt, "s")
         nonnegative_argument("min_speed", self.min_speed, "m/s")
         self.output_names = tuple(f"brake_pressure_command_{w}" for w in self.wheels)
+        self.published_names = tuple(f"abs_phase_{w}" for w in self.wheels)
         self.reset()
 
     def reset(self) -> None:
@@ -127,7 +130,7 @@ class RuleBasedABS:
         if vx < self.min_speed or max(demand.values()) <= 0.0:
             self.reset()
             self._previous_speed = speeds
-            return {f"brake_pressure_command_{w}": demand[w] for w in self.wheels}
+            return self._commands(demand)
         self._braking_time += self.dt
         command = {}
         for wheel in self.wheels:
@@ -152,4 +155,9 @@ class RuleBasedABS:
             low = min(pressure["fl"], pressure["fr"])
             for wheel in ("fl", "fr"):
                 command[wheel] = min(command[wheel], low + allowed)
-        return {f"brake_pressure_command_{w}": command[w] for w in self.wheels}
+        return self._commands(command)
+
+    def _commands(self, pressure: dict[str, float]) -> dict[str, float]:
+        """The pressure commands [Pa] and the published phase of each wheel."""
+        return {**{f"brake_pressure_command_{w}": pressure[w] for w in self.wheels},
+                **{f"abs_phase_{w}": PHASE_CODES[self.phase[w]] for w in self.wheels}}

@@ -91,6 +91,7 @@ class _SlipControllerBase:
         nonnegative_argument("min_speed", self.min_speed, "m/s")
         self._speed_names = corner_signal_names("wheel_speed", self.wheels)
         self.output_names = corner_signal_names("brake_torque", self.wheels)
+        self.published_names = corner_signal_names("braking_slip_reference", self.wheels)
         self.reset()
 
     def reset(self) -> None:
@@ -124,16 +125,19 @@ class _SlipControllerBase:
         previous, self._previous = self._previous, {"vx": vx, **{s: y[s] for s in
                                                                  self._speed_names}}
         command = {}
-        for wheel, name, speed_name in zip(self.wheels, self.output_names, self._speed_names,
-                                           strict=True):
+        for wheel, name, speed_name, published in zip(
+                self.wheels, self.output_names, self._speed_names, self.published_names,
+                strict=True):
             if vx < self.min_speed or demand[wheel] <= 0.0:
                 self._state[wheel] = self._last_torque[wheel] = demand[wheel]
                 command[name] = demand[wheel]
+                command[published] = self.target()
                 continue
             wheel_acceleration = 0.0 if previous is None else (y[speed_name] - previous[
                 speed_name]) / self.dt
             acceleration = 0.0 if previous is None else (vx - previous["vx"]) / self.dt
             target = self.wheel_target(wheel, slips[wheel], wheel_acceleration)
+            command[published] = target
             torque = self._update(wheel, slips[wheel], target, vx, wheel_acceleration,
                                   acceleration, demand[wheel])
             self._last_torque[wheel] = torque

@@ -78,6 +78,7 @@ class TractionControl:
         positive_argument("dt", self.dt, "s")
         self.output_names = (*(f"drive_torque_{w}" for w in self.driven),
                              *(f"brake_torque_{w}" for w in self.driven))
+        self.published_names = tuple(f"traction_slip_reference_{w}" for w in self.driven)
         self.reset()
 
     def reset(self) -> None:
@@ -116,4 +117,5 @@ class TractionControl:
                                            self.engine_torque + step))
         command = {f"drive_torque_{w}": self.engine_torque / len(self.driven) for w in self.driven}
         command.update({f"brake_torque_{w}": brake[w] for w in self.driven})
+        command.update({name: self.target for name in self.published_names})
         return command

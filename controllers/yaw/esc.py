@@ -43,6 +43,8 @@ __all__ = ["ALLOCATIONS", "ESC", "UPPER_LEVELS"]
 UPPER_LEVELS: dict[str, type] = {
     "lqr": LQRYawMoment, "mpc": MPCYawMoment, "sliding_mode": SlidingModeYawMoment}
 """Yaw-moment laws by name, each built as ``law(vehicle, dt)``."""
+PUBLISHED = ("yaw_rate_reference", "side_slip_limit", "esc_active", "yaw_moment_command")
+"""The signals ESC publishes (logged in the run beside the plant's)."""
 ALLOCATIONS: dict[str, type] = {"single_wheel": SingleWheelAllocation, "qp": QPAllocation}
 """Brake allocations by name, each built as ``allocation(vehicle, max_torque, assumed_mu)``."""
 
@@ -81,6 +83,9 @@ class ESC:
     activation: ActivationLogic = field(default_factory=ActivationLogic)
     max_torque: float = 3000.0
     output_names: tuple[str, ...] = field(init=False)
+    published_names = PUBLISHED
+    """What ESC publishes each sample: its reference r_d [rad/s], the side-slip bound β_max
+    [rad], its activation (1 while it intervenes) and the yaw moment it requests [N m]."""
 
     def __post_init__(self) -> None:
         instance_argument("vehicle", self.vehicle, VehicleParams)
@@ -124,11 +129,12 @@ class ESC:
         self.yaw_moment = 0.0
 
     def step(self, t, y, r) -> dict[str, float]:
-        """One sample: the driver's brake pressure commands plus ESC's own, per wheel [Pa]."""
+        """One sample: the driver's brake pressure commands plus ESC's own, per wheel [Pa], and
+        the published signals."""
         steer = float(r.get("steer_front", y.get("steer_front", 0.0)))
         reference = self.reference.update(y["vx"], steer)
         signals = {
-            "vx": y["vx"], "lateral_velocity": y["vy"], "yaw_rate": y["yaw_rate"],
+            "vx": y["vx"], "vy": y["vy"], "yaw_rate": y["yaw_rate"],
             "side_slip": y["side_slip"], "steer_front": steer,
             "yaw_rate_reference": reference, "yaw_rate_error": y["yaw_rate"] - reference,
         }
@@ -142,7 +148,11 @@ class ESC:
         torques = (self.allocator.torques(self.yaw_moment, {**y, **signals})
                    if self.yaw_moment else dict.fromkeys(WHEELS, 0.0))
         gain = self.brake.torque_gain
-        return {
+        commands = {
             name: float(r.get(name, 0.0)) + torques[wheel] / gain
             for name, wheel in zip(self.output_names, self.brake.wheels, strict=True)
         }
+        return {**commands, "yaw_rate_reference": reference,
+                "side_slip_limit": self.reference.side_slip_limit,
+                "esc_active": float(self.activation.active),
+                "yaw_moment_command": self.yaw_moment}

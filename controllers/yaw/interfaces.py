@@ -23,7 +23,7 @@ class YawMomentLaw(Protocol):
         """A new intervention begins: integral and rate memories to zero."""
 
     def moment(self, signals: Mapping[str, float]) -> float:
-        """M_z [N m] from ``vx``, ``lateral_velocity``, ``yaw_rate``, ``side_slip``,
+        """M_z [N m] from ``vx``, ``vy``, ``yaw_rate``, ``side_slip``,
         ``steer_front``, ``yaw_rate_reference`` and ``yaw_rate_error``."""
 
 

@@ -3,7 +3,7 @@
 Three laws with one interface: ``reset()`` (forget everything), ``start()`` (a new
 intervention begins: integrals and rate memories to zero) and ``moment(signals) -> M_z``,
 where ``signals``
-holds ``vx``, ``lateral_velocity``, ``yaw_rate``, ``side_slip``, ``steer_front`` and the
+holds ``vx``, ``vy``, ``yaw_rate``, ``side_slip``, ``steer_front`` and the
 bounded ``yaw_rate_reference`` (see :class:`controllers.yaw.esc.ESC`):
 
 - :class:`LQRYawMoment`: gain-scheduled LQR on the bicycle model augmented with the reference
@@ -52,11 +52,11 @@ DEFAULT_MAX_MOMENT = 6000.0
 μ = 1 gives on a mid-size car (4 kN × 0.78 m ≈ 3 kN m per wheel, two wheels of a side)."""
 
 
-TRACKING_STATES = ("lateral_velocity", "yaw_rate", "yaw_rate_reference",
+TRACKING_STATES = ("vy", "yaw_rate", "yaw_rate_reference",
                    "yaw_rate_error_integral")
 """States of :func:`yaw_tracking_model`, in its order."""
 DEFAULT_TRACKING_WEIGHTS = MappingProxyType(
-    {"lateral_velocity": 1.0, "yaw_rate_error_integral": 30.0})
+    {"vy": 1.0, "yaw_rate_error_integral": 30.0})
 """Q of the LQR and MPC laws: v_y [1/(m/s)²] (it damps the side slip) and ∫(r − r_d)
 [1/rad²]; with R = 1e-8 /(N m)² these pass the FMVSS 126 series with margin (tests)."""
 DEFAULT_MOMENT_WEIGHT = 1e-8

@@ -86,7 +86,7 @@ class MPCYawMoment(TrackingLawSettings):
 
     def moment(self, signals: Mapping[str, float]) -> float:
         controller = self.controllers[int(np.argmin(np.abs(self._speeds - signals["vx"])))]
-        state = {"lateral_velocity": signals["lateral_velocity"],
+        state = {"vy": signals["vy"],
                  "yaw_rate": signals["yaw_rate"],
                  "yaw_rate_reference": signals["yaw_rate_reference"],
                  "yaw_rate_error_integral": self._integral}

@@ -1,13 +1,19 @@
-"""Braking and slip-control metrics: stopping distance, mean deceleration, locking, tracking."""
+"""Braking and slip-control metrics: stopping distance, mean deceleration, locking, tracking.
+
+The run-level metrics take the run (and its manoeuvre) and refuse a run they cannot judge with
+:class:`~vdc.errors.MetricError`: a stop that did not stop has no stopping distance.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
 from vdc.conventions import GRAVITY
-from vdc.errors import ParameterError
+from vdc.errors import MetricError, ParameterError
+from vdc.metrics.record import run_signal
 
 __all__ = [
+    "STOPPED_SPEED",
     "ideal_stopping_distance",
     "longest_lock",
     "mean_fully_developed_deceleration",
@@ -28,22 +34,69 @@ def ideal_stopping_distance(speed: float, mu: float) -> float:
     return speed**2 / (2 * mu * GRAVITY)
 
 
-def stopping_distance(time, vx, brake_start: float = 0.0) -> float:
-    """Distance [m] travelled from ``brake_start`` to the end of the run (∫ v_x dt)."""
-    time, vx = np.asarray(time, float), np.asarray(vx, float)
-    mask = time >= brake_start
-    return float(np.trapezoid(vx[mask], time[mask]))
+STOPPED_SPEED = 0.5
+"""[m/s] A run whose speed ends above this has not stopped: no stopping distance."""
 
 
-def mean_fully_developed_deceleration(time, vx) -> float:
-    """MFDD (UN R13-H): (v_b² − v_e²) / (2 (s_e − s_b)) between 0.8 v₀ and 0.1 v₀ [m/s²]."""
-    time, vx = np.asarray(time, float), np.asarray(vx, float)
+def _speed(run, signal: str | None, metric: str) -> tuple[np.ndarray, np.ndarray]:
+    """(time, the speed signal: ``speed`` where the plant logs it, else ``vx``)."""
+    name = signal or ("speed" if "speed" in run else "vx")
+    return np.asarray(run.time, float), run_signal(run, name, metric)
+
+
+def stopping_distance(run, test=None, *, signal: str | None = None,
+                      stopped_below: float = STOPPED_SPEED) -> float:
+    """Distance [m] from brake onset to standstill, s = ∫ v dt.
+
+    Parameters
+    ----------
+    run : SimResult
+    test : Maneuver, optional
+        The braking manoeuvre; its ``info["brake_start"]`` [s] (else the run's, else 0) is
+        where the distance starts.
+    signal : str, optional
+        The speed integrated: ``speed`` (path speed) where the run has it, else ``vx``.
+    stopped_below : float
+        [m/s] The run must end below this speed.
+
+    Raises
+    ------
+    MetricError
+        The run ends faster than ``stopped_below``: it did not stop, so it has no stopping
+        distance (a locked car on ice sliding on when the run ends).
+    """
+    time, speed = _speed(run, signal, "stopping_distance")
+    if speed[-1] > stopped_below:
+        raise MetricError(f"the car did not stop: {speed[-1] * 3.6:.1f} km/h at the end of the "
+                          f"run (t = {time[-1]:.2f} s); a stopping distance needs a run that "
+                          f"ends below {stopped_below * 3.6:.1f} km/h (run longer, or stop it "
+                          "with Standstill)")
+    start = _brake_start(run, test)
+    mask = time >= start
+    return float(np.trapezoid(speed[mask], time[mask]))
+
+
+def _brake_start(run, test) -> float:
+    for source in (getattr(test, "info", None), run.info):
+        if source and "brake_start" in source:
+            return float(source["brake_start"])
+    return 0.0
+
+
+def mean_fully_developed_deceleration(run, *, signal: str | None = None) -> float:
+    """MFDD (UN R13-H): (v_b² − v_e²) / (2 (s_e − s_b)) between 0.8 v₀ and 0.1 v₀ [m/s²].
+
+    ``signal`` as :func:`stopping_distance`; MetricError if the run does not slow from 0.8 v₀
+    to 0.1 v₀.
+    """
+    time, vx = _speed(run, signal, "mean_fully_developed_deceleration")
     distance = np.concatenate([[0.0], np.cumsum(np.diff(time) * (vx[1:] + vx[:-1]) / 2)])
     v0 = vx[0]
     begin = int(np.argmax(vx <= 0.8 * v0))
     end = int(np.argmax(vx <= 0.1 * v0))
-    if end <= begin:
-        raise ParameterError("the run does not slow from 0.8 v0 to 0.1 v0")
+    if not (vx[end] <= 0.1 * v0) or end <= begin:
+        raise MetricError(f"MFDD needs a run that slows from 0.8 v0 to 0.1 v0; it starts at "
+                          f"{v0 * 3.6:.1f} km/h and ends at {vx[-1] * 3.6:.1f} km/h")
     return float((vx[begin] ** 2 - vx[end] ** 2) / (2 * (distance[end] - distance[begin])))
 
 

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc.conventions import GRAVITY
-from vdc.errors import ParameterError
+from vdc.errors import MetricError, ParameterError
+from vdc.metrics.record import MetricRecord, maneuver_info, run_signal
 
 __all__ = [
     "CircleUndersteer",
@@ -46,8 +47,10 @@ def _check_series(time, *series) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class SineWithDwellMetrics:
+class SineWithDwellMetrics(MetricRecord):
     """FMVSS 126 results of one run: the ratios, the displacement and pass/fail."""
+
+    verdicts = ("stable", "responsive")
 
     peak_yaw_rate: float
     """First yaw-rate peak after the steering changes sign [rad/s] (signed, second lobe)."""
@@ -69,22 +72,18 @@ class SineWithDwellMetrics:
         return self.lateral_displacement >= limit
 
 
-def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
-                            beginning_of_steer: float,
-                            completion_of_steer: float) -> SineWithDwellMetrics:
+def sine_with_dwell_metrics(run, test=None) -> SineWithDwellMetrics:
     """FMVSS 126 lateral-stability ratios and responsiveness of one sine-with-dwell run.
 
     Parameters
     ----------
-    time : array [s]
-    steer : array
-        Steer angle (road wheel or handwheel, any unit: only its sign is used) [rad].
-    yaw_rate : array [rad/s]
-    x_position, y_position : array
-        Ground position of the centre of gravity [m]; the initial heading is along the
-        direction of travel at the beginning of steer.
-    beginning_of_steer, completion_of_steer : float
-        BOS and COS [s] (from the manoeuvre's ``info``).
+    run : SimResult
+        With ``steer_front`` (road wheel or handwheel: only its sign is used), ``yaw_rate``
+        [rad/s] and the ground position ``x_position``, ``y_position`` [m] of the centre of
+        gravity (the initial heading is the direction of travel before the steering starts).
+    test : Maneuver, optional
+        The sine with dwell; its ``info`` (else the run's) gives the beginning and the
+        completion of steer, BOS and COS [s].
 
     Notes
     -----
@@ -93,8 +92,17 @@ def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
     The displacement is that of the centre of gravity from its position at BOS, across the
     direction of travel before the steering started, positive toward the first steer.
     """
-    time = _check_series(time, steer, yaw_rate, x_position, y_position)
-    steer, yaw_rate = np.asarray(steer, float), np.asarray(yaw_rate, float)
+    metric = "sine_with_dwell_metrics"
+    beginning_of_steer = maneuver_info(run, test, "beginning_of_steer", metric)
+    completion_of_steer = maneuver_info(run, test, "completion_of_steer", metric)
+    steer, yaw_rate, x_position, y_position = (
+        run_signal(run, name, metric)
+        for name in ("steer_front", "yaw_rate", "x_position", "y_position"))
+    time = np.asarray(run.time, dtype=float)
+    if time[-1] < completion_of_steer + max(FMVSS126_RATIO_LIMITS):
+        raise MetricError(f"the run ends at {time[-1]:.2f} s, before COS + 1.75 s = "
+                          f"{completion_of_steer + max(FMVSS126_RATIO_LIMITS):.2f} s: the "
+                          "ratios cannot be judged")
     start = int(np.searchsorted(time, beginning_of_steer))
     first_sign = np.sign(steer[start + 1:][np.flatnonzero(steer[start + 1:])[0]])
     reversal = start + 1 + int(np.flatnonzero(np.sign(steer[start + 1:]) == -first_sign)[0])
@@ -120,7 +128,7 @@ def sine_with_dwell_metrics(time, steer, yaw_rate, x_position, y_position,
 
 
 @dataclass(frozen=True)
-class StepResponseMetrics:
+class StepResponseMetrics(MetricRecord):
     """ISO 7401 step-steer characteristics."""
 
     steady_state: float
@@ -133,18 +141,28 @@ class StepResponseMetrics:
     """(peak − steady state) / steady state [-]."""
 
 
-def step_response_metrics(time, steer, response, settle_window: float = 0.5) -> StepResponseMetrics:
-    """ISO 7401 response time, peak response time and overshoot of ``response`` to a step steer.
+def step_response_metrics(run, test=None, *, signal: str = "yaw_rate",
+                          settle_window: float = 0.5) -> StepResponseMetrics:
+    """ISO 7401 response time, peak response time and overshoot of ``signal`` to a step steer.
 
     Parameters
     ----------
-    time, steer, response : arrays
-        Time [s], steer angle, and the response (yaw rate or lateral acceleration).
+    run : SimResult
+        With ``steer_front`` and ``signal``.
+    test : Maneuver, optional
+        The step steer (not read: the step is found in ``steer_front``).
+    signal : str
+        The response: ``yaw_rate`` or ``lateral_acceleration``.
     settle_window : float
         The closing part of the run over which the steady state is averaged [s].
     """
-    time = _check_series(time, steer, response)
-    steer, response = np.abs(np.asarray(steer, float)), np.asarray(response, float)
+    metric = "step_response_metrics"
+    time = _check_series(run.time, run_signal(run, "steer_front", metric),
+                         run_signal(run, signal, metric))
+    steer, response = run_signal(run, "steer_front", metric), run_signal(run, signal, metric)
+    steer = np.abs(steer)
+    if np.max(steer) == 0:
+        raise MetricError("step_response_metrics needs a step steer; steer_front stays 0")
     final = time >= time[-1] - settle_window
     steady = float(np.mean(response[final]))
     sign = np.sign(steady) or 1.0
@@ -176,7 +194,7 @@ def handwheel_angle_at(lateral_acceleration, handwheel_angle, target: float = 0.
 
 
 @dataclass(frozen=True)
-class CircleUndersteer:
+class CircleUndersteer(MetricRecord):
     """ISO 4138 understeer gradients from a constant-radius run [rad/(m/s²)]."""
 
     linear_range: float
@@ -185,9 +203,9 @@ class CircleUndersteer:
     """Slope of the straight line through the origin over the whole a_y range."""
 
 
-def circle_understeer_gradient(steer, yaw_rate, vx, lateral_acceleration, wheelbase: float,
+def circle_understeer_gradient(run, test=None, *, wheelbase: float,
                                max_lateral_acceleration: float = 0.3 * GRAVITY,
-                               mask=None) -> CircleUndersteer:
+                               after: float = 0.0) -> CircleUndersteer:
     """Understeer gradient of a constant-radius (ISO 4138) run with a slowly rising speed.
 
     δ_A = L r / v_x is the Ackermann angle of the circle actually driven, so a driver's small
@@ -197,24 +215,26 @@ def circle_understeer_gradient(steer, yaw_rate, vx, lateral_acceleration, wheelb
 
     Parameters
     ----------
-    steer : array
-        Road-wheel steer angle δ [rad].
-    yaw_rate, vx, lateral_acceleration : arrays
-        [rad/s], [m/s], [m/s²].
+    run : SimResult
+        With the road-wheel steer ``steer_front`` δ [rad], ``yaw_rate`` [rad/s], ``vx`` [m/s]
+        and ``lateral_acceleration`` [m/s²].
+    test : Maneuver, optional
+        The constant-radius manoeuvre (not read: the circle driven is found in the run).
     wheelbase : float
         L [m].
     max_lateral_acceleration : float
         Upper end of the a_y range used [m/s²].
-    mask : array of bool, optional
-        Samples to use (e.g. after the start transient).
+    after : float
+        Samples before this time [s] are left out (the start transient).
     """
-    steer, yaw_rate, vx, ay = (np.asarray(v, float) for v in (steer, yaw_rate, vx,
-                                                              lateral_acceleration))
-    use = (np.abs(ay) <= max_lateral_acceleration) & (vx > 0)
-    if mask is not None:
-        use &= np.asarray(mask, bool)
+    metric = "circle_understeer_gradient"
+    steer, yaw_rate, vx, ay = (run_signal(run, name, metric) for name in (
+        "steer_front", "yaw_rate", "vx", "lateral_acceleration"))
+    use = (np.abs(ay) <= max_lateral_acceleration) & (vx > 0) & (np.asarray(run.time) > after)
     if np.count_nonzero(use) < 10:
-        raise ParameterError("fewer than 10 samples in the lateral-acceleration range")
+        raise MetricError(f"{metric} needs at least 10 samples with |a_y| <= "
+                          f"{max_lateral_acceleration:.2f} m/s² after {after:g} s; the run has "
+                          f"{np.count_nonzero(use)}")
     excess = steer[use] - wheelbase * yaw_rate[use] / vx[use]
     a = ay[use]
     odd = np.linalg.lstsq(np.column_stack([a, a**3]), excess, rcond=None)[0]

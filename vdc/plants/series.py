@@ -63,6 +63,10 @@ class Series(Plant):
         extra = tuple(n for n in self.upstream.output_names if n not in downstream)
         return (*self.downstream.output_names, *extra)
 
+    @property
+    def signal_units(self):
+        return {**self.upstream.signal_units, **self.downstream.signal_units}
+
     def default_input(self):
         defaults = {**self.downstream.default_input(), **self.upstream.default_input()}
         return {name: defaults[name] for name in self.input_names}

@@ -113,6 +113,8 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
         if absent:
             raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
         signals.update(roads)
+        info = {**test.info, "iso8608_class": str(profile["iso8608_class"]).upper()}
+        return dataclasses.replace(test, signals=signals, info=info)
     return dataclasses.replace(test, signals=signals)
 
 

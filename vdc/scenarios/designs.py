@@ -41,7 +41,7 @@ def lqr_state_feedback(
     model : {"bicycle"}
         The linear model (:func:`linear_models.bicycle`); its declared control inputs
         (``yaw_moment``) are the ones the regulator commands.
-    form : {"side_slip", "lateral_velocity"}
+    form : {"side_slip", "vy"}
         The bicycle's first state.
     speed_kph : float
         Design speed [km/h].

@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 
 from vdc.figures import save_figures
 from vdc.metrics import FMVSS126_DISPLACEMENT_LIMIT, FMVSS126_RATIO_LIMITS
+from vdc.plots import standard_figures
 from vdc.scenarios.result import ScenarioResult
 
 __all__ = ["save_scenario_figures", "scenario_figures", "series_figure"]
@@ -47,13 +48,18 @@ def series_figure(series, title: str) -> Figure:
 
 
 def scenario_figures(result: ScenarioResult) -> dict[str, Figure]:
-    """File name → figure, for every run (and the series) of ``result``."""
+    """File name → figure, for every run (and the series) of ``result``: the scenario's own
+    signals, the standard figure of its manoeuvre family (:mod:`vdc.plots`) and the series."""
     figures = {}
     for label, run in result.runs.items():
         signals = [s for s in result.plot_signals if s in run]
         if signals:
             figures[f"{result.name}_{label}.png"] = run.plot(
                 signals, title=f"{result.name}: {label}", limits=result.signal_limits)
+        standard = standard_figures(run, result.maneuver, title=f"{result.name}: {label}",
+                                    **result.figure_options)
+        for family, figure in standard.items():
+            figures[f"{result.name}_{label}_{family}.png"] = figure
     if result.series is not None:
         figures[f"{result.name}_series.png"] = series_figure(
             result.series, f"{result.name}: FMVSS 126 series")

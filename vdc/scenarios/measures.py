@@ -33,8 +33,8 @@ from vdc.metrics import (
 from vdc.metrics import stopping_distance as distance_after
 from vdc.results import SimResult
 from vdc.scenarios.metric import EXACT, Tolerance
+from vdc.signals import signal_unit
 from vdc.tires.peak_slip import peak_slip
-from vdc.units import signal_unit
 from vdc.validation import choice_argument
 
 __all__ = ["MEASURES", "Measure", "RunContext", "get_measure"]
@@ -193,7 +193,8 @@ def _brake_start(context: RunContext) -> float:
 @_measure("m", PHYSICAL)
 def stopping_distance(context: RunContext) -> float:
     """Distance from brake onset to standstill, ∫ v dt."""
-    return distance_after(context.run.time, context.signal("speed"), _brake_start(context))
+    _brake_start(context)  # a braking manoeuvre, else a ConfigError naming it
+    return distance_after(context.run, context.maneuver, signal="speed")
 
 
 def _peak_friction(context: RunContext) -> float:
@@ -360,9 +361,7 @@ def _circle(context: RunContext, from_s: float):
     from vdc.metrics import circle_understeer_gradient
 
     return context.once(("circle", from_s), lambda: circle_understeer_gradient(
-        context.signal("steer_front"), context.signal("yaw_rate"), context.signal("vx"),
-        context.signal("lateral_acceleration"), context.parameters.wheelbase,
-        mask=context.run.time > from_s))
+        context.run, context.maneuver, wheelbase=context.parameters.wheelbase, after=from_s))
 
 
 @_measure("deg/g", PHYSICAL)
@@ -379,8 +378,7 @@ def understeer_gradient_error(context: RunContext, from_s: float = 5.0) -> float
 
 
 def _step(context: RunContext):
-    return context.once("step", lambda: step_response_metrics(
-        context.run.time, context.signal("steer_front"), context.signal("yaw_rate")))
+    return context.once("step", lambda: step_response_metrics(context.run, context.maneuver))
 
 
 @_measure("s", SAMPLED_TIME)

@@ -26,6 +26,10 @@ class ScenarioResult:
     """The FMVSS 126 :class:`~vdc.fmvss126.SeriesResult` of a series scenario."""
     signal_limits: dict = field(default_factory=dict)
     """Signal → ``(label, value)`` requirement lines for its plot."""
+    maneuver: object = None
+    """The :class:`~vdc.maneuvers.Maneuver` of the run (for its standard figure)."""
+    figure_options: dict = field(default_factory=dict)
+    """What the standard figure of the run needs of the plant (wheel radius, peak slip)."""
 
     @property
     def passed(self) -> bool:

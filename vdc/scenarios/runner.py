@@ -8,6 +8,7 @@ from vdc.scenarios.assembly import Assembled
 from vdc.scenarios.measures import RunContext, get_measure
 from vdc.scenarios.metric import Check, Metric
 from vdc.scenarios.result import ScenarioResult
+from vdc.tires.peak_slip import peak_slip
 
 __all__ = ["run_assembled"]
 
@@ -61,4 +62,19 @@ def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult
                 if measure.limit_drawn == "abs":
                     lines.append((f"_{label}", -limit))  # "_": one legend entry for both
     return ScenarioResult(spec.name, metrics, checks, {"run": run}, spec.figure_signals,
-                          spec.description, spec.source, series, limits)
+                          spec.description, spec.source, series, limits, test,
+                          _figure_options(scenario, test))
+
+
+def _figure_options(scenario: Assembled, test) -> dict:
+    """The wheel radius and the tyre's peak braking slip on the test's lowest road friction (at
+    the static front wheel load), for the standard braking figure; empty for a plant without
+    wheels."""
+    vehicle = getattr(scenario.vehicle_plant, "vehicle", None)
+    tire = getattr(scenario.vehicle_plant, "tire", None)
+    if vehicle is None or tire is None:
+        return {}
+    mu = min((float(value) for name, value in test.signals.items()
+              if name.startswith("mu") and not callable(value)), default=1.0)
+    slip = peak_slip(tire, vehicle.static_load_front / 2, mu).braking_slip
+    return {"wheel_radius": vehicle.wheel_radius, "peak_slip": float(slip), "road_mu": mu}

@@ -1,0 +1,1 @@
+"""Reference sources: controllers that publish the signals other controllers track."""

@@ -1,0 +1,43 @@
+"""Drawing a run's signals on an axis in display units, labelled with their unit."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from vdc.signals import axis_label, display_unit
+
+__all__ = ["draw_signal", "draw_wheels", "quantity_label", "scaled"]
+
+WHEEL_STYLES = {"fl": "-", "fr": "--", "rl": "-.", "rr": ":"}
+"""Line style of each wheel, so that four wheels stay apart in grey print too."""
+
+
+def scaled(run, name: str) -> np.ndarray:
+    """Signal ``name`` of ``run`` in its display unit (deg, km/h, bar, ...)."""
+    return run[name] * display_unit(name, run.units.get(name))[1]
+
+
+def quantity_label(name: str, words: str | None = None) -> str:
+    """Axis label of the quantity of ``name`` in its display unit: ``"braking slip [-]"``."""
+    label = axis_label(name)
+    if words is None:
+        return label
+    unit = label[label.rfind("[") :] if label.endswith("]") else ""
+    return f"{words} {unit}".strip()
+
+
+def draw_signal(axis, run, name: str, **style):
+    """Plot ``name`` against time in its display unit; returns the line."""
+    (line,) = axis.plot(run.time, scaled(run, name), **{"linewidth": 1.0, **style})
+    return line
+
+
+def draw_wheels(axis, run, base: str, wheels: Sequence[str], **style) -> None:
+    """One line per wheel of ``base_<wheel>``, labelled with the wheel."""
+    for wheel in wheels:
+        name = f"{base}_{wheel}"
+        if name in run:
+            draw_signal(axis, run, name, linestyle=WHEEL_STYLES.get(wheel, "-"), label=wheel,
+                        **style)
