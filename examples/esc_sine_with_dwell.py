@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from controllers import ESC
 from vdc.conventions import WHEELS
 from vdc.figures import save_figures
+from vdc.plots import sine_with_dwell_figure
 from vdc.fmvss126 import base_amplitude, sine_with_dwell_run, sine_with_dwell_series
 from vdc.metrics import FMVSS126_RATIO_LIMITS
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
@@ -61,10 +62,13 @@ def main(argv: list[str] | None = None) -> None:
     largest = max(results["no ESC"].amplitudes)
     traces = Figure(figsize=(10, 6), layout="constrained")
     yaw_axis, pressure_axis = traces.subplots(2, 1, sharex=True)
+    standard = {}  # each variant's run in the standard figure: reference, activation, limits
     for label, choice in variants.items():
         controllers = None if choice is None else {
             "esc": ESC(design, upper=choice[0], allocation=choice[1])}
         _, run = sine_with_dwell_run(plant, car.vehicle, largest, controllers)
+        standard[f"esc_swd_{label.replace(' ', '_')}.png"] = sine_with_dwell_figure(
+            run, title=f"{label}: sine with dwell at {largest:.0f}°, 80 km/h")
         yaw_axis.plot(run.time, np.degrees(run["yaw_rate"]), label=label)
         if label == "LQR":
             for wheel in WHEELS:
@@ -86,8 +90,8 @@ def main(argv: list[str] | None = None) -> None:
         worst = result.worst()
         print(f"{label:<14}{worst['ratio_at_1_00']:>16.3f}{worst['ratio_at_1_75']:>16.3f}"
               f"{worst['lateral_displacement']:>17.2f}{'yes' if result.passed else 'NO':>8}")
-    for path in save_figures({"esc_swd_ratios.png": ratios, "esc_swd_traces.png": traces},
-                             arguments.out, dpi=110):
+    for path in save_figures({"esc_swd_ratios.png": ratios, "esc_swd_traces.png": traces,
+                              **standard}, arguments.out, dpi=110):
         print(f"wrote {path}")
 
 

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from vdc import __version__
@@ -179,3 +180,18 @@ def test_the_users_own_pytest_example_passes_on_its_baseline():
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     module.test_my_scenarios_meet_their_requirements_and_have_not_moved()
+
+
+def test_the_abs_example_prints_no_distance_for_a_stop_that_did_not_stop():
+    """The locked car on ice still sliding at 8 km/h when the run ends has no stopping
+    distance: the example says so instead of printing the distance to the end of the run."""
+    from vdc.results import SimResult
+
+    example = runpy.run_path(str(EXAMPLES / "abs_straight_braking.py"), run_name="abs_example")
+    time = np.arange(0.0, 25.0, 1e-2)
+    sliding = np.maximum(100 / 3.6 - 1.5 * time, 8 / 3.6)
+    run = SimResult.from_signals(time, {"speed": sliding}, info={"brake_start": 0.2})
+    assert example["distance"](run) == "no stop (8 km/h)"
+    stopped = SimResult.from_signals(time, {"speed": np.maximum(100 / 3.6 - 2.0 * time, 0.0)},
+                                     info={"brake_start": 0.0})
+    assert float(example["distance"](stopped)) == pytest.approx((100 / 3.6) ** 2 / 4, rel=1e-3)

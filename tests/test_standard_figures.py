@@ -92,6 +92,9 @@ def test_the_sine_with_dwell_figure_marks_the_instants_the_peak_and_the_limits()
                  if len(set(line.get_xdata())) == 1 and len(line.get_xdata()) == 2}
     assert {round(v, 6) for v in (0.52, cos, cos + 1.0, cos + 1.75)} <= verticals
     peak = math.degrees(-0.5)
+    marker = [line for line in yaw.lines if line.get_label().startswith("peak")][0]
+    assert (marker.get_xdata()[0], marker.get_ydata()[0]) == (pytest.approx(1.8),
+                                                              pytest.approx(peak))
     limits = {line.get_xdata()[0]: line.get_ydata()[0] for line in yaw.lines
               if line.get_label().startswith("limit")}
     assert limits[cos + 1.0] == pytest.approx(0.35 * peak, rel=1e-3)
