@@ -166,7 +166,7 @@ def _check_wiring(plant: Plant, controllers: dict, schedules: dict) -> None:
                 driven[name] = source
 
 
-def published_names(controller) -> tuple[str, ...]:
+def _published_names(controller) -> tuple[str, ...]:
     """The signals a controller publishes (none unless it names them)."""
     return tuple(getattr(controller, "published_names", ()) or ())
 
@@ -179,7 +179,7 @@ def _published_units(plant: Plant, controllers: dict, schedules: dict,
     units = {}
     for key, controller in controllers.items():
         declared = dict(getattr(controller, "signal_units", {}) or {})
-        for name in published_names(controller):
+        for name in _published_names(controller):
             if name in taken or name in controller.output_names:
                 owner = taken.get(name, f"controller {key!r}'s commands")
                 raise ConfigError(f"controller {key!r} publishes {name!r}, which is already a "
@@ -463,7 +463,7 @@ def _apply_command(held, index, controller, command, name, t,
         raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
                           f"t = {t:.4f} s; step() must return a mapping of its output names "
                           f"{tuple(controller.output_names)} to numbers")
-    own = published_names(controller)
+    own = _published_names(controller)
     for signal, value in command.items():
         if signal not in controller.output_names and signal not in own:
             valid = (*controller.output_names, *own)

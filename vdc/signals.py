@@ -27,7 +27,6 @@ __all__ = [
     "Quantity",
     "axis_label",
     "display_unit",
-    "quantity",
     "signal_unit",
 ]
 
@@ -166,12 +165,6 @@ def _base(name: str) -> tuple[str, str]:
         if candidate in QUANTITIES:
             return candidate, rule
     return "", ""
-
-
-def quantity(name: str) -> Quantity | None:
-    """The table's entry for the base quantity of ``name``, ``None`` if it has none."""
-    base, _ = _base(name)
-    return QUANTITIES.get(base)
 
 
 def signal_unit(name: str) -> str | None:
