@@ -42,6 +42,7 @@ from vdc.conventions import PARAMETER
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
+from vdc.run_log import RunLog
 from vdc.signals import signal_unit
 from vdc.step_guard import StepGuard
 from vdc.system import NamedValues, Plant, index_map
@@ -203,7 +204,7 @@ def simulate(
     plant: Plant, controllers=None, inputs=None, t_final: float | None = None, *,
     x0=None, plant_dt: float = 1e-3, integrator: str = "rk4", stop: Sequence = (),
     compiled: bool | str = "auto", progress: bool = False, stability_guard: bool = True,
-    validity_limits: bool = True,
+    validity_limits: bool = True, log_every: int = 1, log: Sequence[str] | None = None,
 ) -> SimResult:
     """Run a plant with sampled controllers and open-loop input schedules.
 
@@ -242,6 +243,12 @@ def simulate(
         Stop with :class:`~vdc.errors.ValidityError` at the first step where an output leaves
         the range the plant's model holds in (:meth:`~vdc.system.Plant.validity_limits`: a
         rollover of a planar vehicle, a roll angle beyond a linear roll model).
+    log_every : int
+        Keep every ``log_every``-th plant step in the result (1: all). The run itself, its stop
+        conditions and its checks still see every step; the kept rows are the full log's at the
+        same instants.
+    log : sequence of str, optional
+        The signals to keep (states, inputs, outputs or published, by name); default all.
 
     Returns
     -------
@@ -252,7 +259,7 @@ def simulate(
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
     wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled)
     guard = StepGuard(plant, wiring.plant_dt) if stability_guard and integrator == "rk4" else None
-    return _run(wiring, stop, progress, guard, validity_limits)
+    return _run(wiring, stop, progress, guard, validity_limits, log_every, log)
 
 
 @dataclass
@@ -366,8 +373,9 @@ def _integrate(wiring: _Wiring, guard: StepGuard | None, k: int, x: np.ndarray,
 
 
 def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | None,
-         check_limits: bool) -> SimResult:
-    """The loop: one controller period per CasADi call, logging every plant step."""
+         check_limits: bool, log_every: int, log_signals: Sequence[str] | None) -> SimResult:
+    """The loop: one controller period per CasADi call, logging every ``log_every``-th plant
+    step of the chosen signals (:class:`vdc.run_log.RunLog`)."""
     plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
     held = plant.input_vector()
     for controller in wiring.controllers.values():
@@ -375,12 +383,10 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
     x = wiring.x0
     measured_now = plant.output(0.0, x, held)
     log_time = np.arange(total) * plant_dt
-    log_states = np.empty((total, len(plant.state_names)))
-    log_inputs = np.empty((total, len(plant.input_names)))
-    log_outputs = np.empty((total, len(plant.output_names)))
-    log_substeps = np.ones(total, dtype=int)
     published = dict.fromkeys(wiring.published_units, 0.0)
-    log_published = np.zeros((total, len(published)))
+    log = RunLog(total, log_every, {
+        "states": plant.state_names, "inputs": plant.input_names,
+        "outputs": plant.output_names, "published": tuple(published)}, log_signals)
     stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
     k = end = 0
     substeps = None
@@ -402,12 +408,9 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         x_next, y, measured_next, used, substeps = _integrate(wiring, guard, k, x, u, substeps)
         if not np.isfinite(x_next).all():
             _raise_non_finite(plant, x_next, time + plant_dt)
-        log_states[k] = x
-        log_states[k + 1:end] = x_next[:, :-1].T
-        log_inputs[k:end] = u.T
-        log_outputs[k:end] = y.T
-        log_substeps[k:end] = used
-        log_published[k:end] = list(published.values())
+        log.record(k, time, {
+            "states": np.vstack([x[None, :], x_next[:, :-1].T]), "inputs": u.T,
+            "outputs": y.T, "published": np.tile(list(published.values()), (steps, 1))}, used)
         x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
         if progress:
             bar.update(end * plant_dt)
@@ -422,13 +425,15 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
             break
         k = end
     bar.close()
+    rows = log.rows(end)
+    tables, names = {t: v[:rows] for t, v in log.tables.items()}, log.names
     return SimResult(
-        time=log_time[:end], states=log_states[:end], inputs=log_inputs[:end],
-        outputs=log_outputs[:end], state_names=plant.state_names,
-        input_names=plant.input_names, output_names=plant.output_names,
+        time=log.time[:rows], states=tables["states"], inputs=tables["inputs"],
+        outputs=tables["outputs"], state_names=names["states"],
+        input_names=names["inputs"], output_names=names["outputs"],
         stop_reason=stop_reason, info=dict(getattr(wiring.maneuver, "info", {}) or {}),
-        substeps=log_substeps[:end], stability_limit=None if guard is None else guard.limit,
-        published=log_published[:end], published_names=tuple(published),
+        substeps=log.substeps[:rows], stability_limit=None if guard is None else guard.limit,
+        published=tables["published"], published_names=names["published"],
         units={**plant.units, **wiring.published_units},
     )
 

@@ -1,0 +1,98 @@
+"""The log of a run: every ``log_every``-th plant step of the chosen signals, preallocated.
+
+A plant step of PlanarVehicle logs ~100 numbers (0.8 kB): at 1 kHz an hour of drive cycle is
+2.9 GB in full. :func:`vdc.simulate` keeps only the rows k ≡ 0 (mod ``log_every``) and the
+columns of the signals named in ``log``; stop conditions, validity limits and the stability
+guard still see every plant step, so decimating the log never changes the run, only what is
+kept of it (the kept rows equal the full log's rows at the same instants).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from vdc.errors import ConfigError, ParameterError, did_you_mean
+
+__all__ = ["LOOKUP_ORDER", "RunLog"]
+
+LOOKUP_ORDER = ("outputs", "states", "inputs", "published")
+"""The tables in the order a result looks a name up; a chosen name is kept in the first that
+has it."""
+
+
+class RunLog:
+    """Preallocated tables of a run, decimated and restricted to chosen signals.
+
+    Parameters
+    ----------
+    total : int
+        Plant steps of the run.
+    every : int
+        Keep every ``every``-th plant step (1: all).
+    names : mapping
+        Table (``states``, ``inputs``, ``outputs``, ``published``) → its signal names.
+    keep : sequence of str, optional
+        The signals to keep (``None``: all).
+    """
+
+    def __init__(self, total: int, every: int, names: Mapping[str, Sequence[str]],
+                 keep: Sequence[str] | None = None) -> None:
+        if isinstance(every, bool) or not isinstance(every, int | np.integer) or every < 1:
+            raise ParameterError(f"log_every must be a whole number of plant steps >= 1; got "
+                                 f"{every!r}")
+        self.every = int(every)
+        self.columns = self._columns(names, keep)
+        self.names = {table: tuple(names[table][c] for c in cols)
+                      for table, cols in self.columns.items()}
+        rows = -(-total // self.every)
+        self.time = np.empty(rows)
+        self.tables = {table: np.empty((rows, len(cols))) for table, cols in
+                       self.columns.items()}
+        self.substeps = np.ones(rows, dtype=int)
+        self._everything = self.every == 1 and all(
+            len(cols) == len(names[table]) for table, cols in self.columns.items())
+
+    @staticmethod
+    def _columns(names: Mapping[str, Sequence[str]],
+                 keep: Sequence[str] | None) -> dict[str, list[int]]:
+        if keep is None:
+            return {table: list(range(len(names[table]))) for table in LOOKUP_ORDER}
+        if isinstance(keep, str):
+            raise ConfigError(f"log must be a sequence of signal names; got the string {keep!r}")
+        known = [n for table in LOOKUP_ORDER for n in names[table]]
+        unknown = [n for n in keep if n not in known]
+        if unknown:
+            raise ConfigError(f"log names {unknown[0]!r}, which is no signal of this run."
+                              f"{did_you_mean(unknown[0], known)}")
+        wanted, columns = set(keep), {}
+        for table in LOOKUP_ORDER:
+            columns[table] = [i for i, n in enumerate(names[table]) if n in wanted]
+            wanted -= {names[table][i] for i in columns[table]}
+        return columns
+
+    def record(self, k: int, time: np.ndarray, blocks: Mapping[str, np.ndarray],
+               substeps: int) -> None:
+        """Keep the rows of plant steps k, k+1, ... (one per row of each block) that fall on
+        the decimation grid."""
+        if self._everything:  # the full log: plain slices, no index arrays
+            end = k + len(time)
+            self.time[k:end], self.substeps[k:end] = time, substeps
+            for table, block in blocks.items():
+                self.tables[table][k:end] = block
+            return
+        first = (-k) % self.every
+        offsets = np.arange(first, len(time), self.every)
+        if offsets.size == 0:
+            return
+        rows = (k + offsets) // self.every
+        self.time[rows] = time[offsets]
+        self.substeps[rows] = substeps
+        for table, columns in self.columns.items():
+            if columns:
+                self.tables[table][rows] = blocks[table][np.ix_(offsets, columns)]
+
+    def rows(self, end: int) -> int:
+        """Rows kept of a run that ended after ``end`` plant steps."""
+        return -(-end // self.every)
