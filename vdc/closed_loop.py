@@ -408,9 +408,8 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         x_next, y, measured_next, used, substeps = _integrate(wiring, guard, k, x, u, substeps)
         if not np.isfinite(x_next).all():
             _raise_non_finite(plant, x_next, time + plant_dt)
-        log.record(k, time, {
-            "states": np.vstack([x[None, :], x_next[:, :-1].T]), "inputs": u.T,
-            "outputs": y.T, "published": np.tile(list(published.values()), (steps, 1))}, used)
+        log.record(k, time, x, x_next, u, y, np.fromiter(published.values(), float,
+                                                        len(published)), used)
         x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
         if progress:
             bar.update(end * plant_dt)

@@ -72,26 +72,36 @@ class RunLog:
             wanted -= {names[table][i] for i in columns[table]}
         return columns
 
-    def record(self, k: int, time: np.ndarray, blocks: Mapping[str, np.ndarray],
-               substeps: int) -> None:
-        """Keep the rows of plant steps k, k+1, ... (one per row of each block) that fall on
-        the decimation grid."""
-        if self._everything:  # the full log: plain slices, no index arrays
-            end = k + len(time)
+    def record(self, k: int, time: np.ndarray, x: np.ndarray, x_next: np.ndarray,
+               u: np.ndarray, y: np.ndarray, published: np.ndarray, substeps: int) -> None:
+        """Keep the plant steps k, k+1, ... of one period that fall on the decimation grid.
+
+        ``x`` is the state at step k, ``x_next`` (n_x, steps) the states after each step, ``u``
+        and ``y`` (n, steps) the inputs and outputs of each step, ``published`` the held
+        published values.
+        """
+        end = k + len(time)
+        if self._everything:  # the full log: plain slices, no copies or index arrays
             self.time[k:end], self.substeps[k:end] = time, substeps
-            for table, block in blocks.items():
-                self.tables[table][k:end] = block
+            states = self.tables["states"]
+            states[k], states[k + 1:end] = x, x_next[:, :-1].T
+            self.tables["inputs"][k:end] = u.T
+            self.tables["outputs"][k:end] = y.T
+            self.tables["published"][k:end] = published
             return
-        first = (-k) % self.every
-        offsets = np.arange(first, len(time), self.every)
+        offsets = np.arange((-k) % self.every, len(time), self.every)
         if offsets.size == 0:
             return
         rows = (k + offsets) // self.every
         self.time[rows] = time[offsets]
         self.substeps[rows] = substeps
-        for table, columns in self.columns.items():
+        starts = np.column_stack([x, x_next[:, :-1]])  # the state at the start of each step
+        for table, block in (("states", starts), ("inputs", u), ("outputs", y)):
+            columns = self.columns[table]
             if columns:
-                self.tables[table][rows] = blocks[table][np.ix_(offsets, columns)]
+                self.tables[table][rows] = block[np.ix_(columns, offsets)].T
+        if self.columns["published"]:
+            self.tables["published"][rows] = published[self.columns["published"]]
 
     def rows(self, end: int) -> int:
         """Rows kept of a run that ended after ``end`` plant steps."""
