@@ -167,6 +167,46 @@ def _list(arguments: argparse.Namespace) -> int:
     return OK
 
 
+def _sweep(arguments: argparse.Namespace) -> int:
+    from vdc.figures import save_figures
+    from vdc.scenarios.sweep import sweep
+    from vdc.scenarios.sweep_figures import metric_figure, pass_fail_figure
+    from vdc.scenarios.sweep_samples import grid, latin_hypercube, monte_carlo, parse_values
+
+    values = {}
+    for item in arguments.param:
+        name, separator, text = item.partition("=")
+        if not separator or not name:
+            raise UsageError(f"--param takes PATH=VALUES such as road.mu=0.2:0.9:8; got "
+                             f"{item!r}")
+        values[name] = parse_values(text)
+    if arguments.method == "grid":
+        samples = grid(values)
+    else:
+        ranges = {name: (min(v), max(v)) for name, v in values.items()}
+        design = latin_hypercube if arguments.method == "lhs" else monte_carlo
+        samples = design(ranges, arguments.samples, arguments.seed)
+    out = _writable_folder(arguments.out, "--out")
+    result = sweep(arguments.scenario, samples, workers=arguments.workers, progress=True)
+    sys.stdout.write(result.table.to_string(index=False) + "\n")
+    try:
+        table = result.save(out / "sweep.parquet")
+    except ConfigError:  # no pyarrow: the same table as text
+        table = result.save(out / "sweep.csv")
+    sys.stdout.write(f"{table}\n")
+    figures = {f"sweep_{metric}.png": metric_figure(result, metric, result.parameters[0])
+               for metric in result.metrics}
+    if len(result.parameters) >= 2:
+        figures["sweep_pass_fail.png"] = pass_fail_figure(result, *result.parameters[:2])
+    for path in save_figures(figures, out):
+        sys.stdout.write(f"{path}\n")
+    errors = len(result.failed_runs)
+    failed = int((result.table["passed"] == False).sum())  # noqa: E712 - None for errors
+    sys.stdout.write(f"{len(samples)} runs: {len(samples) - failed - errors} pass, {failed} "
+                     f"fail their requirements, {errors} raised\n")
+    return OK
+
+
 def _tires(arguments: argparse.Namespace) -> int:
     _writable_folder(arguments.out, "--out")
     if arguments.tir is not None:
@@ -236,6 +276,22 @@ def build_parser() -> argparse.ArgumentParser:
     listing.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
     listing.add_argument("--export", metavar="DIR", help="write the built-in suite to DIR")
     listing.set_defaults(handler=_list)
+
+    sweeping = commands.add_parser(
+        "sweep", help="run one scenario over values of its parameters; a table of the metrics")
+    sweeping.add_argument("scenario", help="a built-in name or a .toml file")
+    sweeping.add_argument("--param", action="append", required=True, metavar="PATH=VALUES",
+                          help="a parameter by its path in the scenario file and its values: "
+                               "LOW:HIGH:COUNT or a list, e.g. road.mu=0.2:0.9:8 or "
+                               "maneuver.speed_kph=60,80,100 (repeat for more)")
+    sweeping.add_argument("--method", choices=("grid", "lhs", "mc"), default="grid",
+                          help="every combination (grid), or --samples points of a Latin "
+                               "hypercube (lhs) or Monte Carlo (mc) over each parameter's range")
+    sweeping.add_argument("--samples", type=int, default=16, help="points of lhs / mc")
+    sweeping.add_argument("--seed", type=int, default=0, help="seed of lhs / mc")
+    sweeping.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    sweeping.add_argument("--out", default="out", help="output folder (default: out)")
+    sweeping.set_defaults(handler=_sweep)
 
     tires = commands.add_parser(
         "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")

@@ -30,6 +30,7 @@ __all__ = [
     "Metric",
     "Scenario",
     "ScenarioResult",
+    "ScenarioTables",
     "Tolerance",
     "builtin",
     "collect",
@@ -39,6 +40,7 @@ __all__ = [
     "run",
     "run_suite",
     "scenario_names",
+    "scenario_tables",
     "write_baseline",
 ]
 
@@ -85,8 +87,9 @@ def scenario_names() -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
-class _Unparsed:
-    """A scenario's tables and where they came from, before the checks."""
+class ScenarioTables:
+    """A scenario's tables and where they came from, before the checks (what a sweep copies
+    and changes for each of its runs)."""
 
     name: str
     tables: dict
@@ -97,12 +100,18 @@ class _Unparsed:
         return Scenario(parse_spec(self.tables, self.source, self.folder))
 
 
-def _builtin_unparsed(name: str) -> _Unparsed:
+def _builtin_unparsed(name: str) -> ScenarioTables:
     tables = _builtin_tables()
     if name not in tables:
         raise ConfigError(f"unknown scenario {name!r}.{did_you_mean(name, tables)} "
                           f"Built-in: {', '.join(tables)}")
-    return _Unparsed(name, tables[name], f"built-in scenario {name!r}", None)
+    return ScenarioTables(name, tables[name], f"built-in scenario {name!r}", None)
+
+
+def scenario_tables(source: str | Path) -> ScenarioTables:
+    """The tables of one scenario, a built-in name or a TOML file, before the checks."""
+    (found,) = _unparsed([source])
+    return found
 
 
 def builtin(name: str) -> Scenario:
@@ -115,7 +124,7 @@ def load(path: str | Path) -> Scenario:
     return Scenario(load_spec(path))
 
 
-def _unparsed(sources: list[str | Path]) -> list[_Unparsed]:
+def _unparsed(sources: list[str | Path]) -> list[ScenarioTables]:
     if not sources:
         return [_builtin_unparsed(name) for name in scenario_names()]
     found = []
@@ -135,7 +144,7 @@ def _unparsed(sources: list[str | Path]) -> list[_Unparsed]:
             name = tables.get("name")
             if not isinstance(name, str):  # the full check says what is wrong
                 load(file)
-            found.append(_Unparsed(name, tables, str(file), file.parent))
+            found.append(ScenarioTables(name, tables, str(file), file.parent))
     return found
 
 

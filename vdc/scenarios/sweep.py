@@ -1,0 +1,190 @@
+"""Sweeps: one scenario run over many values of its parameters, one table row per run.
+
+``sweep(scenario, samples)`` runs the scenario once per sample (a mapping of parameter paths
+such as ``"road.mu"`` to values, from :mod:`vdc.scenarios.sweep_samples`), each on a fresh
+copy of the scenario's tables, and gathers a tidy table: the parameters, every metric, the
+verdict, and a status. A run that raises (a value the scenario refuses, a rollover, a solver
+failure) is recorded with its error and never stops the sweep. Runs go to a process pool of
+``workers`` processes (each run is independent and deterministic, so the table is the same as
+one by one, bit for bit), with a progress bar.
+
+The sweep itself is checked before any run: a parameter path that no sample can set is an
+error naming it.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from vdc.errors import ConfigError
+from vdc.progress import ProgressBar
+from vdc.scenarios import ScenarioTables, scenario_tables
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["SweepResult", "sweep"]
+
+STATUS_OK, STATUS_ERROR = "ok", "error"
+"""The status of a run: it ran (whatever its verdict), or it raised."""
+TABLE_FORMATS = (".parquet", ".csv")
+
+
+def _source(scenario) -> ScenarioTables:
+    if isinstance(scenario, Mapping):
+        return ScenarioTables(str(scenario.get("name", "scenario")), dict(scenario), "a table",
+                              None)
+    return scenario_tables(scenario)
+
+
+def with_values(tables: Mapping, values: Mapping[str, object]) -> dict:
+    """A deep copy of the scenario ``tables`` with each ``"a.b.c"`` path set to its value
+    (missing tables created; a path through a value that is no table is a ConfigError)."""
+    tables = copy.deepcopy(dict(tables))
+    for path, value in values.items():
+        *parents, key = path.split(".")
+        table = tables
+        for part in parents:
+            table = table.setdefault(part, {})
+            if not isinstance(table, dict):
+                raise ConfigError(f"parameter {path!r}: {part!r} is a value in the scenario, "
+                                  "not a table")
+        table[key] = value
+    return tables
+
+
+def _run_one(source: ScenarioTables, values: Mapping[str, object]) -> dict:
+    """One run of the sweep: its metrics and verdict, or the error it raised."""
+    from vdc.scenarios import Scenario
+    from vdc.scenarios.spec import parse_spec
+
+    try:
+        spec = parse_spec(with_values(source.tables, values), source.source, source.folder)
+        result = Scenario(spec).run()
+    except Exception as error:  # noqa: BLE001 - a sweep records every failure of a run
+        return {"status": STATUS_ERROR, "error": f"{type(error).__name__}: {error}"}
+    return {"status": STATUS_OK, "error": "", "passed": bool(result.passed),
+            "metrics": {name: float(m.value) for name, m in result.metrics.items()},
+            "units": {name: m.unit for name, m in result.metrics.items()}}
+
+
+def _check(source: ScenarioTables, samples: Sequence[Mapping]) -> None:
+    """Raise if no sample makes a scenario the parser accepts (a misspelt path, say)."""
+    from vdc.scenarios.spec import parse_spec
+
+    first_error = None
+    for values in samples:
+        try:
+            parse_spec(with_values(source.tables, values), source.source, source.folder)
+            return
+        except ConfigError as error:
+            first_error = first_error or error
+    raise ConfigError(f"no sample of the sweep gives a valid scenario; the first says: "
+                      f"{first_error}")
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """The runs of a sweep: one row per sample, in the order of the samples."""
+
+    scenario: str
+    parameters: tuple[str, ...]
+    metrics: tuple[str, ...]
+    units: dict[str, str]
+    """Metric → unit."""
+    table: pd.DataFrame
+    """Columns: the parameters, the metrics, ``passed``, ``status`` and ``error``."""
+
+    @property
+    def failed_runs(self) -> pd.DataFrame:
+        """The rows of runs that raised."""
+        return self.table[self.table["status"] == STATUS_ERROR]
+
+    def save(self, path: str | Path) -> Path:
+        """Write the table: ``.parquet`` (pyarrow, ``pip install "vdc[parquet]"``) or ``.csv``."""
+        path = Path(path)
+        if path.suffix not in TABLE_FORMATS:
+            raise ConfigError(f"a sweep table is {' or '.join(TABLE_FORMATS)}; got {str(path)!r}")
+        if path.suffix == ".csv":
+            self.table.to_csv(path, index=False)
+            return path
+        try:
+            self.table.to_parquet(path, index=False)
+        except ImportError:
+            raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" (or "
+                              "save to .csv)") from None
+        return path
+
+
+def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1,
+          progress: bool = False) -> SweepResult:
+    """Run ``scenario`` once per sample and tabulate the metrics.
+
+    Parameters
+    ----------
+    scenario : str, path or mapping
+        A built-in scenario name, a scenario file, or a scenario's tables.
+    samples : sequence of mappings
+        Parameter path → value per run (:mod:`vdc.scenarios.sweep_samples`).
+    workers : int
+        Processes to run on (1: in this process, one by one).
+    progress : bool
+        A progress bar on standard error.
+
+    Returns
+    -------
+    SweepResult
+    """
+    import pandas as pd
+
+    samples = [dict(s) for s in samples]
+    if not samples:
+        raise ConfigError("a sweep needs at least one sample")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"workers must be a whole number >= 1; got {workers!r}")
+    source = _source(scenario)
+    _check(source, samples)
+    parameters = tuple(dict.fromkeys(name for s in samples for name in s))
+    records = _execute(source, samples, workers, progress)
+    metrics = tuple(dict.fromkeys(n for r in records for n in r.get("metrics", {})))
+    units = {n: u for r in records for n, u in r.get("units", {}).items()}
+    rows = []
+    for values, record in zip(samples, records, strict=True):
+        row = {name: values.get(name) for name in parameters}
+        row.update({name: record.get("metrics", {}).get(name, float("nan"))
+                    for name in metrics})
+        row.update(passed=record.get("passed"), status=record["status"],
+                   error=record["error"])
+        rows.append(row)
+    return SweepResult(source.name, parameters, metrics, units, pd.DataFrame(rows))
+
+
+def _execute(source: ScenarioTables, samples: list[dict], workers: int,
+             progress: bool) -> list[dict]:
+    bar = ProgressBar(len(samples), progress, f"sweep {source.name}", "runs")
+    records: list[dict | None] = [None] * len(samples)
+    if workers == 1:
+        for index, values in enumerate(samples):
+            records[index] = _run_one(source, values)
+            bar.update(index + 1)
+    else:
+        import multiprocessing
+
+        context = multiprocessing.get_context("spawn")  # no fork of a process holding CasADi
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            futures = [pool.submit(_run_one, source, values) for values in samples]
+            for done, (index, future) in enumerate(enumerate(futures), start=1):
+                try:
+                    records[index] = future.result()
+                except BrokenProcessPool as error:
+                    records[index] = {"status": STATUS_ERROR,
+                                      "error": f"the worker process died: {error}"}
+                bar.update(done)
+    bar.close()
+    return records
