@@ -187,7 +187,8 @@ def _sweep(arguments: argparse.Namespace) -> int:
         design = latin_hypercube if arguments.method == "lhs" else monte_carlo
         samples = design(ranges, arguments.samples, arguments.seed)
     out = _writable_folder(arguments.out, "--out")
-    result = sweep(arguments.scenario, samples, workers=arguments.workers, progress=True)
+    result = sweep(arguments.scenario, samples, workers=arguments.workers, progress=True,
+                   scheduler=arguments.scheduler)
     sys.stdout.write(result.table.to_string(index=False) + "\n")
     try:
         table = result.save(out / "sweep.parquet")
@@ -290,6 +291,9 @@ def build_parser() -> argparse.ArgumentParser:
     sweeping.add_argument("--samples", type=int, default=16, help="points of lhs / mc")
     sweeping.add_argument("--seed", type=int, default=0, help="seed of lhs / mc")
     sweeping.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    sweeping.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                          help="run on this Dask cluster instead (pip install "
+                               "\"vdc[distributed]\")")
     sweeping.add_argument("--out", default="out", help="output folder (default: out)")
     sweeping.set_defaults(handler=_sweep)
 

@@ -6,7 +6,9 @@ copy of the scenario's tables, and gathers a tidy table: the parameters, every m
 verdict, and a status. A run that raises (a value the scenario refuses, a rollover, a solver
 failure) is recorded with its error and never stops the sweep. Runs go to a process pool of
 ``workers`` processes (each run is independent and deterministic, so the table is the same as
-one by one, bit for bit), with a progress bar.
+one by one, bit for bit), or to a Dask cluster (``scheduler``: its address or a
+``dask.distributed.Client``; ``pip install "vdc[distributed]"``), where a run on a worker that
+dies is run again on another, with a progress bar.
 
 The sweep itself is checked before any run: a parameter path that no sample can set is an
 error naming it.
@@ -123,7 +125,7 @@ class SweepResult:
 
 
 def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1,
-          progress: bool = False) -> SweepResult:
+          progress: bool = False, scheduler=None) -> SweepResult:
     """Run ``scenario`` once per sample and tabulate the metrics.
 
     Parameters
@@ -136,6 +138,8 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
         Processes to run on (1: in this process, one by one).
     progress : bool
         A progress bar on standard error.
+    scheduler : str or dask.distributed.Client, optional
+        Run on this Dask cluster (``"tcp://HOST:PORT"``) instead of local processes.
 
     Returns
     -------
@@ -151,7 +155,10 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
     source = _source(scenario)
     _check(source, samples)
     parameters = tuple(dict.fromkeys(name for s in samples for name in s))
-    records = _execute(source, samples, workers, progress)
+    if scheduler is not None:
+        records = _execute_on_dask(source, samples, scheduler, progress)
+    else:
+        records = _execute(source, samples, workers, progress)
     metrics = tuple(dict.fromkeys(n for r in records for n in r.get("metrics", {})))
     units = {n: u for r in records for n, u in r.get("units", {}).items()}
     rows = []
@@ -187,4 +194,43 @@ def _execute(source: ScenarioTables, samples: list[dict], workers: int,
                                       "error": f"the worker process died: {error}"}
                 bar.update(done)
     bar.close()
+    return records
+
+
+DASK_RETRIES = 2
+"""Times Dask runs a task again on another worker after the worker it ran on died."""
+DASK_CONNECT_TIMEOUT = 30.0
+"""[s] How long to wait for a Dask scheduler to answer."""
+
+
+def _execute_on_dask(source: ScenarioTables, samples: list[dict], scheduler,
+                     progress: bool) -> list[dict]:
+    """The runs on a Dask cluster, in the order of the samples."""
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise ConfigError("a Dask scheduler needs dask.distributed: pip install "
+                          "\"vdc[distributed]\"") from None
+    own = not isinstance(scheduler, Client)
+    try:
+        client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT) if own else scheduler
+    except (OSError, TimeoutError) as error:
+        raise ConfigError(f"no Dask scheduler answers at {scheduler!r}: {error}") from None
+    bar = ProgressBar(len(samples), progress, f"sweep {source.name}", "runs")
+    records: list[dict | None] = [None] * len(samples)
+    try:
+        futures = client.map(_run_one, [source] * len(samples), samples, pure=False,
+                             retries=DASK_RETRIES)
+        index = {future.key: position for position, future in enumerate(futures)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            try:
+                records[index[future.key]] = future.result()
+            except Exception as error:  # noqa: BLE001 - a lost worker, recorded as the run's
+                records[index[future.key]] = {"status": STATUS_ERROR,
+                                              "error": f"{type(error).__name__}: {error}"}
+            bar.update(done)
+    finally:
+        bar.close()
+        if own:
+            client.close()
     return records
