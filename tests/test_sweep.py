@@ -128,3 +128,31 @@ def test_the_sweep_command_writes_the_table_and_the_figures(tmp_path, capsys):
     assert main(["sweep", "step_steer", "--param", "speed=", "--out", str(tmp_path)]) == 2
     assert main(["sweep", "step_steer", "--param", "nothing", "--out", str(tmp_path)]) == 2
     assert "--param takes PATH=VALUES" in capsys.readouterr().err
+
+
+class _BrokenPool:
+    """A process pool whose workers all die (what a killed worker does to the pool)."""
+
+    def __init__(self, **options):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exception):
+        return False
+
+    def submit(self, function, *arguments):
+        from concurrent.futures import Future
+        from concurrent.futures.process import BrokenProcessPool
+
+        future = Future()
+        future.set_exception(BrokenProcessPool("a worker died"))
+        return future
+
+
+def test_runs_lost_with_a_broken_pool_are_run_again_here(step_sweep, monkeypatch, caplog):
+    monkeypatch.setattr("vdc.scenarios.sweep.ProcessPoolExecutor", _BrokenPool)
+    again = sweep("step_steer", grid({SPEED: [60, 80], AMPLITUDE: [20.0, 0.0]}), workers=2)
+    pd.testing.assert_frame_equal(again.table, step_sweep.table, check_exact=True)
+    assert "4 runs run again here" in caplog.text

@@ -6,7 +6,8 @@ copy of the scenario's tables, and gathers a tidy table: the parameters, every m
 verdict, and a status. A run that raises (a value the scenario refuses, a rollover, a solver
 failure) is recorded with its error and never stops the sweep. Runs go to a process pool of
 ``workers`` processes (each run is independent and deterministic, so the table is the same as
-one by one, bit for bit), or to a Dask cluster (``scheduler``: its address or a
+one by one, bit for bit; runs lost with a broken pool are run again here), or to a Dask
+cluster (``scheduler``: its address or a
 ``dask.distributed.Client``; ``pip install "vdc[distributed]"``), where a run on a worker that
 dies is run again on another, with a progress bar.
 
@@ -17,6 +18,7 @@ error naming it.
 from __future__ import annotations
 
 import copy
+import logging
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -32,6 +34,8 @@ if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = ["SweepResult", "sweep"]
+
+logger = logging.getLogger(__name__)
 
 STATUS_OK, STATUS_ERROR = "ok", "error"
 """The status of a run: it ran (whatever its verdict), or it raised."""
@@ -184,15 +188,20 @@ def _execute(source: ScenarioTables, samples: list[dict], workers: int,
         import multiprocessing
 
         context = multiprocessing.get_context("spawn")  # no fork of a process holding CasADi
+        lost = []
         with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
             futures = [pool.submit(_run_one, source, values) for values in samples]
             for done, (index, future) in enumerate(enumerate(futures), start=1):
                 try:
                     records[index] = future.result()
-                except BrokenProcessPool as error:
-                    records[index] = {"status": STATUS_ERROR,
-                                      "error": f"the worker process died: {error}"}
+                except BrokenProcessPool:
+                    lost.append(index)
                 bar.update(done)
+        if lost:  # a worker died, or the pool could not start: the runs are not lost
+            logger.warning("the process pool of the sweep broke; %d runs run again here, one "
+                           "by one", len(lost))
+            for index in lost:
+                records[index] = _run_one(source, samples[index])
     bar.close()
     return records
 
