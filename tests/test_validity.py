@@ -120,3 +120,20 @@ def test_a_small_slip_tyre_model_stops_the_run_where_it_ends():
     assert np.abs(run["slip_angle_fl"]).max() > 0.1
     assert LinearTire().slip_range() == (0.1, 0.1)
     assert LinearTire(saturate=True).slip_range() is None
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_the_period_function_says_whether_a_period_is_sound(compiled):
+    """ok = 1 only when every value is finite and inside every limit: a period with one slip
+    beyond the linear tyre's range, or one non-finite state, is 0 (so that the loop examines
+    it), a period well inside is 1."""
+    plant = PlanarVehicle(tire=LinearTire())
+    function = plant.period_function(1e-3, 4, compiled=compiled, checked=True)
+    inputs = np.repeat(plant.input_vector()[:, None], 4, axis=1)
+    straight = plant.initial_state(20.0)
+    assert function(straight, inputs)[-1].item() == 1.0
+    spinning = plant.state_vector({"vx": 20.0, "wheel_speed_fl": 2 * 20.0 / 0.31})
+    assert function(spinning, inputs)[-1].item() == 0.0  # κ_fl ≈ 1, beyond 0.1
+    broken = straight.copy()
+    broken[plant.state_names.index("vy")] = np.nan
+    assert function(broken, inputs)[-1].item() == 0.0

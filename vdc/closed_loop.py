@@ -257,7 +257,8 @@ def simulate(
     """
     if not isinstance(plant, Plant):
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
-    wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled)
+    wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
+                   validity_limits)
     guard = StepGuard(plant, wiring.plant_dt) if stability_guard and integrator == "rk4" else None
     return _run(wiring, stop, progress, guard, validity_limits, log_every, log)
 
@@ -288,12 +289,16 @@ class _Wiring:
     outputs_index: dict[str, int]
     published_units: dict[str, str]
     """Published signal → unit, in the order of the controllers."""
+    checked: bool
+    """The period functions report whether a period is sound (finite, inside the validity
+    limits), so that only a period that is not is examined in Python."""
     functions: Callable[[int, int, tuple[int, ...]], object]
     """(steps, substeps, guard's rate columns) → the period function (the full period and the
     tail compiled alike; substepped periods, rare and short, on the CasADi virtual machine)."""
 
 
-def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled) -> _Wiring:
+def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
+          validity_limits: bool) -> _Wiring:
     named_controllers = _controllers(controllers)
     schedules, references, maneuver = _schedules(inputs)
     if t_final is None:
@@ -325,9 +330,10 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         parameters=frozenset(() if plant.input_roles is None
                              else plant.inputs_with_role(PARAMETER)),
         outputs_index=index_map(plant.output_names), published_units=published,
+        checked=validity_limits,
         functions=lambda steps, substeps, rate_columns: plant.period_function(
             plant_dt, steps, integrator, compiled=use_compiled and substeps == 1,
-            substeps=substeps, rate_columns=rate_columns))
+            substeps=substeps, rate_columns=rate_columns, checked=validity_limits))
 
 
 def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray,
@@ -354,21 +360,23 @@ def _integrate(wiring: _Wiring, guard: StepGuard | None, k: int, x: np.ndarray,
                u: np.ndarray, substeps: int):
     """One period from plant step ``k`` with the inputs ``u``.
 
-    Returns (X, Y, y_next, the substeps used, the substeps to start the next period with).
-    Where the guard finds that the period needed more substeps than it had, the period is
-    integrated again with them.
+    Returns (X, Y, y_next, the substeps used, the substeps to start the next period with,
+    whether the period is sound: every value finite and inside the validity limits, ``False``
+    where it was not checked). Where the guard finds that the period needed more substeps than
+    it had, the period is integrated again with them.
     """
     steps = u.shape[1]
     columns = () if guard is None else guard.rate_columns(steps)
     while True:
         results = wiring.functions(steps, substeps, columns).views(x, u)
         x_next, y, measured_next = results[:3]
+        sound = wiring.checked and bool(results[-1].item() == 1.0)
         if guard is None:
-            return x_next, y, measured_next, substeps, substeps
+            return x_next, y, measured_next, substeps, substeps, sound
         needed, following = guard.after_period(k, x, u, x_next,
                                                results[3] if columns else None)
         if needed <= substeps:
-            return x_next, y, measured_next, substeps, following
+            return x_next, y, measured_next, substeps, following, sound
         substeps = needed
 
 
@@ -405,8 +413,9 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
             _sample_controllers(wiring, k, time, u, measured_now, held, published)
         if substeps is None:
             substeps = 1 if guard is None else guard.at_start(x, u[:, 0])
-        x_next, y, measured_next, used, substeps = _integrate(wiring, guard, k, x, u, substeps)
-        if not np.isfinite(x_next).all():
+        x_next, y, measured_next, used, substeps, sound = _integrate(wiring, guard, k, x, u,
+                                                                     substeps)
+        if not sound and not np.isfinite(x_next).all():
             _raise_non_finite(plant, x_next, time + plant_dt)
         log.record(k, time, x, x_next, u, y, np.fromiter(published.values(), float,
                                                         len(published)), used)
@@ -414,7 +423,7 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         if progress:
             bar.update(end * plant_dt)
         hit = _first_stop(stop, time, plant.output_names, y) if stop else None
-        if check is not None:
+        if check is not None and not sound:  # a sound period is inside every limit
             checked = slice(None) if hit is None else slice(0, hit[0] + 1)
             check(time[checked], y[:, checked])
         if hit is not None:

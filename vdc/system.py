@@ -363,9 +363,10 @@ class Plant:
 
     def period_function(
         self, dt: float, steps: int, integrator: str = "rk4", compiled: bool = False,
-        substeps: int = 1, rate_columns: tuple[int, ...] = (),
+        substeps: int = 1, rate_columns: tuple[int, ...] = (), checked: bool = False,
     ):
-        """``steps`` plant steps in one call: (x_0, U) → (X, Y, y_next[, S]) as numpy arrays.
+        """``steps`` plant steps in one call: (x_0, U) → (X, Y, y_next[, S][, ok]) as numpy
+        arrays.
 
         U holds one input column per step; X column k is x_{k+1}; Y column k is y_k; y_next is
         the output at the final state with the last input still held (what a sampled
@@ -376,10 +377,13 @@ class Plant:
         rate_columns) and cached on the plant. ``compiled=True`` generates C, builds it with
         the system compiler and calls it through ctypes, falling back to the CasADi virtual
         machine when there is no compiler (:mod:`vdc.compiled`). ``substeps``: RK4 substeps
-        per plant step (see :meth:`step_function`).
+        per plant step (see :meth:`step_function`). With ``checked``, ok is 1 when every state
+        and output of the period is finite and every output stays inside the plant's
+        :meth:`validity_limits`, else 0: the closed loop looks for the cause only where it is
+        0, instead of checking every period's arrays in Python.
         """
         key = (float(dt), int(steps), integrator, bool(compiled), int(substeps),
-               tuple(rate_columns))
+               tuple(rate_columns), bool(checked))
         cache = self.__dict__.setdefault("_period_functions", {})
         if key not in cache:
             step = self.step_function(dt, integrator, substeps)
@@ -395,12 +399,30 @@ class Plant:
                 held = [min(c + 1, int(steps) - 1) for c in columns]
                 results.append(rates.map(len(columns))(states[:, columns], inputs[:, held]))
                 names.append("S")
+            if checked:
+                results.append(self._inside(states, outputs))
+                names.append("ok")
             function = ca.Function("period", [x0, inputs], results, ["x0", "U"], names)
             if compiled:
                 cache[key] = compile_function(function)
             else:
                 cache[key] = NumericFunction(function)
         return cache[key]
+
+
+    def _inside(self, states: ca.MX, outputs: ca.MX) -> ca.MX:
+        """1 where every entry of a period's states and outputs is finite (|x| < ∞ is false for
+        an infinite or NaN x) and every limited output is strictly inside its limits, else 0."""
+        finite = ca.mmin(ca.fabs(states) < ca.inf) * ca.mmin(ca.fabs(outputs) < ca.inf)
+        limits = self.validity_limits()
+        if not limits:
+            return finite
+        rows = [self.output_names.index(limit.signal) for limit in limits]
+        steps = outputs.shape[1]
+        values = outputs[rows, :]
+        lower = ca.repmat(ca.DM([limit.lower for limit in limits]), 1, steps)
+        upper = ca.repmat(ca.DM([limit.upper for limit in limits]), 1, steps)
+        return finite * (ca.mmin(values - lower) > 0) * (ca.mmin(upper - values) > 0)
 
 
 class NamedValues(Mapping):
