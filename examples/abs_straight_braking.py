@@ -26,6 +26,7 @@ from vdc.paths import Path
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
 from vdc.plots import braking_figure
+from vdc.plots.axes import for_drawing
 from vdc.tires.peak_slip import peak_slip
 
 SURFACES = {"dry": 0.9, "wet": 0.6, "snow": 0.35, "ice": 0.2}
@@ -71,6 +72,7 @@ def comparison(results: dict, title: str) -> Figure:
     fig = Figure(figsize=(12, 8), layout="constrained")
     axes = fig.subplots(2, 2)
     for label, run in results.items():
+        run = for_drawing(run)  # about 4000 points a line: the figure is 1200 pixels wide
         axes[0, 0].plot(run.time, run["speed"] * 3.6, label=label)
         axes[0, 1].plot(run.time, np.degrees(run["yaw_rate"]), label=label)
         axes[1, 0].plot(run.time, run["y_position"], label=label)
@@ -112,7 +114,8 @@ def main(argv: list[str] | None = None) -> None:
         figures[f"{stem}.png"] = comparison(results, f"Braking from 100 km/h, {name}")
         low = min(surface.values())
         target = peak_slip(car.tire, car.vehicle.static_load_front / 2, low).braking_slip
-        for label, run in results.items():
+        shown = {"rule-based ABS": results["rule-based ABS"]} if arguments.quick else results
+        for label, run in shown.items():
             figures[f"{stem}_{label.replace(' ', '_').replace('-', '_')}.png"] = braking_figure(
                 run, car.vehicle.wheel_radius, peak_slip=target, road_mu=low,
                 title=f"{label}, braking from 100 km/h, {name}")

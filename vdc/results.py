@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -116,6 +117,16 @@ class SimResult:
     def __contains__(self, name: object) -> bool:
         return name in self.signal_names
 
+    def decimated(self, every: int) -> SimResult:
+        """Every ``every``-th row of the run (the rows of ``simulate(log_every=every)``)."""
+        if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+            raise ConfigError(f"every must be a whole number >= 1; got {every!r}")
+        rows = slice(None, None, every)
+        return dataclasses.replace(
+            self, time=self.time[rows], states=self.states[rows], inputs=self.inputs[rows],
+            outputs=self.outputs[rows], published=self.published[rows],
+            substeps=None if self.substeps is None else self.substeps[rows])
+
     @property
     def final_state(self) -> dict[str, float]:
         """The last logged state by name."""
@@ -202,12 +213,15 @@ class SimResult:
         """
         from matplotlib.figure import Figure  # imported here: matplotlib is slow to import
 
+        from vdc.plots.axes import for_drawing
+
+        shown = for_drawing(self)
         figure = Figure(figsize=(9, 2.2 * len(signals)), layout="constrained")
         axes = np.atleast_1d(figure.subplots(len(signals), 1, sharex=True))
         for axis, name in zip(axes, signals, strict=True):
             unit = self.units.get(name) if name in self else None
             _, scale = display_unit(name, unit)
-            axis.plot(self.time, self[name] * scale, linewidth=1.0)
+            axis.plot(shown.time, shown[name] * scale, linewidth=1.0)
             for label, value in (limits or {}).get(name, ()):
                 axis.axhline(value * scale, color="tab:red", linestyle="--", linewidth=1.0,
                              label=label)

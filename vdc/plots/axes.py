@@ -8,10 +8,21 @@ import numpy as np
 
 from vdc.signals import axis_label, display_unit
 
-__all__ = ["draw_signal", "draw_wheels", "quantity_label", "scaled"]
+__all__ = ["DRAWN_POINTS", "draw_signal", "draw_wheels", "for_drawing", "quantity_label",
+           "scaled"]
+
+DRAWN_POINTS = 4000
+"""At most about this many samples of a run are drawn per line: a figure is some 1000 pixels
+wide, and drawing every 0.5 ms of a 25 s stop (50 000 points a line) only slows the writing."""
 
 WHEEL_STYLES = {"fl": "-", "fr": "--", "rl": "-.", "rr": ":"}
 """Line style of each wheel, so that four wheels stay apart in grey print too."""
+
+
+def for_drawing(run):
+    """``run`` thinned to about :data:`DRAWN_POINTS` rows (the metrics are computed on the
+    full run, never on this)."""
+    return run.decimated(max(1, len(run.time) // DRAWN_POINTS))
 
 
 def scaled(run, name: str) -> np.ndarray:

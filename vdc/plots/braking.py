@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from vdc.conventions import WHEELS
 from vdc.errors import MetricError
 from vdc.metrics.braking import mean_fully_developed_deceleration
-from vdc.plots.axes import WHEEL_STYLES, draw_signal, draw_wheels, quantity_label
+from vdc.plots.axes import WHEEL_STYLES, draw_signal, draw_wheels, for_drawing, quantity_label
 
 __all__ = ["braking_figure"]
 
@@ -38,6 +38,11 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
         The friction μ [-] that peak slip is for (named in the legend).
     title : str
     """
+    try:
+        mfdd = mean_fully_developed_deceleration(run)
+    except MetricError:
+        mfdd = None
+    run = for_drawing(run)
     wheels = [w for w in WHEELS if f"wheel_speed_{w}" in run]
     figure = Figure(figsize=(12, 7.5), layout="constrained")
     (speeds, slips), (pressures, deceleration) = figure.subplots(2, 2, sharex=True)
@@ -67,10 +72,6 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
         pressures.set_ylabel(quantity_label("brake_torque", "brake torque"))
     deceleration.plot(run.time, -run["longitudinal_acceleration"], color="black",
                       linewidth=1.0, label="−a_x")
-    try:
-        mfdd = mean_fully_developed_deceleration(run)
-    except MetricError:
-        mfdd = None
     if mfdd is not None:
         deceleration.axhline(mfdd, color="tab:blue", linestyle="--", linewidth=1.0,
                              label=f"MFDD {mfdd:.2f} m/s²")

@@ -13,7 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from vdc.metrics.ride import iso2631_wk_response, weighted_rms_acceleration
-from vdc.plots.axes import draw_signal, draw_wheels, quantity_label
+from vdc.plots.axes import draw_signal, draw_wheels, for_drawing, quantity_label
 from vdc.roads import ISO8608_BAND, iso8608_psd
 
 __all__ = ["ride_figure"]
@@ -93,9 +93,10 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
     comfort.set_ylabel("acceleration PSD [(m/s²)²/Hz]")
     corners = [c for c in CORNERS if (f"suspension_travel_{c}" if c else "suspension_travel")
                in run]
-    _corner_lines(travel, run, "suspension_travel", corners)
+    shown = for_drawing(run)
+    _corner_lines(travel, shown, "suspension_travel", corners)
     travel.set_ylabel(quantity_label("suspension_travel", "suspension travel"))
-    _corner_lines(holding, run, "dynamic_tire_force", corners)
+    _corner_lines(holding, shown, "dynamic_tire_force", corners)
     holding.set_ylabel(quantity_label("dynamic_tire_force", "dynamic tyre force"))
     for axis in (travel, holding):
         axis.set_xlabel("time [s]")

@@ -18,7 +18,7 @@ from vdc.metrics.handling import (
     FMVSS126_RATIO_LIMITS,
     sine_with_dwell_metrics,
 )
-from vdc.plots.axes import draw_signal, quantity_label
+from vdc.plots.axes import draw_signal, for_drawing, quantity_label
 from vdc.signals import display_unit
 
 __all__ = ["sine_with_dwell_figure"]
@@ -39,6 +39,9 @@ def sine_with_dwell_figure(run, test=None, *, title: str = "") -> Figure:
     metrics = sine_with_dwell_metrics(run, test)
     bos, cos = info["beginning_of_steer"], info["completion_of_steer"]
     ratio = info.get("steering_ratio", 1.0)
+    # the metric's peak is a sample of the run: its first local extreme after the reversal
+    peak_time = run.time[int(np.flatnonzero(run["yaw_rate"] == metrics.peak_yaw_rate)[0])]
+    run = for_drawing(run)
     figure = Figure(figsize=(11, 8.5), layout="constrained")
     handwheel, yaw, lateral = figure.subplots(3, 1, sharex=True)
     handwheel.plot(run.time, np.degrees(run["steer_front"]) * ratio, color="black",
@@ -61,8 +64,6 @@ def sine_with_dwell_figure(run, test=None, *, title: str = "") -> Figure:
         _shade(yaw, run.time, run["esc_active"] > 0.5, "ESC active")
     scale = display_unit("yaw_rate")[1]
     peak = metrics.peak_yaw_rate * scale
-    # the metric's peak is a sample of the run: its first local extreme after the reversal
-    peak_time = run.time[int(np.flatnonzero(run["yaw_rate"] == metrics.peak_yaw_rate)[0])]
     yaw.plot([peak_time], [peak], "o", color="tab:red", label=f"peak {peak:.1f} deg/s")
     for delay, limit in FMVSS126_RATIO_LIMITS.items():
         yaw.plot([cos + delay], [limit * peak], marker="_", markersize=22, mew=2.5,
