@@ -66,3 +66,16 @@ def test_a_stop_inside_a_decimated_run_keeps_the_rows_up_to_it():
 def test_log_options_are_checked(options, error, match):
     with pytest.raises(error, match=match):
         simulate(PlanarVehicle(), None, Maneuver("coast", {}, 0.01, 20.0), **options)
+
+
+def test_a_result_decimated_after_the_run_is_the_decimated_log():
+    plant = LongitudinalVehicle()
+    test = Maneuver("cruise", {"drive_torque": 300.0}, 2.0, 20.0)
+    full = simulate(plant, None, test)
+    kept = simulate(plant, None, test, log_every=3)
+    thinned = full.decimated(3)
+    for name in full.signal_names:
+        np.testing.assert_array_equal(thinned[name], kept[name], err_msg=name)
+    np.testing.assert_array_equal(thinned.time, kept.time)
+    with pytest.raises(ConfigError, match="every must be a whole number >= 1"):
+        full.decimated(0)
