@@ -1,5 +1,5 @@
-"""Tyre curves of every model: F_y–α and F_x–κ at μ ∈ {0.2, 0.35, 0.6, 0.9}, and the
-combined-slip family F_x/F_y for α ∈ {0, 2, 5, 10}°, saved as PNG.
+"""Tyre curves of every model: F_y–α, F_x–κ and M_z–α at μ ∈ {0.2, 0.35, 0.6, 0.9}, the
+combined-slip family F_x/F_y for α ∈ {0, 2, 5, 10}° and the F_x–F_y diagram, saved as PNG.
 
 Run:  python examples/tire_curves.py --out out/
 """

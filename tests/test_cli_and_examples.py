@@ -93,9 +93,19 @@ def _run_example(script: str, arguments: list[str], capsys) -> str:
     return capsys.readouterr().out
 
 
-def test_tire_curves_example_runs_headless(tmp_path, capsys):
-    _run_example("tire_curves.py", ["--out", str(tmp_path)], capsys)
-    _assert_figures(tmp_path)
+def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypatch):
+    """The example is `vdc tires` from a script: its arguments reach write_tire_figures (the
+    figures themselves are drawn and checked by the test of `vdc tires` above)."""
+    calls = []
+
+    def record(out, load):
+        calls.append((out, load))
+        return [Path(out) / name for name in FIGURES]
+
+    monkeypatch.setattr("vdc.tire_plots.write_tire_figures", record)
+    printed = _run_example("tire_curves.py", ["--out", str(tmp_path), "--load", "3000"], capsys)
+    assert calls == [(str(tmp_path), 3000.0)]
+    assert printed.split()[-1].endswith(FIGURES[-1])
 
 
 @pytest.mark.parametrize(

@@ -175,9 +175,12 @@ def test_without_esc_the_car_fails_the_sine_with_dwell(uncontrolled):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("upper", "allocation"), [
-    ("lqr", "single_wheel"), ("mpc", "qp"), ("sliding_mode", "single_wheel")])
+@pytest.mark.parametrize(("upper", "allocation"), [("sliding_mode", "single_wheel")])
 def test_esc_passes_fmvss126_over_the_whole_series(uncontrolled, upper, allocation):
+    """The LQR ESC with single-wheel braking and the MPC ESC with the QP allocation run the
+    same series as the built-in scenarios esc_lqr_sine_with_dwell and esc_mpc_sine_with_dwell,
+    whose requirements (every ratio within its limit, the displacement from 5 A on) the
+    regression test holds (test_scenarios.py); the sliding-mode law is judged here."""
     escs = []
 
     def make_controllers():
@@ -196,6 +199,15 @@ def test_esc_passes_fmvss126_over_the_whole_series(uncontrolled, upper, allocati
         statuses = set(getattr(esc.allocator, "statuses", [])) | set(
             getattr(esc.law, "statuses", []))
         assert statuses <= {"solved"}
+
+
+@pytest.mark.parametrize("amplitude", [150.0, 270.0])
+def test_every_qp_of_the_mpc_esc_and_its_allocation_solves(amplitude):
+    esc = ESC(PLANT.bicycle_parameters(), upper="mpc", allocation="qp")
+    metrics, run = sine_with_dwell_run(HYDRAULIC, PLANT.vehicle, amplitude, {"esc": esc})
+    assert metrics.stable and run["esc_active"].max() == 1.0  # it intervened
+    statuses = set(esc.allocator.statuses) | set(esc.law.statuses)
+    assert statuses == {"solved"}
 
 
 def test_esc_brakes_through_the_hydraulics_in_the_largest_run():

@@ -133,8 +133,8 @@ def test_friction_estimate_moves_the_target_to_the_new_peak(controller):
                     wheels=("",), duration=20.0)
     result = simulate(bench, [controller(vehicle=bench.vehicle, target=0.05, wheels=("",),
                                          estimators={"": estimator})],
-                      test, stop=[Standstill()], plant_dt=PLANT_DT)
-    assert estimator.estimate == pytest.approx(0.2, rel=0.1)
+                      test, stop=[Standstill(below=15 * KPH)], plant_dt=PLANT_DT)
+    assert estimator.estimate == pytest.approx(0.2, rel=0.1)  # judged down to 15 km/h
     after = (result.time > 1.5 + SETTLED) & (result["vx"] > 15 * KPH)
     new_peak = estimator.peak(estimator.estimate)
     assert np.max(np.abs(result["braking_slip"][after] - new_peak)) < SLIP_BAND
