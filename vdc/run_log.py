@@ -46,7 +46,7 @@ class RunLog:
         self.columns = self._columns(names, keep)
         self.names = {table: tuple(names[table][c] for c in cols)
                       for table, cols in self.columns.items()}
-        rows = -(-total // self.every)
+        rows = self.rows(total)
         self.time = np.empty(rows)
         self.tables = {table: np.empty((rows, len(cols))) for table, cols in
                        self.columns.items()}

@@ -39,9 +39,11 @@ KN = 1e-3
 """kN per N."""
 
 
-def _clip_forces(axis, name: str, limit: float, largest: float) -> None:
-    """Hold ``axis`` at ±``limit`` [kN] and say so in the title when the model leaves it."""
-    axis.set_ylim(-limit, limit)
+def _clip_forces(axis, name: str, limit: float, largest: float,
+                 lower: float | None = None) -> None:
+    """Hold ``axis`` at ``lower`` (default −``limit``) to ``limit`` [kN] and say so in the
+    title when the model leaves it."""
+    axis.set_ylim(-limit if lower is None else lower, limit)
     axis.set_title(f"{name} (clipped: no saturation)" if largest > limit else name)
 
 
@@ -215,8 +217,7 @@ def plot_combined_slip(
             ax.plot(-kappa, lateral, color=colour, linestyle="--")
             largest = max(largest, float(np.max(np.abs(braking))),
                           float(np.max(np.abs(lateral))))
-        _clip_forces(ax, name, limit, largest)
-        ax.set_ylim(0.0, limit)
+        _clip_forces(ax, name, limit, largest, lower=0.0)
         ax.set_xlabel("braking slip λ = −κ [-]")
         ax.set_ylabel("−F_x (solid), F_y (dashed) [kN]")
         ax.grid(True, alpha=0.3)

@@ -112,9 +112,10 @@ def cornering_trim(plant: Plant, speed: float, radius: float = math.inf, *,
     rows, state_index = index_map(plant.state_names), [plant.state_names.index(n) for n in free]
     u0 = plant.input_vector(inputs)
     inputs_index = index_map(plant.input_names)
+    start_state = plant.state_vector(given, speed)
 
     def point(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x = plant.state_vector(given, speed)
+        x = start_state.copy()
         x[state_index] = z[:len(free)]
         u = u0.copy()
         u[inputs_index["steer_front"]] = z[len(free)]
@@ -129,9 +130,7 @@ def cornering_trim(plant: Plant, speed: float, radius: float = math.inf, *,
         x, u = point(z)
         return plant.derivative(0.0, x, u)[balance] / scale
 
-    start_state = plant.state_vector(given, speed)
-    wheelbase = _wheelbase(plant)
-    z0 = np.concatenate([start_state[state_index], [wheelbase / radius, 0.0]])
+    z0 = np.concatenate([start_state[state_index], [_kinematic_steer(plant, radius), 0.0]])
     solution = scipy.optimize.root(residual, z0, method="hybr", options={"xtol": 1e-13})
     worst = float(np.max(np.abs(residual(solution.x))))
     if not (np.isfinite(worst) and worst < TOLERANCE):
@@ -153,9 +152,10 @@ def _propulsion(plant: Plant) -> tuple[str, ...]:
                       f"{PROPULSION_CHOICES}; name them with propulsion=")
 
 
-def _wheelbase(plant: Plant) -> float:
+def _kinematic_steer(plant: Plant, radius: float) -> float:
+    """The starting steer: Ackermann's L / R for a plant with vehicle parameters, else 0."""
     vehicle = getattr(plant, "vehicle", None)
-    return float(vehicle.lf + vehicle.lr) if vehicle is not None else 2.7
+    return float((vehicle.lf + vehicle.lr) / radius) if vehicle is not None else 0.0
 
 
 def _equation_scale(plant: Plant, speed: float, rows: list[int], u0: np.ndarray) -> np.ndarray:

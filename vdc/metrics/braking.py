@@ -15,6 +15,7 @@ from vdc.metrics.record import run_signal
 __all__ = [
     "STOPPED_SPEED",
     "ideal_stopping_distance",
+    "speed_signal",
     "longest_lock",
     "mean_fully_developed_deceleration",
     "slip_tracking_rms",
@@ -38,10 +39,15 @@ STOPPED_SPEED = 0.5
 """[m/s] A run whose speed ends above this has not stopped: no stopping distance."""
 
 
+def speed_signal(run) -> str:
+    """The name of the path speed of ``run``: ``speed`` where the plant logs it (a spinning
+    car's body-axis v_x is not its speed), else ``vx``."""
+    return "speed" if "speed" in run else "vx"
+
+
 def _speed(run, signal: str | None, metric: str) -> tuple[np.ndarray, np.ndarray]:
-    """(time, the speed signal: ``speed`` where the plant logs it, else ``vx``)."""
-    name = signal or ("speed" if "speed" in run else "vx")
-    return np.asarray(run.time, float), run_signal(run, name, metric)
+    """(time, the speed signal: :func:`speed_signal` unless ``signal`` names another)."""
+    return np.asarray(run.time, float), run_signal(run, signal or speed_signal(run), metric)
 
 
 def stopping_distance(run, test=None, *, signal: str | None = None,

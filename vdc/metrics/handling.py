@@ -157,9 +157,8 @@ def step_response_metrics(run, test=None, *, signal: str = "yaw_rate",
         The closing part of the run over which the steady state is averaged [s].
     """
     metric = "step_response_metrics"
-    time = _check_series(run.time, run_signal(run, "steer_front", metric),
-                         run_signal(run, signal, metric))
     steer, response = run_signal(run, "steer_front", metric), run_signal(run, signal, metric)
+    time = _check_series(run.time, steer, response)
     steer = np.abs(steer)
     if np.max(steer) == 0:
         raise MetricError("step_response_metrics needs a step steer; steer_front stays 0")

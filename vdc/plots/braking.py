@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 
 from vdc.conventions import WHEELS
 from vdc.errors import MetricError
-from vdc.metrics.braking import mean_fully_developed_deceleration
+from vdc.metrics.braking import mean_fully_developed_deceleration, speed_signal
 from vdc.plots.axes import WHEEL_STYLES, draw_signal, draw_wheels, for_drawing, quantity_label
 
 __all__ = ["braking_figure"]
@@ -46,7 +46,7 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
     wheels = [w for w in WHEELS if f"wheel_speed_{w}" in run]
     figure = Figure(figsize=(12, 7.5), layout="constrained")
     (speeds, slips), (pressures, deceleration) = figure.subplots(2, 2, sharex=True)
-    speed = "speed" if "speed" in run else "vx"
+    speed = speed_signal(run)
     draw_signal(speeds, run, speed, color="black", linewidth=2.0, label=f"{speed} (vehicle)")
     for wheel in wheels:
         speeds.plot(run.time, run[f"wheel_speed_{wheel}"] * wheel_radius * KMH,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from vdc.metrics.braking import speed_signal
 from vdc.metrics.path import cone_hits
 from vdc.plots.axes import quantity_label, scaled
 
@@ -64,7 +65,7 @@ def path_figure(run, test=None, *, title: str = "", length: float = CAR_LENGTH,
     plan.set_xlim(float(np.min(x)), float(np.max(x)))
     plan.set_ylabel(quantity_label("y_position", "Y (stretched)"))
     plan.legend(fontsize="small", loc="upper left", ncol=3)
-    speed = "speed" if "speed" in run else "vx"
+    speed = speed_signal(run)
     along.plot(x, scaled(run, speed), color="black", linewidth=1.0, label=speed)
     along.set_ylabel(quantity_label(speed))
     acceleration = along.twinx()
