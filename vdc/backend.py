@@ -22,8 +22,10 @@ __all__ = [
     "abs_",
     "arctan",
     "arctan2",
+    "both",
     "clip",
     "cos",
+    "either",
     "exp",
     "expm1",
     "hypot_smooth",
@@ -71,8 +73,21 @@ tanh = _unary(np.tanh, ca.tanh)
 exp = _unary(np.exp, ca.exp)
 expm1 = _unary(np.expm1, ca.expm1)
 sqrt = _unary(np.sqrt, ca.sqrt)
-abs_ = _unary(np.abs, ca.fabs)
+
+
+def abs_(x):
+    """Elementwise absolute value for numbers and CasADi symbols."""
+    if type(x) in NUMBER_TYPES:
+        return abs(x)
+    return ca.fabs(x) if is_symbolic(x) else np.abs(x)
+
+
 sign = _unary(np.sign, ca.sign)
+
+
+NUMBER_TYPES = frozenset({float, int, bool, np.float64, np.bool_})
+"""Scalar types the helpers evaluate with plain Python operators (the fast path of a
+controller's sample on numbers, where numpy's per-call cost would dominate)."""
 
 
 def arctan2(y, x):
@@ -81,12 +96,16 @@ def arctan2(y, x):
 
 
 def maximum(a, b):
-    """Elementwise maximum for numbers and CasADi symbols."""
+    """Elementwise maximum for numbers and CasADi symbols (NaN wins, as in numpy)."""
+    if type(a) in NUMBER_TYPES and type(b) in NUMBER_TYPES:
+        return a if a >= b or a != a else b
     return ca.fmax(a, b) if is_symbolic(a, b) else np.maximum(a, b)
 
 
 def minimum(a, b):
-    """Elementwise minimum for numbers and CasADi symbols."""
+    """Elementwise minimum for numbers and CasADi symbols (NaN wins, as in numpy)."""
+    if type(a) in NUMBER_TYPES and type(b) in NUMBER_TYPES:
+        return a if a <= b or a != a else b
     return ca.fmin(a, b) if is_symbolic(a, b) else np.minimum(a, b)
 
 
@@ -97,9 +116,26 @@ def clip(x, lower, upper):
 
 def where(condition, if_true, if_false):
     """``if_true`` where ``condition`` holds, else ``if_false`` (both are evaluated)."""
+    if type(condition) in NUMBER_TYPES and type(if_true) in NUMBER_TYPES and (
+            type(if_false) in NUMBER_TYPES):
+        return if_true if condition else if_false
     if is_symbolic(condition, if_true, if_false):
         return ca.if_else(condition, if_true, if_false)
     return np.where(condition, if_true, if_false)
+
+
+def both(a, b):
+    """Logical and, elementwise, for numbers and CasADi symbols."""
+    if type(a) in NUMBER_TYPES and type(b) in NUMBER_TYPES:
+        return bool(a) and bool(b)
+    return ca.logic_and(a, b) if is_symbolic(a, b) else np.logical_and(a, b)
+
+
+def either(a, b):
+    """Logical or, elementwise, for numbers and CasADi symbols."""
+    if type(a) in NUMBER_TYPES and type(b) in NUMBER_TYPES:
+        return bool(a) or bool(b)
+    return ca.logic_or(a, b) if is_symbolic(a, b) else np.logical_or(a, b)
 
 
 def safe_positive(x, floor: float = TINY):

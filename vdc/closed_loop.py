@@ -40,6 +40,13 @@ import numpy as np
 
 from vdc.conventions import PARAMETER
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
+from vdc.loop_checks import (
+    Schedule,
+    evaluate_schedule,
+    first_stop,
+    raise_non_finite,
+    require_positive_parameter,
+)
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
 from vdc.run_log import RunLog
@@ -54,8 +61,6 @@ OPEN_LOOP_PERIOD = 0.5
 """[s] Plant time advanced per CasADi call when no controller sets a shorter period."""
 TIMING_TOLERANCE = 1e-9
 """Relative mismatch allowed between a controller dt and a whole number of plant steps."""
-
-Schedule = float | Callable[[np.ndarray], np.ndarray]
 
 
 @runtime_checkable
@@ -119,34 +124,6 @@ def _schedules(inputs) -> tuple[dict[str, Schedule], dict[str, Schedule], object
     return dict(signals), dict(getattr(inputs, "references", {})), inputs
 
 
-def _evaluate(schedule: Schedule, time: np.ndarray, name: str) -> np.ndarray:
-    """The schedule's values at ``time``: a number, or a function giving one value per time
-    (or one value for all); anything else is a ConfigError naming the schedule."""
-    try:
-        if not callable(schedule):
-            values = np.full(time.shape, float(schedule))
-        else:
-            values = np.asarray(schedule(time), dtype=float)
-            if values.shape != time.shape:
-                values = np.broadcast_to(values, time.shape)
-    except (TypeError, ValueError) as error:
-        raise ConfigError(f"schedule {name!r} must give a number per time of an array of "
-                          f"shape {time.shape}; it failed with: {error}") from None
-    if not np.isfinite(values).all():
-        raise SimulationError(f"schedule {name!r} is not finite at t = {time[0]:.4f} s")
-    return values
-
-
-def _require_positive_parameter(values: np.ndarray, name: str, time: np.ndarray) -> None:
-    """A parameter input (road friction μ) must stay > 0: at μ ≤ 0 the tyres give no force
-    and the states fail far from the cause."""
-    bad = ~(values > 0)
-    if np.any(bad):
-        step = int(np.argmax(bad))
-        raise SimulationError(f"schedule {name!r} is a parameter of the plant and must be > 0; "
-                              f"got {float(values[step])!r} at t = {time[step]:.4f} s")
-
-
 def _check_wiring(plant: Plant, controllers: dict, schedules: dict) -> None:
     """Raise on a signal that names no plant input, or an input driven by two controllers."""
     valid = plant.input_names
@@ -205,6 +182,7 @@ def simulate(
     x0=None, plant_dt: float = 1e-3, integrator: str = "rk4", stop: Sequence = (),
     compiled: bool | str = "auto", progress: bool = False, stability_guard: bool = True,
     validity_limits: bool = True, log_every: int = 1, log: Sequence[str] | None = None,
+    fused: bool | str = "auto",
 ) -> SimResult:
     """Run a plant with sampled controllers and open-loop input schedules.
 
@@ -230,7 +208,8 @@ def simulate(
         ``condition(time, signals) -> bool array``, e.g. :class:`Standstill`; the run ends at
         the first sample where one holds.
     compiled : bool or "auto"
-        Compile the plant to C ("auto": when a compiler exists and the run is long enough).
+        Compile the plant to C ("auto": when a compiler exists and the run is long enough:
+        20 000 plant steps, and for a fused loop 100 000 or a library built before).
     progress : bool
         Draw a progress bar on standard error.
     stability_guard : bool
@@ -249,6 +228,12 @@ def simulate(
         same instants.
     log : sequence of str, optional
         The signals to keep (states, inputs, outputs or published, by name); default all.
+    fused : bool or "auto"
+        Run plant and controllers as one generated function per segment of the run
+        (:mod:`vdc.fused_loop`), with no Python per control period: possible when every
+        controller offers a ``symbolic_law`` and the integrator is RK4. "auto": whenever
+        possible; ``True``: a ConfigError where it is not; ``False``: the numeric loop, which
+        calls each controller's ``step``. Both give the same run to rounding.
 
     Returns
     -------
@@ -260,7 +245,24 @@ def simulate(
     wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
                    validity_limits)
     guard = StepGuard(plant, wiring.plant_dt) if stability_guard and integrator == "rk4" else None
-    return _run(wiring, stop, progress, guard, validity_limits, log_every, log)
+    laws = _fused_laws(wiring, fused, integrator)
+    return _run(wiring, stop, progress, guard, log_every, log, laws)
+
+
+def _fused_laws(wiring: _Wiring, fused: bool | str, integrator: str) -> dict | None:
+    """The controllers' symbolic laws when the run is fused, else None."""
+    if fused not in (True, False, "auto"):
+        raise ParameterError(f"fused must be True, False or 'auto'; got {fused!r}")
+    if fused is False or not wiring.controllers:
+        return None
+    if integrator != "rk4":
+        if fused is True:
+            raise ConfigError(f"a fused loop integrates with RK4; integrator={integrator!r} "
+                              "runs in the numeric loop (fused=False)")
+        return None
+    from vdc.fused_loop import laws_of
+
+    return laws_of(wiring.controllers, wiring.plant.output_names, required=fused is True)
 
 
 @dataclass
@@ -289,6 +291,11 @@ class _Wiring:
     outputs_index: dict[str, int]
     published_units: dict[str, str]
     """Published signal → unit, in the order of the controllers."""
+    compiled: bool
+    """Whether the run's period functions are compiled to C."""
+    fused_compiled: bool | str
+    """Whether a fused run's segment function is: True, False or "cached" (where its library
+    is already built)."""
     checked: bool
     """The period functions report whether a period is sound (finite, inside the validity
     limits), so that only a period that is not is examined in Python."""
@@ -330,6 +337,7 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         parameters=frozenset(() if plant.input_roles is None
                              else plant.inputs_with_role(PARAMETER)),
         outputs_index=index_map(plant.output_names), published_units=published,
+        compiled=use_compiled, fused_compiled=_fused_compiled(compiled, total),
         checked=validity_limits,
         functions=lambda steps, substeps, rate_columns: plant.period_function(
             plant_dt, steps, integrator, compiled=use_compiled and substeps == 1,
@@ -344,9 +352,9 @@ def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray
     measured = NamedValues(wiring.outputs_index, measured_now)
     demands = {name: float(u[row, 0]) for row, name, _ in wiring.open_loop}
     for name, schedule in wiring.overridden.items():
-        demands[name] = float(_evaluate(schedule, time[:1], name)[0])
+        demands[name] = float(evaluate_schedule(schedule, time[:1], name)[0])
     for name, schedule in wiring.references.items():
-        demands[name] = float(_evaluate(schedule, time[:1], name)[0])
+        demands[name] = float(evaluate_schedule(schedule, time[:1], name)[0])
     for name, controller in wiring.controllers.items():
         if k % wiring.rates[name] == 0:
             command = controller.step(float(time[0]), measured, {**demands, **published})
@@ -381,58 +389,23 @@ def _integrate(wiring: _Wiring, guard: StepGuard | None, k: int, x: np.ndarray,
 
 
 def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | None,
-         check_limits: bool, log_every: int, log_signals: Sequence[str] | None) -> SimResult:
-    """The loop: one controller period per CasADi call, logging every ``log_every``-th plant
-    step of the chosen signals (:class:`vdc.run_log.RunLog`)."""
-    plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
-    held = plant.input_vector()
+         log_every: int, log_signals: Sequence[str] | None, laws: dict | None) -> SimResult:
+    """Log every ``log_every``-th plant step of the chosen signals (:class:`RunLog`) of the
+    numeric loop, or of the fused one when the controllers' ``laws`` are given."""
+    plant = wiring.plant
     for controller in wiring.controllers.values():
         controller.reset()
-    x = wiring.x0
-    measured_now = plant.output(0.0, x, held)
-    log_time = np.arange(total) * plant_dt
-    published = dict.fromkeys(wiring.published_units, 0.0)
-    log = RunLog(total, log_every, {
+    log = RunLog(wiring.total, log_every, {
         "states": plant.state_names, "inputs": plant.input_names,
-        "outputs": plant.output_names, "published": tuple(published)}, log_signals)
-    stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
-    k = end = 0
-    substeps = None
-    check = ValidityCheck(plant) if check_limits else None
-    while k < total:
-        steps = min(period, total - k)
-        end = k + steps
-        time = log_time[k:end]
-        u = np.repeat(held[:, None], steps, axis=1)
-        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
-        for row, name, schedule in wiring.open_loop:
-            u[row] = _evaluate(schedule, midpoints, name)
-            if name in wiring.parameters:
-                _require_positive_parameter(u[row], name, midpoints)
-        if wiring.controllers:
-            _sample_controllers(wiring, k, time, u, measured_now, held, published)
-        if substeps is None:
-            substeps = 1 if guard is None else guard.at_start(x, u[:, 0])
-        x_next, y, measured_next, used, substeps, sound = _integrate(wiring, guard, k, x, u,
-                                                                     substeps)
-        if not sound and not np.isfinite(x_next).all():
-            _raise_non_finite(plant, x_next, time + plant_dt)
-        log.record(k, time, x, x_next, u, y, np.fromiter(published.values(), float,
-                                                        len(published)), used)
-        x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
-        if progress:
-            bar.update(end * plant_dt)
-        hit = _first_stop(stop, time, plant.output_names, y) if stop else None
-        if check is not None and not sound:  # a sound period is inside every limit
-            checked = slice(None) if hit is None else slice(0, hit[0] + 1)
-            check(time[checked], y[:, checked])
-        if hit is not None:
-            index, condition = hit
-            end = k + index + 1
-            stop_reason = str(condition)
-            break
-        k = end
-    bar.close()
+        "outputs": plant.output_names, "published": tuple(wiring.published_units)},
+        log_signals)
+    if laws is None:
+        end, stop_reason = _numeric_loop(wiring, stop, progress, guard, log)
+    else:
+        from vdc.fused_loop import run_fused
+
+        end, stop_reason = run_fused(wiring, laws, stop, progress, guard, log,
+                                     wiring.fused_compiled)
     rows = log.rows(end)
     tables, names = {t: v[:rows] for t, v in log.tables.items()}, log.names
     return SimResult(
@@ -444,6 +417,57 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         published=tables["published"], published_names=names["published"],
         units={**plant.units, **wiring.published_units},
     )
+
+
+def _numeric_loop(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | None,
+                  log: RunLog) -> tuple[int, str]:
+    """One controller period per CasADi call, each controller's ``step`` called in Python;
+    returns (the plant steps run, the stop reason)."""
+    plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
+    held = plant.input_vector()
+    x = wiring.x0
+    measured_now = plant.output(0.0, x, held)
+    log_time = np.arange(total) * plant_dt
+    published = dict.fromkeys(wiring.published_units, 0.0)
+    stop_reason, bar = "time", ProgressBar(total * plant_dt, enabled=progress)
+    k = end = 0
+    substeps = None
+    check = ValidityCheck(plant) if wiring.checked else None
+    while k < total:
+        steps = min(period, total - k)
+        end = k + steps
+        time = log_time[k:end]
+        u = np.repeat(held[:, None], steps, axis=1)
+        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
+        for row, name, schedule in wiring.open_loop:
+            u[row] = evaluate_schedule(schedule, midpoints, name)
+            if name in wiring.parameters:
+                require_positive_parameter(u[row], name, midpoints)
+        if wiring.controllers:
+            _sample_controllers(wiring, k, time, u, measured_now, held, published)
+        if substeps is None:
+            substeps = 1 if guard is None else guard.at_start(x, u[:, 0])
+        x_next, y, measured_next, used, substeps, sound = _integrate(wiring, guard, k, x, u,
+                                                                     substeps)
+        if not sound and not np.isfinite(x_next).all():
+            raise_non_finite(plant, x_next, time + plant_dt)
+        log.record(k, time, x, x_next, u, y, np.fromiter(published.values(), float,
+                                                        len(published)), used)
+        x, measured_now = x_next[:, -1].copy(), measured_next.ravel().copy()
+        if progress:
+            bar.update(end * plant_dt)
+        hit = first_stop(stop, time, plant.output_names, y) if stop else None
+        if check is not None and not sound:  # a sound period is inside every limit
+            checked = slice(None) if hit is None else slice(0, hit[0] + 1)
+            check(time[checked], y[:, checked])
+        if hit is not None:
+            index, condition = hit
+            end = k + index + 1
+            stop_reason = str(condition)
+            break
+        k = end
+    bar.close()
+    return end, stop_reason
 
 
 def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
@@ -468,6 +492,20 @@ def _want_compiled(compiled: bool | str, total_steps: int) -> bool:
 
 AUTO_COMPILE_STEPS = 20_000
 """Plant steps from which "auto" compiles: a compile (~1 s) pays off only on long runs."""
+FUSED_AUTO_COMPILE_STEPS = 100_000
+"""Plant steps from which "auto" compiles a fused loop's segment function (~2.5 s, and once
+per controller setting: its constants are in the code); from :data:`AUTO_COMPILE_STEPS` on,
+"auto" uses one already built."""
+
+
+def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
+    if compiled != "auto":
+        return bool(compiled)
+    from vdc.compiled import compiler
+
+    if compiler() is None or total_steps < AUTO_COMPILE_STEPS:
+        return False
+    return True if total_steps >= FUSED_AUTO_COMPILE_STEPS else "cached"
 
 
 def _apply_command(held, index, controller, command, name, t,
@@ -500,22 +538,3 @@ def _apply_command(held, index, controller, command, name, t,
             published[signal] = value
         else:
             held[index[signal]] = value
-
-
-def _raise_non_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:
-    bad = ~np.isfinite(states)
-    step = int(np.argmax(bad.any(axis=0)))
-    name = plant.state_names[int(np.argmax(bad[:, step]))]
-    raise SimulationError(f"state {name!r} became non-finite at t = {time[step]:.4f} s")
-
-
-def _first_stop(stop, time, names, y) -> tuple[int, object] | None:
-    if not stop:
-        return None
-    signals = {name: y[i] for i, name in enumerate(names)}
-    first = None
-    for condition in stop:
-        hits = np.flatnonzero(np.asarray(condition(time, signals), dtype=bool))
-        if hits.size and (first is None or hits[0] < first[0]):
-            first = (int(hits[0]), condition)
-    return first

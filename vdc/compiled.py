@@ -94,11 +94,13 @@ class NativeFunction:
         return tuple(view.copy() for view in self.views(*arguments))
 
 
-def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLAGS) -> Path | None:
+def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLAGS,
+                  only_cached: bool = False) -> Path | None:
     """Compile C ``source`` to a shared library cached by the hash of the code and ``flags``.
 
     Returns the library's path, or ``None`` (with a warning logged) when there is no compiler
-    or the build fails. A library already in the cache is not rebuilt.
+    or the build fails. A library already in the cache is not rebuilt; with ``only_cached``,
+    one that is not in the cache is not built either (``None``, no warning).
     """
     cc = compiler()
     if cc is None:
@@ -106,6 +108,8 @@ def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLA
         return None
     digest = hashlib.sha256(source.read_bytes() + " ".join(flags).encode()).hexdigest()[:20]
     library = cache_directory() / f"{stem}_{digest}.so"
+    if only_cached and not library.exists():
+        return None
     if not library.exists():
         library.parent.mkdir(parents=True, exist_ok=True)
         partial = library.with_suffix(f".{os.getpid()}.tmp")
@@ -133,15 +137,17 @@ class NumericFunction:
 
 
 
-def compile_function(function: ca.Function):
+def compile_function(function: ca.Function, only_cached: bool = False):
     """The function compiled to C and wrapped by :class:`NativeFunction`, or, when that cannot
-    be done, a :class:`NumericFunction` on the CasADi virtual machine."""
+    be done, a :class:`NumericFunction` on the CasADi virtual machine. With ``only_cached``,
+    compiled only when its library is already in the cache."""
     with tempfile.TemporaryDirectory() as work:
         source_name = f"{function.name()}.c"
         generator = ca.CodeGenerator(source_name, {"with_header": False})
         generator.add(function)
         generator.generate(work + os.sep)
-        library = build_library(Path(work) / source_name, function.name())
+        library = build_library(Path(work) / source_name, function.name(),
+                                only_cached=only_cached)
     if library is None:
         return NumericFunction(function)
     return NativeFunction(library, function)

@@ -77,9 +77,10 @@ class RunLog:
         """Keep the plant steps k, k+1, ... of one period that fall on the decimation grid.
 
         ``x`` is the state at step k, ``x_next`` (n_x, steps) the states after each step, ``u``
-        and ``y`` (n, steps) the inputs and outputs of each step, ``published`` the held
-        published values.
+        and ``y`` (n, steps) the inputs and outputs of each step, ``published`` the published
+        values, held over the period (n_p,) or per step (n_p, steps).
         """
+        per_step = published.ndim == 2
         end = k + len(time)
         if self._everything:  # the full log: plain slices, no copies or index arrays
             self.time[k:end], self.substeps[k:end] = time, substeps
@@ -87,7 +88,7 @@ class RunLog:
             states[k], states[k + 1:end] = x, x_next[:, :-1].T
             self.tables["inputs"][k:end] = u.T
             self.tables["outputs"][k:end] = y.T
-            self.tables["published"][k:end] = published
+            self.tables["published"][k:end] = published.T if per_step else published
             return
         offsets = np.arange((-k) % self.every, len(time), self.every)
         if offsets.size == 0:
@@ -101,7 +102,9 @@ class RunLog:
             if columns:
                 self.tables[table][rows] = block[np.ix_(columns, offsets)].T
         if self.columns["published"]:
-            self.tables["published"][rows] = published[self.columns["published"]]
+            columns = self.columns["published"]
+            self.tables["published"][rows] = (published[np.ix_(columns, offsets)].T if per_step
+                                              else published[columns])
 
     def rows(self, end: int) -> int:
         """Rows kept of a run that ended after ``end`` plant steps."""

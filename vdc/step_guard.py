@@ -152,6 +152,16 @@ class StepGuard:
         self.limit: StabilityLimit | None = None
         """The stiffest point of the run that needed substeps (``None``: none did)."""
 
+    @property
+    def jacobian_substeps(self) -> int:
+        """Substeps the last Jacobian reading asks of every period until the next one."""
+        return self._jacobian_count
+
+    @property
+    def rate_limit(self) -> float:
+        """[1/s] The largest declared decay rate one RK4 step per plant step takes."""
+        return self._rate_limit
+
     def rate_columns(self, steps: int) -> tuple[int, ...]:
         """Columns of a ``steps``-step period whose declared modes the period function
         reports: every :attr:`stride`-th and the last (none for a plant that declares none)."""

@@ -216,6 +216,14 @@ class Plant:
             for name in modes))
         return tuple(modes), ca.Function("stiff_mode_rates", [x, u], [ca.densify(rates)])
 
+    def output_function(self, names: Sequence[str]) -> ca.Function:
+        """CasADi function (x, u) → the outputs ``names`` alone (the others are not computed:
+        what a fused loop's controllers measure)."""
+        x, u, _, y = self._symbols
+        rows = [self.output_names.index(name) for name in names]
+        return ca.Function("measure", [x, u], [ca.densify(ca.vertcat(
+            *(y[row] for row in rows), ca.SX(0, 1)))])
+
     @functools.cached_property
     def state_jacobian(self) -> ca.Function:
         """CasADi function (x, u) → ∂f/∂x, dense (the RK4 guard reads its eigenvalues)."""
@@ -330,9 +338,17 @@ class Plant:
         """One plant step (x_k, u_k) → (x_{k+1}, y_k) with the input held over the step.
 
         With ``substeps`` = n > 1, RK4 takes n steps of dt / n inside the plant step (what
-        :class:`vdc.step_guard.StepGuard` asks for where the plant is too stiff for dt).
+        :class:`vdc.step_guard.StepGuard` asks for where the plant is too stiff for dt). Built
+        once per (dt, integrator, substeps) and cached on the plant.
         """
         choice_argument("integrator", integrator, INTEGRATORS)
+        key = (float(dt), integrator, int(substeps))
+        cache = self.__dict__.setdefault("_step_functions", {})
+        if key not in cache:
+            cache[key] = self._step_function(dt, integrator, substeps)
+        return cache[key]
+
+    def _step_function(self, dt: float, integrator: str, substeps: int) -> ca.Function:
         x, u, x_dot, y = self._symbols
         if integrator == "rk4":
             x_next = self._rk4(x, u, x_dot, dt / substeps)
@@ -400,7 +416,7 @@ class Plant:
                 results.append(rates.map(len(columns))(states[:, columns], inputs[:, held]))
                 names.append("S")
             if checked:
-                results.append(self._inside(states, outputs))
+                results.append(self.sound(states, outputs))
                 names.append("ok")
             function = ca.Function("period", [x0, inputs], results, ["x0", "U"], names)
             if compiled:
@@ -410,7 +426,7 @@ class Plant:
         return cache[key]
 
 
-    def _inside(self, states: ca.MX, outputs: ca.MX) -> ca.MX:
+    def sound(self, states: ca.MX, outputs: ca.MX) -> ca.MX:
         """1 where every entry of a period's states and outputs is finite (|x| < ∞ is false for
         an infinite or NaN x) and every limited output is strictly inside its limits, else 0."""
         finite = ca.mmin(ca.fabs(states) < ca.inf) * ca.mmin(ca.fabs(outputs) < ca.inf)

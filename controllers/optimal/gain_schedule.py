@@ -15,6 +15,7 @@ import control
 import numpy as np
 
 from controllers.optimal.lqr import LQRDesign, lqr
+from vdc import backend as bk
 from vdc.errors import ConfigError, ParameterError
 
 __all__ = ["GainSchedule", "scheduled_lqr"]
@@ -66,6 +67,21 @@ class GainSchedule:
         low = min(int(weight), len(self.speeds) - 2)
         fraction = weight - low
         return (1 - fraction) * self._table[low] + fraction * self._table[low + 1]
+
+
+    def gain_entries(self, speed) -> list[list]:
+        """K(v_x) entry by entry, on numbers or CasADi symbols: the same interpolation as
+        :meth:`gain`, written as K_0 + Σ_i (K_i+1 − K_i) clip((v − v_i) / (v_i+1 − v_i), 0, 1)."""
+        table = self._table
+        entries = [[float(value) for value in row] for row in table[0]]
+        for i in range(len(self.speeds) - 1):
+            low, high = self.speeds[i], self.speeds[i + 1]
+            weight = bk.clip((speed - low) / (high - low), 0.0, 1.0)
+            difference = table[i + 1] - table[i]
+            entries = [[entry + float(change) * weight for entry, change in zip(
+                row, changes, strict=True)] for row, changes in zip(entries, difference,
+                                                                    strict=True)]
+        return entries
 
 
 def scheduled_lqr(

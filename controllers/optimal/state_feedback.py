@@ -22,7 +22,9 @@ import numpy as np
 
 from controllers.optimal.gain_schedule import GainSchedule
 from controllers.optimal.lqr import LQRDesign
+from vdc import backend as bk
 from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import positive_argument
 
 __all__ = ["INTEGRAL_SUFFIX", "StateFeedback", "signal_value"]
@@ -127,3 +129,49 @@ class StateFeedback:
             if not np.any(saturated & (np.sign(push) == np.sign(wanted - command))):
                 self._state[index] += self.dt * error
         return dict(zip(self.output_names, map(float, command), strict=True))
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the error
+        integrals; a name the plant measures is read from ``y``, any other from ``r``)."""
+        names, integrals = self.design.state_names, set(self._integrals)
+        wanted = [n for i, n in enumerate(names) if i not in integrals]
+        for index in self._integrals:
+            base = names[index][: -len(INTEGRAL_SUFFIX)]
+            wanted += [base, base + REFERENCE_SUFFIX]
+        if isinstance(self.design, GainSchedule):
+            wanted.append(self.schedule_signal)
+        wanted = list(dict.fromkeys(wanted))
+        reads = tuple(n for n in wanted if n in measured)
+        given = {n: None for n in wanted if n not in measured}
+        return build_law(self, measured, reads, given, np.zeros(len(names)), self.sample)
+
+    def sample(self, memory, y, r):
+        """One sample on symbols (or numbers): (the next memory's entries, the commands by
+        name); memory holds the error integrals at their states' places."""
+        names, integrals = self.design.state_names, set(self._integrals)
+
+        def value(name):
+            return y[name] if name in y else r[name]
+
+        x = [memory[i] if i in integrals else value(n) for i, n in enumerate(names)]
+        gain = (self.design.gain_entries(value(self.schedule_signal))
+                if isinstance(self.design, GainSchedule) else self.design.gain.tolist())
+        wanted, command = [], []
+        for j, row in enumerate(gain):
+            total = float(self._u0[j])
+            for i, entry in enumerate(row):
+                total = total - entry * (x[i] - float(self._x0[i]))
+            wanted.append(total)
+            command.append(bk.clip(total, float(self._lower[j]), float(self._upper[j])))
+        next_memory = [memory[i] for i in range(len(names))]
+        for index in self._integrals:
+            base = names[index][: -len(INTEGRAL_SUFFIX)]
+            error = value(base) - value(base + REFERENCE_SUFFIX)
+            blocked = False
+            for j, row in enumerate(gain):  # conditional integration, as in step
+                push = -row[index] * error
+                winding = bk.both(wanted[j] != command[j],
+                                  bk.sign(push) == bk.sign(wanted[j] - command[j]))
+                blocked = bk.either(blocked, winding)
+            next_memory[index] = bk.where(blocked, memory[index], memory[index] + self.dt * error)
+        return next_memory, dict(zip(self.output_names, command, strict=True))

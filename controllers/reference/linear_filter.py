@@ -17,12 +17,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import casadi as ca
 import control
 import numpy as np
 
 from controllers.optimal.state_feedback import signal_value
 from linear_models import discretize
 from vdc.errors import ConfigError
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import positive_argument
 
 __all__ = ["LinearFilter"]
@@ -78,3 +80,18 @@ class LinearFilter:
         outputs = self._c @ self._state + self._d @ u
         self._state = self._a @ self._state + self._b @ u
         return dict(zip(self.published_names, map(float, outputs), strict=True))
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the model's state;
+        an input the plant measures is read from ``y``, any other from ``r``)."""
+        reads = tuple(n for n in self._inputs if n in measured)
+        given = {n: None for n in self._inputs if n not in measured}
+
+        def body(memory, y, r):
+            u = ca.vertcat(*(y[n] if n in y else r[n] for n in self._inputs))
+            outputs = ca.mtimes(ca.DM(self._c), memory) + ca.mtimes(ca.DM(self._d), u)
+            state = ca.mtimes(ca.DM(self._a), memory) + ca.mtimes(ca.DM(self._b), u)
+            return ca.vertsplit(state), {n: outputs[i] for i, n in
+                                         enumerate(self.published_names)}
+
+        return build_law(self, measured, reads, given, np.zeros(self._a.shape[0]), body)

@@ -28,10 +28,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from controllers.slip.slip_control import ABS_MIN_SPEED, require_slip_target
+from vdc import backend as bk
 from vdc.conventions import WHEELS, braking_slip
 from vdc.params import VehicleParams
 from vdc.plants.actuators import BAR
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["RuleBasedABS"]
@@ -39,6 +43,8 @@ __all__ = ["RuleBasedABS"]
 APPLY, HOLD, RELEASE = "apply", "hold", "release"
 PHASE_CODES = {APPLY: 0.0, HOLD: 1.0, RELEASE: 2.0}
 """The published ``abs_phase_<w>``: 0 apply (or ABS idle), 1 hold, 2 release."""
+PHASES = tuple(PHASE_CODES)
+"""Phase by code."""
 
 
 @dataclass
@@ -104,60 +110,92 @@ class RuleBasedABS:
 
     def reset(self) -> None:
         """All wheels in apply, no cycle yet, no memory of the last speeds."""
-        self.phase = dict.fromkeys(self.wheels, APPLY)
-        self._cycled = dict.fromkeys(self.wheels, False)
-        self._previous_speed: dict[str, float] | None = None
-        self._braking_time = 0.0
+        self._memory = [0.0] * self._memory_size
 
-    def _next_phase(self, wheel: str, slip: float, wheel_acceleration: float) -> str:
-        phase = self.phase[wheel]
-        if slip > self.slip_release or (wheel_acceleration < -self.deceleration_threshold
-                                        and slip > self.slip_minimum):
-            self._cycled[wheel] = True
-            return RELEASE
-        if phase == RELEASE and wheel_acceleration <= -self.deceleration_threshold:
-            return RELEASE
-        if wheel_acceleration > self.acceleration_threshold or phase == RELEASE:
-            return HOLD
-        return APPLY
+    @property
+    def _memory_size(self) -> int:
+        """Sampled flag, braking time, and per wheel: last speed, phase code, cycled flag."""
+        return 2 + 3 * len(self.wheels)
+
+    @property
+    def phase(self) -> dict[str, str]:
+        """The phase of each wheel after the last sample (apply, hold or release)."""
+        count = len(self.wheels)
+        codes = self._memory[2 + count:2 + 2 * count]
+        return {w: PHASES[int(code)] for w, code in zip(self.wheels, codes, strict=True)}
 
     def step(self, t, y, r) -> dict[str, float]:
-        radius, vx = self.vehicle.wheel_radius, y["vx"]
-        speeds = {w: y[f"wheel_speed_{w}"] for w in self.wheels}
-        previous, self._previous_speed = self._previous_speed, speeds
-        demand = {w: max(r.get(f"brake_pressure_command_{w}", 0.0), 0.0) for w in self.wheels}
-        pressure = {w: y[f"brake_pressure_{w}"] for w in self.wheels}
-        if vx < self.min_speed or max(demand.values()) <= 0.0:
-            self.reset()
-            self._previous_speed = speeds
-            return self._commands(demand)
-        self._braking_time += self.dt
-        command = {}
-        for wheel in self.wheels:
-            slip = float(braking_slip(speeds[wheel], radius, vx))
-            acceleration = 0.0 if previous is None else (
-                (speeds[wheel] - previous[wheel]) * radius / self.dt)
-            self.phase[wheel] = self._next_phase(wheel, slip, acceleration)
-            if self.phase[wheel] == RELEASE:
-                command[wheel] = 0.0
-            elif self.phase[wheel] == HOLD:
-                command[wheel] = pressure[wheel]
-            elif self._cycled[wheel]:  # stepped reapply
-                step = self.reapply_fraction * self.build_rate * self.dt
-                command[wheel] = min(demand[wheel], pressure[wheel] + step)
-            else:
-                command[wheel] = demand[wheel]
-        if self.select_low_rear and {"rl", "rr"} <= set(self.wheels):
-            low = min(command["rl"], command["rr"])
-            command["rl"] = command["rr"] = low
-        if self.yaw_moment_delay and {"fl", "fr"} <= set(self.wheels):
-            allowed = self.yaw_moment_rate * self._braking_time
-            low = min(pressure["fl"], pressure["fr"])
-            for wheel in ("fl", "fr"):
-                command[wheel] = min(command[wheel], low + allowed)
-        return self._commands(command)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, {n: y[n] for n in self._reads},
+                                            {n: r.get(n, 0.0) for n in self.output_names})
+        return {name: float(value) for name, value in values.items()}
 
-    def _commands(self, pressure: dict[str, float]) -> dict[str, float]:
-        """The pressure commands [Pa] and the published phase of each wheel."""
-        return {**{f"brake_pressure_command_{w}": pressure[w] for w in self.wheels},
-                **{f"abs_phase_{w}": PHASE_CODES[self.phase[w]] for w in self.wheels}}
+    @property
+    def _reads(self) -> tuple[str, ...]:
+        return ("vx", *(f"wheel_speed_{w}" for w in self.wheels),
+                *(f"brake_pressure_{w}" for w in self.wheels))
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols."""
+        return build_law(self, measured, self._reads, dict.fromkeys(self.output_names, 0.0),
+                         np.zeros(self._memory_size), self._sample)
+
+    def _sample(self, memory, y, r):
+        """One sample on numbers or symbols: (the next memory's entries, commands and phases).
+
+        Memory: [sampled, braking time [s], speed_w [rad/s]..., phase_w..., cycled_w...]; a
+        sample below ``min_speed`` or without a brake demand passes the driver's pressure
+        through and puts every wheel back to apply, uncycled.
+        """
+        count, radius, vx = len(self.wheels), self.vehicle.wheel_radius, y["vx"]
+        sampled, braking_time = memory[0], memory[1]
+        speeds = [y[f"wheel_speed_{w}"] for w in self.wheels]
+        demand = {w: bk.maximum(r[f"brake_pressure_command_{w}"], 0.0) for w in self.wheels}
+        pressure = {w: y[f"brake_pressure_{w}"] for w in self.wheels}
+        largest = demand[self.wheels[0]]
+        for wheel in self.wheels[1:]:
+            largest = bk.maximum(largest, demand[wheel])
+        idle = bk.either(vx < self.min_speed, largest <= 0.0)
+        braking_time = braking_time + self.dt
+        command, phases, cycles = {}, {}, {}
+        for i, wheel in enumerate(self.wheels):
+            slip = braking_slip(speeds[i], radius, vx)
+            acceleration = bk.where(sampled, (speeds[i] - memory[2 + i]) * radius / self.dt,
+                                    0.0)
+            phase, cycled = self._next_phase(memory[2 + count + i], memory[2 + 2 * count + i],
+                                             slip, acceleration)
+            step = self.reapply_fraction * self.build_rate * self.dt
+            reapply = bk.where(cycled, bk.minimum(demand[wheel], pressure[wheel] + step),
+                               demand[wheel])
+            command[wheel] = bk.where(phase == PHASE_CODES[RELEASE], 0.0, bk.where(
+                phase == PHASE_CODES[HOLD], pressure[wheel], reapply))
+            phases[wheel], cycles[wheel] = phase, cycled
+        if self.select_low_rear and {"rl", "rr"} <= set(self.wheels):
+            command["rl"] = command["rr"] = bk.minimum(command["rl"], command["rr"])
+        if self.yaw_moment_delay and {"fl", "fr"} <= set(self.wheels):
+            allowed = self.yaw_moment_rate * braking_time
+            low = bk.minimum(pressure["fl"], pressure["fr"])
+            for wheel in ("fl", "fr"):
+                command[wheel] = bk.minimum(command[wheel], low + allowed)
+        values = {}
+        for wheel in self.wheels:
+            values[f"brake_pressure_command_{wheel}"] = bk.where(idle, demand[wheel],
+                                                                 command[wheel])
+            phases[wheel] = bk.where(idle, PHASE_CODES[APPLY], phases[wheel])
+            cycles[wheel] = bk.where(idle, 0.0, cycles[wheel])
+            values[f"abs_phase_{wheel}"] = phases[wheel]
+        next_memory = [1.0, bk.where(idle, 0.0, braking_time), *speeds,
+                       *(phases[w] for w in self.wheels), *(cycles[w] for w in self.wheels)]
+        return next_memory, values
+
+    def _next_phase(self, phase, cycled, slip, wheel_acceleration):
+        """(phase code, cycled flag) of a wheel after this sample, on numbers or symbols."""
+        falling = wheel_acceleration < -self.deceleration_threshold
+        release = bk.either(slip > self.slip_release, bk.both(falling, slip > self.slip_minimum))
+        releasing = phase == PHASE_CODES[RELEASE]
+        stays = bk.both(releasing, wheel_acceleration <= -self.deceleration_threshold)
+        hold = bk.either(wheel_acceleration > self.acceleration_threshold, releasing)
+        code = bk.where(bk.either(release, stays), PHASE_CODES[RELEASE],
+                        bk.where(hold, PHASE_CODES[HOLD], PHASE_CODES[APPLY]))
+        return code, bk.where(release, 1.0, cycled)

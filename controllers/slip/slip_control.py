@@ -28,9 +28,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from vdc import backend as bk
 from vdc.conventions import braking_slip, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["ABS_MIN_SPEED", "SlipPI", "SlipSlidingMode", "SlipTarget", "require_slip_target"]
@@ -138,11 +140,42 @@ class _SlipControllerBase:
             acceleration = 0.0 if previous is None else (vx - previous["vx"]) / self.dt
             target = self.wheel_target(wheel, slips[wheel], wheel_acceleration)
             command[published] = target
-            torque = self._update(wheel, slips[wheel], target, vx, wheel_acceleration,
-                                  acceleration, demand[wheel])
-            self._last_torque[wheel] = torque
-            command[name] = torque
+            torque, state = self.wheel_law(self._state[wheel], slips[wheel], target, vx,
+                                           wheel_acceleration, acceleration, demand[wheel])
+            self._state[wheel] = float(state)
+            self._last_torque[wheel] = command[name] = float(torque)
         return command
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (``None`` with friction
+        estimators, which run in Python). Memory: whether a sample was taken, the last v_x
+        and wheel speeds, each wheel's controller state."""
+        if self.estimators:
+            return None
+        count, target = len(self.wheels), self.target()
+
+        def body(memory, y, r):
+            sampled, vx = memory[0], y["vx"]
+            previous_speeds, states = memory[2:2 + count], memory[2 + count:]
+            acceleration = bk.where(sampled, (vx - memory[1]) / self.dt, 0.0)
+            values, next_states = {}, []
+            for i, (name, speed, published) in enumerate(zip(
+                    self.output_names, self._speed_names, self.published_names, strict=True)):
+                demand = bk.maximum(r[name], 0.0)
+                slip = braking_slip(y[speed], self.vehicle.wheel_radius, vx)
+                wheel_acceleration = bk.where(sampled, (y[speed] - previous_speeds[i]) / self.dt,
+                                              0.0)
+                torque, state = self.wheel_law(states[i], slip, target, vx, wheel_acceleration,
+                                               acceleration, demand)
+                driver = bk.either(vx < self.min_speed, demand <= 0.0)
+                values[name] = bk.where(driver, demand, torque)
+                values[published] = target
+                next_states.append(bk.where(driver, demand, state))
+            speeds = [y[s] for s in self._speed_names]
+            return [1.0, vx, *speeds, *next_states], values
+
+        return build_law(self, measured, ("vx", *self._speed_names),
+                         dict.fromkeys(self.output_names, 0.0), np.zeros(2 + 2 * count), body)
 
 
 @dataclass
@@ -184,17 +217,16 @@ class SlipPI(_SlipControllerBase):
         nonnegative_argument("ki", self.ki)
         super().__post_init__()
 
-    def _update(self, wheel, slip, target, vx, wheel_acceleration, acceleration,
-                demand) -> float:
+    def wheel_law(self, state, slip, target, vx, wheel_acceleration, acceleration, demand):
+        """(brake torque [N m], next integral [N m]) of one wheel, on numbers or symbols."""
         scale = self.vehicle.wheel_inertia * vx / self.vehicle.wheel_radius
         error = target - slip
-        integral = self._state[wheel] + scale * self.ki * error * self.dt
+        integral = state + scale * self.ki * error * self.dt
         torque = integral + scale * self.kp * error
-        if 0.0 <= torque <= demand:  # conditional integration: no wind-up at the limits
-            self._state[wheel] = integral
-        else:
-            self._state[wheel] = float(np.clip(integral, 0.0, demand))
-        return float(np.clip(torque, 0.0, demand))
+        inside = bk.both(torque >= 0.0, torque <= demand)
+        # conditional integration: no wind-up at the limits
+        return bk.clip(torque, 0.0, demand), bk.where(inside, integral,
+                                                      bk.clip(integral, 0.0, demand))
 
 
 @dataclass
@@ -224,13 +256,11 @@ class SlipSlidingMode(_SlipControllerBase):
         positive_argument("boundary_layer", self.boundary_layer)
         super().__post_init__()
 
-    def _update(self, wheel, slip, target, vx, wheel_acceleration, acceleration,
-                demand) -> float:
+    def wheel_law(self, state, slip, target, vx, wheel_acceleration, acceleration, demand):
+        """(brake torque [N m], the same as the next state) of one wheel, numbers or symbols."""
         v = self.vehicle
         surface = slip - target
-        switching = float(np.clip(surface / self.boundary_layer, -1.0, 1.0))
+        switching = bk.clip(surface / self.boundary_layer, -1.0, 1.0)
         desired = ((1 - slip) * acceleration + self.gain * vx * switching) / v.wheel_radius
-        torque = self._state[wheel] + v.wheel_inertia * (wheel_acceleration - desired)
-        torque = float(np.clip(torque, 0.0, demand))
-        self._state[wheel] = torque
-        return torque
+        torque = bk.clip(state + v.wheel_inertia * (wheel_acceleration - desired), 0.0, demand)
+        return torque, torque

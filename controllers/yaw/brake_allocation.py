@@ -40,6 +40,7 @@ import numpy as np
 import scipy.sparse as sparse
 
 from controllers.predictive.osqp_session import OSQPSession
+from vdc import backend as bk
 from vdc.conventions import WHEELS, corner_positions
 from vdc.params import VehicleParams
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
@@ -119,6 +120,26 @@ class SingleWheelAllocation:
         load = max(signals[f"normal_load_{wheel}"], 0.0)
         force = min(abs(yaw_moment) / max(arm, SHORTEST_ARM), self.mu * load)
         torques[wheel] = min(force * self.vehicle.wheel_radius, self.max_torque)
+        return torques
+
+    def symbolic_torques(self, yaw_moment, signals: Mapping) -> dict:
+        """:meth:`torques` on CasADi symbols: every wheel's torque, zero but at the chosen
+        one."""
+        x, y = corner_positions(self.vehicle)
+        steer = signals["steer_front"]
+        left = yaw_moment > 0
+        oversteer = yaw_moment * signals["yaw_rate"] < 0
+        chosen = {"fl": bk.both(oversteer, left), "fr": bk.both(oversteer, 1 - left),
+                  "rl": bk.both(1 - oversteer, left), "rr": bk.both(1 - oversteer, 1 - left)}
+        torques = {}
+        for i, wheel in enumerate(WHEELS):
+            angle = steer if wheel[0] == "f" else 0.0
+            arm = bk.abs_(y[i] * bk.cos(angle) - x[i] * bk.sin(angle))
+            load = bk.maximum(signals[f"normal_load_{wheel}"], 0.0)
+            force = bk.minimum(bk.abs_(yaw_moment) / bk.maximum(arm, SHORTEST_ARM),
+                               self.mu * load)
+            torque = bk.minimum(force * self.vehicle.wheel_radius, self.max_torque)
+            torques[wheel] = bk.where(bk.both(chosen[wheel], yaw_moment != 0), torque, 0.0)
         return torques
 
 

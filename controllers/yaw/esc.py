@@ -27,15 +27,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import casadi as ca
+import numpy as np
+
 from controllers.yaw.brake_allocation import QPAllocation, SingleWheelAllocation
 from controllers.yaw.esc_reference import ActivationLogic, YawRateReference
 from controllers.yaw.interfaces import BrakeAllocation, YawMomentLaw
 from controllers.yaw.yaw_moment import LQRYawMoment, SlidingModeYawMoment
 from controllers.yaw.yaw_moment_mpc import MPCYawMoment
+from vdc import backend as bk
 from vdc.conventions import WHEELS
+from vdc.cornering import understeer_gradient
 from vdc.errors import ConfigError
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import choice_argument, instance_argument, positive_argument
 
 __all__ = ["ALLOCATIONS", "ESC", "UPPER_LEVELS"]
@@ -156,3 +162,48 @@ class ESC:
                 "side_slip_limit": self.reference.side_slip_limit,
                 "esc_active": float(self.activation.active),
                 "yaw_moment_command": self.yaw_moment}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`, where its upper level offers
+        ``symbolic_moment`` (LQR, sliding mode), its allocation ``symbolic_torques`` (single
+        wheel), the vehicle understeers and the plant does not measure the steer (which
+        :meth:`step` would read where no schedule gives it); else ``None`` (the numeric loop).
+
+        Memory: [r_d [rad/s], active, calm time [s], the upper level's memory...]. The driver's
+        ``steer_front`` comes from ``r`` (0 where no schedule gives it).
+        """
+        law, allocator = self.law, self.allocator
+        if not (hasattr(law, "symbolic_moment") and hasattr(allocator, "symbolic_torques")
+                and understeer_gradient(self.vehicle) >= 0 and "steer_front" not in measured):
+            return None
+        start = np.asarray(law.symbolic_memory, dtype=float)
+        reads = ("vx", "vy", "yaw_rate", "side_slip",
+                 *(f"{kind}_{w}" for kind in ("normal_load", "tire_force_y") for w in WHEELS))
+        given = {"steer_front": 0.0, **dict.fromkeys(self.output_names, 0.0)}
+        limit = self.reference.side_slip_limit
+
+        def body(memory, y, r):
+            steer = r["steer_front"]
+            reference = self.reference.advance(
+                memory[0], y["vx"], self.reference.symbolic_target(y["vx"], steer))
+            signals = {"vx": y["vx"], "vy": y["vy"], "yaw_rate": y["yaw_rate"],
+                       "side_slip": y["side_slip"], "steer_front": steer,
+                       "yaw_rate_reference": reference,
+                       "yaw_rate_error": y["yaw_rate"] - reference}
+            was_active = memory[1]
+            active, calm_for = self.activation.next_state(was_active, memory[2], signals, limit,
+                                                          self.dt)
+            law_memory = [bk.where(was_active, memory[3 + i], start[i])
+                          for i in range(start.size)]  # start() at each new intervention
+            moved, moment = law.symbolic_moment(ca.vertcat(*law_memory, ca.SX(0, 1)), signals)
+            moment = bk.where(active, moment, 0.0)
+            law_memory = [bk.where(active, moved[i], memory[3 + i]) for i in range(start.size)]
+            torques = allocator.symbolic_torques(moment, {**y, **signals})
+            values = {name: r[name] + torques[wheel] / self.brake.torque_gain
+                      for name, wheel in zip(self.output_names, self.brake.wheels, strict=True)}
+            values.update({"yaw_rate_reference": reference, "side_slip_limit": limit,
+                           "esc_active": active, "yaw_moment_command": moment})
+            return [reference, active, calm_for, *law_memory], values
+
+        return build_law(self, measured, reads, given, np.concatenate([np.zeros(3), start]),
+                         body)

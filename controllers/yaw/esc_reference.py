@@ -21,9 +21,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from linear_models.reference import DEFAULT_TIME_CONSTANT, SIDE_SLIP_BOUND_FACTOR
+from vdc import backend as bk
 from vdc.conventions import GRAVITY, V_MIN
-from vdc.cornering import yaw_rate_gain
-from vdc.errors import ParameterError
+from vdc.cornering import understeer_gradient, yaw_rate_gain
+from vdc.errors import ConfigError, ParameterError
 from vdc.params import VehicleParams
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
@@ -66,7 +67,7 @@ class YawRateReference:
 
     def bound(self, vx: float) -> float:
         """μ g / v_x [rad/s] (with v_x floored at the slip regularisation speed)."""
-        return self.mu * GRAVITY / max(abs(vx), V_MIN)
+        return self.mu * GRAVITY / bk.safe_positive(bk.abs_(vx), V_MIN)
 
     def reset(self, value: float = 0.0) -> None:
         self.value = value
@@ -76,11 +77,27 @@ class YawRateReference:
         if not (math.isfinite(vx) and math.isfinite(steer_front)):
             raise ParameterError(f"yaw-rate reference needs finite vx and steer_front; got "
                                  f"vx={vx!r}, steer_front={steer_front!r}")
-        target = yaw_rate_gain(self.vehicle, max(vx, 0.0)) * steer_front
-        self.value = self._decay * self.value + (1 - self._decay) * target
-        limit = self.bound(vx)
-        self.value = min(max(self.value, -limit), limit)
+        gain = yaw_rate_gain(self.vehicle, max(vx, 0.0))
+        self.value = float(self.advance(self.value, vx, gain * steer_front))
         return self.value
+
+    def advance(self, value, vx, target):
+        """r_d one sample on from ``value`` toward ``target`` = G δ [rad/s], bounded by
+        ±μ g / v_x; on numbers or CasADi symbols."""
+        value = self._decay * value + (1 - self._decay) * target
+        limit = self.bound(vx)
+        return bk.clip(value, -limit, limit)
+
+    def symbolic_target(self, vx, steer_front):
+        """G(v_x) δ = v δ / (L + K v²), v = max(v_x, 0), on symbols: for an understeering
+        vehicle only, whose L + K v² stays positive at every speed (the numeric
+        :func:`~vdc.cornering.yaw_rate_gain` checks the critical speed instead)."""
+        if understeer_gradient(self.vehicle) < 0:
+            raise ConfigError("the symbolic yaw-rate reference needs an understeering vehicle "
+                              "(K >= 0): an oversteering one has a critical speed")
+        speed = bk.maximum(vx, 0.0)
+        denominator = self.vehicle.wheelbase + understeer_gradient(self.vehicle) * speed**2
+        return speed / denominator * steer_front
 
 
 @dataclass
@@ -121,15 +138,21 @@ class ActivationLogic:
 
     def update(self, signals: Mapping[str, float], side_slip_limit: float, dt: float) -> bool:
         """Whether ESC acts this sample, from ``vx``, ``yaw_rate_error`` and ``side_slip``."""
-        error, slip = abs(signals["yaw_rate_error"]), abs(signals["side_slip"])
-        if signals["vx"] < self.min_speed:
-            self.reset()
-        elif not self.active:
-            self.active = error > self.dead_band or slip > side_slip_limit
-            self._calm_for = 0.0
-        elif error < self.exit_band and slip < side_slip_limit:
-            self._calm_for += dt
-            self.active = self._calm_for < self.exit_time
-        else:
-            self._calm_for = 0.0
+        active, calm_for = self.next_state(self.active, self._calm_for, signals,
+                                           side_slip_limit, dt)
+        self.active, self._calm_for = bool(active), float(calm_for)
         return self.active
+
+    def next_state(self, active, calm_for, signals: Mapping, side_slip_limit: float,
+                   dt: float):
+        """(active, calm time [s]) after one sample, on numbers or CasADi symbols: below
+        ``min_speed`` off; off → on when |r − r_d| > dead band or |β| > β_max; on → off once
+        |r − r_d| < exit band and |β| < β_max have held for ``exit_time``."""
+        error, slip = bk.abs_(signals["yaw_rate_error"]), bk.abs_(signals["side_slip"])
+        slow = signals["vx"] < self.min_speed
+        enters = bk.either(error > self.dead_band, slip > side_slip_limit)
+        calm = bk.both(error < self.exit_band, slip < side_slip_limit)
+        calm_next = bk.where(bk.both(active, calm), calm_for + dt, 0.0)
+        stays = bk.where(calm, calm_next < self.exit_time, 1.0)
+        active_next = bk.where(slow, 0.0, bk.where(active, stays, enters))
+        return active_next, bk.where(slow, 0.0, calm_next)

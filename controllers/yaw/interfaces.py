@@ -1,7 +1,11 @@
 """What ESC asks of its two levels: a yaw-moment law above, a brake allocation below.
 
 Any object with these methods plugs into :class:`controllers.yaw.esc.ESC` in place of the
-built-in ones (``ESC(upper=my_law, allocation=my_allocation)``).
+built-in ones (``ESC(upper=my_law, allocation=my_allocation)``). Optionally, a law with
+``symbolic_memory`` (its memory at ``start()``) and ``symbolic_moment(memory, signals) ->
+(next memory, M_z)`` and an allocation with ``symbolic_torques(yaw_moment, signals) -> {wheel:
+T}``, both on CasADi symbols, let ESC offer a symbolic law, so that :func:`vdc.simulate` runs
+it fused with the plant (:mod:`vdc.fused_loop`).
 """
 
 from __future__ import annotations

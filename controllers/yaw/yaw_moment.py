@@ -36,6 +36,7 @@ from controllers.optimal.gain_schedule import GainSchedule, scheduled_lqr
 from controllers.optimal.state_feedback import StateFeedback
 from linear_models import augment_with_reference, bicycle, reference_yaw_rate
 from linear_models.reference import DEFAULT_TIME_CONSTANT
+from vdc import backend as bk
 from vdc.errors import ConfigError, did_you_mean
 from vdc.params import VehicleParams
 from vdc.validation import instance_argument, positive_argument
@@ -125,6 +126,17 @@ class LQRYawMoment(TrackingLawSettings):
     def moment(self, signals: Mapping[str, float]) -> float:
         return self._feedback.step(0.0, signals, {})["yaw_moment"]
 
+    @property
+    def symbolic_memory(self) -> np.ndarray:
+        """The memory of :meth:`symbolic_moment` at ``start()``: the feedback's states
+        (only the error integral moves)."""
+        return np.zeros(len(self.schedule.state_names))
+
+    def symbolic_moment(self, memory, signals: Mapping):
+        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`."""
+        next_memory, command = self._feedback.sample(memory, signals, {})
+        return next_memory, command["yaw_moment"]
+
 
 def tracking_weights(weights: Mapping[str, float]) -> np.ndarray:
     """Q on the states of :func:`yaw_tracking_model` from weights by name.
@@ -184,7 +196,23 @@ class SlidingModeYawMoment:
         reference = signals["yaw_rate_reference"]
         previous = reference if self._previous_reference is None else self._previous_reference
         self._previous_reference = reference
+        return float(self._moment(signals, previous))
+
+    def _moment(self, signals: Mapping, previous):
+        """M_z = I_z (ṙ_d − η sat(s/φ)), clipped; on numbers or CasADi symbols."""
+        reference = signals["yaw_rate_reference"]
         surface = signals["yaw_rate"] - reference
-        switching = self.reaching_rate * float(np.clip(surface / self.boundary_layer, -1, 1))
+        switching = self.reaching_rate * bk.clip(surface / self.boundary_layer, -1, 1)
         moment = self.vehicle.yaw_inertia * ((reference - previous) / self.dt - switching)
-        return float(np.clip(moment, -self.max_moment, self.max_moment))
+        return bk.clip(moment, -self.max_moment, self.max_moment)
+
+    @property
+    def symbolic_memory(self) -> np.ndarray:
+        """[sampled since start(), the last r_d [rad/s]]."""
+        return np.zeros(2)
+
+    def symbolic_moment(self, memory, signals: Mapping):
+        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`."""
+        reference = signals["yaw_rate_reference"]
+        previous = bk.where(memory[0], memory[1], reference)
+        return [1.0, reference], self._moment(signals, previous)

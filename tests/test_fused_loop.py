@@ -1,0 +1,236 @@
+"""The fused closed loop (plant and symbolic controllers in one generated function) gives the
+numeric loop's run: every logged signal to 1e-9, the same stop, the same substeps, the same
+errors."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+
+from controllers import LinearFilter
+from controllers.optimal.gain_schedule import scheduled_lqr
+from controllers.optimal.state_feedback import StateFeedback
+from controllers.slip.abs_rule import RuleBasedABS
+from controllers.slip.slip_control import SlipPI, SlipSlidingMode
+from controllers.yaw.esc import ESC
+from linear_models import augment_with_reference, bicycle, reference_yaw_rate
+from vdc import simulate
+from vdc.closed_loop import Standstill
+from vdc.conventions import WHEELS
+from vdc.errors import ConfigError, ParameterError, SimulationError, ValidityError
+from vdc.fmvss126 import sine_with_dwell_test
+from vdc.maneuvers import Maneuver, maneuver, step_steer
+from vdc.plants import HydraulicBrake, PlanarVehicle, series
+from vdc.plants.actuators import BAR
+from vdc.symbolic_law import build_law
+
+AGREEMENT = 1e-9
+"""Largest |numeric − fused| / (1 + |numeric|) on any logged signal."""
+CAR = PlanarVehicle()
+HYDRAULIC = series(HydraulicBrake(), CAR)
+SPEED = 80 / 3.6
+
+
+def assert_same_run(numeric, fused) -> None:
+    assert fused.stop_reason == numeric.stop_reason
+    np.testing.assert_array_equal(fused.time, numeric.time)
+    np.testing.assert_array_equal(fused.substeps, numeric.substeps)
+    assert fused.published_names == numeric.published_names
+    for table in ("states", "inputs", "outputs", "published"):
+        expected, found = getattr(numeric, table), getattr(fused, table)
+        assert found.shape == expected.shape
+        worst = float(np.max(np.abs(found - expected) / (1 + np.abs(expected)), initial=0.0))
+        assert worst <= AGREEMENT, f"{table} differ by {worst:.3g}"
+
+
+def both_loops(plant, make_controllers, inputs, **options):
+    """(numeric run, fused run); the fused one runs on controllers whose step raises, so no
+    Python controller code can have run in it."""
+    numeric = simulate(plant, make_controllers(), inputs, fused=False, **options)
+    controllers = make_controllers()
+    for controller in controllers.values():
+        controller.step = _no_python_step
+    fused = simulate(plant, controllers, inputs, fused=True, **options)
+    return numeric, fused
+
+
+def _no_python_step(t, y, r):
+    raise AssertionError("a fused run called a controller's step")
+
+
+def _pressure_braking(mu_left: float, mu_right: float, speed_kph: float) -> Maneuver:
+    signals = {f"brake_pressure_command_{w}": (
+        lambda t: 150 * BAR * np.clip((t - 0.1) / 0.15, 0, 1)) for w in WHEELS}
+    signals.update({f"mu_{w}": mu_left if w.endswith("l") else mu_right for w in WHEELS})
+    return Maneuver("pressure_braking", signals, 10.0, speed_kph / 3.6)
+
+
+# ----------------------------------------------------------------- the acceptance runs
+@pytest.mark.parametrize("upper", ["lqr", "sliding_mode"])
+def test_esc_through_the_270_degree_sine_with_dwell(upper):
+    test = sine_with_dwell_test(HYDRAULIC, CAR.vehicle, 270.0, 80.0, None)
+    numeric, fused = both_loops(HYDRAULIC, lambda: {
+        "esc": ESC(CAR.bicycle_parameters(), upper=upper)}, test)
+    assert_same_run(numeric, fused)
+    assert numeric["esc_active"].any()  # it intervened: the moment law and allocation ran
+
+
+def test_rule_based_abs_stops_on_split_mu_to_standstill():
+    """Select-low rear and the yaw-moment delay on split μ, to a standstill where the wheels
+    lock at low speed: the stability guard substeps the same plant steps in both loops."""
+    numeric, fused = both_loops(HYDRAULIC, lambda: {"abs": RuleBasedABS(
+        CAR.vehicle, select_low_rear=True, yaw_moment_delay=True)},
+        _pressure_braking(0.8, 0.3, 60.0), stop=[Standstill()])
+    assert_same_run(numeric, fused)
+    assert numeric.stop_reason.startswith("standstill")
+    assert {0.0, 1.0, 2.0} <= set(np.unique(numeric["abs_phase_fl"]))  # every phase
+    assert numeric.substeps.max() > 1
+
+
+@pytest.mark.parametrize("controller", [SlipPI, SlipSlidingMode])
+def test_slip_control_stops(controller):
+    test = maneuver("straight_braking", speed_kph=60, mu=0.6, duration=10.0)
+    numeric, fused = both_loops(CAR, lambda: {"slip": controller(CAR.vehicle, target=0.1)},
+                                test, stop=[Standstill()])
+    assert_same_run(numeric, fused)
+
+
+def test_a_reference_filter_and_a_saturated_gain_schedule_at_two_rates():
+    """The filter at 20 ms feeds the 10 ms feedback by name (a controller due every other
+    tick); the moment saturates, so the integral's anti-windup acts; 2.005 s ends in a part
+    tick."""
+    vehicle = CAR.bicycle_parameters()
+    filter_model = reference_yaw_rate(vehicle, SPEED)
+    schedule = scheduled_lqr(
+        lambda v: augment_with_reference(bicycle(vehicle, v), reference_yaw_rate(vehicle, v)),
+        (15.0, 25.0, 35.0), {"yaw_rate_error_integral": 30.0, "vy": 1.0},
+        {"yaw_moment": 1e-8})
+
+    def make():
+        return {"reference": LinearFilter(filter_model, dt=0.02),
+                "lqr": StateFeedback(schedule, 0.01, limits={"yaw_moment": (-500, 500)})}
+
+    test = step_steer(90.0, speed_kph=80.0)
+    numeric, fused = both_loops(CAR, make, test, t_final=2.005)
+    assert_same_run(numeric, fused)
+    assert np.isclose(np.abs(numeric["yaw_moment"]).max(), 500.0)
+
+
+def test_the_compiled_fused_loop_equals_the_virtual_machine():
+    test = maneuver("straight_braking", speed_kph=60, mu=0.6, duration=2.0)
+    runs = [simulate(CAR, [SlipPI(CAR.vehicle)], test, fused=True, compiled=compiled)
+            for compiled in (False, True)]
+    assert_same_run(*runs)
+
+
+def test_a_decimated_fused_log_keeps_the_full_logs_rows():
+    test = maneuver("straight_braking", speed_kph=60, mu=0.6, duration=1.0)
+    full = simulate(CAR, [SlipPI(CAR.vehicle)], test, fused=True)
+    kept = simulate(CAR, [SlipPI(CAR.vehicle)], test, fused=True, log_every=7,
+                    log=["vx", "brake_torque_fl", "braking_slip_reference_fl"])
+    for name in ("vx", "brake_torque_fl", "braking_slip_reference_fl"):
+        np.testing.assert_array_equal(kept[name], full[name][::7])
+
+
+# ----------------------------------------------------------------- a law of one's own
+@dataclass
+class YawDamper:
+    """M_z = −k r at 10 ms, fused through its symbolic law."""
+
+    gain: float = 3000.0
+    dt: float = 0.01
+    output_names: tuple[str, ...] = ("yaw_moment",)
+    published_names: tuple[str, ...] = ("yaw_moment_command",)
+    reads: tuple[str, ...] = field(default=("yaw_rate",))
+
+    def reset(self) -> None:
+        pass
+
+    def step(self, t, y, r):
+        moment = -self.gain * y["yaw_rate"]
+        return {"yaw_moment": moment, "yaw_moment_command": moment}
+
+    def symbolic_law(self, measured):
+        def body(memory, y, r):
+            moment = -self.gain * y["yaw_rate"]
+            return [], {"yaw_moment": moment, "yaw_moment_command": moment}
+
+        return build_law(self, measured, self.reads, {}, [], body)
+
+
+def test_a_validity_limit_stops_both_loops_at_the_same_instant():
+    plant = PlanarVehicle(roll=True, roll_angle_limit=0.02)
+    errors = []
+    for fused in (False, True):
+        with pytest.raises(ValidityError, match="roll_angle") as caught:
+            simulate(plant, [YawDamper(gain=100.0)], step_steer(60.0, speed_kph=80.0),
+                     fused=fused)
+        errors.append(caught.value)
+    assert errors[1].time == errors[0].time and errors[1].value == errors[0].value
+
+
+def test_a_non_finite_command_names_the_controller_in_both_loops():
+    for fused in (False, True):
+        with pytest.raises(SimulationError, match=r"controller 'damper' commanded yaw_moment"):
+            simulate(CAR, {"damper": YawDamper(gain=math.inf)}, step_steer(30.0), t_final=1.0,
+                     fused=fused)  # −∞ · 0 at the first sample
+
+
+def test_what_cannot_be_fused_is_named():
+    class Plain(YawDamper):
+        symbolic_law = None
+
+    with pytest.raises(ConfigError, match=r"'plain' \(Plain\) has no symbolic_law"):
+        simulate(CAR, {"plain": Plain()}, step_steer(30.0), t_final=0.1, fused=True)
+    auto = simulate(CAR, {"plain": Plain()}, step_steer(30.0), t_final=0.1)  # numeric
+    assert auto.time.size == 100
+    with pytest.raises(ConfigError, match="cannot be fused as configured"):
+        simulate(HYDRAULIC, {"esc": ESC(CAR.bicycle_parameters(), upper="mpc")},
+                 step_steer(30.0), t_final=0.1, fused=True)
+    with pytest.raises(ConfigError, match="integrates with RK4"):
+        simulate(CAR, [YawDamper()], step_steer(30.0), t_final=0.1, fused=True,
+                 integrator="cvodes")
+    with pytest.raises(ParameterError, match="fused must be True, False or 'auto'"):
+        simulate(CAR, [YawDamper()], step_steer(30.0), t_final=0.1, fused="yes")
+
+
+def test_a_law_reading_what_the_plant_does_not_measure_is_named():
+    with pytest.raises(ConfigError, match=r"measures 'yaw_rat'.*Did you mean 'yaw_rate'"):
+        simulate(CAR, [YawDamper(reads=("yaw_rat",))], step_steer(30.0), t_final=0.1,
+                 fused=True)
+    filter_model = reference_yaw_rate(CAR.bicycle_parameters(), SPEED)
+    with pytest.raises(ConfigError, match=r"reads 'steer_front' from r, which no schedule"):
+        simulate(CAR, {"reference": LinearFilter(filter_model)}, None, t_final=0.1,
+                 fused=True)
+
+
+def test_a_law_must_give_each_command_and_published_signal():
+    damper = YawDamper()
+    with pytest.raises(ConfigError, match=r"returns \['yaw_momnet'\] and lacks \['yaw_moment'\]"):
+        build_law(damper, CAR.output_names, ("yaw_rate",), {}, [],
+                  lambda m, y, r: ([], {"yaw_momnet": y["yaw_rate"],
+                                        "yaw_moment_command": y["yaw_rate"]}))
+
+
+def test_the_gain_schedules_symbolic_entries_interpolate_as_its_gain():
+    vehicle = CAR.bicycle_parameters()
+    schedule = scheduled_lqr(lambda v: bicycle(vehicle, v), (10.0, 20.0, 40.0),
+                             {"yaw_rate": 1.0}, {"yaw_moment": 1e-8})
+    for speed in (5.0, 10.0, 14.0, 20.0, 33.0, 40.0, 60.0):
+        np.testing.assert_allclose(np.array(schedule.gain_entries(speed), dtype=float),
+                                   schedule.gain(speed), rtol=1e-13)
+
+
+def test_the_rule_based_abs_reports_its_phases_by_name():
+    controller = RuleBasedABS(CAR.vehicle)
+    assert controller.phase == dict.fromkeys(WHEELS, "apply")
+    measured = {"vx": 20.0, **{f"wheel_speed_{w}": 20.0 / CAR.vehicle.wheel_radius * 0.5
+                               for w in WHEELS},
+                **{f"brake_pressure_{w}": 80 * BAR for w in WHEELS}}
+    command = controller.step(0.0, measured, {f"brake_pressure_command_{w}": 100 * BAR
+                                              for w in WHEELS})
+    assert controller.phase == dict.fromkeys(WHEELS, "release")  # 50 % slip
+    assert command["brake_pressure_command_fl"] == 0.0 and command["abs_phase_fl"] == 2.0
