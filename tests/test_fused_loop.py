@@ -234,3 +234,65 @@ def test_the_rule_based_abs_reports_its_phases_by_name():
                                               for w in WHEELS})
     assert controller.phase == dict.fromkeys(WHEELS, "release")  # 50 % slip
     assert command["brake_pressure_command_fl"] == 0.0 and command["abs_phase_fl"] == 2.0
+
+
+# ----------------------------------------------------------------- batches on threads
+def _abs_stop(mu: float, speed_kph: float) -> Maneuver:
+    return _pressure_braking(mu, mu, speed_kph)
+
+
+def test_a_batch_on_threads_equals_the_runs_one_by_one():
+    from vdc.batch import simulate_batch
+
+    controllers = {"abs": RuleBasedABS(CAR.vehicle)}
+    cases = [(0.9, 60.0), (0.5, 70.0), (0.3, 50.0), (0.7, 80.0)]
+    tests = [_abs_stop(mu, speed) for mu, speed in cases]
+    options = {"t_final": 1.5, "stop": [Standstill(below=15 / 3.6)], "compiled": True}
+    alone = [simulate(HYDRAULIC, controllers, test, **options) for test in tests]
+    for backend in ("processes", "threads"):
+        batch = simulate_batch(HYDRAULIC, controllers, tests, workers=2, backend=backend,
+                               **options)
+        for one, run in zip(alone, batch, strict=True):
+            for table in ("states", "inputs", "outputs", "published"):
+                np.testing.assert_array_equal(getattr(run, table), getattr(one, table))
+    assert len({float(run["vx"][-1]) for run in alone}) == len(cases)  # the runs differ
+
+
+def test_a_failing_run_of_a_batch_is_named_or_kept_in_its_place():
+    from vdc.batch import simulate_batch
+
+    good = step_steer(30.0)
+    bad = {"steer_front": lambda t: np.where(t > 0.05, np.nan, 0.0)}
+    with pytest.raises(SimulationError, match=r"run 1 of the batch failed: schedule "
+                                              r"'steer_front' is not finite"):
+        simulate_batch(CAR, [YawDamper()], [good, bad], t_final=0.1)
+    for backend in ("processes", "threads"):
+        results = simulate_batch(CAR, [YawDamper()], [good, bad, good], t_final=0.1,
+                                 strict=False, backend=backend, workers=2)
+        assert isinstance(results[1], SimulationError) and results[2].time.size == 100
+    with pytest.raises(ConfigError, match="has no symbolic_law"):
+        simulate_batch(CAR, [type("Plain", (YawDamper,), {"symbolic_law": None})()], [good],
+                       t_final=0.1)
+    with pytest.raises(ParameterError, match="one initial state per run"):
+        simulate_batch(CAR, [YawDamper()], [good, good], x0=[None], t_final=0.1)
+    with pytest.raises(ParameterError, match="workers must be a whole number"):
+        simulate_batch(CAR, [YawDamper()], [good, good], workers=0, t_final=0.1)
+    with pytest.raises(ConfigError, match="backend.*Did you mean 'threads'"):
+        simulate_batch(CAR, [YawDamper()], [good], backend="thread", t_final=0.1)
+    with pytest.raises(ConfigError, match="always fused"):
+        simulate_batch(CAR, [YawDamper()], [good], fused=False, t_final=0.1)
+
+
+def test_a_changed_setting_is_seen_by_the_next_fused_run():
+    """The law is reused while the controller is unchanged, and built anew when a setting
+    changes (it is judged by the controller's whole state)."""
+    controller = RuleBasedABS(CAR.vehicle)
+    test = _abs_stop(0.5, 60.0)
+    first = simulate(HYDRAULIC, {"abs": controller}, test, t_final=1.0, fused=True)
+    again = simulate(HYDRAULIC, {"abs": controller}, test, t_final=1.0, fused=True)
+    np.testing.assert_array_equal(again.states, first.states)
+    controller.deceleration_threshold = 30.0
+    changed = simulate(HYDRAULIC, {"abs": controller}, test, t_final=1.0, fused=True)
+    assert_same_run(simulate(HYDRAULIC, {"abs": controller}, test, t_final=1.0, fused=False),
+                    changed)
+    assert not np.array_equal(changed.states, first.states)

@@ -244,7 +244,8 @@ def simulate(
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
     wiring = _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
                    validity_limits)
-    guard = StepGuard(plant, wiring.plant_dt) if stability_guard and integrator == "rk4" else None
+    guard = (StepGuard(plant, wiring.plant_dt, compiled=wiring.compiled)
+             if stability_guard and integrator == "rk4" else None)
     laws = _fused_laws(wiring, fused, integrator)
     return _run(wiring, stop, progress, guard, log_every, log, laws)
 

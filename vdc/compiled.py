@@ -17,6 +17,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
 from pathlib import Path
 
 import casadi as ca
@@ -49,49 +50,67 @@ def cache_directory() -> Path:
 class NativeFunction:
     """A compiled CasADi function with dense inputs and outputs, called through ctypes.
 
-    Calling it with numpy arrays returns numpy arrays shaped like the CasADi outputs.
+    Calling it with numpy arrays returns numpy arrays shaped like the CasADi outputs. Each
+    thread has its own buffers and work arrays, so threads may call one function at once;
+    ctypes releases the GIL during the call, so they run in parallel
+    (:func:`vdc.batch.simulate_batch`).
     """
 
     def __init__(self, library: Path, function: ca.Function) -> None:
         self._library = ctypes.CDLL(str(library))
         name = function.name()
         self._entry = getattr(self._library, name)
-        integer = ctypes.c_longlong
-        sizes = [integer() for _ in range(4)]
+        self._entry.restype = ctypes.c_int
+        sizes = [ctypes.c_longlong() for _ in range(4)]
         getattr(self._library, f"{name}_work")(*(ctypes.byref(v) for v in sizes))
-        n_arg, n_res, n_iw, n_w = (max(int(v.value), 1) for v in sizes)
+        self._work_sizes = tuple(max(int(v.value), 1) for v in sizes)
         self._in_shapes = [function.size_in(i) for i in range(function.n_in())]
         self._out_shapes = [function.size_out(i) for i in range(function.n_out())]
         for i in range(function.n_out()):
             if function.sparsity_out(i).nnz() != np.prod(self._out_shapes[i]):
                 raise ValueError(f"output {i} of {name} is not dense")
-        self._inputs = [np.zeros(np.prod(shape)) for shape in self._in_shapes]
-        self._outputs = [np.zeros(np.prod(shape)) for shape in self._out_shapes]
-        pointer = ctypes.POINTER(ctypes.c_double)
-        self._arg = (pointer * n_arg)(*(b.ctypes.data_as(pointer) for b in self._inputs))
-        self._res = (pointer * n_res)(*(b.ctypes.data_as(pointer) for b in self._outputs))
-        self._iw = (integer * n_iw)()
-        self._w = (ctypes.c_double * n_w)()
-        self._entry.restype = ctypes.c_int
+        self._local = threading.local()
 
-        self._input_views = [b.reshape(s, order="F") for b, s in zip(self._inputs,
-                                                                       self._in_shapes,
-                                                                       strict=True)]
-        self._output_views = tuple(b.reshape(s, order="F") for b, s in zip(self._outputs,
-                                                                           self._out_shapes,
-                                                                           strict=True))
+    def _buffers(self) -> _Buffers:
+        buffers = getattr(self._local, "buffers", None)
+        if buffers is None:
+            buffers = self._local.buffers = _Buffers(self._in_shapes, self._out_shapes,
+                                                     self._work_sizes)
+        return buffers
 
     def views(self, *arguments) -> tuple[np.ndarray, ...]:
-        """Evaluate; the results are views of internal buffers, valid until the next call."""
-        for view, value, shape in zip(self._input_views, arguments, self._in_shapes, strict=True):
+        """Evaluate; the results are views of this thread's buffers, valid until its next
+        call."""
+        buffers = self._buffers()
+        for view, value, shape in zip(buffers.input_views, arguments, self._in_shapes,
+                                      strict=True):
             view[...] = np.reshape(value, shape)
-        status = self._entry(self._arg, self._res, self._iw, self._w, 0)
+        status = self._entry(buffers.arg, buffers.res, buffers.iw, buffers.w, 0)
         if status != 0:
             raise RuntimeError(f"compiled function returned status {status}")
-        return self._output_views
+        return buffers.output_views
 
     def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
         return tuple(view.copy() for view in self.views(*arguments))
+
+
+class _Buffers:
+    """One thread's input and output buffers and work arrays of a :class:`NativeFunction`."""
+
+    def __init__(self, in_shapes, out_shapes, work_sizes) -> None:
+        n_arg, n_res, n_iw, n_w = work_sizes
+        inputs = [np.zeros(np.prod(shape)) for shape in in_shapes]
+        outputs = [np.zeros(np.prod(shape)) for shape in out_shapes]
+        pointer = ctypes.POINTER(ctypes.c_double)
+        self.arg = (pointer * n_arg)(*(b.ctypes.data_as(pointer) for b in inputs))
+        self.res = (pointer * n_res)(*(b.ctypes.data_as(pointer) for b in outputs))
+        self.iw = (ctypes.c_longlong * n_iw)()
+        self.w = (ctypes.c_double * n_w)()
+        self.input_views = [b.reshape(s, order="F") for b, s in zip(inputs, in_shapes,
+                                                                    strict=True)]
+        self.output_views = tuple(b.reshape(s, order="F") for b, s in zip(outputs, out_shapes,
+                                                                         strict=True))
+        self._keep = (inputs, outputs)  # the pointers above point into these
 
 
 def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLAGS,

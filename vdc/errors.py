@@ -95,6 +95,15 @@ class ValidityError(SimulationError):
         super().__init__(message)
         self.plant, self.signal, self.value, self.time = plant, signal, value, time
 
+    def __reduce__(self):
+        """Pickled with its fields (a batch's worker process sends it back)."""
+        return _validity_error, (str(self), self.plant, self.signal, self.value, self.time)
+
+
+def _validity_error(message: str, plant: str, signal: str, value: float,
+                    time: float) -> ValidityError:
+    return ValidityError(message, plant=plant, signal=signal, value=value, time=time)
+
 
 def did_you_mean(name: str, valid: Iterable[str]) -> str:
     """Return ``" Did you mean 'x'?"`` for the closest valid name, or ``""`` if none is close.

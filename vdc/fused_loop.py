@@ -20,6 +20,7 @@ returns to whole segments where the guard is back to one step.
 from __future__ import annotations
 
 import math
+import pickle
 from dataclasses import dataclass
 
 import casadi as ca
@@ -41,6 +42,10 @@ from vdc.validity import ValidityCheck
 __all__ = ["FusedLoop", "laws_of"]
 
 
+LAW_CACHE = "_symbolic_law_cache"
+"""Attribute under which a controller keeps its last law with a snapshot of its settings."""
+
+
 def laws_of(controllers: dict, measured: tuple[str, ...],
             required: bool) -> dict[str, SymbolicLaw] | None:
     """Every controller's symbolic law, or ``None`` when one has none (a ConfigError naming it
@@ -54,7 +59,7 @@ def laws_of(controllers: dict, measured: tuple[str, ...],
                                   "symbolic_law(measured): it runs only in the numeric loop "
                                   "(fused=False or 'auto')")
             return None
-        law = offer(measured)
+        law = _law(controller, offer, measured)
         if law is None:  # this configuration of the controller runs in Python only
             if required:
                 raise ConfigError(f"controller {name!r} ({type(controller).__name__}) cannot "
@@ -62,6 +67,27 @@ def laws_of(controllers: dict, measured: tuple[str, ...],
             return None
         laws[name] = law
     return laws or None
+
+
+def _law(controller, offer, measured: tuple[str, ...]) -> SymbolicLaw | None:
+    """``offer(measured)``, reused while the controller is unchanged: a law costs ~10 ms of
+    symbolic construction, a run of a batch ~30 ms. "Unchanged" is judged by the pickled
+    state of the controller (every setting, nested objects too), so any change of any
+    setting builds the law anew; a controller that cannot be pickled builds it every run."""
+    state = getattr(controller, "__dict__", None)
+    try:
+        snapshot = pickle.dumps((measured, {k: v for k, v in (state or {}).items()
+                                            if k != LAW_CACHE}))
+    except Exception:  # noqa: BLE001 - whatever cannot be pickled is simply not reused
+        snapshot = None
+    if state is None or snapshot is None:
+        return offer(measured)
+    cached = state.get(LAW_CACHE)
+    if cached is not None and cached[0] == snapshot:
+        return cached[1]
+    law = offer(measured)
+    state[LAW_CACHE] = (snapshot, law)
+    return law
 
 
 def _always(new, old):
@@ -155,7 +181,7 @@ class FusedLoop:
         self.signature = (
             wiring.plant_dt, self.period, wiring.checked, tuple(self.command_rows),
             self.published_names, tuple(self.given_schedules),
-            tuple((law.function.serialize(), law.memory.tobytes(), route.ratio,
+            tuple((law.serialized, law.memory.tobytes(), route.ratio,
                    tuple(route.commands), tuple(route.published), tuple(route.measured),
                    tuple(route.given)) for law, route in zip(laws.values(), self.routes,
                                                              strict=True)))
@@ -204,10 +230,6 @@ class FusedLoop:
                                                                      applied[:, -1])
         held_next = ca.vertcat(*held_parts, ca.MX(0, 1))
         published_next = ca.vertcat(*published_parts, ca.MX(0, 1))
-        finite = ca.mmin(ca.fabs(ca.vertcat(held_next, published_next, ca.MX(1, 1))) < ca.inf)
-        sound = finite * (plant.sound(states, outputs) if wiring.checked else
-                          ca.mmin(ca.fabs(ca.vertcat(ca.vec(states), ca.vec(outputs)))
-                                  < ca.inf))
         _, rates = plant.stiff_mode_rates
         if columns:
             held_columns = [min(c + 1, steps - 1) for c in columns]
@@ -218,7 +240,7 @@ class FusedLoop:
             "fused_tick",
             [x, memory, held, published, measured, tick, schedule, given],
             [states[:, -1], ca.vertcat(*memory_parts, ca.MX(0, 1)), held_next, published_next,
-             measured_next, tick + 1, states, outputs, applied, stiff, sound])
+             measured_next, tick + 1, states, outputs, applied, stiff])
 
     def initial_measurement(self, x0: np.ndarray, inputs: np.ndarray) -> np.ndarray:
         """What the controllers measure at the start: the outputs at ``x0`` with ``inputs``."""
@@ -241,12 +263,26 @@ class FusedLoop:
             segment = tick.mapaccum("fused_segment", ticks, 6)
             arguments = [ca.MX.sym(tick.name_in(i), *self._shape_in(tick, i, ticks))
                          for i in range(tick.n_in())]
-            function = ca.Function("fused_segment", arguments, segment(*arguments))
+            results = segment(*arguments)
+            function = ca.Function("fused_segment", arguments,
+                                   [*results, self._sound(results, steps, ticks)])
             if compiled:
                 cache[key] = compile_function(function, only_cached=compiled == "cached")
             else:
                 cache[key] = NumericFunction(function)
         return cache[key]
+
+    def _sound(self, results, steps: int, ticks: int) -> ca.MX:
+        """1 per tick whose states, outputs, commands and published values are all finite and
+        whose outputs stay inside the validity limits (1 × ticks), from whole-segment column
+        checks."""
+        held, published, states, outputs = results[2], results[3], results[6], results[7]
+        columns = self.wiring.plant.sound_columns(states, outputs, limits=self.wiring.checked)
+        per_tick = ca.sum1(ca.reshape(columns, steps, ticks)) == steps
+        for values in (held, published):
+            if values.shape[0]:
+                per_tick = per_tick * (ca.sum1(ca.fabs(values) < ca.inf) == values.shape[0])
+        return per_tick
 
     @staticmethod
     def _shape_in(tick: ca.Function, index: int, ticks: int) -> tuple[int, int]:
@@ -353,9 +389,11 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
             except SimulationError:
                 ticks = 0  # the tick alone raises where the numeric loop would
         if ticks:
-            padding = length - ticks  # the last column repeated: computed, never kept
-            schedule = np.pad(schedule, ((0, 0), (0, padding * period)), mode="edge")
-            given = np.pad(given, ((0, 0), (0, padding)), mode="edge")
+            if ticks < length:  # the last column repeated: computed, never kept
+                schedule = np.concatenate([schedule, np.repeat(
+                    schedule[:, -1:], (length - ticks) * period, axis=1)], axis=1)
+                given = np.concatenate([given, np.repeat(given[:, -1:], length - ticks,
+                                                         axis=1)], axis=1)
             results = loop.function(period, length, 1, compiled).views(
                 *carry.arguments(), schedule, given)
             good = results[10].ravel()[:ticks] == 1.0

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.compiled import NumericFunction
+from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import SimulationError
 
 __all__ = ["GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS", "SAFETY", "StabilityLimit",
@@ -54,6 +54,14 @@ MAX_SUBSTEPS = 256
 REAL_AXIS_LIMIT = 2.785293563405282
 """|z| where R(z) = 1 again on the negative real axis: the real root of
 1 + z/2 + z²/6 + z³/24."""
+
+
+def _compiled_jacobian(plant):
+    """The plant's ∂f/∂x compiled once and cached on the plant."""
+    cache = plant.__dict__
+    if "_compiled_jacobian" not in cache:
+        cache["_compiled_jacobian"] = compile_function(plant.state_jacobian)
+    return cache["_compiled_jacobian"]
 
 
 def rk4_amplification(z):
@@ -136,13 +144,17 @@ class StepGuard:
     plant : Plant
     plant_dt : float
         The plant step [s].
+    compiled : bool
+        Read the Jacobian through compiled C (a run that is compiled anyway: ~10x faster a
+        reading than the CasADi virtual machine).
     """
 
-    def __init__(self, plant, plant_dt: float) -> None:
+    def __init__(self, plant, plant_dt: float, compiled: bool = False) -> None:
         self.plant, self.plant_dt = plant, float(plant_dt)
         self.stride = max(1, round(GUARD_INTERVAL / self.plant_dt))
         self.jacobian_stride = max(1, round(JACOBIAN_INTERVAL / self.plant_dt))
-        self._jacobian = NumericFunction(plant.state_jacobian)
+        self._jacobian = (_compiled_jacobian(plant) if compiled
+                          else NumericFunction(plant.state_jacobian))
         _, rates = plant.stiff_mode_rates
         self._rates = None if rates is None else NumericFunction(rates)
         self._jacobian_count = 1

@@ -20,6 +20,7 @@ evaluated, so a branch must stay finite where it is not taken.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -57,6 +58,11 @@ class SymbolicLaw:
     measured: tuple[str, ...]
     given: Mapping[str, float | None]
     function: ca.Function
+
+    @functools.cached_property
+    def serialized(self) -> str:
+        """The function serialised: what a fused loop's cache key holds of it."""
+        return self.function.serialize()
 
 
 def build_law(controller, measured: Sequence[str], reads: Sequence[str],

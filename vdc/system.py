@@ -429,16 +429,18 @@ class Plant:
     def sound(self, states: ca.MX, outputs: ca.MX) -> ca.MX:
         """1 where every entry of a period's states and outputs is finite (|x| < ∞ is false for
         an infinite or NaN x) and every limited output is strictly inside its limits, else 0."""
-        finite = ca.mmin(ca.fabs(states) < ca.inf) * ca.mmin(ca.fabs(outputs) < ca.inf)
-        limits = self.validity_limits()
-        if not limits:
-            return finite
-        rows = [self.output_names.index(limit.signal) for limit in limits]
-        steps = outputs.shape[1]
-        values = outputs[rows, :]
-        lower = ca.repmat(ca.DM([limit.lower for limit in limits]), 1, steps)
-        upper = ca.repmat(ca.DM([limit.upper for limit in limits]), 1, steps)
-        return finite * (ca.mmin(values - lower) > 0) * (ca.mmin(upper - values) > 0)
+        return ca.mmin(self.sound_columns(states, outputs))
+
+    def sound_columns(self, states: ca.MX, outputs: ca.MX, limits: bool = True) -> ca.MX:
+        """Per column (plant step) of a period, as :meth:`sound` (1 × steps); with
+        ``limits=False`` only whether the column is finite. Written with column sums, so that
+        a long segment is checked by a few vectorised operations."""
+        finite = (ca.sum1(ca.fabs(states) < ca.inf) == states.shape[0]) * (
+            ca.sum1(ca.fabs(outputs) < ca.inf) == outputs.shape[0])
+        for limit in self.validity_limits() if limits else ():
+            values = outputs[self.output_names.index(limit.signal), :]
+            finite = finite * (values - limit.lower > 0) * (limit.upper - values > 0)
+        return finite
 
 
 class NamedValues(Mapping):
