@@ -28,6 +28,7 @@ import importlib.util
 import time
 
 import numpy as np
+from report import Row, print_rows
 
 from controllers.predictive.mpc import LinearMPC
 from controllers.predictive.nmpc import NonlinearMPC
@@ -121,10 +122,38 @@ def run_nmpc(solver: str, compile_: bool) -> np.ndarray:
     return np.array([r.solve_time for r in mpc.log])
 
 
-def row(label: str, times: np.ndarray, reference: float | None) -> str:
-    median, p99 = np.median(times) * 1e6, np.percentile(times, 99) * 1e6
-    ratio = "" if reference is None else f"{median / reference:9.1f}x"
-    return f"{label:<34}{median:>12.0f}{p99:>12.0f}{ratio:>10}"
+def _rows(group: str, cases: list[tuple[str, np.ndarray]], reference: str,
+          bound: float) -> list[Row]:
+    """Median [µs] of each case (its 99th percentile in the name), the others as ratios to
+    ``reference``, which carries the absolute ``bound`` [µs]."""
+    medians = {label: float(np.median(times)) for label, times in cases}
+    rows = []
+    for label, times in cases:
+        p99 = float(np.percentile(times, 99)) * 1e6
+        own = label == reference
+        rows.append(Row(group, f"{label} (p99 {p99:.0f} µs)", medians[label] * 1e6,
+                        "µs median", ratio=None if own else medians[label] / medians[reference],
+                        versus="" if own else reference, bound=bound if own else None))
+    return rows
+
+
+def measure(steps: int = 400, cvxpy_steps: int = 40) -> list[Row]:
+    """Linear MPC per step (ours against cvxpy) and NMPC per solve; the bounds of issue 5 on
+    ours: 200 µs per linear MPC step, 2 ms per RTI solve (medians)."""
+    ours = "vdc LinearMPC, condensed (OSQP)"
+    cases = [(ours, run_ours(steps, "condensed")),
+             ("vdc LinearMPC, sparse (OSQP)", run_ours(steps, "sparse"))]
+    if importlib.util.find_spec("cvxpy") is not None:
+        cases += [("cvxpy with parameters (OSQP)", run_cvxpy(cvxpy_steps, False)),
+                  ("cvxpy rebuilt each step (OSQP)", run_cvxpy(cvxpy_steps, True))]
+    rows = _rows("linear MPC, N = 20, per step", cases, ours, 200.0)
+    rti = "RTI, compiled (qrqp)"
+    nmpc = [(rti, run_nmpc("rti", True)),
+            ("RTI, virtual machine (qrqp)", run_nmpc("rti", False)),
+            ("SQP to convergence, compiled", run_nmpc("sqp", True)),
+            ("IPOPT, compiled", run_nmpc("ipopt", True)),
+            ("IPOPT, virtual machine", run_nmpc("ipopt", False))]
+    return rows + _rows("nonlinear MPC, N = 20, per solve", nmpc, rti, 2000.0)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -132,29 +161,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--steps", type=int, default=400)
     parser.add_argument("--cvxpy-steps", type=int, default=40)
     arguments = parser.parse_args(argv)
-    print(f"{'linear MPC, N = 20 (per step)':<34}{'median µs':>12}{'p99 µs':>12}{'vs ours':>10}")
-    ours = run_ours(arguments.steps, "condensed")
-    reference = float(np.median(ours)) * 1e6
-    print(row("vdc LinearMPC, condensed (OSQP)", ours, None))
-    print(row("vdc LinearMPC, sparse (OSQP)", run_ours(arguments.steps, "sparse"), reference))
     if importlib.util.find_spec("cvxpy") is None:
         print("cvxpy not installed: comparison skipped")
-    else:
-        print(row("cvxpy with parameters (OSQP)", run_cvxpy(arguments.cvxpy_steps, False),
-                  reference))
-        print(row("cvxpy rebuilt each step (OSQP)", run_cvxpy(arguments.cvxpy_steps, True),
-                  reference))
-    print("targets: median <= 200 µs, p99 <= 1000 µs")
-    print()
-    print(f"{'nonlinear MPC, N = 20 (per solve)':<34}{'median µs':>12}{'p99 µs':>12}{'vs RTI':>10}")
-    rti = run_nmpc("rti", True)
-    rti_median = float(np.median(rti)) * 1e6
-    print(row("RTI, compiled (qrqp)", rti, None))
-    print(row("RTI, virtual machine (qrqp)", run_nmpc("rti", False), rti_median))
-    print(row("SQP to convergence, compiled", run_nmpc("sqp", True), rti_median))
-    print(row("IPOPT, compiled", run_nmpc("ipopt", True), rti_median))
-    print(row("IPOPT, virtual machine", run_nmpc("ipopt", False), rti_median))
-    print("target: RTI <= 2000 µs (compiled: the first run builds the C code, then it is cached)")
+    print_rows(measure(arguments.steps, arguments.cvxpy_steps))
+    print("targets: linear MPC median <= 200 µs, p99 <= 1000 µs; NMPC RTI <= 2000 µs")
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ import argparse
 
 import casadi as ca
 import numpy as np
+from report import Row, print_rows
 from timing import median_seconds
 
 from vdc.compiled import NativeFunction, compile_function
@@ -27,14 +28,12 @@ LOOP_POINTS = 2_000
 
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--points", type=int, default=1_000_000)
-    parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--tir", default="MagicFormula61_Parameters")
-    arguments = parser.parse_args()
-    tire = load_tir(arguments.tir)
-    n = arguments.points - arguments.points % CHUNK
+def measure(points: int = 1_000_000, repeats: int = 5,
+            tir: str = "MagicFormula61_Parameters") -> list[Row]:
+    """ns per point of the .tir Magic Formula: numpy, CasADi VM and compiled C, as ratios to
+    the per-point Python loop; raises if the compiled outputs leave numpy's by > 1e-12."""
+    tire = load_tir(tir)
+    n = max(CHUNK, points - points % CHUNK)
     rng = np.random.default_rng(0)
     kappa, alpha = rng.uniform(-0.5, 0.5, n), rng.uniform(-0.3, 0.3, n)
     load, camber = rng.uniform(1000.0, 9000.0, n), rng.uniform(-0.05, 0.05, n)
@@ -54,29 +53,36 @@ def main() -> None:
         for i in range(LOOP_POINTS):
             tire.evaluate(float(kappa[i]), float(alpha[i]), float(load[i]), float(camber[i]))
 
-    rows = {
+    seconds = {
         "Python loop (per point)": median_seconds(loop, 3) / LOOP_POINTS,
         "numpy, one call": median_seconds(
-            lambda: tire.evaluate(kappa, alpha, load, camber), arguments.repeats) / n,
-        "CasADi VM, mapped": median_seconds(lambda: over_chunks(mapped),
-                                             arguments.repeats) / n,
+            lambda: tire.evaluate(kappa, alpha, load, camber), repeats) / n,
+        "CasADi VM, mapped": median_seconds(lambda: over_chunks(mapped), repeats) / n,
     }
     if isinstance(compiled, NativeFunction):
-        rows["compiled C, mapped"] = median_seconds(lambda: over_chunks(compiled.views),
-                                                     arguments.repeats) / n
-    else:
-        print("no C compiler: the compiled row is left out")
+        seconds["compiled C, mapped"] = median_seconds(lambda: over_chunks(compiled.views),
+                                                       repeats) / n
     check = np.asarray(compiled(stacked[:, :CHUNK])[0])
     numeric = tire.evaluate(kappa[:CHUNK], alpha[:CHUNK], load[:CHUNK], camber[:CHUNK])
     worst = max(np.max(np.abs(check[i] - numeric[name]) / (1 + np.abs(numeric[name])))
                 for i, name in enumerate(OUTPUTS))
-    print(f"{tire.coefficients.source}: MF {tire.version}, {n} points, "
-          f"median of {arguments.repeats} runs; outputs {', '.join(OUTPUTS)}")
-    print(f"{'path':26s} {'[ns/point]':>11s} {'[s per 1e6]':>12s} {'vs loop':>9s}")
-    baseline = rows["Python loop (per point)"]
-    for name, seconds in rows.items():
-        print(f"{name:26s} {seconds * 1e9:11.1f} {seconds * 1e6:12.3f} {baseline / seconds:8.0f}x")
-    print(f"compiled vs numpy agreement (relative to 1 + |y|): {worst:.1e}")
+    if worst > 1e-12:
+        raise RuntimeError(f"compiled and numpy Magic Formula differ by {worst:.3g}")
+    baseline = seconds["Python loop (per point)"]
+    group = f".tir MF {tire.version}: {', '.join(OUTPUTS)}, {n} points"
+    return [Row(group, name, value * 1e9, "ns/point",
+                ratio=None if value == baseline else value / baseline,
+                versus="" if value == baseline else "Python loop")
+            for name, value in seconds.items()]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=1_000_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--tir", default="MagicFormula61_Parameters")
+    arguments = parser.parse_args()
+    print_rows(measure(arguments.points, arguments.repeats, arguments.tir))
 
 
 if __name__ == "__main__":

@@ -10,9 +10,43 @@ import argparse
 
 import casadi as ca
 import numpy as np
+from report import Row, print_rows
 from timing import median_seconds
 
 from vdc.tires import BrushTire, DugoffTire, MagicFormula, TMeasyTire
+
+
+def measure(points: int = 20_000, repeats: int = 7) -> list[Row]:
+    """µs per point of each tyre model: vectorised numpy and a mapped CasADi function, as
+    ratios to a per-point Python loop (timed on at most 2000 points)."""
+    rng = np.random.default_rng(0)
+    kappa = rng.uniform(-1, 1, points)
+    alpha = rng.uniform(-0.3, 0.3, points)
+    load = rng.uniform(1000, 8000, points)
+    stacked = np.vstack([kappa, alpha, load])
+    loop_points = min(points, 2000)
+    rows = []
+    for name, model in (("MagicFormula", MagicFormula()), ("Dugoff", DugoffTire()),
+                        ("Brush", BrushTire()), ("TMeasy", TMeasyTire())):
+        x = ca.SX.sym("x", 3)
+        mapped = ca.Function("tire", [x], [ca.vertcat(*model.forces(x[0], x[1], x[2], 0.9))]
+                             ).map(points, "serial")
+
+        def loop(model=model):
+            for i in range(loop_points):
+                model.forces(float(kappa[i]), float(alpha[i]), float(load[i]), 0.9)
+
+        loop_time = median_seconds(loop, max(3, repeats // 2)) / loop_points
+        numpy_time = median_seconds(lambda m=model: m.forces(kappa, alpha, load, 0.9),
+                                    repeats) / points
+        casadi_time = median_seconds(lambda f=mapped: f(stacked), repeats) / points
+        group = f"tyre forces, {points} points"
+        rows += [Row(group, f"{name}, Python loop per point", loop_time * 1e6, "µs/point"),
+                 Row(group, f"{name}, numpy vectorised", numpy_time * 1e6, "µs/point",
+                     ratio=numpy_time / loop_time, versus="Python loop"),
+                 Row(group, f"{name}, CasADi map", casadi_time * 1e6, "µs/point",
+                     ratio=casadi_time / loop_time, versus="Python loop")]
+    return rows
 
 
 def main() -> None:
@@ -20,33 +54,7 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=20_000)
     parser.add_argument("--repeats", type=int, default=7)
     arguments = parser.parse_args()
-    rng = np.random.default_rng(0)
-    n = arguments.points
-    kappa = rng.uniform(-1, 1, n)
-    alpha = rng.uniform(-0.3, 0.3, n)
-    load = rng.uniform(1000, 8000, n)
-    stacked = np.vstack([kappa, alpha, load])
-    loop_points = min(n, 2000)
-    print(f"{n} points, median of {arguments.repeats} runs (loop timed on {loop_points} points)")
-    print(f"{'model':14s} {'loop [us/pt]':>13s} {'numpy [us/pt]':>14s} {'casadi map':>11s}"
-          f" {'numpy/loop':>11s} {'casadi/loop':>12s}")
-    for name, model in (("MagicFormula", MagicFormula()), ("Dugoff", DugoffTire()),
-                        ("Brush", BrushTire()), ("TMeasy", TMeasyTire())):
-        x = ca.SX.sym("x", 3)
-        mapped = ca.Function("tire", [x], [ca.vertcat(*model.forces(x[0], x[1], x[2], 0.9))]
-                             ).map(n, "serial")
-
-        def loop(model=model):
-            for i in range(loop_points):
-                model.forces(float(kappa[i]), float(alpha[i]), float(load[i]), 0.9)
-
-        loop_time = median_seconds(loop, max(3, arguments.repeats // 2)) / loop_points
-        numpy_time = median_seconds(lambda m=model: m.forces(kappa, alpha, load, 0.9),
-                                     arguments.repeats) / n
-        casadi_time = median_seconds(lambda f=mapped: f(stacked), arguments.repeats) / n
-        print(f"{name:14s} {loop_time * 1e6:13.2f} {numpy_time * 1e6:14.3f} "
-              f"{casadi_time * 1e6:11.3f} {loop_time / numpy_time:10.0f}x "
-              f"{loop_time / casadi_time:11.0f}x")
+    print_rows(measure(arguments.points, arguments.repeats))
 
 
 if __name__ == "__main__":
