@@ -117,6 +117,8 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
          ("quarter_car_transmissibility.png", "full_car_modes.png"), "front wheel hop"),
         ("sine_with_dwell.py", ("swd_yaw_rate.png", "swd_ratios.png"), "at 0.3 g"),
         ("abs_straight_braking.py", ("abs_dry.png", "abs_split_mu.png"), "rule-based ABS"),
+        ("abs_friction_batch.py", ("abs_stopping_distance_over_friction.png",),
+         "ideal / achieved"),
         ("tcs_launch.py", ("tcs_launch.png",), "mean acceleration"),
         ("esc_sine_with_dwell.py", ("esc_swd_ratios.png", "esc_swd_traces.png"), "LQR"),
         ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),

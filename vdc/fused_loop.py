@@ -10,11 +10,12 @@ the Jacobian at the same instants as in the numeric loop.
 
 The run is the numeric loop's, to rounding: the same signals reach the controllers (the outputs
 measured at the end of the last period, the schedules sampled at the tick), the same
-zero-order holds, the same RK4 steps. Wherever the numeric loop would do anything but one RK4
-step per plant step — the guard asks for substeps (a locked wheel), a value is not finite, an
-output leaves its validity limits, a schedule fails — the segment is kept up to the tick before
-and that tick runs alone, one tick per call, through exactly the numeric loop's checks; the run
-returns to whole segments where the guard is back to one step.
+zero-order holds, the same RK4 steps. Wherever the numeric loop would do anything else than
+the segment did — a value is not finite, an output leaves its validity limits, a schedule
+fails, the guard asks for more substeps — the segment is kept up to the tick before and that
+tick runs alone, one tick per call, through exactly the numeric loop's checks. Where the guard
+keeps substeps (a locked wheel at low speed), short segments run with them and the guard
+judges each of their ticks in turn, as the numeric loop would.
 """
 
 from __future__ import annotations
@@ -314,6 +315,38 @@ class FusedLoop:
                                           f"{published[row]} at t = {t:.4f} s")
 
 
+SUBSTEPPED_TICKS = 32
+"""Ticks of a segment run with RK4 substeps (a locked wheel at low speed): short, since the
+guard may change the substeps at any tick and the rest of the segment is then run again."""
+
+
+def _substepped_ticks(guard: StepGuard, k: int, period: int, ticks: int, substeps: int,
+                      x: np.ndarray, results) -> tuple[int, int, bool]:
+    """(ticks of a segment run with ``substeps`` that the numeric loop would keep, the
+    substeps it takes next, whether the tick after the kept ones was refused: it needs those
+    substeps and runs again).
+
+    The guard judges each tick in turn exactly as in the numeric loop; the kept ticks end at
+    the first tick that is not sound (it runs alone), that needs more substeps (refused), or
+    after which the guard changes the count.
+    """
+    sound = results[10].ravel()
+    columns = len(guard.rate_columns(period))
+    for n in range(ticks):
+        if sound[n] != 1.0:
+            return n, substeps, False
+        first, end = n * period, (n + 1) * period
+        start = results[6][:, first - 1] if first else x
+        needed, following = guard.after_period(
+            k + first, start, results[8][:, first:end], results[6][:, first:end],
+            results[9][:, n * columns:(n + 1) * columns] if columns else None)
+        if needed > substeps:
+            return n, needed, True
+        if following != substeps:
+            return n + 1, following, False
+    return ticks, substeps, False
+
+
 @dataclass
 class _Carry:
     """What one tick hands the next: plant state, controller memories, holds, tick count."""
@@ -376,26 +409,45 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
             check(time, outputs)
         return None if hit is None else k + kept
 
+    def segment(k: int, ticks: int, length: int, substeps: int, compiled):
+        """The padded inputs of ``ticks`` ticks from ``k`` through the ``length``-tick
+        function; None where a schedule fails (the tick alone raises as the numeric loop)."""
+        try:
+            schedule, given = inputs(k, ticks * period, ticks)
+        except SimulationError:
+            return None
+        if ticks < length:  # the last column repeated: computed, never kept
+            schedule = np.concatenate([schedule, np.repeat(
+                schedule[:, -1:], (length - ticks) * period, axis=1)], axis=1)
+            given = np.concatenate([given, np.repeat(given[:, -1:], length - ticks, axis=1)],
+                                   axis=1)
+        return loop.function(period, length, substeps, compiled).views(
+            *carry.arguments(), schedule, given)
+
+    def keep(k: int, results, accepted: int, substeps: int) -> tuple[int, bool]:
+        """Log the first ``accepted`` ticks of a segment; (the next step, whether a stop
+        condition ended the run)."""
+        nonlocal carry, stop_reason
+        kept = accepted * period
+        hit = first_stop(stop, log_time[k:k + kept], plant.output_names, results[7][:, :kept])
+        if hit is not None:
+            kept = hit[0] + 1
+            stop_reason = str(hit[1])
+        published = np.repeat(results[3][:, :accepted], period, axis=1)
+        finish(k, kept, results, published, substeps, hit, True)
+        carry = carry.after(results, accepted - 1, accepted * period - 1)
+        bar.update((k + kept) * plant_dt)
+        return k + kept, hit is not None
+
     k, substeps, start_substeps, stop_reason = 0, None, None, "time"
     length = loop.length
     while k < total:
-        fast = substeps in (None, 1) and not start_substeps and (
-            guard is None or guard.jacobian_substeps == 1)
-        ticks = loop.ticks_to_boundary(k, total) if fast else 0
-        if ticks:
-            steps = ticks * period
-            try:
-                schedule, given = inputs(k, steps, ticks)
-            except SimulationError:
-                ticks = 0  # the tick alone raises where the numeric loop would
-        if ticks:
-            if ticks < length:  # the last column repeated: computed, never kept
-                schedule = np.concatenate([schedule, np.repeat(
-                    schedule[:, -1:], (length - ticks) * period, axis=1)], axis=1)
-                given = np.concatenate([given, np.repeat(given[:, -1:], length - ticks,
-                                                         axis=1)], axis=1)
-            results = loop.function(period, length, 1, compiled).views(
-                *carry.arguments(), schedule, given)
+        ticks = loop.ticks_to_boundary(k, total) if not start_substeps else 0
+        one_step = substeps in (None, 1) and (guard is None or guard.jacobian_substeps == 1)
+        results = None
+        if ticks and one_step:
+            results = segment(k, ticks, length, 1, compiled)
+        if results is not None:
             good = results[10].ravel()[:ticks] == 1.0
             if guard is not None and results[9].size:
                 fastest = results[9].max(axis=0).reshape(length, -1).max(axis=1)[:ticks]
@@ -409,26 +461,32 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
                 columns = len(guard.rate_columns(period))
                 needed, _ = guard.after_period(
                     k + last, results[6][:, last - 1] if last else carry.x,
-                    results[8][:, last:steps], results[6][:, last:steps],
+                    results[8][:, last:ticks * period], results[6][:, last:ticks * period],
                     results[9][:, (ticks - 1) * columns:ticks * columns] if columns else None)
                 if needed > 1:
                     accepted, start_substeps = ticks - 1, needed
             if accepted:
-                kept = accepted * period
-                hit = first_stop(stop, log_time[k:k + kept], plant.output_names,
-                                 results[7][:, :kept])
-                if hit is not None:
-                    kept = hit[0] + 1
-                    stop_reason = str(hit[1])
-                published = np.repeat(results[3][:, :accepted], period, axis=1)
-                end = finish(k, kept, results, published, 1, hit, True)
-                carry = carry.after(results, accepted - 1, accepted * period - 1)
-                k += kept
-                bar.update(k * plant_dt)
-                if end is not None:
+                k, stopped = keep(k, results, accepted, 1)
+                if stopped:
                     break
             if accepted == ticks:
                 continue
+        elif ticks and guard is not None and substeps is not None:
+            ticks = min(ticks, SUBSTEPPED_TICKS)
+            results = segment(k, ticks, SUBSTEPPED_TICKS, substeps, compiled is True)
+            if results is not None:
+                accepted, following, refused = _substepped_ticks(
+                    guard, k, period, ticks, substeps, carry.x, results)
+                if accepted:
+                    k, stopped = keep(k, results, accepted, substeps)
+                    if stopped:
+                        break
+                if refused:  # that tick again, alone, with the substeps it needs
+                    start_substeps = following
+                    continue
+                if accepted:
+                    substeps = following
+                    continue
         # one tick alone, through the numeric loop's checks
         steps = min(period, total - k)
         schedule, given = inputs(k, steps, 1)
