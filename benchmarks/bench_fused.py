@@ -1,7 +1,7 @@
 """Benchmark: fused closed loops against the C-loop limit of the same plant.
 
 Two closed loops on ``series(HydraulicBrake(), PlanarVehicle())`` (Magic Formula, 1 ms RK4),
-each run compiled three ways, medians of repeated runs:
+each run compiled three ways, medians of repeated runs taken in turn:
 
 - **fused** (``simulate(..., fused=True)``): plant and controller in one generated function
   per 0.5 s segment (:mod:`vdc.fused_loop`);
@@ -23,7 +23,7 @@ import argparse
 import numpy as np
 from c_loop import CLoop
 from report import Row, print_rows
-from timing import median_seconds
+from timing import interleaved_medians
 
 from controllers.slip.abs_rule import RuleBasedABS
 from controllers.yaw.esc import ESC
@@ -78,11 +78,14 @@ def measure(repeats: int = 5) -> list[Row]:
         if gap > 1e-9:
             raise RuntimeError(f"the C loop does not reproduce the fused run ({gap:.3g})")
         simulated = fused_run.time[-1] + PLANT_DT
-        limit = median_seconds(lambda loop=loop, x0=x0, u=applied: loop.run(x0, u), repeats)
-        fused = median_seconds(lambda run=run: run(True), repeats)
         run(True, guard=False)
-        unguarded = median_seconds(lambda run=run: run(True, guard=False), repeats)
-        numeric = median_seconds(lambda run=run: run(False), repeats)
+        medians = interleaved_medians({
+            "limit": lambda loop=loop, x0=x0, u=applied: loop.run(x0, u),
+            "fused": lambda run=run: run(True),
+            "unguarded": lambda run=run: run(True, guard=False),
+            "numeric": lambda run=run: run(False)}, repeats)
+        limit, fused, unguarded, numeric = (medians[name] for name in (
+            "limit", "fused", "unguarded", "numeric"))
         rows += [
             Row(label, "C-loop limit (plant only)", simulated / limit, "x real time"),
             Row(label, "fused, compiled", simulated / fused, "x real time",

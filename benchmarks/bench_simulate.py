@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from c_loop import CLoop
 from report import Row, print_rows
-from timing import median_seconds
+from timing import interleaved_medians, median_seconds
 
 from vdc import simulate
 from vdc.compiled import compiler
@@ -95,13 +95,12 @@ def measure(repeats: int = 3, duration: float = 10.0) -> list[Row]:
             closed_loop(True, guard)()
         applied = open_loop(True)().inputs
         limit = CLoop(plant, PLANT_DT)
-        seconds["C-loop limit"] = median_seconds(lambda: limit.run(x0, applied), repeats)
-        cases += [("open loop, compiled", open_loop(True)),
+        cases += [("C-loop limit", lambda: limit.run(x0, applied)),
+                  ("open loop, compiled", open_loop(True)),
                   ("closed loop 100 Hz, compiled", closed_loop(True)),
                   ("open loop, compiled, no guard", open_loop(True, guard=False)),
                   ("closed loop 100 Hz, compiled, no guard", closed_loop(True, guard=False))]
-    for label, run in cases:
-        seconds[label] = median_seconds(run, repeats)
+    seconds.update(interleaved_medians(dict(cases), repeats))
     targets = {("open loop, compiled", "C-loop limit"): 1.2,
                ("closed loop 100 Hz, compiled", "open loop, compiled"): 1.8}
     rows = []

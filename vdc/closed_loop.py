@@ -340,22 +340,76 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         outputs_index=index_map(plant.output_names), published_units=published,
         compiled=use_compiled, fused_compiled=_fused_compiled(compiled, total),
         checked=validity_limits,
-        functions=lambda steps, substeps, rate_columns: plant.period_function(
-            plant_dt, steps, integrator, compiled=use_compiled and substeps == 1,
-            substeps=substeps, rate_columns=rate_columns, checked=validity_limits))
+        functions=_period_functions(plant, plant_dt, integrator, use_compiled,
+                                    validity_limits))
+
+
+def _period_functions(plant: Plant, plant_dt: float, integrator: str, compiled: bool,
+                      checked: bool) -> Callable:
+    """(steps, substeps, rate columns) → the period function, looked up once per key."""
+    cache: dict[tuple, object] = {}
+
+    def functions(steps: int, substeps: int, rate_columns: tuple[int, ...]):
+        key = (steps, substeps, rate_columns)
+        function = cache.get(key)
+        if function is None:
+            function = cache[key] = plant.period_function(
+                plant_dt, steps, integrator, compiled=compiled and substeps == 1,
+                substeps=substeps, rate_columns=rate_columns, checked=checked)
+        return function
+
+    return functions
+
+
+@dataclass
+class _ScheduleBlock:
+    """The schedules sampled for the periods of a stretch of the run in one call each: the
+    open-loop inputs at every mid-step, the controllers' schedules at every period start."""
+
+    start: int
+    end: int
+    inputs: np.ndarray
+    """(n_u, end − start): the open-loop rows sampled, the others at the plant's default."""
+    samples: dict[str, np.ndarray]
+    """Overridden schedule or reference → its value at each period start."""
+
+
+def _schedule_block(wiring: _Wiring, log_time: np.ndarray, k: int, steps: int,
+                    defaults: np.ndarray) -> _ScheduleBlock | None:
+    """The schedules of ``steps`` plant steps from ``k`` (whole periods), or None where one
+    fails or a parameter leaves its range: the periods are then sampled one by one, so that
+    the error comes where the numeric loop meets it (or a stop ends the run first)."""
+    time = log_time[k:k + steps]
+    midpoints = time + wiring.plant_dt / 2
+    inputs = np.repeat(defaults[:, None], steps, axis=1)
+    try:
+        for row, name, schedule in wiring.open_loop:
+            inputs[row] = evaluate_schedule(schedule, midpoints, name)
+            if name in wiring.parameters:
+                require_positive_parameter(inputs[row], name, midpoints)
+        starts = time[::wiring.period]
+        samples = {name: evaluate_schedule(schedule, starts, name)
+                   for name, schedule in {**wiring.overridden, **wiring.references}.items()}
+    except (ConfigError, SimulationError):
+        return None
+    return _ScheduleBlock(k, k + steps, inputs, samples)
+
+
+def _sampled_schedules(wiring: _Wiring, time: np.ndarray) -> dict[str, float]:
+    """The overridden schedules and the references at the period start ``time[0]``."""
+    return {name: float(evaluate_schedule(schedule, time[:1], name)[0])
+            for name, schedule in {**wiring.overridden, **wiring.references}.items()}
 
 
 def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray,
                         measured_now: np.ndarray, held: np.ndarray,
-                        published: dict[str, float]) -> None:
+                        published: dict[str, float], sampled: dict[str, float]) -> None:
     """Step every controller due at plant step ``k``; hold its commands in ``held`` and ``u``
-    and its published signals in ``published`` (read by the controllers after it)."""
+    and its published signals in ``published`` (read by the controllers after it).
+    ``sampled``: the overridden schedules and references at this instant."""
     measured = NamedValues(wiring.outputs_index, measured_now)
     demands = {name: float(u[row, 0]) for row, name, _ in wiring.open_loop}
-    for name, schedule in wiring.overridden.items():
-        demands[name] = float(evaluate_schedule(schedule, time[:1], name)[0])
-    for name, schedule in wiring.references.items():
-        demands[name] = float(evaluate_schedule(schedule, time[:1], name)[0])
+    demands.update(sampled)
     for name, controller in wiring.controllers.items():
         if k % wiring.rates[name] == 0:
             command = controller.step(float(time[0]), measured, {**demands, **published})
@@ -383,7 +437,7 @@ def _integrate(wiring: _Wiring, guard: StepGuard | None, k: int, x: np.ndarray,
         if guard is None:
             return x_next, y, measured_next, substeps, substeps, sound
         needed, following = guard.after_period(k, x, u, x_next,
-                                               results[3] if columns else None)
+                                               results[3] if columns else None, finite=sound)
         if needed <= substeps:
             return x_next, y, measured_next, substeps, following, sound
         substeps = needed
@@ -434,18 +488,30 @@ def _numeric_loop(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGu
     k = end = 0
     substeps = None
     check = ValidityCheck(plant) if wiring.checked else None
+    block, block_end = None, 0
+    block_steps = -(-max(round(OPEN_LOOP_PERIOD / plant_dt), period) // period) * period
+    defaults = plant.input_vector()
     while k < total:
         steps = min(period, total - k)
         end = k + steps
         time = log_time[k:end]
-        u = np.repeat(held[:, None], steps, axis=1)
-        midpoints = time + plant_dt / 2  # schedules sampled mid-step: second-order accurate
-        for row, name, schedule in wiring.open_loop:
-            u[row] = evaluate_schedule(schedule, midpoints, name)
-            if name in wiring.parameters:
-                require_positive_parameter(u[row], name, midpoints)
+        if k >= block_end:  # the schedules of the next 0.5 s in one call each
+            block_end = min(k + block_steps, total)
+            block = _schedule_block(wiring, log_time, k, block_end - k, defaults)
+        if block is not None:
+            u = block.inputs[:, k - block.start:end - block.start].copy()
+            index = (k - block.start) // period
+            sampled = {name: float(values[index]) for name, values in block.samples.items()}
+        else:
+            u = np.repeat(held[:, None], steps, axis=1)
+            midpoints = time + plant_dt / 2  # schedules sampled mid-step: second order
+            for row, name, schedule in wiring.open_loop:
+                u[row] = evaluate_schedule(schedule, midpoints, name)
+                if name in wiring.parameters:
+                    require_positive_parameter(u[row], name, midpoints)
+            sampled = _sampled_schedules(wiring, time) if wiring.controllers else {}
         if wiring.controllers:
-            _sample_controllers(wiring, k, time, u, measured_now, held, published)
+            _sample_controllers(wiring, k, time, u, measured_now, held, published, sampled)
         if substeps is None:
             substeps = 1 if guard is None else guard.at_start(x, u[:, 0])
         x_next, y, measured_next, used, substeps, sound = _integrate(wiring, guard, k, x, u,
@@ -511,7 +577,7 @@ def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
 
 def _apply_command(held, index, controller, command, name, t,
                    published: dict[str, float]) -> None:
-    if not isinstance(command, Mapping):
+    if type(command) is not dict and not isinstance(command, Mapping):
         raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
                           f"t = {t:.4f} s; step() must return a mapping of its output names "
                           f"{tuple(controller.output_names)} to numbers")
@@ -524,12 +590,13 @@ def _apply_command(held, index, controller, command, name, t,
                 f"{tuple(controller.output_names)} or published_names {own}."
                 f"{did_you_mean(signal, valid)}"
             )
-        if isinstance(value, np.ndarray) and value.ndim == 0:
-            value = value.item()
-        if isinstance(value, bool) or not isinstance(value, Real):
-            raise ConfigError(f"controller {name!r} commanded {signal} = {value!r:.60} at "
-                              f"t = {t:.4f} s; expected a number")
-        value = float(value)
+        if type(value) is not float:  # a float, the common case, needs no conversion
+            if isinstance(value, np.ndarray) and value.ndim == 0:
+                value = value.item()
+            if isinstance(value, bool) or not isinstance(value, Real):
+                raise ConfigError(f"controller {name!r} commanded {signal} = {value!r:.60} at "
+                                  f"t = {t:.4f} s; expected a number")
+            value = float(value)
         if not math.isfinite(value):
             raise SimulationError(
                 f"controller {name!r} {'published' if signal in own else 'commanded'} "

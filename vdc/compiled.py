@@ -82,9 +82,14 @@ class NativeFunction:
         """Evaluate; the results are views of this thread's buffers, valid until its next
         call."""
         buffers = self._buffers()
-        for view, value, shape in zip(buffers.input_views, arguments, self._in_shapes,
-                                      strict=True):
-            view[...] = np.reshape(value, shape)
+        for view, flat, value, shape in zip(buffers.input_views, buffers.inputs, arguments,
+                                            self._in_shapes, strict=True):
+            if isinstance(value, np.ndarray) and value.shape == shape:
+                view[...] = value
+            elif isinstance(value, np.ndarray) and value.ndim == 1 and shape[1] == 1:
+                flat[...] = value  # a vector into its column
+            else:
+                view[...] = np.reshape(value, shape)
         status = self._entry(buffers.arg, buffers.res, buffers.iw, buffers.w, 0)
         if status != 0:
             raise RuntimeError(f"compiled function returned status {status}")
@@ -106,11 +111,12 @@ class _Buffers:
         self.res = (pointer * n_res)(*(b.ctypes.data_as(pointer) for b in outputs))
         self.iw = (ctypes.c_longlong * n_iw)()
         self.w = (ctypes.c_double * n_w)()
+        self.inputs = inputs
         self.input_views = [b.reshape(s, order="F") for b, s in zip(inputs, in_shapes,
                                                                     strict=True)]
         self.output_views = tuple(b.reshape(s, order="F") for b, s in zip(outputs, out_shapes,
                                                                          strict=True))
-        self._keep = (inputs, outputs)  # the pointers above point into these
+        self._outputs = outputs  # the pointers above point into these and the inputs
 
 
 def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLAGS,

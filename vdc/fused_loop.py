@@ -339,7 +339,7 @@ def _substepped_ticks(guard: StepGuard, k: int, period: int, ticks: int, substep
         start = results[6][:, first - 1] if first else x
         needed, following = guard.after_period(
             k + first, start, results[8][:, first:end], results[6][:, first:end],
-            results[9][:, n * columns:(n + 1) * columns] if columns else None)
+            results[9][:, n * columns:(n + 1) * columns] if columns else None, finite=True)
         if needed > substeps:
             return n, needed, True
         if following != substeps:
@@ -462,7 +462,8 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
                 needed, _ = guard.after_period(
                     k + last, results[6][:, last - 1] if last else carry.x,
                     results[8][:, last:ticks * period], results[6][:, last:ticks * period],
-                    results[9][:, (ticks - 1) * columns:ticks * columns] if columns else None)
+                    results[9][:, (ticks - 1) * columns:ticks * columns] if columns else None,
+                    finite=True)
                 if needed > 1:
                     accepted, start_substeps = ticks - 1, needed
             if accepted:

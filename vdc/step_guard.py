@@ -191,15 +191,16 @@ class StepGuard:
         return max(self._jacobian_count, self._count(0.0, x, u, declared))
 
     def after_period(self, k: int, x: np.ndarray, u: np.ndarray, states: np.ndarray,
-                     rates: np.ndarray | None) -> tuple[int, int]:
+                     rates: np.ndarray | None, finite: bool = False) -> tuple[int, int]:
         """(substeps the period from plant step ``k`` needed, substeps for the next period).
 
         ``states`` are the period's states X, ``rates`` its S output (declared modes at
-        :meth:`rate_columns`). A period that blew up is judged from the start state and the
-        finite states before the blow-up.
+        :meth:`rate_columns`); ``finite``: the period is known to be finite (it was found
+        sound), so that it need not be looked at. A period that blew up is judged from the
+        start state and the finite states before the blow-up.
         """
         steps = states.shape[1]
-        blew_up = not np.isfinite(states[:, -1]).all()  # a non-finite value stays so
+        blew_up = not finite and not np.isfinite(states[:, -1]).all()  # non-finite stays so
         needed = next_count = 1
         if rates is not None and (blew_up or rates.max() > self._rate_limit):
             needed, next_count = self._declared_counts(k, u, states, rates, blew_up)
