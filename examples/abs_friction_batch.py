@@ -1,5 +1,5 @@
 """Rule-based ABS stopping distance over road friction and speed: one batch of fused runs on
-every core (``vdc.batch.simulate_batch``), against the ideal stop v² / (2 μ_peak g).
+every core (``vdc.simulate_batch``), against the ideal stop v² / (2 μ_peak g).
 
 Every run is the same plant and the same ABS; only the road friction and the initial speed
 differ, so all of them share one generated, compiled closed loop. Prints a table of stopping
@@ -17,7 +17,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from controllers.slip.abs_rule import RuleBasedABS
-from vdc.batch import simulate_batch
+from vdc import simulate_batch
 from vdc.closed_loop import Standstill
 from vdc.conventions import GRAVITY, WHEELS
 from vdc.figures import save_figures

@@ -242,7 +242,7 @@ def _abs_stop(mu: float, speed_kph: float) -> Maneuver:
 
 
 def test_a_batch_on_threads_equals_the_runs_one_by_one():
-    from vdc.batch import simulate_batch
+    from vdc import simulate_batch
 
     controllers = {"abs": RuleBasedABS(CAR.vehicle)}
     cases = [(0.9, 60.0), (0.5, 70.0), (0.3, 50.0), (0.7, 80.0)]
