@@ -289,6 +289,8 @@ class _Wiring:
     parameters: frozenset[str]
     """Inputs the plant declares as parameters (road friction): their schedules must be > 0."""
     inputs_index: dict[str, int]
+    defaults: np.ndarray
+    """The plant's default input vector: the inputs nothing drives."""
     outputs_index: dict[str, int]
     published_units: dict[str, str]
     """Published signal → unit, in the order of the controllers."""
@@ -303,6 +305,25 @@ class _Wiring:
     functions: Callable[[int, int, tuple[int, ...]], object]
     """(steps, substeps, guard's rate columns) → the period function (the full period and the
     tail compiled alike; substepped periods, rare and short, on the CasADi virtual machine)."""
+
+    def sample_schedules(self, time: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """The plant inputs over the plant steps starting at ``time`` [s] (each open-loop
+        schedule at the step's middle, second-order accurate for a schedule with kinks; the
+        plant's default elsewhere), and the controllers' schedules (the overridden ones, the
+        references) at each period start. Raises where a schedule fails or a parameter
+        leaves its range."""
+        midpoints = time + self.plant_dt / 2
+        inputs = np.repeat(self.defaults[:, None], time.size, axis=1)
+        for row, name, schedule in self.open_loop:
+            inputs[row] = evaluate_schedule(schedule, midpoints, name)
+            if name in self.parameters:
+                require_positive_parameter(inputs[row], name, midpoints)
+        samples = {}
+        if self.controllers:
+            starts = time[::self.period]
+            samples = {name: evaluate_schedule(schedule, starts, name)
+                       for name, schedule in {**self.overridden, **self.references}.items()}
+        return inputs, samples
 
 
 def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
@@ -335,6 +356,7 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
         open_loop=[(inputs_index[n], n, s) for n, s in schedules.items() if n not in driven],
         overridden={n: s for n, s in schedules.items() if n in driven},
         controlled=[inputs_index[n] for n in driven], inputs_index=inputs_index,
+        defaults=plant.input_vector(),
         parameters=frozenset(() if plant.input_roles is None
                              else plant.inputs_with_role(PARAMETER)),
         outputs_index=index_map(plant.output_names), published_units=published,
@@ -361,44 +383,24 @@ def _period_functions(plant: Plant, plant_dt: float, integrator: str, compiled: 
     return functions
 
 
-@dataclass
+@dataclass(frozen=True)
 class _ScheduleBlock:
-    """The schedules sampled for the periods of a stretch of the run in one call each: the
-    open-loop inputs at every mid-step, the controllers' schedules at every period start."""
+    """The schedules of a stretch of the run from plant step ``start``, sampled in one call
+    each (:meth:`_Wiring.sample_schedules`)."""
 
     start: int
-    end: int
     inputs: np.ndarray
-    """(n_u, end − start): the open-loop rows sampled, the others at the plant's default."""
     samples: dict[str, np.ndarray]
-    """Overridden schedule or reference → its value at each period start."""
 
 
-def _schedule_block(wiring: _Wiring, log_time: np.ndarray, k: int, steps: int,
-                    defaults: np.ndarray) -> _ScheduleBlock | None:
-    """The schedules of ``steps`` plant steps from ``k`` (whole periods), or None where one
-    fails or a parameter leaves its range: the periods are then sampled one by one, so that
-    the error comes where the numeric loop meets it (or a stop ends the run first)."""
-    time = log_time[k:k + steps]
-    midpoints = time + wiring.plant_dt / 2
-    inputs = np.repeat(defaults[:, None], steps, axis=1)
+def _schedule_block(wiring: _Wiring, time: np.ndarray, start: int) -> _ScheduleBlock | None:
+    """The schedules over ``time`` (whole periods from plant step ``start``), or None where
+    one fails or a parameter leaves its range: the periods are then sampled one by one, so
+    that the error comes where the numeric loop meets it (or a stop ends the run first)."""
     try:
-        for row, name, schedule in wiring.open_loop:
-            inputs[row] = evaluate_schedule(schedule, midpoints, name)
-            if name in wiring.parameters:
-                require_positive_parameter(inputs[row], name, midpoints)
-        starts = time[::wiring.period]
-        samples = {name: evaluate_schedule(schedule, starts, name)
-                   for name, schedule in {**wiring.overridden, **wiring.references}.items()}
+        return _ScheduleBlock(start, *wiring.sample_schedules(time))
     except (ConfigError, SimulationError):
         return None
-    return _ScheduleBlock(k, k + steps, inputs, samples)
-
-
-def _sampled_schedules(wiring: _Wiring, time: np.ndarray) -> dict[str, float]:
-    """The overridden schedules and the references at the period start ``time[0]``."""
-    return {name: float(evaluate_schedule(schedule, time[:1], name)[0])
-            for name, schedule in {**wiring.overridden, **wiring.references}.items()}
 
 
 def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray,
@@ -490,26 +492,20 @@ def _numeric_loop(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGu
     check = ValidityCheck(plant) if wiring.checked else None
     block, block_end = None, 0
     block_steps = -(-max(round(OPEN_LOOP_PERIOD / plant_dt), period) // period) * period
-    defaults = plant.input_vector()
     while k < total:
         steps = min(period, total - k)
         end = k + steps
         time = log_time[k:end]
         if k >= block_end:  # the schedules of the next 0.5 s in one call each
             block_end = min(k + block_steps, total)
-            block = _schedule_block(wiring, log_time, k, block_end - k, defaults)
+            block = _schedule_block(wiring, log_time[k:block_end], k)
         if block is not None:
             u = block.inputs[:, k - block.start:end - block.start].copy()
-            index = (k - block.start) // period
-            sampled = {name: float(values[index]) for name, values in block.samples.items()}
-        else:
-            u = np.repeat(held[:, None], steps, axis=1)
-            midpoints = time + plant_dt / 2  # schedules sampled mid-step: second order
-            for row, name, schedule in wiring.open_loop:
-                u[row] = evaluate_schedule(schedule, midpoints, name)
-                if name in wiring.parameters:
-                    require_positive_parameter(u[row], name, midpoints)
-            sampled = _sampled_schedules(wiring, time) if wiring.controllers else {}
+            samples, index = block.samples, (k - block.start) // period
+        else:  # this period alone: a failing schedule raises here, where the loop meets it
+            u, samples = wiring.sample_schedules(time)
+            index = 0
+        sampled = {name: float(values[index]) for name, values in samples.items()}
         if wiring.controllers:
             _sample_controllers(wiring, k, time, u, measured_now, held, published, sampled)
         if substeps is None:

@@ -30,10 +30,8 @@ import numpy as np
 from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import ConfigError, SimulationError
 from vdc.loop_checks import (
-    evaluate_schedule,
     first_stop,
     raise_non_finite,
-    require_positive_parameter,
 )
 from vdc.progress import ProgressBar
 from vdc.step_guard import JACOBIAN_INTERVAL, StepGuard
@@ -134,7 +132,6 @@ class FusedLoop:
 
     def __init__(self, wiring, laws: dict[str, SymbolicLaw], guard: StepGuard | None) -> None:
         self.wiring, self.guard = wiring, guard
-        plant = wiring.plant
         self.period = wiring.period
         self.boundary = max(1, round(JACOBIAN_INTERVAL / wiring.plant_dt))
         self.command_rows = [wiring.inputs_index[n] for c in wiring.controllers.values()
@@ -176,7 +173,7 @@ class FusedLoop:
             start += law.memory.size
             command += len(controller.output_names)
         self.memory0 = np.concatenate([law.memory for law in laws.values()] or [np.zeros(0)])
-        self.held0 = plant.input_vector()[self.command_rows]
+        self.held0 = wiring.defaults[self.command_rows]
         self.length = -(-self.boundary // self.period)
         """Ticks of the segment function: the most from any step to the next boundary."""
         self.signature = (
@@ -380,34 +377,25 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
     loop = FusedLoop(wiring, laws, guard)
     plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
     log_time = np.arange(total) * plant_dt
-    defaults = plant.input_vector()
     check = ValidityCheck(plant) if wiring.checked else None
     bar = ProgressBar(total * plant_dt, enabled=progress)
     carry = _Carry(wiring.x0, loop.memory0.copy(), loop.held0.copy(),
                    np.zeros(len(loop.published_names)),
-                   loop.initial_measurement(wiring.x0, defaults), 0.0)
+                   loop.initial_measurement(wiring.x0, wiring.defaults), 0.0)
 
     def inputs(k: int, steps: int, ticks: int) -> tuple[np.ndarray, np.ndarray]:
-        time = log_time[k:k + steps]
-        midpoints = time + plant_dt / 2  # as the numeric loop: schedules sampled mid-step
-        schedule = np.repeat(defaults[:, None], steps, axis=1)
-        for row, name, values in wiring.open_loop:
-            schedule[row] = evaluate_schedule(values, midpoints, name)
-            if name in wiring.parameters:
-                require_positive_parameter(schedule[row], name, midpoints)
-        samples = time[::period][:ticks]
-        given = np.array([evaluate_schedule(values, samples, name)
-                          for name, values in loop.given_schedules.items()]).reshape(-1, ticks)
+        """(U, R) of ``ticks`` ticks from plant step ``k``: as the numeric loop samples them."""
+        schedule, samples = wiring.sample_schedules(log_time[k:k + steps])
+        given = np.array([samples[name] for name in loop.given_schedules]).reshape(-1, ticks)
         return schedule, given
 
-    def finish(k: int, kept: int, results, published, substeps, hit, sound) -> int | None:
-        """Log ``kept`` steps from ``k``; the step the run ends after, or None."""
+    def finish(k: int, kept: int, results, published, substeps, sound) -> None:
+        """Log ``kept`` steps from ``k``; check the validity limits of a period not sound."""
         time = log_time[k:k + kept]
         states, outputs, applied = (results[i][:, :kept] for i in (6, 7, 8))
         log.record(k, time, carry.x, states, applied, outputs, published[:, :kept], substeps)
         if check is not None and not sound:
             check(time, outputs)
-        return None if hit is None else k + kept
 
     def segment(k: int, ticks: int, length: int, substeps: int, compiled):
         """The padded inputs of ``ticks`` ticks from ``k`` through the ``length``-tick
@@ -434,7 +422,7 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
             kept = hit[0] + 1
             stop_reason = str(hit[1])
         published = np.repeat(results[3][:, :accepted], period, axis=1)
-        finish(k, kept, results, published, substeps, hit, True)
+        finish(k, kept, results, published, substeps, True)
         carry = carry.after(results, accepted - 1, accepted * period - 1)
         bar.update((k + kept) * plant_dt)
         return k + kept, hit is not None
@@ -521,12 +509,11 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
         kept = steps if hit is None else hit[0] + 1
         if hit is not None:
             stop_reason = str(hit[1])
-        end = finish(k, kept, results, np.repeat(results[3], steps, axis=1), attempt, hit,
-                     sound)
+        finish(k, kept, results, np.repeat(results[3], steps, axis=1), attempt, sound)
         carry = carry.after(results, 0, steps - 1)
         k += kept
         bar.update(k * plant_dt)
-        if end is not None:
+        if hit is not None:
             break
     bar.close()
     return k, stop_reason

@@ -106,6 +106,9 @@ class RuleBasedABS:
         nonnegative_argument("min_speed", self.min_speed, "m/s")
         self.output_names = tuple(f"brake_pressure_command_{w}" for w in self.wheels)
         self.published_names = tuple(f"abs_phase_{w}" for w in self.wheels)
+        self._reads = ("vx", *(f"wheel_speed_{w}" for w in self.wheels),
+                       *(f"brake_pressure_{w}" for w in self.wheels))
+        """What a sample measures."""
         self.reset()
 
     def reset(self) -> None:
@@ -129,11 +132,6 @@ class RuleBasedABS:
         self._memory, values = self._sample(self._memory, {n: y[n] for n in self._reads},
                                             {n: r.get(n, 0.0) for n in self.output_names})
         return {name: float(value) for name, value in values.items()}
-
-    @property
-    def _reads(self) -> tuple[str, ...]:
-        return ("vx", *(f"wheel_speed_{w}" for w in self.wheels),
-                *(f"brake_pressure_{w}" for w in self.wheels))
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
