@@ -12,11 +12,14 @@ The subpackages are the toolbox's layers (``docs/architecture.md``):
 - :mod:`controllers.yaw`: ESC, its yaw-rate reference and activation, the yaw-moment laws and
   the brake allocations.
 
-Ride control (active suspension, active anti-roll bars) and estimation (sensors, observers)
-get their own subpackages when they are built. Every public name is importable flat,
-``from controllers import ESC, lqr``; each is loaded on first use. Every runtime controller
-has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)``, and may publish signals
-(``published_names``: references, activation, phase, solver status; see :func:`vdc.simulate`).
+- :mod:`controllers.ride`: skyhook, groundhook and hybrid damping, active and semi-active, and
+  the H2 (LQR) active suspension.
+
+Estimation (sensors, observers) gets its own subpackage when it is built. Every public name
+is importable flat, ``from controllers import ESC, lqr``; each is loaded on first use. Every
+runtime controller has ``dt``, ``output_names``, ``reset()`` and ``step(t, y, r)``, and may
+publish signals (``published_names``: references, activation, phase, solver status; see
+:func:`vdc.simulate`).
 """
 
 import importlib
@@ -29,6 +32,10 @@ _HOMES = {
     "FrictionEstimator": "slip.friction_estimation",
     "PeakSlipTable": "slip.friction_estimation",
     "GainSchedule": "optimal.gain_schedule",
+    "HookDamping": "ride.hook_damping",
+    "groundhook": "ride.hook_damping",
+    "skyhook": "ride.hook_damping",
+    "h2_suspension": "ride.h2_suspension",
     "scheduled_lqr": "optimal.gain_schedule",
     "LinearFilter": "reference.linear_filter",
     "LQRDesign": "optimal.lqr",

@@ -12,6 +12,12 @@ from linear_models.bicycle import BICYCLE_FORMS, bicycle
 from linear_models.discrete import discretize
 from linear_models.path_error import path_error_bicycle
 from linear_models.reference import ReferenceModel, reference_side_slip, reference_yaw_rate
+from linear_models.road_noise import (
+    iso8608_velocity_intensity,
+    quarter_car_road_velocity,
+    stationary_rms,
+    wk_weighting,
+)
 from linear_models.roll import roll_1d
 from linear_models.signals import (
     control_inputs,
@@ -38,14 +44,18 @@ __all__ = [
     "discretize",
     "disturbance_inputs",
     "input_roles",
+    "iso8608_velocity_intensity",
     "full_car",
     "half_car_pitch",
     "half_car_roll",
     "path_error_bicycle",
     "quarter_car",
+    "quarter_car_road_velocity",
     "reference_side_slip",
     "reference_yaw_rate",
     "roll_1d",
+    "stationary_rms",
     "yaw_roll",
     "with_input_roles",
+    "wk_weighting",
 ]

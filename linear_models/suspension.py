@@ -133,27 +133,39 @@ def _assemble(
     road_input = np.hstack([np.eye(n_corner), np.zeros((n_corner, len(input_names) - n_corner))])
     no_input = np.zeros((n_corner, len(input_names)))
     body_rows = acceleration_state[:n_body], acceleration_input[:n_body]
+    body_velocity = np.hstack([np.zeros((n_body, n)), np.eye(n_body),
+                               np.zeros((n_body, n_corner))])
+    wheel_velocity = np.hstack([np.zeros((n_corner, n + n_body)), np.eye(n_corner)])
     c_blocks = [
         body_rows[0],                                   # generalised body accelerations
         g.T @ body_rows[0],                             # body acceleration at each corner
         g.T @ body_position - wheel_position,           # suspension travel z_s − z_u
         wheel_position,                                 # tyre deflection z_u − z_r
         -k_t @ wheel_position,                          # dynamic tyre force k_t (z_r − z_u)
+        g.T @ body_velocity - wheel_velocity,           # suspension velocity ż_s − ż_u
+        g.T @ body_velocity,                            # body velocity at each corner
+        np.eye(2 * n),                                  # the states themselves
     ]
-    d_blocks = [body_rows[1], g.T @ body_rows[1], no_input, -road_input, k_t @ road_input]
+    d_blocks = [body_rows[1], g.T @ body_rows[1], no_input, -road_input, k_t @ road_input,
+                no_input, no_input, np.zeros((2 * n, len(input_names)))]
+    state_names = (
+        *body.coordinates, *corner_signal_names("wheel_displacement", suffixes),
+        *body.velocities, *corner_signal_names("wheel_velocity", suffixes),
+    )
     output_names = [
         *body.accelerations,
         *corner_signal_names("body_acceleration", suffixes),
         *corner_signal_names("suspension_travel", suffixes),
         *corner_signal_names("tire_deflection", suffixes),
         *corner_signal_names("dynamic_tire_force", suffixes),
+        *corner_signal_names("suspension_velocity", suffixes),
+        *corner_signal_names("body_velocity", suffixes),
+        *state_names,
     ]
-    if not body.accelerations:  # a single-coordinate body: its acceleration is the corner's
-        c_blocks, d_blocks = c_blocks[1:], d_blocks[1:]
-    state_names = (
-        *body.coordinates, *corner_signal_names("wheel_displacement", suffixes),
-        *body.velocities, *corner_signal_names("wheel_velocity", suffixes),
-    )
+    if not body.accelerations:  # a single-coordinate body: its acceleration is the corner's,
+        c_blocks, d_blocks = c_blocks[1:], d_blocks[1:]  # its velocity the corner's
+        del c_blocks[5], d_blocks[5]
+        output_names = output_names[:5] + output_names[6:]
     return named_state_space(
         a, b, np.vstack(c_blocks), np.vstack(d_blocks), states=state_names, inputs=input_names,
         outputs=output_names, name=name, controls=inputs.control_names,

@@ -19,8 +19,10 @@ PACKAGES = ("vdc", "controllers", "linear_models")
 APPLICATION = ("vdc.scenarios", "vdc.cli", "vdc.__main__")
 """The application layer of vdc: the one part that may import controllers."""
 LINEAR_MODELS_MAY_USE = ("vdc.params", "vdc.conventions", "vdc.errors", "vdc.cornering",
-                         "vdc.validation", "vdc.backend", "linear_models")
-"""What the hand-written linear models build on (vdc.conventions brings vdc.backend)."""
+                         "vdc.validation", "vdc.backend", "vdc.roads", "vdc.metrics.ride",
+                         "linear_models")
+"""What the hand-written linear models build on (vdc.conventions brings vdc.backend; the road
+classes of ISO 8608 and the W_k filter of ISO 2631 are the standards a ride design uses)."""
 
 
 def _module_name(path: Path) -> str:

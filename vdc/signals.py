@@ -119,6 +119,8 @@ QUANTITIES: dict[str, Quantity] = {
     "body_velocity": _q("ż_s", "m/s", "vertical velocity of the body above a corner, up +"),
     "body_acceleration": _q("z̈_s", "m/s²", "vertical acceleration of the body above a corner"),
     "suspension_travel": _q("z_s − z_u", "m", "suspension extension from static, rebound +"),
+    "damper_coefficient": _q("c", "N s/m", "a controllable damper's applied coefficient"),
+    "suspension_velocity": _q("ż_s − ż_u", "m/s", "rate of suspension extension, rebound +"),
     "tire_deflection": _q("z_u − z_r", "m", "wheel height over the road from static"),
     "dynamic_tire_force": _q("ΔF_z", "N", "k_t (z_r − z_u): wheel load change from static"),
     "road_displacement": _q("z_r", "m", "road height under a wheel, up +"),

@@ -11,6 +11,16 @@ discrete time (``dt > 0``): J = Σ (xᵀQx + uᵀRu) and
 
 with u = −K x. Weights are given per signal name or as matrices; Q ⪰ 0, R ≻ 0, (A, B)
 stabilisable and (A, Q) detectable are checked before solving
+
+Weights on **outputs** z = C_z x + D_z u (``output_weights``, what suspension design needs:
+body acceleration, travel, tyre deflection) add to the state and input weights and give a cross
+term N (J = ∫ xᵀQx + 2xᵀNu + uᵀRu dt):
+
+    Q ← Q + C_zᵀ W C_z,     N = C_zᵀ W D_z,     R ← R + D_zᵀ W D_z,
+
+and the Riccati equation and the gain become AᵀS + SA − (SB + N)R⁻¹(BᵀS + Nᵀ) + Q = 0,
+K = R⁻¹(BᵀS + Nᵀ) (discrete: K = (R + BᵀSB)⁻¹(BᵀSA + Nᵀ)). Detectability is then checked on
+(A − BR⁻¹Nᵀ, Q − NR⁻¹Nᵀ), the pair the cross term leaves
 (:mod:`controllers.optimal.design_checks`). The design only uses the model's control inputs
 (:func:`linear_models.control_inputs`, e.g. ``yaw_moment``) unless told otherwise: the driver's
 steer is a disturbance, not something the regulator may choose.
@@ -30,7 +40,7 @@ margin ≥ 60°). Rajamani 2012, sec. 8.6 (LQR yaw control).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import control
@@ -44,9 +54,9 @@ from controllers.optimal.design_checks import (
     weight_matrix,
 )
 from linear_models import control_inputs
-from vdc.errors import ConfigError, SolverError, did_you_mean
+from vdc.errors import ConfigError, ParameterError, SolverError, did_you_mean
 
-__all__ = ["LQRDesign", "lqr", "select_inputs"]
+__all__ = ["LQRDesign", "lqr", "output_weight_terms", "select_inputs"]
 
 
 @dataclass(frozen=True)
@@ -80,6 +90,8 @@ class LQRDesign:
     a: np.ndarray
     b: np.ndarray
     dt: float
+    cross_weight: np.ndarray | None = None
+    """N of the cost's cross term 2xᵀNu (from output weights), ``None`` for none."""
 
     def riccati_residual(self) -> float:
         """Riccati residual relative to the size of its terms (Frobenius norms).
@@ -91,10 +103,12 @@ class LQRDesign:
         one relative to ‖S‖ alone, grows with ‖A‖ and the gains).
         """
         a, b, s, q, r = self.a, self.b, self.riccati, self.state_weight, self.input_weight
+        n = np.zeros(b.shape) if self.cross_weight is None else self.cross_weight
         if self.dt == 0:
-            terms = (a.T @ s, s @ a, -(s @ b @ np.linalg.solve(r, b.T @ s)), q)
+            coupling = b.T @ s + n.T
+            terms = (a.T @ s, s @ a, -(coupling.T @ np.linalg.solve(r, coupling)), q)
         else:
-            coupling = b.T @ s @ a
+            coupling = b.T @ s @ a + n.T
             terms = (a.T @ s @ a, -(coupling.T @ np.linalg.solve(r + b.T @ s @ b, coupling)),
                      q, -s)
         scale = sum(np.linalg.norm(term) for term in terms)
@@ -140,9 +154,34 @@ def model_matrices(model: control.StateSpace, inputs: Sequence[str]):
     return a, b, tuple(model.state_labels)
 
 
+def output_weight_terms(model: control.StateSpace, output_weights: Mapping[str, float],
+                        inputs: Sequence[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(C_zᵀWC_z, C_zᵀWD_z, D_zᵀWD_z) of ``{output name: weight}`` over the designed
+    ``inputs`` (module docstring). A weight on an output that does not exist is a ConfigError
+    naming the nearest one; a negative weight is a ParameterError."""
+    labels = tuple(model.output_labels)
+    if not isinstance(output_weights, Mapping) or not output_weights:
+        raise ConfigError("output_weights must map output names to weights, e.g. "
+                          "{'body_acceleration': 1.0}; got " f"{output_weights!r:.60}")
+    rows = []
+    for name in output_weights:
+        if name not in labels:
+            raise ConfigError(f"output_weights weights {name!r}, which is not an output of "
+                              f"{model.name!r}; it has {labels}.{did_you_mean(name, labels)}")
+        rows.append(labels.index(name))
+    weights = np.array([float(v) for v in output_weights.values()])
+    if not np.all(np.isfinite(weights)) or np.any(weights < 0):
+        raise ParameterError(f"output weights must be finite and >= 0; got {dict(output_weights)}")
+    columns = [list(model.input_labels).index(name) for name in inputs]
+    c = np.asarray(model.C, dtype=float)[rows]
+    d = np.asarray(model.D, dtype=float)[np.ix_(rows, columns)]
+    w = np.diag(weights)
+    return c.T @ w @ c, c.T @ w @ d, d.T @ w @ d
+
+
 def lqr(
     model: control.StateSpace, state_weights=None, input_weights=None, *,
-    inputs: Sequence[str] | None = None,
+    inputs: Sequence[str] | None = None, output_weights: Mapping[str, float] | None = None,
 ) -> LQRDesign:
     """Design an LQR gain for a continuous or discrete named model.
 
@@ -157,6 +196,9 @@ def lqr(
         R over the designed inputs, the same forms; positive definite.
     inputs : sequence of str, optional
         The inputs the regulator commands; default the model's control inputs.
+    output_weights : mapping, optional
+        ``{output name: weight}`` on z = C_z x + D_z u (module docstring); with it, Q and R
+        default to zero, and the total R must still be positive definite.
 
     Returns
     -------
@@ -173,21 +215,38 @@ def lqr(
     chosen = select_inputs(model, inputs)
     a, b, states = model_matrices(model, chosen)
     dt = float(model.dt)
-    q = weight_matrix("Q", state_weights, states, definite=False)
-    r = weight_matrix("R", input_weights, chosen, definite=True)
+    if output_weights is None:
+        q = weight_matrix("Q", state_weights, states, definite=False)
+        r = weight_matrix("R", input_weights, chosen, definite=True)
+        n = None
+    else:
+        q_z, n, r_z = output_weight_terms(model, output_weights, chosen)
+        q = weight_matrix("Q", state_weights, states, definite=False, default=0.0) + q_z
+        r = weight_matrix("R", input_weights, chosen, definite=False, default=0.0) + r_z
+        r = weight_matrix("R (input weights plus D_zᵀWD_z of the output weights)", r, chosen,
+                          definite=True)
     require_stabilizable(a, b, dt, states, chosen)
-    require_detectable(a, q, dt, states)
+    if n is None:
+        require_detectable(a, q, dt, states)
+    else:  # the pair the cross term leaves (module docstring)
+        coupling = np.linalg.solve(r, n.T)
+        try:
+            require_detectable(a - b @ coupling, q - n @ coupling, dt, states)
+        except ParameterError as error:
+            raise ParameterError(f"{error} With output weights this is the pair (A − BR⁻¹Nᵀ, "
+                                 "Q − NR⁻¹Nᵀ): what the cost still sees once the inputs cancel "
+                                 "what they can of the weighted outputs.") from None
     try:
         if dt == 0:
-            s = scipy.linalg.solve_continuous_are(a, b, q, r)
-            gain = np.linalg.solve(r, b.T @ s)
+            s = scipy.linalg.solve_continuous_are(a, b, q, r, s=n)
+            gain = np.linalg.solve(r, b.T @ s + (0 if n is None else n.T))
         else:
-            s = scipy.linalg.solve_discrete_are(a, b, q, r)
-            gain = np.linalg.solve(r + b.T @ s @ b, b.T @ s @ a)
+            s = scipy.linalg.solve_discrete_are(a, b, q, r, s=n)
+            gain = np.linalg.solve(r + b.T @ s @ b, b.T @ s @ a + (0 if n is None else n.T))
     except (np.linalg.LinAlgError, ValueError) as error:
         raise SolverError(f"Riccati solver failed: {error}", status=str(error)) from error
     poles = np.linalg.eigvals(a - b @ gain)
     if unstable_modes(a - b @ gain, dt):
         raise SolverError(f"LQR closed loop is not stable; poles {np.round(poles, 6)}",
                           status="unstable")
-    return LQRDesign(gain, 0.5 * (s + s.T), q, r, poles, states, chosen, a, b, dt)
+    return LQRDesign(gain, 0.5 * (s + s.T), q, r, poles, states, chosen, a, b, dt, n)

@@ -6,7 +6,8 @@ import numpy as np
 
 from vdc.errors import ParameterError
 
-__all__ = ["dynamic_tire_load_ratio", "iso2631_wk_response", "rms", "weighted_rms_acceleration"]
+__all__ = ["dynamic_tire_load_ratio", "iso2631_wk_response", "iso2631_wk_sections", "rms",
+           "weighted_rms_acceleration"]
 
 Q_BUTTERWORTH = 1 / np.sqrt(2)
 WK_FREQUENCIES = {"f1": 0.4, "f2": 100.0, "f3": 12.5, "f4": 12.5, "f5": 2.37, "f6": 3.35}
@@ -15,15 +16,21 @@ WK_QUALITY = {"Q4": 0.63, "Q5": 0.91, "Q6": 0.91}
 """ISO 2631-1 Table A.2, Wk [-]."""
 
 
-def _wk_polynomials() -> tuple[np.ndarray, np.ndarray]:
+def iso2631_wk_sections() -> tuple[tuple[list[float], list[float]], ...]:
+    """The four second-order sections (numerator, denominator in s) of W_k, ISO 2631-1
+    Annex A: high-pass and low-pass band limits, the a–v transition, the upward step."""
     w = {k: 2 * np.pi * v for k, v in WK_FREQUENCIES.items()}
     q = WK_QUALITY
     high_pass = ([1, 0, 0], [1, w["f1"] / Q_BUTTERWORTH, w["f1"] ** 2])
     low_pass = ([w["f2"] ** 2], [1, w["f2"] / Q_BUTTERWORTH, w["f2"] ** 2])
     transition = ([1 / w["f3"], 1], [1 / w["f4"] ** 2, 1 / (q["Q4"] * w["f4"]), 1])
     step = ([1, w["f5"] / q["Q5"], w["f5"] ** 2], [1, w["f6"] / q["Q6"], w["f6"] ** 2])
+    return high_pass, low_pass, transition, step
+
+
+def _wk_polynomials() -> tuple[np.ndarray, np.ndarray]:
     numerator, denominator = np.array([1.0]), np.array([1.0])
-    for num, den in (high_pass, low_pass, transition, step):
+    for num, den in iso2631_wk_sections():
         numerator, denominator = np.polymul(numerator, num), np.polymul(denominator, den)
     return numerator, denominator
 

@@ -34,7 +34,12 @@ from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
 from vdc.system import Plant
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
-__all__ = ["FullCar", "HalfCar", "QuarterCar", "SuspensionNonlinearity"]
+__all__ = ["CORNER_OUTPUTS", "FullCar", "HalfCar", "QuarterCar", "SuspensionNonlinearity"]
+
+CORNER_OUTPUTS = ("body_acceleration", "suspension_travel", "tire_deflection",
+                  "dynamic_tire_force", "suspension_velocity", "body_velocity")
+"""Outputs of every corner, in this order after the body's accelerations; the states follow
+(a quarter car's corner body velocity is its state ``body_velocity``)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -105,10 +110,10 @@ class _RidePlant(Plant):
     @functools.cached_property
     def output_names(self) -> tuple[str, ...]:
         names = list(self._layout.accelerations)
-        for base in ("body_acceleration", "suspension_travel", "tire_deflection",
-                     "dynamic_tire_force"):
-            names += self._names(base)
-        return tuple(names)
+        for base in CORNER_OUTPUTS:
+            if base != "body_velocity" or self._layout.accelerations:  # quarter car: a state
+                names += self._names(base)
+        return tuple(names + list(self.state_names))
 
     @functools.cached_property
     def static_tire_loads(self) -> np.ndarray:
@@ -159,9 +164,8 @@ class _RidePlant(Plant):
             derivatives[layout.velocities[j]] = body_acceleration[j]
         for j, name in enumerate(layout.accelerations):
             outputs[name] = body_acceleration[j]
-        names = {base: self._names(base) for base in (
-            "wheel_displacement", "wheel_velocity", "body_acceleration", "suspension_travel",
-            "tire_deflection", "dynamic_tire_force")}
+        names = {base: self._names(base) for base in ("wheel_displacement", "wheel_velocity",
+                                                       *CORNER_OUTPUTS)}
         for i, corner in enumerate(layout.corners):
             derivatives[names["wheel_displacement"][i]] = z_u_dot[i]
             derivatives[names["wheel_velocity"][i]] = (tire[i] - force[i]) / corner.unsprung_mass
@@ -170,6 +174,10 @@ class _RidePlant(Plant):
             outputs[names["suspension_travel"][i]] = travel[i]
             outputs[names["tire_deflection"][i]] = z_u[i] - z_r[i]
             outputs[names["dynamic_tire_force"][i]] = tire[i]
+            outputs[names["suspension_velocity"][i]] = rate[i]
+            outputs[names["body_velocity"][i]] = body_rate[i]
+        for name in self.state_names:  # what a ride controller measures or estimates
+            outputs[name] = getattr(x, name)
         return derivatives, outputs
 
 

@@ -1,0 +1,269 @@
+"""Ride control on the quarter car: the road-velocity model, the H2 design and its prediction,
+skyhook / groundhook damping, all judged on the nonlinear plant over an ISO 8608 road."""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg
+
+import linear_models as lm
+from controllers.optimal.lqr import lqr
+from controllers.ride.h2_suspension import h2_suspension
+from controllers.ride.hook_damping import HookDamping, groundhook, skyhook
+from linear_models.road_noise import (
+    iso8608_velocity_intensity,
+    quarter_car_road_velocity,
+    stationary_rms,
+    wk_weighting,
+)
+from vdc import simulate
+from vdc.errors import ChoiceError, ConfigError, ParameterError
+from vdc.metrics.ride import iso2631_wk_response, rms, weighted_rms_acceleration
+from vdc.params import QuarterCarParams
+from vdc.plants import QuarterCar
+from vdc.roads import iso8608_profile, wheel_road_inputs
+
+PARAMS = QuarterCarParams()
+SPEED = 20.0  # [m/s]
+DURATION = 60.0  # [s]: 1200 m of road, the body mode resolved to 0.017 Hz
+SETTLED = 5.0  # [s]: the start-up transient left out of the RMS values
+STATIC_LOAD = (PARAMS.sprung_mass + PARAMS.unsprung_mass) * 9.81  # [N]
+
+
+def _response(model, output: str, input_name: str, frequency: float) -> complex:
+    """Frequency response of one channel at ``frequency`` [Hz], from the matrices."""
+    out, inp = list(model.output_labels).index(output), list(model.input_labels).index(input_name)
+    a, b, c, d = (np.asarray(m, float) for m in (model.A, model.B, model.C, model.D))
+    s = 2j * math.pi * frequency
+    return complex(c[out] @ np.linalg.solve(s * np.eye(a.shape[0]) - a, b[:, inp]) + d[out, inp])
+
+
+# ---------------------------------------------------------------------- the linear pieces
+@pytest.mark.parametrize("output", ["body_acceleration", "suspension_travel", "tire_deflection",
+                                    "dynamic_tire_force", "suspension_velocity",
+                                    "body_velocity", "wheel_velocity"])
+def test_road_velocity_model_is_the_quarter_car_driven_by_the_road_derivative(output):
+    velocity, displacement = quarter_car_road_velocity(PARAMS), lm.quarter_car(PARAMS)
+    for frequency in (0.3, 1.1, 4.0, 11.0, 40.0):
+        s = 2j * math.pi * frequency
+        assert _response(velocity, output, "road_velocity", frequency) * s == pytest.approx(
+            _response(displacement, output, "road_displacement", frequency), rel=1e-9)
+        assert _response(velocity, output, "actuator_force", frequency) == pytest.approx(
+            _response(displacement, output, "actuator_force", frequency), rel=1e-9, abs=1e-15)
+
+
+def test_road_velocity_intensity_is_the_iso_closed_form():
+    # class C: G_d(n0) = 256e-6 m³ (16·4² × 10⁻⁶), n0 = 0.1 cycle/m; W = 2 π² G_d n0² v
+    assert iso8608_velocity_intensity("C", 20.0) == pytest.approx(
+        2 * math.pi**2 * 256e-6 * 0.1**2 * 20.0, rel=1e-12)
+    assert iso8608_velocity_intensity("D", 20.0) == pytest.approx(
+        4 * iso8608_velocity_intensity("C", 20.0), rel=1e-12)
+
+
+def test_stationary_rms_of_a_first_order_lag_is_the_closed_form():
+    a, intensity = 3.0, 0.7  # x' = −a x + w: σ² = W / (2a)
+    model = control.ss([[-a]], [[1.0]], [[1.0], [2.0]], [[0.0], [0.0]], inputs=["w"],
+                       outputs=["x", "two_x"])
+    result = stationary_rms(model, {"w": intensity})
+    assert result["x"] == pytest.approx(math.sqrt(intensity / (2 * a)), rel=1e-12)
+    assert result["two_x"] == pytest.approx(2 * result["x"], rel=1e-12)
+
+
+def test_wk_weighting_has_the_iso_2631_magnitude():
+    model = wk_weighting(quarter_car_road_velocity(PARAMS))
+    for frequency in (0.2, 0.5, 1.0, 2.0, 5.0, 8.0, 16.0, 40.0, 80.0):
+        weighted = _response(model, "body_acceleration_wk", "actuator_force", frequency)
+        raw = _response(model, "body_acceleration", "actuator_force", frequency)
+        assert abs(weighted / raw) == pytest.approx(iso2631_wk_response(frequency), rel=1e-9)
+
+
+def test_lqr_output_weights_are_the_cross_term_riccati_solution():
+    model = quarter_car_road_velocity(PARAMS)
+    weights = {"body_acceleration": 1.0, "suspension_travel": 1e3, "tire_deflection": 2e4}
+    design = lqr(model, output_weights=weights, input_weights={"actuator_force": 1e-7})
+    # by hand: z = C_z x + D_z u over the three outputs, W = diag(weights)
+    m_s, k_s, c_s = PARAMS.sprung_mass, PARAMS.spring_stiffness, PARAMS.damping
+    c_z = np.array([[-k_s / m_s, 0, -c_s / m_s, c_s / m_s], [1, 0, 0, 0], [0, 1, 0, 0]])
+    d_z = np.array([[1 / m_s], [0], [0]])
+    w = np.diag([1.0, 1e3, 2e4])
+    q, n, r = c_z.T @ w @ c_z, c_z.T @ w @ d_z, d_z.T @ w @ d_z + 1e-7
+    a, b = np.asarray(model.A), np.asarray(model.B)[:, [1]]
+    s = scipy.linalg.solve_continuous_are(a, b, q, r, s=n)
+    assert design.gain == pytest.approx(np.linalg.solve(r, b.T @ s + n.T), rel=1e-9)
+    assert design.riccati_residual() < 1e-12
+    assert np.all(design.closed_loop_poles.real < 0)
+
+
+def test_h2_cost_by_lyapunov_is_the_riccati_cost():
+    """E[zᵀWz + r u²] under white road velocity of intensity V is V B_wᵀ S B_w (LQ = H2)."""
+    h2 = h2_suspension(PARAMS, force_weight=1e-7)
+    intensity = iso8608_velocity_intensity("C", SPEED)
+    predicted = h2.predicted_rms("C", SPEED)
+    weights = {"body_acceleration": 1.0, "suspension_travel": 1 / 0.03**2,
+               "tire_deflection": 1 / 0.008**2}
+    cost = sum(w * predicted[name]**2 for name, w in weights.items())
+    cost += 1e-7 * predicted["actuator_force"]**2
+    b_w = np.asarray(h2.model.B)[:, 0]
+    assert cost == pytest.approx(intensity * b_w @ h2.design.riccati @ b_w, rel=1e-9)
+
+
+def test_every_ride_lqr_design_is_stable():
+    for params in (PARAMS, QuarterCarParams(sprung_mass=500.0, damping=600.0),
+                   QuarterCarParams(unsprung_mass=70.0, tire_stiffness=300_000.0)):
+        for weights in (None, {"body_acceleration": 1.0, "suspension_travel": 1.0,
+                               "tire_deflection": 1e6},
+                        {"body_acceleration": 10.0, "suspension_travel": 1e2}):
+            design = h2_suspension(params, weights=weights).design
+            assert np.all(design.closed_loop_poles.real < 0)
+
+
+# ---------------------------------------------------------------------- on the nonlinear plant
+@pytest.fixture(scope="module")
+def road_runs():
+    """Passive and controlled quarter cars over one class C road at 20 m/s (seed 3)."""
+    road = iso8608_profile("C", length=SPEED * DURATION + 100.0, seed=3)
+    inputs = wheel_road_inputs(road, SPEED, 0.0, corners=("",))
+    plant = QuarterCar(params=PARAMS)
+    h2 = h2_suspension(PARAMS)
+    controllers = {
+        "passive": None,
+        "h2": {"h2": h2.controller(max_force=3000.0)},
+        "skyhook": {"sky": skyhook(passive_damping=PARAMS.damping)},
+        "skyhook_semi_active": {"sky": skyhook(mode="continuous", damper_range=(300.0, 4000.0),
+                                               passive_damping=PARAMS.damping,
+                                               damper_bandwidth=30.0)},
+        "groundhook": {"ground": groundhook(passive_damping=PARAMS.damping)},
+    }
+    runs = {name: simulate(plant, c, inputs, DURATION) for name, c in controllers.items()}
+    return runs, h2
+
+
+def _ride(run) -> dict[str, float]:
+    settled = run.time >= SETTLED
+    return {"wk": weighted_rms_acceleration(run.time, run["body_acceleration"]),
+            "body_acceleration": rms(run["body_acceleration"][settled]),
+            "suspension_travel": rms(run["suspension_travel"][settled]),
+            "dynamic_tire_force": rms(run["dynamic_tire_force"][settled]),
+            "actuator_force": rms(run["actuator_force"][settled])}
+
+
+def test_h2_active_suspension_meets_the_comfort_requirement(road_runs):
+    """ISO 8608 C at 20 m/s: W_k RMS −30 % or better, 3σ travel inside the 80 mm stroke,
+    RMS dynamic tyre load at most a third of the static load."""
+    runs, _ = road_runs
+    passive, active = _ride(runs["passive"]), _ride(runs["h2"])
+    assert active["wk"] <= 0.70 * passive["wk"]
+    assert 3 * active["suspension_travel"] <= QuarterCar().nonlinearity.bump_stop_clearance
+    assert active["dynamic_tire_force"] / STATIC_LOAD <= 1 / 3
+
+
+def test_h2_prediction_matches_the_nonlinear_plant(road_runs):
+    runs, h2 = road_runs
+    run = runs["h2"]
+    clearance = QuarterCar().nonlinearity.bump_stop_clearance
+    assert np.abs(run["suspension_travel"]).max() < clearance  # no bump stop
+    assert np.abs(run["actuator_force"]).max() < 3000.0  # no saturation
+    assert run["dynamic_tire_force"].min() > -STATIC_LOAD  # no lift-off
+    predicted, measured = h2.predicted_rms("C", SPEED), _ride(run)
+    predicted["wk"] = predicted["body_acceleration_wk"]
+    for name, value in measured.items():
+        assert value == pytest.approx(predicted[name], rel=0.05), name
+
+
+def test_skyhook_improves_comfort_and_groundhook_road_holding(road_runs):
+    runs, _ = road_runs
+    passive = _ride(runs["passive"])
+    assert _ride(runs["skyhook"])["wk"] <= 0.85 * passive["wk"]
+    assert _ride(runs["skyhook_semi_active"])["wk"] <= 0.85 * passive["wk"]
+    assert _ride(runs["groundhook"])["dynamic_tire_force"] < passive["dynamic_tire_force"]
+
+
+def test_semi_active_damper_only_dissipates_within_its_range(road_runs):
+    runs, _ = road_runs
+    run = runs["skyhook_semi_active"]
+    coefficient, rate = run["damper_coefficient"], run["suspension_velocity"]
+    assert coefficient.min() >= 300.0 - 1e-9 and coefficient.max() <= 4000.0 + 1e-9
+    # the damper's force is the plant's passive one plus the command: −c_s v + u
+    damper_force = -PARAMS.damping * rate + run["actuator_force"]
+    assert np.all(damper_force * rate <= 1e-9)
+
+
+# ---------------------------------------------------------------------- the hook laws
+def _hook_sample(controller, body, wheel):
+    return controller.step(0.0, {"body_velocity": body, "wheel_velocity": wheel,
+                                 "suspension_velocity": body - wheel}, {})
+
+
+def test_hook_laws_by_hand():
+    sky = skyhook(2000.0, relative_damping=400.0, passive_damping=1500.0)
+    # u = −c_sky ż_s − c_rel v + c_s v
+    assert _hook_sample(sky, 0.3, -0.1)["actuator_force"] == pytest.approx(
+        -2000 * 0.3 - 400 * 0.4 + 1500 * 0.4)
+    ground = groundhook(800.0, relative_damping=1000.0, passive_damping=1500.0)
+    assert _hook_sample(ground, 0.3, -0.1)["actuator_force"] == pytest.approx(
+        800 * -0.1 - 1000 * 0.4 + 1500 * 0.4)
+    on_off = skyhook(2000.0, mode="on_off", damper_range=(300.0, 3000.0),
+                     passive_damping=1500.0)
+    # ż_s v > 0: the hook force dissipates, the damper goes hard; else soft
+    assert on_off.step(0.0, {"body_velocity": 0.2, "wheel_velocity": 0.0,
+                             "suspension_velocity": 0.2}, {})["damper_coefficient"] == 3000.0
+    assert on_off.step(0.0, {"body_velocity": 0.2, "wheel_velocity": 0.5,
+                             "suspension_velocity": -0.3}, {})["damper_coefficient"] == 300.0
+
+
+def test_damper_valve_lags_by_its_bandwidth():
+    dt, bandwidth = 0.002, 15.0
+    damper = skyhook(2000.0, mode="on_off", damper_range=(300.0, 3000.0),
+                     passive_damping=300.0, damper_bandwidth=bandwidth, dt=dt)
+    for k in range(1, 20):
+        value = damper.step(0.0, {"body_velocity": 0.2, "wheel_velocity": 0.0,
+                                  "suspension_velocity": 0.2}, {})["damper_coefficient"]
+        expected = 3000.0 - 2700.0 * math.exp(-2 * math.pi * bandwidth * dt * k)
+        assert value == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("mode", ["active", "continuous", "on_off"])
+def test_hook_damping_fused_and_numeric_agree(mode):
+    road = iso8608_profile("D", length=200.0, seed=5)
+    inputs = wheel_road_inputs(road, SPEED, 0.0, corners=("",))
+    plant = QuarterCar(params=PARAMS)
+    make = lambda: {"hook": HookDamping(sky_damping=2000.0, ground_damping=300.0, mode=mode,  # noqa: E731
+                                        passive_damping=PARAMS.damping, damper_bandwidth=25.0,
+                                        dt=0.002)}
+    fused = simulate(plant, make(), inputs, 3.0, fused=True)
+    numeric = simulate(plant, make(), inputs, 3.0, fused=False)
+    for name in ("body_acceleration", "actuator_force", "damper_coefficient"):
+        assert np.max(np.abs(fused[name] - numeric[name])) <= 1e-9 * (
+            1 + np.max(np.abs(numeric[name])))
+
+
+# ---------------------------------------------------------------------- bad input
+def test_bad_ride_inputs_are_named():
+    with pytest.raises(ParameterError, match="damper_range must satisfy 0 <= c_min <= c_max"):
+        skyhook(mode="continuous", damper_range=(-100.0, 3000.0))
+    with pytest.raises(ParameterError, match="damper_range must satisfy"):
+        skyhook(mode="continuous", damper_range=(3000.0, 300.0))
+    with pytest.raises(ParameterError, match="damper_range must be two numbers"):
+        skyhook(damper_range=5.0)
+    with pytest.raises(ChoiceError, match="Did you mean 'on_off'"):
+        skyhook(mode="onoff")
+    with pytest.raises(ChoiceError, match="road_class must be one of"):
+        iso8608_velocity_intensity("Z", 20.0)
+    with pytest.raises(ConfigError, match="Did you mean 'suspension_travel'"):
+        h2_suspension(weights={"body_acceleration": 1.0, "suspension_trave": 1e3})
+    with pytest.raises(ParameterError, match="positive definite"):
+        h2_suspension(weights={"suspension_travel": 1e3})  # nothing weights the force
+    with pytest.raises(ParameterError, match="mostly 'suspension_travel'.*cancel"):
+        h2_suspension(weights={"body_acceleration": 1.0, "tire_deflection": 1e6})  # drifts
+    with pytest.raises(ParameterError, match="finite and >= 0"):
+        h2_suspension(weights={"body_acceleration": -1.0})
+    with pytest.raises(ConfigError, match="Did you mean 'road_velocity'"):
+        stationary_rms(quarter_car_road_velocity(PARAMS), {"road_velocit": 1.0})
+    with pytest.raises(ParameterError, match="not asymptotically stable"):
+        stationary_rms(control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]), {"u[0]": 1.0})
+    with pytest.raises(ConfigError, match="Did you mean 'body_acceleration'"):
+        wk_weighting(quarter_car_road_velocity(PARAMS), "body_acceleratio")
