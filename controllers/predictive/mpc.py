@@ -1,7 +1,8 @@
 """Linear MPC on OSQP: sparse formulation built once, per step only bounds and linear cost.
 
-For a discrete model x_{k+1} = A x_k + B u_k + E d_k (d: measured disturbances, the model's
-non-control inputs held over the horizon) the problem solved each sample is
+For a discrete model x_{k+1} = A x_k + B u_k + E d_k (d: the model's non-control inputs,
+measured and held over the horizon, previewed sample by sample, or unmeasured and taken as
+zero) the problem solved each sample is
 
     min  Σ_{k=0}^{N−1} [ (x_k − x̄_k)ᵀ Q (x_k − x̄_k) + (u_k − ū_k)ᵀ R (u_k − ū_k) ]
          + (x_N − x̄_N)ᵀ P (x_N − x̄_N) + Σ_k (ρ₂ ‖s_k‖² + ρ₁ 1ᵀ s_k)
@@ -9,7 +10,9 @@ non-control inputs held over the horizon) the problem solved each sample is
          u_min ≤ u_k ≤ u_max,   Δu_min ≤ u_k − u_{k−1} ≤ Δu_max   (u_{−1}: last applied),
          x_min − s_k ≤ x_k ≤ x_max + s_k,  s_k ≥ 0   (soft state bounds, k = 1..N),
 
-over z = (x_0 … x_N, u_0 … u_{N−1}, s_1 … s_N). P is the DARE solution by default, so with no
+over z = (x_0 … x_N, u_0 … u_{N−1}, s_1 … s_N). Weights on outputs z_k = C x_k + D u_k add
+to Q and R and give the cross term 2 x_kᵀ N u_k, as in :func:`controllers.optimal.lqr.lqr`.
+P is the DARE solution by default, so with no
 active constraint the first move equals the infinite-horizon DLQR move. The measurement x̂,
 the disturbance and u_{−1} enter only through the constraint bounds and the references only
 through the linear cost, so OSQP's P and A never change: ``setup`` once, then
@@ -56,7 +59,7 @@ from controllers.predictive.runtime import (
     StepRecord,
     horizon_bounds,
 )
-from vdc.errors import ConfigError, ParameterError
+from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.validation import choice_argument
 
 __all__ = ["LinearMPC", "MPCSolution", "StepRecord"]
@@ -107,6 +110,16 @@ class LinearMPC(PredictiveController):
     reference_trajectory : callable, optional
         ``f(times) -> {state or input name: values}``, sampled at t + k dt by :meth:`step`
         (a previewed reference); without it, constant ``<name>_reference`` from ``r``.
+    output_weights : mapping, optional
+        ``{output name: weight}`` on z = C x + D u (module text); Q and R then default to 0.
+        Not combined with references.
+    disturbance_preview : callable, optional
+        ``f(times) -> {disturbance name: values}``, sampled at t + k dt, k = 0..N−1, by
+        :meth:`step`: what a look-ahead sensor sees of the disturbances (a road preview,
+        :class:`controllers.ride.road_preview.RoadPreview`); the others are read from ``r``
+        (else ``y``) and held.
+    unmeasured_disturbances : sequence of str
+        Disturbances nothing measures: taken as zero over the horizon.
     """
 
     model: control.StateSpace
@@ -121,6 +134,9 @@ class LinearMPC(PredictiveController):
     slack_weights: tuple[float, float] = DEFAULT_SLACK_WEIGHTS
     formulation: str = "sparse"
     reference_trajectory: Callable[[np.ndarray], Mapping] | None = None
+    output_weights: Mapping[str, float] | None = None
+    disturbance_preview: Callable[[np.ndarray], Mapping] | None = None
+    unmeasured_disturbances: Sequence[str] = ()
     log: list[StepRecord] = field(init=False, default_factory=list)
     output_names: tuple[str, ...] = field(init=False)
 
@@ -138,9 +154,23 @@ class LinearMPC(PredictiveController):
                                        if n not in self.output_names)
         self._a, self._b, self.state_names = model_matrices(self.model, self.output_names)
         _, self._e, _ = model_matrices(self.model, self.disturbance_names)
-        self._q = weight_matrix("Q", self.state_weights, self.state_names, definite=False)
-        self._r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
-        self.lqr = lqr(self.model, self._q, self._r, inputs=self.output_names)
+        for name in self.unmeasured_disturbances:
+            if name not in self.disturbance_names:
+                raise ConfigError(f"unmeasured_disturbances names {name!r}, not a disturbance "
+                                  f"of the model {self.disturbance_names}."
+                                  f"{did_you_mean(str(name), self.disturbance_names)}")
+        if self.output_weights is None:
+            q = weight_matrix("Q", self.state_weights, self.state_names, definite=False)
+            r = weight_matrix("R", self.input_weights, self.output_names, definite=True)
+        else:
+            q = weight_matrix("Q", self.state_weights, self.state_names, definite=False,
+                              default=0.0)
+            r = weight_matrix("R", self.input_weights, self.output_names, definite=False,
+                              default=0.0)
+        self.lqr = lqr(self.model, q, r, inputs=self.output_names,
+                       output_weights=self.output_weights)
+        self._q, self._r = self.lqr.state_weight, self.lqr.input_weight
+        self._cross = self.lqr.cross_weight
         self._terminal = self._terminal_weight()
         self.bounds = horizon_bounds(self.input_bounds, self.soft_state_bounds,
                                      self.output_names, self.state_names, self.slack_weights)
@@ -186,7 +216,8 @@ class LinearMPC(PredictiveController):
             input_low=self._u_low / scale, input_high=self._u_high / scale,
             rate_low=self._du_low / scale, rate_high=self._du_high / scale,
             soft=tuple(self._soft), state_low=self._x_low, state_high=self._x_high,
-            slack_weights=tuple(self.slack_weights))
+            slack_weights=tuple(self.slack_weights),
+            cross=None if self._cross is None else self._cross * scale)
         self._qp = FORMULATIONS[self.formulation](problem)
         self.tolerance = SOLVER_TOLERANCES[self.formulation]
         self._constraint_rows = self._qp.constraints.shape[0]
@@ -237,8 +268,9 @@ class LinearMPC(PredictiveController):
         """Solve from the state ``state`` (array or {name: value}); apply the fallback if needed.
 
         ``state_reference``: x̄_k for k = 0..N ((N+1, n) array, (n,) constant, or by name);
-        ``input_reference``: ū_k ((N, m), (m,), or by name); ``disturbance``: d by name or
-        as an array over :attr:`disturbance_names`, held over the horizon;
+        ``input_reference``: ū_k ((N, m), (m,), or by name); ``disturbance``: d_k by name
+        (a value held over the horizon or N values) or as an (n_d,) or (N, n_d) array over
+        :attr:`disturbance_names`;
         ``previous_input``: u_{−1} for the rate bounds (default: the last applied input).
         Every call appends a :class:`StepRecord` (at ``time``) to :attr:`log`.
         """
@@ -250,8 +282,10 @@ class LinearMPC(PredictiveController):
                  trajectory("input_reference", input_reference, self.output_names, horizon))
         if previous_input is not None:
             self._previous = vector("previous_input", previous_input, self.output_names)
-        d = (vector("disturbance", disturbance, self.disturbance_names)
-             if self.disturbance_names else np.zeros(0))
+        if self._cross is not None and (x_ref is not None or u_ref is not None):
+            raise ConfigError("LinearMPC with output_weights regulates to zero; references "
+                              "are not combined with the output weights' cross term")
+        d = trajectory("disturbance", disturbance, self.disturbance_names, horizon)
         scale = self._scale
         linear, lower, upper = self._qp.vectors(
             x0, d, self._previous / scale, x_ref, None if u_ref is None else u_ref / scale)
@@ -284,7 +318,23 @@ class LinearMPC(PredictiveController):
         return PredictiveSolution(plan, states, status, applied, source)
 
     # -- Controller protocol --------------------------------------------------------------
-    def uncommanded_inputs(self, y, r) -> dict[str, float] | None:
-        """The measured disturbances, from ``r`` (else ``y``)."""
-        disturbance = {name: signal_value(name, r, y) for name in self.disturbance_names}
+    def uncommanded_inputs(self, y, r, t: float = math.nan) -> dict[str, object] | None:
+        """The disturbances at the sample at ``t``: previewed over the horizon where
+        :attr:`disturbance_preview` gives them, zero where unmeasured, else from ``r`` (else
+        ``y``) and held."""
+        previewed = {}
+        if self.disturbance_preview is not None:
+            previewed = dict(self.disturbance_preview(t + self.dt * np.arange(self.horizon)))
+            unknown = set(previewed) - set(self.disturbance_names)
+            if unknown:
+                raise ConfigError(f"disturbance_preview gives {sorted(unknown)}, which are not "
+                                  f"disturbances of the model {self.disturbance_names}")
+        disturbance = {}
+        for name in self.disturbance_names:
+            if name in previewed:
+                disturbance[name] = np.asarray(previewed[name], dtype=float)
+            elif name in self.unmeasured_disturbances:
+                disturbance[name] = 0.0
+            else:
+                disturbance[name] = signal_value(name, r, y)
         return disturbance or None

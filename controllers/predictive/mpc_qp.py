@@ -1,19 +1,23 @@
 """The two QP forms of a linear MPC problem, each built once with only vectors changing per step.
 
 Both minimise the cost of :mod:`controllers.predictive.mpc` in OSQP's form ½ zᵀPz + qᵀz, l ≤ Az ≤ u,
-over the scaled inputs ũ = u / σ (see :meth:`controllers.predictive.mpc.LinearMPC`):
+over the scaled inputs ũ = u / σ (see :meth:`controllers.predictive.mpc.LinearMPC`), with the
+cross term 2 x_kᵀ Ñ ũ_k (Ñ = N σ) of output weights and a disturbance d_k that may change over
+the horizon (a previewed road):
 
 - :class:`SparseQP` keeps the states as variables, z = (x_0 … x_N, ũ_0 … ũ_{N−1}, s): the
   dynamics are equality rows, x̂ and d enter only l and u, the references only q. Its size
   grows linearly with N (Rawlings, Mayne & Diehl 2017, sec. 8.8; the OSQP MPC example);
 - :class:`CondensedQP` eliminates the states, x = Φ x̂ + Γ ũ + Ψ d with
-  Φ = (A, A², …), Γ_kj = A^{k−1−j} B̃, Ψ_k = Σ_{i<k} A^i E, so z = (ũ, s) and P = 2(ΓᵀQ̄Γ + R̃)
-  is dense: fewer variables and constraints, which is faster for short horizons and few
-  inputs (Maciejowski, *Predictive Control with Constraints*, 2002, sec. 3.1). x̂ and d now
-  enter q (and the soft-bound rows).
+  Φ = (A, A², …), Γ_kj = A^{k−1−j} B̃, Ψ_kj = A^{k−1−j} E (d = (d_0 … d_{N−1})), so
+  z = (ũ, s) and P = 2(ΓᵀQ̄Γ + R̃ + ΓᵀLᵀN̄ + N̄ᵀLΓ) is dense (N̄ = I ⊗ Ñ; L shifts x_1 … x_N to
+  the places of x_0 … x_{N−1}, whose cross terms they carry): fewer variables and
+  constraints, which is faster for short horizons and few inputs (Maciejowski, *Predictive
+  Control with Constraints*, 2002, sec. 3.1). x̂ and d now enter q (and the soft-bound rows).
 
 Each offers ``hessian``, ``constraints``, ``vectors(x̂, d, ũ_{−1}, x̄, ū)`` → (q, l, u) and
-``unpack(z, x̂, d)`` → (predicted states, scaled input plan).
+``unpack(z, x̂, d)`` → (predicted states, scaled input plan); d is (N, n_d). References are
+not combined with a cross term (the LinearMPC refuses that).
 """
 
 from __future__ import annotations
@@ -45,6 +49,8 @@ class MPCProblem:
     state_low: np.ndarray
     state_high: np.ndarray
     slack_weights: tuple[float, float]
+    cross: np.ndarray | None = None
+    """Ñ = N σ (n × m) of the cost's 2 x_kᵀ Ñ ũ_k, or None."""
 
     @property
     def sizes(self) -> tuple[int, int, int]:
@@ -93,10 +99,18 @@ class SparseQP:
         n, m, soft = p.sizes
         horizon = p.horizon
         self._n_x, self._n_u, self._n_s = n * (horizon + 1), m * horizon, soft * horizon
-        self.hessian = 2 * sparse.block_diag(
+        hessian = 2 * sparse.block_diag(
             [sparse.kron(sparse.eye(horizon), p.q), p.terminal,
              sparse.kron(sparse.eye(horizon), p.r),
              p.slack_weights[0] * sparse.eye(self._n_s)], format="csc")
+        if p.cross is not None:  # 2 x_kᵀ Ñ ũ_k, k < N: both off-diagonal blocks of P
+            cross = sparse.kron(sparse.eye(horizon + 1, horizon), 2 * p.cross)
+            pad = sparse.csc_matrix((self._n_x, self._n_s))
+            upper = sparse.vstack([
+                sparse.hstack([sparse.csc_matrix((self._n_x, self._n_x)), cross, pad]),
+                sparse.csc_matrix((self._n_u + self._n_s, self._n_x + self._n_u + self._n_s))])
+            hessian = hessian + upper + upper.T
+        self.hessian = sparse.csc_matrix(hessian)
         # equality rows: x_0 = x̂ and −x_{k+1} + A x_k + B̃ ũ_k = −E d
         shift = sparse.kron(sparse.eye(horizon + 1), -sparse.eye(n)) + sparse.kron(
             sparse.eye(horizon + 1, k=-1), p.a)
@@ -130,7 +144,7 @@ class SparseQP:
         m, horizon = p.b.shape[1], p.horizon
         lower, upper = self._lower, self._upper
         lower[:n] = upper[:n] = -x0
-        drift = -(p.e @ d)
+        drift = -(d @ p.e.T)
         lower[n:self._n_x].reshape(horizon, n)[:] = drift
         upper[n:self._n_x].reshape(horizon, n)[:] = drift
         lower[self._first_rate:self._first_rate + m] = p.rate_low + previous
@@ -166,16 +180,27 @@ class CondensedQP:
         for k in range(1, horizon + 1):
             for j in range(k):
                 self._gamma[(k - 1) * n:k * n, j * m:(j + 1) * m] = powers[k - 1 - j] @ p.b
-        sums = np.cumsum(np.stack(powers[:-1]), axis=0)      # Σ_{i<k} A^i
-        self._psi = np.vstack([s @ p.e for s in sums])       # ... from d
+        n_d = p.e.shape[1]
+        self._psi = np.zeros((n * horizon, n_d * horizon))   # ... from d_0 … d_{N−1}
+        for k in range(1, horizon + 1):
+            for j in range(k):
+                self._psi[(k - 1) * n:k * n, j * n_d:(j + 1) * n_d] = powers[k - 1 - j] @ p.e
         weights = sparse.block_diag([*([p.q] * (horizon - 1)), p.terminal]).toarray()
         projected = self._gamma.T @ weights
         self._n_u, self._n_s = m * horizon, soft * horizon
         input_hessian = 2 * (projected @ self._gamma + np.kron(np.eye(horizon), p.r))
-        self.hessian = sparse.csc_matrix(sparse.block_diag(
-            [input_hessian, p.slack_weights[0] * np.eye(self._n_s)]))
         self._from_state = 2 * projected @ self._phi
         self._from_disturbance = 2 * projected @ self._psi
+        if p.cross is not None:  # x_0 … x_{N−1} = L (Φ x̂ + Γ ũ + Ψ d) + E₀ x̂
+            shift = np.eye(n * horizon, k=-n)
+            first = np.vstack([np.eye(n), np.zeros((n * (horizon - 1), n))])
+            cross = np.kron(np.eye(horizon), p.cross).T @ shift   # N̄ᵀL
+            input_hessian = input_hessian + 2 * (cross @ self._gamma + (cross @ self._gamma).T)
+            self._from_state = self._from_state + 2 * (cross @ self._phi + np.kron(
+                np.eye(horizon), p.cross).T @ first)
+            self._from_disturbance = self._from_disturbance + 2 * cross @ self._psi
+        self.hessian = sparse.csc_matrix(sparse.block_diag(
+            [input_hessian, 2 * p.slack_weights[0] * np.eye(self._n_s)]))  # ½ zᵀPz: ρ₂ s²
         self._from_reference = -2 * projected
         input_rows, input_low, input_high = _input_rows(p)
         rows = [sparse.hstack([input_rows, sparse.csc_matrix((input_rows.shape[0],
@@ -200,12 +225,12 @@ class CondensedQP:
         self.variables = self.hessian.shape[0]
         # (x̂, ũ, d) → (x_0 … x_N) in one product
         self._prediction = np.block([
-            [np.eye(n), np.zeros((n, self._n_u)), np.zeros((n, p.e.shape[1]))],
+            [np.eye(n), np.zeros((n, self._n_u)), np.zeros((n, n_d * horizon))],
             [self._phi, self._gamma, self._psi]])
 
     def vectors(self, x0, d, previous, x_ref, u_ref):
         p, m = self.problem, self.problem.b.shape[1]
-        linear_u = self._from_state @ x0 + self._from_disturbance @ d
+        linear_u = self._from_state @ x0 + self._from_disturbance @ d.ravel()
         if x_ref is not None:
             linear_u = linear_u + self._from_reference @ x_ref[1:].ravel()
         if u_ref is not None:
@@ -214,7 +239,7 @@ class CondensedQP:
         lower[self._first_rate:self._first_rate + m] = p.rate_low + previous
         upper[self._first_rate:self._first_rate + m] = p.rate_high + previous
         if self._n_s:  # the free response moves the soft-bound rows
-            free = self._pick @ (self._phi @ x0 + self._psi @ d)
+            free = self._pick @ (self._phi @ x0 + self._psi @ d.ravel())
             count = self._n_s
             lower[2 * self._n_u:2 * self._n_u + count] = self._soft_low[:count] - free
             upper[2 * self._n_u + count:2 * self._n_u + 2 * count] = (
@@ -224,5 +249,5 @@ class CondensedQP:
     def unpack(self, z, x0, d):
         n, m = self.problem.a.shape[0], self.problem.b.shape[1]
         inputs = z[:self._n_u]
-        states = self._prediction @ np.concatenate([x0, inputs, d])
+        states = self._prediction @ np.concatenate([x0, inputs, d.ravel()])
         return states.reshape(-1, n), inputs.reshape(-1, m)

@@ -351,6 +351,6 @@ class NonlinearMPC(PredictiveController):
         return float(np.max(np.abs(solution.states[1:].T - predicted)))
 
     # -- Controller protocol --------------------------------------------------------------
-    def uncommanded_inputs(self, y, r) -> dict[str, float]:
+    def uncommanded_inputs(self, y, r, t: float = math.nan) -> dict[str, float]:
         """The held plant inputs given in ``r`` (the others keep the plant's defaults)."""
         return {name: float(r[name]) for name in self.held_names if name in r}

@@ -147,9 +147,9 @@ class PredictiveController:
 
     published_names = ("solver_status",)
 
-    def uncommanded_inputs(self, y: Mapping[str, float],
-                           r: Mapping[str, float]) -> Mapping[str, float] | None:
-        """The model inputs the controller does not command, at this sample."""
+    def uncommanded_inputs(self, y: Mapping[str, float], r: Mapping[str, float],
+                           t: float) -> Mapping[str, object] | None:
+        """The model inputs the controller does not command, at the sample at ``t`` [s]."""
         raise NotImplementedError
 
     def admissible(self, move: np.ndarray) -> np.ndarray:
@@ -175,7 +175,7 @@ class PredictiveController:
             self.reference_trajectory, t, self.dt, self.horizon, self.state_names,
             self.output_names, r)
         solution = self.solve(state, state_ref or None, input_ref or None,
-                              self.uncommanded_inputs(y, r), time=t)
+                              self.uncommanded_inputs(y, r, t), time=t)
         status = (FROM_PLAN if solution.source == SHIFTED_PLAN else
                   SOLVED if solution.source in SOLVED_SOURCES else LAST_RESORT)
         return {**dict(zip(self.output_names, map(float, solution.applied), strict=True)),
