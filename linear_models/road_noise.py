@@ -33,16 +33,17 @@ import numpy as np
 import scipy.linalg
 
 from linear_models.signals import named_state_space
-from linear_models.suspension import _require_undamped_tires
+from linear_models.suspension import quarter_car
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.metrics.ride import iso2631_wk_sections
 from vdc.params import QuarterCarParams
 from vdc.roads import ISO8608_CLASSES, ISO8608_REFERENCE_FREQUENCY
-from vdc.validation import choice_argument, instance_argument, positive_argument
+from vdc.validation import choice_argument, positive_argument
 
 __all__ = [
     "iso8608_velocity_intensity",
     "quarter_car_road_velocity",
+    "road_velocity_form",
     "stationary_rms",
     "wk_weighting",
 ]
@@ -56,8 +57,89 @@ def iso8608_velocity_intensity(road_class: str, speed: float) -> float:
     return 2 * math.pi**2 * ISO8608_CLASSES[road_class] * ISO8608_REFERENCE_FREQUENCY**2 * speed
 
 
+def road_velocity_form(model: control.StateSpace) -> control.StateSpace:
+    """A ride model of :mod:`linear_models.suspension` rewritten in relative coordinates,
+    driven by the road velocities.
+
+    The springs, dampers and tyres see only the suspension travels d = Gᵀp − z_u and the tyre
+    deflections e = z_u − z_r, so with the road heights as integrators (ż_r the input) the
+    state x = (d, e, ṗ, ż_u) closes the dynamics:
+
+        ḋ = Gᵀṗ − ż_u,     ė = ż_u − ż_r,     and the accelerations of the model.
+
+    Built from the model itself: with the augmented state ξ = (x_abs, z_r) and the map
+    x = T ξ read off the model's own ``suspension_travel`` and ``tire_deflection`` rows,
+    A = T A_ξ T⁺ and B = T B_ξ, exact because what T drops (the whole car following the road
+    as a rigid body) neither loads a spring nor moves (A_ξ maps it to zero). Outputs that
+    depend on what T drops (absolute heights) are left out; the others keep their names.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        :func:`~linear_models.quarter_car`, :func:`~linear_models.half_car_pitch`,
+        :func:`~linear_models.half_car_roll` or :func:`~linear_models.full_car`.
+
+    Returns
+    -------
+    control.StateSpace
+        States ``suspension_travel_<c>``, ``tire_deflection_<c>``, the body velocities and
+        ``wheel_velocity_<c>`` — all outputs of the nonlinear ride plants, so a gain designed
+        on it closes around them by name. Inputs ``road_velocity_<c>`` [m/s] (disturbances)
+        in place of the road displacements, the model's other inputs unchanged.
+
+    Raises
+    ------
+    ConfigError
+        A model without road-displacement inputs or the travel and tyre-deflection outputs.
+    """
+    inputs, outputs = list(model.input_labels), list(model.output_labels)
+    roads = [name for name in inputs if name.startswith("road_displacement")]
+    suffixes = [name[len("road_displacement"):] for name in roads]
+    travels = [f"suspension_travel{s}" for s in suffixes]
+    deflections = [f"tire_deflection{s}" for s in suffixes]
+    missing = [n for n in (*travels, *deflections) if n not in outputs]
+    if not roads or missing:
+        raise ConfigError(f"road_velocity_form needs a ride model with road_displacement "
+                          f"inputs and their suspension_travel and tire_deflection outputs; "
+                          f"{model.name!r} lacks {missing or ['road_displacement inputs']}")
+    a, b = np.asarray(model.A, float), np.asarray(model.B, float)
+    c, d = np.asarray(model.C, float), np.asarray(model.D, float)
+    states = list(model.state_labels)
+    n_x, n_r = a.shape[0], len(roads)
+    road_columns = [inputs.index(name) for name in roads]
+    other_columns = [i for i in range(len(inputs)) if i not in road_columns]
+    # ξ = (x_abs, z_r), driven by (ż_r, other inputs)
+    a_aug = np.block([[a, b[:, road_columns]], [np.zeros((n_r, n_x + n_r))]])
+    b_aug = np.block([[np.zeros((n_x, n_r)), b[:, other_columns]],
+                      [np.eye(n_r), np.zeros((n_r, len(other_columns)))]])
+    c_aug = np.hstack([c, d[:, road_columns]])
+    velocities = states[len(states) // 2:]
+    rows = [np.hstack([c[outputs.index(n)], d[outputs.index(n), road_columns]])
+            for n in (*travels, *deflections)]
+    rows += [np.eye(n_x + n_r)[states.index(n)] for n in velocities]
+    transform = np.vstack(rows)
+    inverse = np.linalg.pinv(transform)
+    dropped = scipy.linalg.null_space(transform)
+    scale = max(1.0, float(np.abs(a_aug).max()))
+    if np.abs(a_aug @ dropped).max(initial=0.0) > 1e-9 * scale:  # not a ride model
+        raise ConfigError(f"{model.name!r}: its dynamics depend on absolute heights, so they "
+                          "cannot be written in travels and tyre deflections")
+    kept = [i for i, row in enumerate(c_aug)
+            if np.abs(row @ dropped).max(initial=0.0) <= 1e-9 * max(1.0, np.abs(row).max())]
+    new_inputs = [f"road_velocity{s}" for s in suffixes] + [inputs[i] for i in other_columns]
+    roles = getattr(model, "input_roles", None) or {}
+    controls = [inputs[i] for i in other_columns if roles.get(inputs[i]) == "control"]
+    feedthrough = np.hstack([np.zeros((len(kept), n_r)), d[np.ix_(kept, other_columns)]])
+    return named_state_space(
+        transform @ a_aug @ inverse, transform @ b_aug, c_aug[kept] @ inverse, feedthrough,
+        states=(*travels, *deflections, *velocities), inputs=new_inputs,
+        outputs=[outputs[i] for i in kept], name=f"{model.name}_road_velocity",
+        controls=controls)
+
+
 def quarter_car_road_velocity(params: QuarterCarParams) -> control.StateSpace:
-    """The quarter car in relative coordinates, driven by the road velocity ż_r.
+    """The quarter car driven by the road velocity: :func:`road_velocity_form` of
+    :func:`linear_models.quarter_car`.
 
     With d = z_s − z_u (travel) and e = z_u − z_r (tyre deflection):
 
@@ -65,45 +147,12 @@ def quarter_car_road_velocity(params: QuarterCarParams) -> control.StateSpace:
         m_s z̈_s = −k_s d − c_s (ż_s − ż_u) + u,
         m_u z̈_u =  k_s d + c_s (ż_s − ż_u) − u − k_t e.
 
-    Parameters
-    ----------
-    params : QuarterCarParams
-        m_s, m_u [kg], k_s, k_t [N/m], c_s [N s/m]; ``tire_damping`` must be 0.
-
-    Returns
-    -------
-    control.StateSpace
-        States ``suspension_travel``, ``tire_deflection`` [m], ``body_velocity``,
-        ``wheel_velocity`` [m/s] — all outputs of :class:`vdc.plants.QuarterCar`, so a gain
-        designed on it closes around the nonlinear plant by name. Inputs ``road_velocity``
-        [m/s] (disturbance) and ``actuator_force`` [N] (control). Outputs
-        ``body_acceleration``, ``suspension_travel``, ``tire_deflection``,
-        ``dynamic_tire_force``, ``suspension_velocity``, ``body_velocity``,
-        ``wheel_velocity``. Same dynamics as :func:`linear_models.quarter_car` (tested).
+    States ``suspension_travel``, ``tire_deflection`` [m], ``body_velocity``,
+    ``wheel_velocity`` [m/s]; inputs ``road_velocity`` [m/s] (disturbance) and
+    ``actuator_force`` [N] (control); outputs ``body_acceleration``, ``suspension_travel``,
+    ``tire_deflection``, ``dynamic_tire_force``, ``suspension_velocity`` and the velocities.
     """
-    instance_argument("params", params, QuarterCarParams)
-    _require_undamped_tires([params], "QuarterCarParams")
-    m_s, m_u = params.sprung_mass, params.unsprung_mass
-    k_s, c_s, k_t = params.spring_stiffness, params.damping, params.tire_stiffness
-    a = np.array([
-        [0.0, 0.0, 1.0, -1.0],
-        [0.0, 0.0, 0.0, 1.0],
-        [-k_s / m_s, 0.0, -c_s / m_s, c_s / m_s],
-        [k_s / m_u, -k_t / m_u, c_s / m_u, -c_s / m_u],
-    ])
-    b = np.array([[0.0, 0.0], [-1.0, 0.0], [0.0, 1.0 / m_s], [0.0, -1.0 / m_u]])
-    c = np.vstack([a[2], np.eye(4)[:2], [0.0, -k_t, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0],
-                   np.eye(4)[2:]])
-    d = np.zeros((7, 2))
-    d[0] = b[2]
-    return named_state_space(
-        a, b, c, d,
-        states=("suspension_travel", "tire_deflection", "body_velocity", "wheel_velocity"),
-        inputs=("road_velocity", "actuator_force"),
-        outputs=("body_acceleration", "suspension_travel", "tire_deflection",
-                 "dynamic_tire_force", "suspension_velocity", "body_velocity",
-                 "wheel_velocity"),
-        name="quarter_car_road_velocity", controls=("actuator_force",))
+    return road_velocity_form(quarter_car(params))
 
 
 def wk_weighting(model: control.StateSpace, output: str = "body_acceleration",

@@ -17,14 +17,15 @@ from controllers.ride.hook_damping import HookDamping, groundhook, skyhook
 from linear_models.road_noise import (
     iso8608_velocity_intensity,
     quarter_car_road_velocity,
+    road_velocity_form,
     stationary_rms,
     wk_weighting,
 )
 from vdc import simulate
 from vdc.errors import ChoiceError, ConfigError, ParameterError
 from vdc.metrics.ride import iso2631_wk_response, rms, weighted_rms_acceleration
-from vdc.params import QuarterCarParams
-from vdc.plants import QuarterCar
+from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
+from vdc.plants import FullCar, QuarterCar
 from vdc.roads import iso8608_profile, wheel_road_inputs
 
 PARAMS = QuarterCarParams()
@@ -43,17 +44,43 @@ def _response(model, output: str, input_name: str, frequency: float) -> complex:
 
 
 # ---------------------------------------------------------------------- the linear pieces
-@pytest.mark.parametrize("output", ["body_acceleration", "suspension_travel", "tire_deflection",
-                                    "dynamic_tire_force", "suspension_velocity",
-                                    "body_velocity", "wheel_velocity"])
-def test_road_velocity_model_is_the_quarter_car_driven_by_the_road_derivative(output):
-    velocity, displacement = quarter_car_road_velocity(PARAMS), lm.quarter_car(PARAMS)
-    for frequency in (0.3, 1.1, 4.0, 11.0, 40.0):
-        s = 2j * math.pi * frequency
-        assert _response(velocity, output, "road_velocity", frequency) * s == pytest.approx(
-            _response(displacement, output, "road_displacement", frequency), rel=1e-9)
-        assert _response(velocity, output, "actuator_force", frequency) == pytest.approx(
-            _response(displacement, output, "actuator_force", frequency), rel=1e-9, abs=1e-15)
+RIDE_MODELS = {
+    "quarter": lambda: lm.quarter_car(PARAMS),
+    "half_pitch": lambda: lm.half_car_pitch(HalfCarParams()),
+    "half_roll": lambda: lm.half_car_roll(FullCarParams()),
+    "full": lambda: lm.full_car(FullCarParams()),
+}
+
+
+@pytest.mark.parametrize("name", sorted(RIDE_MODELS))
+def test_road_velocity_form_is_the_model_driven_by_the_road_derivative(name):
+    displacement = RIDE_MODELS[name]()
+    velocity = road_velocity_form(displacement)
+    for output in velocity.output_labels:
+        for road in (n for n in displacement.input_labels if n.startswith("road_displacement")):
+            speed_input = road.replace("road_displacement", "road_velocity")
+            for frequency in (0.3, 1.1, 4.0, 11.0, 40.0):
+                s = 2j * math.pi * frequency
+                assert _response(velocity, output, speed_input, frequency) * s == pytest.approx(
+                    _response(displacement, output, road, frequency), rel=1e-7, abs=1e-9), output
+        for other in (n for n in displacement.input_labels if not n.startswith("road_")):
+            assert _response(velocity, output, other, 2.0) == pytest.approx(
+                _response(displacement, output, other, 2.0), rel=1e-7, abs=1e-12), output
+    assert not any(n in velocity.output_labels for n in ("heave", "body_displacement"))
+
+
+def test_quarter_car_road_velocity_matrices_by_hand():
+    m_s, m_u = PARAMS.sprung_mass, PARAMS.unsprung_mass
+    k_s, c_s, k_t = PARAMS.spring_stiffness, PARAMS.damping, PARAMS.tire_stiffness
+    # x = (d, e, ż_s, ż_u): ḋ = ż_s − ż_u, ė = ż_u − ż_r, m_s z̈_s = −k_s d − c_s (ż_s − ż_u) + u
+    a = [[0, 0, 1, -1], [0, 0, 0, 1], [-k_s / m_s, 0, -c_s / m_s, c_s / m_s],
+         [k_s / m_u, -k_t / m_u, c_s / m_u, -c_s / m_u]]
+    b = [[0, 0], [-1, 0], [0, 1 / m_s], [0, -1 / m_u]]
+    model = quarter_car_road_velocity(PARAMS)
+    assert np.asarray(model.A) == pytest.approx(np.array(a), abs=1e-9)
+    assert np.asarray(model.B) == pytest.approx(np.array(b), abs=1e-12)
+    assert tuple(model.state_labels) == ("suspension_travel", "tire_deflection",
+                                         "body_velocity", "wheel_velocity")
 
 
 def test_road_velocity_intensity_is_the_iso_closed_form():
@@ -119,6 +146,23 @@ def test_every_ride_lqr_design_is_stable():
                         {"body_acceleration": 10.0, "suspension_travel": 1e2}):
             design = h2_suspension(params, weights=weights).design
             assert np.all(design.closed_loop_poles.real < 0)
+
+
+def test_full_car_design_leaves_only_the_road_warp_at_zero():
+    h2 = h2_suspension(FullCarParams())
+    assert np.all(h2.design.closed_loop_poles.real < 0)
+    assert len(h2.design.closed_loop_poles) == 14
+    assert h2.design.riccati_residual() < 1e-10
+    loop = h2.closed_loop()
+    poles = np.linalg.eigvals(np.asarray(loop.A))
+    assert np.sum(np.abs(poles) < 1e-8) == 1 and np.all(poles[np.abs(poles) >= 1e-8].real < 0)
+    # the mode at zero is the warp w ᵀ(d + e), w = (+, −, −, +) over fl, fr, rl, rr
+    names = list(loop.state_labels)
+    warp = np.zeros(len(names))
+    for corner, sign in zip(("fl", "fr", "rl", "rr"), (1, -1, -1, 1), strict=True):
+        warp[names.index(f"suspension_travel_{corner}")] = sign
+        warp[names.index(f"tire_deflection_{corner}")] = sign
+    assert np.abs(warp @ np.asarray(loop.A)).max() < 1e-9 * np.abs(loop.A).max()
 
 
 # ---------------------------------------------------------------------- on the nonlinear plant
@@ -192,6 +236,20 @@ def test_semi_active_damper_only_dissipates_within_its_range(road_runs):
     assert np.all(damper_force * rate <= 1e-9)
 
 
+def test_full_car_lqr_lowers_heave_roll_and_pitch_on_independent_tracks():
+    params, duration = FullCarParams(), 30.0
+    left = iso8608_profile("C", length=SPEED * duration + 100.0, seed=11)
+    right = iso8608_profile("C", length=SPEED * duration + 100.0, seed=12)
+    inputs = wheel_road_inputs(left, SPEED, params.vehicle.wheelbase, right=right)
+    plant = FullCar(params=params)
+    passive = simulate(plant, None, inputs, duration)
+    active = simulate(plant, {"lqr": h2_suspension(params).controller(max_force=3000.0)},
+                      inputs, duration)
+    settled = passive.time >= 3.0
+    for signal in ("heave_acceleration", "roll_acceleration", "pitch_acceleration"):
+        assert rms(active[signal][settled]) < 0.8 * rms(passive[signal][settled]), signal
+
+
 # ---------------------------------------------------------------------- the hook laws
 def _hook_sample(controller, body, wheel):
     return controller.step(0.0, {"body_velocity": body, "wheel_velocity": wheel,
@@ -256,9 +314,10 @@ def test_bad_ride_inputs_are_named():
     with pytest.raises(ConfigError, match="Did you mean 'suspension_travel'"):
         h2_suspension(weights={"body_acceleration": 1.0, "suspension_trave": 1e3})
     with pytest.raises(ParameterError, match="positive definite"):
-        h2_suspension(weights={"suspension_travel": 1e3})  # nothing weights the force
+        h2_suspension(weights={"suspension_travel": 1e3}, force_weight=0.0)  # nothing on u
     with pytest.raises(ParameterError, match="mostly 'suspension_travel'.*cancel"):
-        h2_suspension(weights={"body_acceleration": 1.0, "tire_deflection": 1e6})  # drifts
+        h2_suspension(weights={"body_acceleration": 1.0, "tire_deflection": 1e6},
+                      force_weight=0.0)  # the travel drifts
     with pytest.raises(ParameterError, match="finite and >= 0"):
         h2_suspension(weights={"body_acceleration": -1.0})
     with pytest.raises(ConfigError, match="Did you mean 'road_velocity'"):
@@ -267,3 +326,9 @@ def test_bad_ride_inputs_are_named():
         stationary_rms(control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]), {"u[0]": 1.0})
     with pytest.raises(ConfigError, match="Did you mean 'body_acceleration'"):
         wk_weighting(quarter_car_road_velocity(PARAMS), "body_acceleratio")
+    with pytest.raises(ConfigError, match="needs a ride model with road_displacement"):
+        road_velocity_form(lm.bicycle(__import__("vdc.params").params.VehicleParams(), 20.0))
+    with pytest.raises(ConfigError, match="predicted_rms is for the quarter car"):
+        h2_suspension(FullCarParams()).predicted_rms("C", SPEED)
+    with pytest.raises(TypeError, match="params must be a QuarterCarParams"):
+        h2_suspension("quarter")

@@ -1,48 +1,83 @@
-"""The H2 active suspension of the quarter car: LQR on the road-velocity model.
+"""The H2 active suspension: LQR on the road-velocity model of a quarter, half or full car.
 
 With the road velocity white (:mod:`linear_models.road_noise`), minimising
 
-    J = E[ q_a z̈_s² + q_d (z_s − z_u)² + q_e (z_u − z_r)² + r u² ]
+    J = E[ Σ_c ( q_a z̈_s,c² + q_d (z_s − z_u)_c² + q_e (z_u − z_r)_c² + r u_c² ) ]
 
 over state feedback u = −K x is the classical comfort / travel / road-holding trade-off
-(Hrovat 1997): an LQR on output weights, whose cross term comes from the body acceleration's
-direct dependence on u. Every state of the design model (travel, tyre deflection, body and
-wheel velocity) is an output of :class:`vdc.plants.QuarterCar`, so the gain closes around the
-nonlinear plant by name (:class:`controllers.optimal.state_feedback.StateFeedback`, commands
-clipped to the actuator's force). The design predicts each output's RMS on an ISO 8608 road
-(:meth:`H2Suspension.predicted_rms`), which the nonlinear plant reproduces while no limit is
-reached (tests: within 5 %).
+(Hrovat 1997): an LQR on output weights, whose cross term comes from the body accelerations'
+direct dependence on u. Every state of the design model (travels, tyre deflections, body and
+wheel velocities) is an output of the nonlinear ride plants, so the gain closes around them by
+name (:class:`controllers.optimal.state_feedback.StateFeedback`, commands clipped to the
+actuators' force). For the quarter car the design predicts each output's RMS on an ISO 8608
+road (:meth:`H2Suspension.predicted_rms`), which the nonlinear plant reproduces while no limit
+is reached (tests: within 5 %).
+
+**The road's warp.** On four wheels the travels and tyre deflections are eight coordinates for
+seven degrees of freedom: their combination w ᵀ(d + e), w the corner pattern no body motion
+makes (+ − − + , the road's warp), only integrates the road's warp velocity. It is a mode at
+zero that no force moves and that loads nothing the cost sees apart from its own drift, so the
+design is made on the controllable part x_c = T_cᵀ x (T_c an orthonormal basis of the
+controllable subspace) and applied as K = K_c T_cᵀ on the measured states. The design refuses
+a model whose uncontrollable part is anything else than such modes at zero.
 
 References
 ----------
 Hrovat, "Survey of advanced suspension developments and related optimal control
-applications", Automatica 33(10), 1997, sec. 3. Rajamani 2012, ch. 9.
+applications", Automatica 33(10), 1997, sec. 3 and 5. Rajamani 2012, ch. 9. Kalman's
+controllability decomposition: Hespanha, *Linear Systems Theory*, 2nd ed., 2018, ch. 12.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import control
 import numpy as np
+import scipy.linalg
 
+import linear_models as lm
 from controllers.optimal.lqr import LQRDesign, lqr
 from controllers.optimal.state_feedback import StateFeedback
 from linear_models.road_noise import (
     iso8608_velocity_intensity,
-    quarter_car_road_velocity,
+    road_velocity_form,
     stationary_rms,
     wk_weighting,
 )
-from vdc.params import QuarterCarParams
-from vdc.validation import instance_argument, nonnegative_argument, positive_argument
+from linear_models.signals import named_state_space
+from vdc.errors import ConfigError, ParameterError
+from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
+from vdc.validation import nonnegative_argument, positive_argument
 
-__all__ = ["DEFAULT_WEIGHTS", "H2Suspension", "h2_suspension"]
+__all__ = ["DEFAULT_FORCE_WEIGHT", "DEFAULT_QUARTER_CAR", "DEFAULT_WEIGHTS", "H2Suspension",
+           "default_weights", "h2_suspension"]
 
 DEFAULT_WEIGHTS = {"body_acceleration": 1.0, "suspension_travel": 1.0 / 0.03**2,
                    "tire_deflection": 1.0 / 0.008**2}
-"""q_a, q_d, q_e: Bryson's rule on 1 m/s² of body acceleration, 30 mm of travel and 8 mm of
-tyre deflection [1/unit²]."""
+"""q_a, q_d, q_e per corner: Bryson's rule on 1 m/s² of body acceleration, 30 mm of travel
+and 8 mm of tyre deflection [1/unit²]."""
+DEFAULT_FORCE_WEIGHT = 1e-8
+"""r [1/N²]: 1 kN costs 0.01 (m/s²)². On four corners it is needed: the warp pattern of the
+forces (+ − − +) moves no body acceleration, so the accelerations alone leave R singular."""
+DEFAULT_QUARTER_CAR = QuarterCarParams()
+"""The design quarter car when none is given."""
+BUILDERS = {QuarterCarParams: lm.quarter_car, HalfCarParams: lm.half_car_pitch,
+            FullCarParams: lm.full_car}
+"""Parameter set → the linear ride model it is designed on."""
+KRYLOV_TOLERANCE = 1e-9
+"""Relative singular value below which a direction counts as uncontrollable."""
+
+
+def default_weights(model: control.StateSpace) -> dict[str, float]:
+    """:data:`DEFAULT_WEIGHTS` on every corner of ``model`` (by its output names)."""
+    weights = {}
+    for base, weight in DEFAULT_WEIGHTS.items():
+        for name in model.output_labels:
+            if name == base or name.startswith(base + "_"):
+                weights[name] = weight
+    return weights
 
 
 @dataclass(frozen=True)
@@ -52,70 +87,119 @@ class H2Suspension:
     Attributes
     ----------
     design : LQRDesign
-        K over the states of ``model``.
+        K over the states of ``model`` (its a, b: the controllable part, embedded).
     model : control.StateSpace
-        :func:`linear_models.road_noise.quarter_car_road_velocity` of the design parameters.
+        :func:`linear_models.road_noise.road_velocity_form` of the design car.
     """
 
     design: LQRDesign
     model: control.StateSpace
 
     def closed_loop(self) -> control.StateSpace:
-        """The loop closed by u = −K x: input ``road_velocity``; outputs the model's and
-        ``actuator_force``."""
+        """The loop closed by u = −K x: inputs the road velocities; outputs the model's and
+        the actuator forces."""
         m, k = self.model, self.design.gain
         inputs = list(m.input_labels)
-        road, force = inputs.index("road_velocity"), inputs.index("actuator_force")
+        forces = [inputs.index(n) for n in self.design.input_names]
+        roads = [i for i in range(len(inputs)) if i not in forces]
         a, b = np.asarray(m.A), np.asarray(m.B)
         c, d = np.asarray(m.C), np.asarray(m.D)
         return control.ss(
-            a - b[:, [force]] @ k, b[:, [road]], np.vstack([c - d[:, [force]] @ k, -k]),
-            np.vstack([d[:, [road]], [[0.0]]]), states=list(m.state_labels),
-            inputs=["road_velocity"], outputs=[*m.output_labels, "actuator_force"],
-            name="h2_suspension_closed_loop")
+            a - b[:, forces] @ k, b[:, roads], np.vstack([c - d[:, forces] @ k, -k]),
+            np.vstack([d[:, roads], np.zeros((len(forces), len(roads)))]),
+            states=list(m.state_labels), inputs=[inputs[i] for i in roads],
+            outputs=[*m.output_labels, *self.design.input_names],
+            name=f"{m.name}_h2_closed_loop")
 
     def predicted_rms(self, road_class: str, speed: float) -> dict[str, float]:
         """Stationary RMS of every output of :meth:`closed_loop` (and the W_k-weighted body
-        acceleration ``body_acceleration_wk``) on ISO 8608 ``road_class`` at ``speed`` [m/s]."""
+        acceleration ``body_acceleration_wk``) on ISO 8608 ``road_class`` at ``speed`` [m/s].
+
+        Quarter car only: on several wheels the rear wheel's road is the front's delayed,
+        which a white-noise covariance does not describe.
+        """
+        loop = self.closed_loop()
+        if list(loop.input_labels) != ["road_velocity"]:
+            raise ConfigError("predicted_rms is for the quarter car: on several wheels the "
+                              "rear road is the front road delayed, not an independent noise")
         intensity = iso8608_velocity_intensity(road_class, speed)
-        return stationary_rms(wk_weighting(self.closed_loop()), {"road_velocity": intensity})
+        return stationary_rms(wk_weighting(loop), {"road_velocity": intensity})
 
     def controller(self, dt: float = 0.001, max_force: float = 3000.0) -> StateFeedback:
-        """The run-time state feedback, its command clipped to ±``max_force`` [N]."""
+        """The run-time state feedback, each command clipped to ±``max_force`` [N]."""
         positive_argument("max_force", max_force, "N")
-        return StateFeedback(self.design, dt=dt,
-                             limits={"actuator_force": (-max_force, max_force)})
+        return StateFeedback(self.design, dt=dt, limits=dict.fromkeys(
+            self.design.input_names, (-max_force, max_force)))
 
 
-DEFAULT_QUARTER_CAR = QuarterCarParams()
-"""The design quarter car when none is given."""
-
-
-def h2_suspension(params: QuarterCarParams = DEFAULT_QUARTER_CAR, *,
-                  weights: dict[str, float] | None = None,
-                  force_weight: float = 0.0) -> H2Suspension:
-    """Design the H2 active suspension of a quarter car.
+def h2_suspension(params: QuarterCarParams | HalfCarParams | FullCarParams = DEFAULT_QUARTER_CAR,
+                  *, weights: Mapping[str, float] | None = None,
+                  force_weight: float = DEFAULT_FORCE_WEIGHT) -> H2Suspension:
+    """Design the H2 active suspension of a quarter, half (pitch plane) or full car.
 
     Parameters
     ----------
-    params : QuarterCarParams
-        The design quarter car.
+    params : QuarterCarParams, HalfCarParams or FullCarParams
+        The design car.
     weights : mapping, optional
-        ``{output: weight}`` on outputs of the road-velocity model
-        (``body_acceleration``, ``suspension_travel``, ``tire_deflection``,
-        ``dynamic_tire_force``, ``suspension_velocity``, ...); default
-        :data:`DEFAULT_WEIGHTS`.
+        ``{output: weight}`` on outputs of the road-velocity model (body accelerations,
+        travels, tyre deflections, dynamic tyre forces, ...); default
+        :func:`default_weights`.
     force_weight : float
-        r on u² [1/N²] beyond the body acceleration's own (which makes R > 0 already).
+        r on each u² [1/N²] beyond the body accelerations' own (:data:`DEFAULT_FORCE_WEIGHT`).
 
     Raises
     ------
     ConfigError
         A weight on an output the model does not have (with the nearest name).
     """
-    instance_argument("params", params, QuarterCarParams)
+    builder = BUILDERS.get(type(params))
+    if builder is None:
+        raise TypeError("params must be a QuarterCarParams, HalfCarParams or FullCarParams; "
+                        f"got {type(params).__name__}")
     nonnegative_argument("force_weight", force_weight, "1/N²")
-    model = quarter_car_road_velocity(params)
-    design = lqr(model, input_weights={"actuator_force": force_weight},
-                 output_weights=dict(DEFAULT_WEIGHTS if weights is None else weights))
-    return H2Suspension(design, model)
+    model = road_velocity_form(builder(params))
+    weights = default_weights(model) if weights is None else dict(weights)
+    return H2Suspension(_design_on_controllable_part(model, weights, force_weight), model)
+
+
+def _design_on_controllable_part(model: control.StateSpace, weights: dict[str, float],
+                                 force_weight: float) -> LQRDesign:
+    """The LQR of ``model`` made on its controllable part and applied to all its states
+    (module text: the road's warp)."""
+    controls = lm.control_inputs(model)
+    force_weights = dict.fromkeys(controls, force_weight)
+    a = np.asarray(model.A, float)
+    columns = [list(model.input_labels).index(n) for n in controls]
+    basis = _controllable_basis(a, np.asarray(model.B, float)[:, columns])
+    if basis.shape[1] == a.shape[0]:  # quarter and half cars: all of it
+        return lqr(model, input_weights=force_weights, output_weights=weights)
+    rest = scipy.linalg.null_space(basis.T)
+    quotient = np.linalg.eigvals(rest.T @ a @ rest)
+    if np.abs(quotient).max() > 1e-9 * max(1.0, np.abs(a).max()):
+        raise ParameterError(f"{model.name!r} has uncontrollable modes other than the road's "
+                             f"warp: eigenvalues {np.round(quotient, 6)}")
+    reduced = named_state_space(
+        basis.T @ a @ basis, basis.T @ np.asarray(model.B, float),
+        np.asarray(model.C, float) @ basis, np.asarray(model.D, float),
+        states=[f"controllable_{i + 1}" for i in range(basis.shape[1])],
+        inputs=tuple(model.input_labels), outputs=tuple(model.output_labels),
+        name=f"{model.name}_controllable", controls=controls)
+    part = lqr(reduced, input_weights=force_weights, output_weights=weights)
+    return LQRDesign(  # x_c = Tᵀ x
+        part.gain @ basis.T, basis @ part.riccati @ basis.T,
+        basis @ part.state_weight @ basis.T, part.input_weight, part.closed_loop_poles,
+        tuple(model.state_labels), part.input_names, basis @ part.a @ basis.T,
+        basis @ part.b, part.dt, basis @ part.cross_weight)
+
+
+def _controllable_basis(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Orthonormal basis of the controllable subspace span(B, AB, A²B, …), by orthogonal
+    Krylov steps on A/‖A‖ (the subspace is the same, the steps stay well conditioned)."""
+    scaled = a / max(np.linalg.norm(a, 2), np.finfo(float).tiny)
+    basis = scipy.linalg.orth(b, rcond=KRYLOV_TOLERANCE)
+    while True:
+        grown = scipy.linalg.orth(np.hstack([basis, scaled @ basis]), rcond=KRYLOV_TOLERANCE)
+        if grown.shape[1] == basis.shape[1]:
+            return grown
+        basis = grown
