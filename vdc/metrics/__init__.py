@@ -18,6 +18,7 @@ from vdc.metrics.handling import (
     peak_roll_angle,
     sine_with_dwell_metrics,
     step_response_metrics,
+    understeer_gradient_at,
     wheel_lift_time,
 )
 from vdc.metrics.path import cone_hits, path_deviation
@@ -26,6 +27,11 @@ from vdc.metrics.ride import (
     iso2631_wk_response,
     rms,
     weighted_rms_acceleration,
+)
+from vdc.metrics.rollover import (
+    peak_load_transfer_ratio,
+    rollover_index,
+    static_stability_factor,
 )
 
 __all__ = [
@@ -38,6 +44,10 @@ __all__ = [
     "cone_hits",
     "dynamic_tire_load_ratio",
     "handwheel_angle_at",
+    "peak_load_transfer_ratio",
+    "rollover_index",
+    "static_stability_factor",
+    "understeer_gradient_at",
     "ideal_stopping_distance",
     "iso2631_wk_response",
     "longest_lock",

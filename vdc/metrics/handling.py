@@ -241,6 +241,33 @@ def circle_understeer_gradient(run, test=None, *, wheelbase: float,
     return CircleUndersteer(float(odd[0]), mean)
 
 
+def understeer_gradient_at(run, *, wheelbase: float, lateral_acceleration: float = 4.0,
+                           band: float = 0.5) -> float:
+    """Understeer gradient K [rad/(m/s²)] at ``lateral_acceleration`` in a slowly increasing
+    steer (ISO 4138 constant speed, or the FMVSS 126 ramp).
+
+    K = d(δ − δ_A)/da_y with δ_A = L r / v_x the Ackermann angle of the path being driven: the
+    slope of a straight line fitted to δ − δ_A against a_y over ``lateral_acceleration`` ±
+    ``band`` [m/s²] (both signs of a_y are folded onto one), on the first passage through the
+    band only (up to where |a_y| first leaves it upwards: past the limit a car may spin and
+    pass the band again). Positive: understeer.
+    """
+    metric = "understeer_gradient_at"
+    steer, yaw_rate, vx, ay = (run_signal(run, name, metric) for name in (
+        "steer_front", "yaw_rate", "vx", "lateral_acceleration"))
+    sign = np.sign(ay)
+    above = np.abs(ay) > lateral_acceleration + band
+    rising = np.arange(ay.size) < (int(np.argmax(above)) if above.any() else ay.size)
+    use = rising & (np.abs(np.abs(ay) - lateral_acceleration) <= band) & (vx > 0)
+    if np.count_nonzero(use) < 10:
+        raise MetricError(f"{metric} needs at least 10 samples with |a_y| within "
+                          f"{lateral_acceleration:g} ± {band:g} m/s²; the run has "
+                          f"{np.count_nonzero(use)}")
+    excess = sign[use] * (steer[use] - wheelbase * yaw_rate[use] / vx[use])
+    slope, _ = np.polyfit(np.abs(ay[use]), excess, 1)
+    return float(slope)
+
+
 def peak_roll_angle(roll_angle) -> float:
     """Largest |φ| [rad]."""
     return float(np.max(np.abs(roll_angle)))

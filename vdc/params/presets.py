@@ -34,6 +34,25 @@ def _oversteer_sedan() -> VehicleParams:
     return dataclasses.replace(VehicleParams(), cornering_stiffness_rear=65_000.0)
 
 
+def _high_cg_suv() -> VehicleParams:
+    """A deliberately tall utility vehicle for rollover studies: 2.2 t, centre of gravity
+    0.95 m over a 1.55 m track, static stability factor t / 2h = 0.82.
+
+    Production SUVs have SSF 1.0–1.3 (Walz, NHTSA DOT HS 809 868, 2005); this one is taller
+    so that on vdc's μ = 1 tyres (≈ 0.78 g) the NHTSA fishhook lifts a wheel, as it does on
+    the tall vehicles of the test programme. Source: representative values within Gillespie
+    (1992) ch. 9 and the SSF range above; not a particular vehicle.
+    """
+    return VehicleParams(
+        mass=2200.0, sprung_mass=2000.0, yaw_inertia=4200.0, roll_inertia=1800.0,
+        pitch_inertia=3800.0, lf=1.30, lr=1.50, track_front=1.55, track_rear=1.55,
+        cg_height=0.95, roll_center_height=0.25, cornering_stiffness_front=140_000.0,
+        cornering_stiffness_rear=170_000.0, wheel_radius=0.36, wheel_inertia=1.8,
+        drag_coefficient=0.40, frontal_area=2.9, steering_ratio=17.0,
+        roll_stiffness_front=90_000.0, roll_stiffness_rear=60_000.0,
+        roll_damping_front=5_000.0, roll_damping_rear=4_000.0)
+
+
 def _passenger_quarter_car() -> QuarterCarParams:
     """The ``QuarterCarParams`` defaults: body ≈ 1.1 Hz, wheel hop ≈ 11 Hz, ζ ≈ 0.33.
 
@@ -55,6 +74,7 @@ def _passenger_full_car() -> FullCarParams:
 PRESETS: dict[str, Callable[[], object]] = {
     "midsize_sedan": _midsize_sedan,
     "oversteer_sedan": _oversteer_sedan,
+    "high_cg_suv": _high_cg_suv,
     "passenger_quarter_car": _passenger_quarter_car,
     "passenger_full_car": _passenger_full_car,
 }
