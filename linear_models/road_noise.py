@@ -45,6 +45,7 @@ __all__ = [
     "quarter_car_road_velocity",
     "road_velocity_form",
     "stationary_rms",
+    "wk_filter",
     "wk_weighting",
 ]
 
@@ -155,6 +156,27 @@ def quarter_car_road_velocity(params: QuarterCarParams) -> control.StateSpace:
     return road_velocity_form(quarter_car(params))
 
 
+def wk_filter(input_name: str = "body_acceleration") -> control.StateSpace:
+    """The ISO 2631-1 W_k filter alone: input ``input_name``, outputs its eight states
+    ``wk_filter_1`` … ``wk_filter_8`` and ``<input_name>_wk`` (the weighted signal); the
+    realisation of :func:`wk_weighting`."""
+    import scipy.signal  # imported here: scipy.signal takes a second to import
+
+    f_a, f_b, f_c, f_d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+    for numerator, denominator in iso2631_wk_sections():  # section by section (see below)
+        s_a, s_b, s_c, s_d = (np.atleast_2d(m) for m in
+                              scipy.signal.tf2ss(numerator, denominator))
+        f_a = np.block([[f_a, np.zeros((f_a.shape[0], s_a.shape[0]))], [s_b @ f_c, s_a]])
+        f_b = np.vstack([f_b, s_b @ f_d])
+        f_c = np.hstack([s_d @ f_c, s_c])
+        f_d = s_d @ f_d
+    states = tuple(f"wk_filter_{i + 1}" for i in range(f_a.shape[0]))
+    return named_state_space(
+        f_a, f_b, np.vstack([np.eye(len(states)), f_c]),
+        np.vstack([np.zeros((len(states), 1)), f_d]), states=states, inputs=(input_name,),
+        outputs=(*states, f"{input_name}_wk"), name="iso2631_wk", controls=())
+
+
 def wk_weighting(model: control.StateSpace, output: str = "body_acceleration",
                  weighted: str | None = None) -> control.StateSpace:
     """``model`` with one more output: ``output`` through the ISO 2631-1 W_k filter.
@@ -169,20 +191,12 @@ def wk_weighting(model: control.StateSpace, output: str = "body_acceleration",
     if output not in labels:
         raise ConfigError(f"no output {output!r} in {model.name!r} to weight; it has "
                           f"{labels}.{did_you_mean(output, labels)}")
-    import scipy.signal  # imported here: scipy.signal takes a second to import
-
     row = labels.index(output)
     a, b = np.asarray(model.A, float), np.asarray(model.B, float)
     c, d = np.asarray(model.C, float), np.asarray(model.D, float)
-    # the chain: signal -> section 1 -> ... -> section 4, realised section by section
-    f_a, f_b, f_c, f_d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
-    for numerator, denominator in iso2631_wk_sections():
-        s_a, s_b, s_c, s_d = (np.atleast_2d(m) for m in
-                              scipy.signal.tf2ss(numerator, denominator))
-        f_a = np.block([[f_a, np.zeros((f_a.shape[0], s_a.shape[0]))], [s_b @ f_c, s_a]])
-        f_b = np.vstack([f_b, s_b @ f_d])
-        f_c = np.hstack([s_d @ f_c, s_c])
-        f_d = s_d @ f_d
+    weighting = wk_filter(output)
+    f_a, f_b = np.asarray(weighting.A, float), np.asarray(weighting.B, float)
+    f_c, f_d = np.asarray(weighting.C, float)[-1:], np.asarray(weighting.D, float)[-1:]
     n_x, n_f = a.shape[0], f_a.shape[0]
     big_a = np.block([[a, np.zeros((n_x, n_f))], [f_b @ c[row:row + 1], f_a]])
     big_b = np.vstack([b, f_b @ d[row:row + 1]])

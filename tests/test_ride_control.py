@@ -138,6 +138,26 @@ def test_h2_cost_by_lyapunov_is_the_riccati_cost():
     assert cost == pytest.approx(intensity * b_w @ h2.design.riccati @ b_w, rel=1e-9)
 
 
+def test_wk_design_is_optimal_for_the_wk_cost_and_holds_on_the_plant():
+    raw, weighted = h2_suspension(PARAMS), h2_suspension(PARAMS, comfort="wk")
+
+    def wk_cost(design) -> float:  # E[q_a a_wk² + q_d d² + q_e e² + r u²], by Lyapunov
+        rms_values = design.predicted_rms("C", SPEED)
+        return (rms_values["body_acceleration_wk"] ** 2
+                + rms_values["suspension_travel"] ** 2 / 0.03**2
+                + rms_values["tire_deflection"] ** 2 / 0.008**2
+                + 1e-8 * rms_values["actuator_force"] ** 2)
+
+    assert wk_cost(weighted) < wk_cost(raw)
+    road = iso8608_profile("C", length=SPEED * 40.0 + 100.0, seed=3)
+    inputs = wheel_road_inputs(road, SPEED, 0.0, corners=("",))
+    run = simulate(QuarterCar(params=PARAMS), weighted.controllers(dt=0.0005), inputs, 40.0,
+                   plant_dt=0.0005)
+    assert weighted_rms_acceleration(run.time, run["body_acceleration"]) == pytest.approx(
+        weighted.predicted_rms("C", SPEED)["body_acceleration_wk"], rel=0.05)
+    assert set(run.published_names) >= {"wk_filter_1", "wk_filter_8"}
+
+
 def test_every_ride_lqr_design_is_stable():
     for params in (PARAMS, QuarterCarParams(sprung_mass=500.0, damping=600.0),
                    QuarterCarParams(unsprung_mass=70.0, tire_stiffness=300_000.0)):
@@ -332,3 +352,9 @@ def test_bad_ride_inputs_are_named():
         h2_suspension(FullCarParams()).predicted_rms("C", SPEED)
     with pytest.raises(TypeError, match="params must be a QuarterCarParams"):
         h2_suspension("quarter")
+    with pytest.raises(ConfigError, match="comfort='wk' weights the quarter car"):
+        h2_suspension(FullCarParams(), comfort="wk")
+    with pytest.raises(ConfigError, match="use controllers()"):
+        h2_suspension(comfort="wk").controller()
+    with pytest.raises(ChoiceError, match="Did you mean 'wk'"):
+        h2_suspension(comfort="wkk")

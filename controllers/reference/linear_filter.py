@@ -43,10 +43,13 @@ class LinearFilter:
         Named model (a :class:`linear_models.ReferenceModel` is taken by its ``model``).
     dt : float
         Sample time [s]; a discrete model must have this sample time.
+    signal_units : mapping, optional
+        Units of published outputs that the signal table does not know (a filter's states).
     """
 
     model: object
     dt: float = 0.01
+    signal_units: dict[str, str] = field(default_factory=dict)
     output_names: tuple[str, ...] = field(init=False, default=())
     published_names: tuple[str, ...] = field(init=False)
 

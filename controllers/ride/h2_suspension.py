@@ -13,6 +13,16 @@ actuators' force). For the quarter car the design predicts each output's RMS on 
 road (:meth:`H2Suspension.predicted_rms`), which the nonlinear plant reproduces while no limit
 is reached (tests: within 5 %).
 
+**Frequency-weighted comfort** (``comfort="wk"``, quarter car): the body acceleration is
+weighted through the ISO 2631-1 W_k filter, whose eight states join the design model; the
+controller is then the filter run on the measured body acceleration
+(:class:`controllers.reference.linear_filter.LinearFilter`, publishing ``wk_filter_<i>``)
+followed by the state feedback on the car's and the filter's states (:meth:`controllers`).
+The comfort the passengers feel is bought where W_k counts (4–8 Hz), not spent on the body
+mode's 1 Hz, which W_k halves. Sample it at 0.5 ms or faster: the filter sees the actuator's
+direct effect on the acceleration one sample late, which at 1 ms costs about 6 % of the
+predicted W_k RMS (measured; 0.4 % at 0.5 ms).
+
 **The road's warp.** On four wheels the travels and tyre deflections are eight coordinates for
 seven degrees of freedom: their combination w ᵀ(d + e), w the corner pattern no body motion
 makes (+ − − + , the road's warp), only integrates the road's warp velocity. It is a mode at
@@ -40,16 +50,18 @@ import scipy.linalg
 import linear_models as lm
 from controllers.optimal.lqr import LQRDesign, lqr
 from controllers.optimal.state_feedback import StateFeedback
+from controllers.reference.linear_filter import LinearFilter
 from linear_models.road_noise import (
     iso8608_velocity_intensity,
     road_velocity_form,
     stationary_rms,
+    wk_filter,
     wk_weighting,
 )
 from linear_models.signals import named_state_space
 from vdc.errors import ConfigError, ParameterError
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
-from vdc.validation import nonnegative_argument, positive_argument
+from vdc.validation import choice_argument, nonnegative_argument, positive_argument
 
 __all__ = ["DEFAULT_FORCE_WEIGHT", "DEFAULT_QUARTER_CAR", "DEFAULT_WEIGHTS", "H2Suspension",
            "default_weights", "h2_suspension"]
@@ -66,6 +78,10 @@ DEFAULT_QUARTER_CAR = QuarterCarParams()
 BUILDERS = {QuarterCarParams: lm.quarter_car, HalfCarParams: lm.half_car_pitch,
             FullCarParams: lm.full_car}
 """Parameter set → the linear ride model it is designed on."""
+COMFORT_WEIGHTINGS = ("raw", "wk")
+"""The body acceleration weighted as it is, or through ISO 2631-1 W_k."""
+FILTER_STATE_UNIT = "m/s"
+"""Unit of the W_k filter's states (its input, an acceleration, integrated once)."""
 KRYLOV_TOLERANCE = 1e-9
 """Relative singular value below which a direction counts as uncontrollable."""
 
@@ -89,11 +105,15 @@ class H2Suspension:
     design : LQRDesign
         K over the states of ``model`` (its a, b: the controllable part, embedded).
     model : control.StateSpace
-        :func:`linear_models.road_noise.road_velocity_form` of the design car.
+        :func:`linear_models.road_noise.road_velocity_form` of the design car (with the W_k
+        filter's states for ``comfort="wk"``).
+    comfort : {"raw", "wk"}
+        How the body acceleration was weighted.
     """
 
     design: LQRDesign
     model: control.StateSpace
+    comfort: str = "raw"
 
     def closed_loop(self) -> control.StateSpace:
         """The loop closed by u = −K x: inputs the road velocities; outputs the model's and
@@ -123,10 +143,29 @@ class H2Suspension:
             raise ConfigError("predicted_rms is for the quarter car: on several wheels the "
                               "rear road is the front road delayed, not an independent noise")
         intensity = iso8608_velocity_intensity(road_class, speed)
-        return stationary_rms(wk_weighting(loop), {"road_velocity": intensity})
+        weighted = loop if self.comfort == "wk" else wk_weighting(loop)
+        return stationary_rms(weighted, {"road_velocity": intensity})
 
     def controller(self, dt: float = 0.001, max_force: float = 3000.0) -> StateFeedback:
-        """The run-time state feedback, each command clipped to ±``max_force`` [N]."""
+        """The run-time state feedback, each command clipped to ±``max_force`` [N] (a
+        ``comfort="wk"`` design needs its filter too: :meth:`controllers`)."""
+        if self.comfort == "wk":
+            raise ConfigError("a comfort='wk' design feeds back the W_k filter's states: use "
+                              "controllers(), which runs the filter before the feedback")
+        return self._feedback(dt, max_force)
+
+    def controllers(self, dt: float = 0.001, max_force: float = 3000.0) -> dict[str, object]:
+        """The run-time controllers in order: the W_k filter (``comfort="wk"``), then the
+        state feedback (:meth:`controller`)."""
+        feedback = {"h2": self._feedback(dt, max_force)}
+        if self.comfort != "wk":
+            return feedback
+        weighting = wk_filter("body_acceleration")
+        units = dict.fromkeys(weighting.output_labels, FILTER_STATE_UNIT)
+        units["body_acceleration_wk"] = "m/s²"
+        return {"wk_filter": LinearFilter(weighting, dt=dt, signal_units=units), **feedback}
+
+    def _feedback(self, dt: float, max_force: float) -> StateFeedback:
         positive_argument("max_force", max_force, "N")
         return StateFeedback(self.design, dt=dt, limits=dict.fromkeys(
             self.design.input_names, (-max_force, max_force)))
@@ -134,7 +173,8 @@ class H2Suspension:
 
 def h2_suspension(params: QuarterCarParams | HalfCarParams | FullCarParams = DEFAULT_QUARTER_CAR,
                   *, weights: Mapping[str, float] | None = None,
-                  force_weight: float = DEFAULT_FORCE_WEIGHT) -> H2Suspension:
+                  force_weight: float = DEFAULT_FORCE_WEIGHT,
+                  comfort: str = "raw") -> H2Suspension:
     """Design the H2 active suspension of a quarter, half (pitch plane) or full car.
 
     Parameters
@@ -147,6 +187,9 @@ def h2_suspension(params: QuarterCarParams | HalfCarParams | FullCarParams = DEF
         :func:`default_weights`.
     force_weight : float
         r on each u² [1/N²] beyond the body accelerations' own (:data:`DEFAULT_FORCE_WEIGHT`).
+    comfort : {"raw", "wk"}
+        ``"wk"``: the body acceleration weighted through W_k (module text; quarter car), its
+        weight given to ``body_acceleration_wk``.
 
     Raises
     ------
@@ -158,9 +201,18 @@ def h2_suspension(params: QuarterCarParams | HalfCarParams | FullCarParams = DEF
         raise TypeError("params must be a QuarterCarParams, HalfCarParams or FullCarParams; "
                         f"got {type(params).__name__}")
     nonnegative_argument("force_weight", force_weight, "1/N²")
+    choice_argument("comfort", comfort, COMFORT_WEIGHTINGS)
     model = road_velocity_form(builder(params))
     weights = default_weights(model) if weights is None else dict(weights)
-    return H2Suspension(_design_on_controllable_part(model, weights, force_weight), model)
+    if comfort == "wk":
+        if builder is not lm.quarter_car:
+            raise ConfigError("comfort='wk' weights the quarter car's body_acceleration; for "
+                              "several corners weight their accelerations as they are")
+        model = wk_weighting(model, "body_acceleration")
+        if "body_acceleration" in weights:
+            weights["body_acceleration_wk"] = weights.pop("body_acceleration")
+    design = _design_on_controllable_part(model, weights, force_weight)
+    return H2Suspension(design, model, comfort)
 
 
 def _design_on_controllable_part(model: control.StateSpace, weights: dict[str, float],
