@@ -122,8 +122,8 @@ def run_nmpc(solver: str, compile_: bool) -> np.ndarray:
     return np.array([r.solve_time for r in mpc.log])
 
 
-def _rows(group: str, cases: list[tuple[str, np.ndarray]], reference: str,
-          bound: float) -> list[Row]:
+def median_rows(group: str, cases: list[tuple[str, np.ndarray]], reference: str,
+                bound: float | None = None) -> list[Row]:
     """Median [µs] of each case (its 99th percentile in the name), the others as ratios to
     ``reference``, which carries the absolute ``bound`` [µs]."""
     medians = {label: float(np.median(times)) for label, times in cases}
@@ -146,14 +146,14 @@ def measure(steps: int = 400, cvxpy_steps: int = 40) -> list[Row]:
     if importlib.util.find_spec("cvxpy") is not None:
         cases += [("cvxpy with parameters (OSQP)", run_cvxpy(cvxpy_steps, False)),
                   ("cvxpy rebuilt each step (OSQP)", run_cvxpy(cvxpy_steps, True))]
-    rows = _rows("linear MPC, N = 20, per step", cases, ours, 200.0)
+    rows = median_rows("linear MPC, N = 20, per step", cases, ours, 200.0)
     rti = "RTI, compiled (qrqp)"
     nmpc = [(rti, run_nmpc("rti", True)),
             ("RTI, virtual machine (qrqp)", run_nmpc("rti", False)),
             ("SQP to convergence, compiled", run_nmpc("sqp", True)),
             ("IPOPT, compiled", run_nmpc("ipopt", True)),
             ("IPOPT, virtual machine", run_nmpc("ipopt", False))]
-    return rows + _rows("nonlinear MPC, N = 20, per solve", nmpc, rti, 2000.0)
+    return rows + median_rows("nonlinear MPC, N = 20, per solve", nmpc, rti, 2000.0)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -21,6 +21,7 @@ from pathlib import Path
 import bench_batch
 import bench_fused
 import bench_mpc
+import bench_ride
 import bench_simulate
 import bench_tir
 import bench_tires
@@ -37,6 +38,7 @@ def benchmarks(quick: bool) -> dict:
         "fused": lambda: bench_fused.measure(repeats),
         "batch": lambda: bench_batch.measure(100 if quick else 1000),
         "mpc": lambda: bench_mpc.measure(100 if quick else 400, 20 if quick else 40),
+        "ride": lambda: bench_ride.measure(1 if quick else 3),
         "tires": lambda: bench_tires.measure(5_000 if quick else 20_000, repeats),
         "tir": lambda: bench_tir.measure(100_000 if quick else 1_000_000, repeats),
     }

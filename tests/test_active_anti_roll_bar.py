@@ -9,7 +9,7 @@ import pytest
 from controllers.ride.active_anti_roll_bar import ActiveAntiRollBar, roll_feedback_design
 from vdc import simulate
 from vdc.conventions import GRAVITY
-from vdc.errors import ParameterError
+from vdc.errors import ChoiceError, ParameterError
 from vdc.fishhook import FISHHOOK_SCALE, nhtsa_fishhook
 from vdc.fmvss126 import base_amplitude
 from vdc.maneuvers import maneuver
@@ -92,8 +92,20 @@ def test_active_bar_fused_and_numeric_agree(plant):
         assert np.abs(fused[name] - numeric[name]).max() <= 1e-9 * scale, name
 
 
-def test_roll_feedback_design_is_stable():
-    design = roll_feedback_design(SUV)
+def test_bar_designed_on_yaw_roll_feeds_back_the_lateral_states(plant, fishhook_runs):
+    test, passive, _ = fishhook_runs
+    design = roll_feedback_design(SUV, model="yaw_roll", speed=80.0 / 3.6)
+    assert set(design.gain_for("roll_moment")) == {"side_slip", "yaw_rate", "roll_rate",
+                                                   "roll_angle"}
+    run = simulate(plant, {"bar": ActiveAntiRollBar(vehicle=SUV, front_share=0.6,
+                                                    design=design)}, test)
+    assert _lift(run) == 0.0
+    assert peak_load_transfer_ratio(run) < peak_load_transfer_ratio(passive)
+
+
+@pytest.mark.parametrize("model", ["roll_1d", "yaw_roll"])
+def test_roll_feedback_design_is_stable(model):
+    design = roll_feedback_design(SUV, model=model)
     assert np.all(design.closed_loop_poles.real < 0)
     assert design.riccati_residual() < 1e-10
 
@@ -128,3 +140,5 @@ def test_bad_bar_settings_are_named():
         ActiveAntiRollBar(vehicle=SUV, front_share=-0.1)
     with pytest.raises(ParameterError, match="max_moment"):
         ActiveAntiRollBar(vehicle=SUV, max_moment=0.0)
+    with pytest.raises(ChoiceError, match="Did you mean 'yaw_roll'"):
+        roll_feedback_design(SUV, model="yawroll")

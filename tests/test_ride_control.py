@@ -166,6 +166,8 @@ def test_every_ride_lqr_design_is_stable():
                         {"body_acceleration": 10.0, "suspension_travel": 1e2}):
             design = h2_suspension(params, weights=weights).design
             assert np.all(design.closed_loop_poles.real < 0)
+    for params in (HalfCarParams(), FullCarParams()):
+        assert np.all(h2_suspension(params).design.closed_loop_poles.real < 0)
 
 
 def test_full_car_design_leaves_only_the_road_warp_at_zero():

@@ -6,13 +6,16 @@ from __future__ import annotations
 import copy
 import math
 
+import numpy as np
 import pytest
 
-from vdc.params import VehicleParams
+from vdc.params import QuarterCarParams, VehicleParams
+from vdc.roads import RoadProfile
 from vdc.scenarios import Scenario
+from vdc.scenarios.assembly import ScenarioRoad
 from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 from vdc.scenarios.figures import scenario_figures
-from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, resolve
+from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANT_MANEUVERS, PLANTS, resolve
 from vdc.scenarios.spec import parse_spec
 from vdc.signals import axis_label, signal_unit
 
@@ -57,9 +60,13 @@ def test_every_registry_entry_resolves():
                                                                       type)
     for path in ACTUATORS.values():
         assert isinstance(resolve(path), type)
+    flat = RoadProfile(np.array([0.0, 100.0]), np.zeros(2))
+    wiring = {"vehicle": VehicleParams(), "params": QuarterCarParams(),
+              "road": ScenarioRoad(flat, 10.0)}
     for controller in CONTROLLERS.values():
         target = resolve(controller.cls)
         if not isinstance(target, type):  # a design function: what it designs is a controller
-            assert controller.wired == ("vehicle",)
-            target = type(target(vehicle=VehicleParams()))
+            target = type(target(**{name: wiring[name] for name in controller.wired}))
         assert callable(getattr(target, "step", None)), controller.cls
+    for path in PLANT_MANEUVERS.values():
+        assert callable(resolve(path))

@@ -156,3 +156,19 @@ def test_runs_lost_with_a_broken_pool_are_run_again_here(step_sweep, monkeypatch
     again = sweep("step_steer", grid({SPEED: [60, 80], AMPLITUDE: [20.0, 0.0]}), workers=2)
     pd.testing.assert_frame_equal(again.table, step_sweep.table, check_exact=True)
     assert "4 runs run again here" in caplog.text
+
+
+def test_a_named_setting_is_swept_and_drawn_in_sorted_order(tmp_path):
+    """A road class (a name, not a number) is a sweep parameter like any other; its figures
+    put the names at evenly spaced ticks, in sorted order."""
+    result = sweep("ride_quarter_car_h2", grid({"road.profile.iso8608_class": ["C", "B"],
+                                                "maneuver.duration": [5.0]}))
+    assert list(result.table["status"]) == ["ok", "ok"]
+    wk = dict(zip(result.table["road.profile.iso8608_class"],
+                  result.table["wk_weighted_rms_m_s2"], strict=True))
+    assert wk["C"] == pytest.approx(2 * wk["B"], rel=0.05)  # RMS ∝ √G_d, class C = 4 × B
+    figure = metric_figure(result, "wk_weighted_rms_m_s2", "road.profile.iso8608_class")
+    axis = figure.axes[0]
+    assert [tick.get_text() for tick in axis.get_xticklabels()] == ["B", "C"]
+    figure = pass_fail_figure(result, "road.profile.iso8608_class", "maneuver.duration")
+    assert [tick.get_text() for tick in figure.axes[0].get_xticklabels()] == ["B", "C"]

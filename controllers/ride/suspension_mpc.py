@@ -35,10 +35,11 @@ from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["STROKE_SLACK_WEIGHTS", "suspension_mpc"]
 
-STROKE_SLACK_WEIGHTS = (1e9, 1e7)
-"""(ρ₂, ρ₁) on stroke violations [1/m², 1/m]: a millimetre past the stroke costs as much as
-30 m/s² of body acceleration for a sample, so the MPC spends any force it has on the stroke
-first (the exact-penalty ρ₁ keeps it inside whenever it can)."""
+STROKE_SLACK_WEIGHTS = (1e7, 1e5)
+"""(ρ₂, ρ₁) on stroke violations [1/m², 1/m]: a millimetre past the stroke costs 110, as much
+as 10 m/s² of body acceleration for a sample, so the MPC spends any force it has on the
+stroke first (the exact penalty ρ₁ keeps it inside whenever it can). 100 times more measured
+the same travel and left OSQP at its iteration limit on 4 steps in 300 over the bump."""
 
 
 def suspension_mpc(params: QuarterCarParams = DEFAULT_QUARTER_CAR, *, dt: float = 0.005,

@@ -13,17 +13,27 @@ import dataclasses
 import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
 
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError
 from vdc.maneuvers import MANEUVERS, Maneuver
 from vdc.params import load_toml, preset
-from vdc.roads import iso8608_profile, wheel_road_inputs
-from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
+from vdc.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
+from vdc.scenarios.registry import (
+    ACTUATORS,
+    CONTROLLERS,
+    PLANT_MANEUVERS,
+    PLANTS,
+    PROCEDURES,
+    resolve,
+)
 from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
 from vdc.tires import MODELS as TIRES
 
-__all__ = ["Assembled", "assemble"]
+__all__ = ["Assembled", "ScenarioRoad", "assemble", "road_profiles"]
 
 BUILD_ERRORS = (ValueError, TypeError)
 """What a constructor raises on a value out of range (ParameterError, ConfigError are
@@ -100,22 +110,46 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
             raise _fail(spec, "road", f"the plant has no friction inputs {missing}")
         signals.update({f"mu_{w}": spec.road_mu[w] for w in WHEELS})
     if spec.road_profile is not None:
-        profile = spec.road_profile
-        try:
-            left, right = (iso8608_profile(profile["iso8608_class"], length=profile["length"],
-                                           seed=profile[seed])
-                           for seed in ("seed_left", "seed_right"))
-        except BUILD_ERRORS as error:
-            raise _fail(spec, "road.profile", error) from None
+        left, right = road_profiles(spec)
         vehicle = getattr(parameters, "vehicle", parameters)
-        roads = wheel_road_inputs(left, test.initial_speed, vehicle.wheelbase, right)
+        quarter = "road_displacement" in plant.input_names
+        roads = wheel_road_inputs(left, test.initial_speed,
+                                  0.0 if quarter else vehicle.wheelbase, right,
+                                  **({"corners": ("",)} if quarter else {}))
         absent = [name for name in roads if name not in plant.input_names]
         if absent:
             raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
         signals.update(roads)
-        info = {**test.info, "iso8608_class": str(profile["iso8608_class"]).upper()}
+        info = dict(test.info)
+        if "iso8608_class" in spec.road_profile:
+            info["iso8608_class"] = str(spec.road_profile["iso8608_class"]).upper()
         return dataclasses.replace(test, signals=signals, info=info)
     return dataclasses.replace(test, signals=signals)
+
+
+def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
+    """The left and right road profiles of ``spec`` (an ISO 8608 road from its seeds, or one
+    cosine bump on a flat road, the same on both tracks)."""
+    profile = spec.road_profile
+    try:
+        if "bump_height" in profile:
+            shape = bump(profile["bump_height"], profile["bump_length"],
+                         profile["bump_position"])
+            flat = RoadProfile(np.concatenate([[0.0], shape.distance, [profile["length"]]]),
+                               np.concatenate([[0.0], shape.height, [0.0]]))
+            return flat, flat
+        return tuple(iso8608_profile(profile["iso8608_class"], length=profile["length"],
+                                     seed=profile[seed]) for seed in ("seed_left", "seed_right"))
+    except BUILD_ERRORS as error:
+        raise _fail(spec, "road.profile", error) from None
+
+
+@dataclass(frozen=True)
+class ScenarioRoad:
+    """The road a previewing controller looks at: the left track and the speed [m/s]."""
+
+    profile: RoadProfile
+    speed: float
 
 
 def _maneuver(spec: ScenarioSpec, plant, parameters) -> Maneuver | None:
@@ -125,7 +159,10 @@ def _maneuver(spec: ScenarioSpec, plant, parameters) -> Maneuver | None:
             raise _fail(spec, "road", "the FMVSS 126 series runs on one friction under all "
                                       "wheels")
         return None
-    function = MANEUVERS[component.kind]
+    if component.kind in PLANT_MANEUVERS:  # measured on the plant (the fishhook's amplitude)
+        function = partial(resolve(PLANT_MANEUVERS[component.kind]), plant)
+    else:
+        function = MANEUVERS[component.kind]
     takes_vehicle = "vehicle" in inspect.signature(function).parameters
     try:
         test = function(**component.settings,
@@ -151,6 +188,13 @@ def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
                 raise _fail(spec, component.where, "a path-following driver needs a "
                                                    "manoeuvre with a path")
             supplied["path"] = test.path
+        if "params" in wired:
+            supplied["params"] = parameters
+        if "road" in wired:
+            if spec.road_profile is None or test is None:
+                raise _fail(spec, component.where, "a previewing controller needs a [road."
+                                                   "profile] and a manoeuvre")
+            supplied["road"] = ScenarioRoad(road_profiles(spec)[0], test.initial_speed)
         return supplied
 
     def make() -> dict[str, object]:

@@ -33,6 +33,81 @@ PLANAR = {"model": "planar"}
 PLANAR_WITH_BRAKES = {"model": "planar", "actuators": ["hydraulic_brake"]}
 
 
+QUARTER_CAR = {"preset": "passenger_quarter_car"}
+QUARTER_CAR_ROAD = {"profile": {"iso8608_class": "C", "length": 1300.0, "seed_left": 3,
+                                "seed_right": 4}}
+"""1300 m of class C: 60 s at 20 m/s, the body mode resolved to 0.017 Hz (fixed seed)."""
+PASSIVE_QUARTER_CAR_WK = 1.095
+"""[m/s²] W_k RMS of the passive quarter car on that road (scenario ride_quarter_car_passive):
+the reference the active and semi-active requirements are stated against."""
+BUMP_STOP_CLEARANCE = 0.08
+"""[m] travel to the ride plants' bump stops (SuspensionNonlinearity)."""
+BUMP_ROAD = {"profile": {"bump_height": 0.08, "bump_length": 2.0, "bump_position": 5.0,
+                         "length": 60.0}}
+"""An 80 mm, 2 m cosine bump at 36 km/h: a 2 kN LQR meets its bump stop on it."""
+SUV = {"preset": "high_cg_suv"}
+PLANAR_ROLL = {"model": "planar", "roll": True}
+PASSIVE_FULL_CAR_WK = 0.531
+"""[m/s²] W_k RMS of the passive full car in scenario ride_class_c."""
+PASSIVE_FISHHOOK_ROLL_DEG = 4.79
+"""[deg] peak roll of the passive high_cg_suv in the NHTSA fishhook at 80 km/h."""
+
+
+def _quarter_car_ride(name: str, description: str, controllers: dict,
+                      requirements: dict) -> dict:
+    wk = {"compute": "weighted_rms_acceleration_wk", "signal": "body_acceleration",
+          **requirements.get("wk", {})}
+    travel = {"compute": "rms_value", "signal": "suspension_travel",
+              **requirements.get("travel", {})}
+    load = {"compute": "dynamic_tire_load", "wheel": "", **requirements.get("load", {})}
+    return {
+        "name": name, "description": description, "vehicle": QUARTER_CAR,
+        "plant": {"model": "quarter_car"},
+        "maneuver": {"name": "road_ride", "speed_kph": 72.0, "duration": 60.0},
+        "road": QUARTER_CAR_ROAD, "controllers": controllers,
+        "metrics": {"wk_weighted_rms_m_s2": wk, "rms_suspension_travel_m": travel,
+                    "dynamic_tire_load_ratio": load},
+        "figures": {"signals": ["body_acceleration", "suspension_travel", "dynamic_tire_force",
+                                "actuator_force"]},
+    }
+
+
+def _bump(name: str, description: str, controller: dict, requirements: dict) -> dict:
+    return {
+        "name": name, "description": description, "vehicle": QUARTER_CAR,
+        "plant": {"model": "quarter_car"},
+        "maneuver": {"name": "road_ride", "speed_kph": 36.0, "duration": 1.5},
+        "road": BUMP_ROAD, "controllers": {"active": controller},
+        "metrics": {
+            "max_suspension_travel_m": {"compute": "max_abs", "signal": "suspension_travel",
+                                        **requirements.get("travel", {})},
+            "max_actuator_force_n": {"compute": "max_abs", "signal": "actuator_force",
+                                     **requirements.get("force", {})},
+            "rms_body_acceleration_m_s2": {"compute": "rms_value",
+                                           "signal": "body_acceleration"},
+        },
+        "figures": {"signals": ["road_displacement", "suspension_travel", "actuator_force",
+                                "body_acceleration"]},
+    }
+
+
+def _fishhook(name: str, description: str, controllers: dict, requirements: dict) -> dict:
+    return {
+        "name": name, "description": description, "vehicle": SUV, "tire": MAGIC_FORMULA,
+        "plant": PLANAR_ROLL, "maneuver": {"name": "nhtsa_fishhook", "entry_speed_kph": 80.0},
+        "controllers": controllers,
+        "metrics": {
+            "wheel_lift_s": {"compute": "wheel_lift", **requirements.get("lift", {})},
+            "peak_roll_angle_deg": {"compute": "peak_roll_angle_deg",
+                                    **requirements.get("roll", {})},
+            "peak_load_transfer_ratio": {"compute": "peak_load_transfer"},
+            "rollover_index": {"compute": "rollover_index_peak"},
+        },
+        "figures": {"signals": ["steer_front", "roll_angle", "load_transfer_ratio",
+                                "normal_load_fr"]},
+    }
+
+
 def _abs(name: str, description: str, mu, split: bool) -> dict:
     controllers = {"abs": {"type": "rule_based_abs", "yaw_moment_delay": split,
                            "select_low_rear": split}}
@@ -219,5 +294,61 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
         "figures": {"signals": ["heave_acceleration", "suspension_travel_fl",
                                 "dynamic_tire_force_fl"]},
     },
+    {
+        "name": "ride_full_car_h2",
+        "description": "Full car at 72 km/h over the class C road of ride_class_c with the "
+                       "full-car H2 active suspension (3 kN actuators): W_k RMS at least 20 % "
+                       f"below the passive car's {PASSIVE_FULL_CAR_WK} m/s², RMS dynamic tyre "
+                       "load at most a third of the static load.",
+        "vehicle": {"preset": "passenger_full_car"}, "plant": {"model": "full_car"},
+        "maneuver": {"name": "road_ride", "speed_kph": 72.0, "duration": 10.0},
+        "road": {"profile": {"iso8608_class": "C", "length": 400.0, "seed_left": 1,
+                             "seed_right": 2}},
+        "controllers": {"h2": {"type": "h2_suspension"}},
+        "metrics": {
+            "wk_weighted_rms_m_s2": {"compute": "weighted_rms_acceleration_wk",
+                                     "at_most": 0.8 * PASSIVE_FULL_CAR_WK},
+            "rms_roll_acceleration": {"compute": "rms_value", "signal": "roll_acceleration"},
+            "rms_pitch_acceleration": {"compute": "rms_value", "signal": "pitch_acceleration"},
+            "dynamic_tire_load_ratio": {"compute": "dynamic_tire_load", "wheel": "fl",
+                                        "at_most": 1 / 3},
+        },
+        "figures": {"signals": ["heave_acceleration", "roll_acceleration",
+                                "actuator_force_fl", "suspension_travel_fl"]},
+    },
+    _quarter_car_ride(
+        "ride_quarter_car_passive", "Passive quarter car at 72 km/h over 1300 m of ISO 8608 "
+        "class C (informational: the reference of the ride controllers).", {}, {}),
+    _quarter_car_ride(
+        "ride_quarter_car_skyhook", "Continuous semi-active skyhook (damper 300–4000 N s/m, "
+        "30 Hz valve) on the class C road: W_k RMS at least 15 % below the passive car's "
+        f"{PASSIVE_QUARTER_CAR_WK} m/s².",
+        {"sky": {"type": "hook_damping", "mode": "continuous"}},
+        {"wk": {"at_most": 0.85 * PASSIVE_QUARTER_CAR_WK}}),
+    _quarter_car_ride(
+        "ride_quarter_car_h2", "H2 (LQR) active suspension, 3 kN actuator, on the class C "
+        f"road: W_k RMS at least 30 % below the passive car's {PASSIVE_QUARTER_CAR_WK} m/s², "
+        "3σ travel inside the 80 mm to the bump stops, RMS dynamic tyre load at most a third "
+        "of the static load.",
+        {"h2": {"type": "h2_suspension"}},
+        {"wk": {"at_most": 0.70 * PASSIVE_QUARTER_CAR_WK},
+         "travel": {"at_most": BUMP_STOP_CLEARANCE / 3}, "load": {"at_most": 1 / 3}}),
+    _bump("bump_h2_saturated", "The H2 suspension limited to 2 kN over an 80 mm, 2 m bump at "
+          "36 km/h (informational: it meets its bump stop, past 80 mm of travel).",
+          {"type": "h2_suspension", "max_force": 2000.0}, {}),
+    _bump("bump_mpc_preview", "The predictive suspension with 0.15 s of road preview, 2 kN, "
+          "over the bump that drives the saturated H2 into its bump stop: travel inside the "
+          "80 mm, force inside 2 kN.",
+          {"type": "suspension_mpc", "preview": True, "max_force": 2000.0},
+          {"travel": {"at_most": BUMP_STOP_CLEARANCE}, "force": {"at_most": 2000.0 + 1e-6}}),
+    _fishhook("fishhook_passive", "NHTSA fishhook at 80 km/h (6.5 × the 0.3 g handwheel angle) "
+              "on the tall high_cg_suv without roll control (informational: it lifts a "
+              "wheel).", {}, {}),
+    _fishhook("fishhook_active_bar", "The NHTSA fishhook of fishhook_passive with the active "
+              "anti-roll bars (60 % front): no wheel lift, peak roll at most half the passive "
+              f"car's {PASSIVE_FISHHOOK_ROLL_DEG}°.",
+              {"bar": {"type": "active_anti_roll_bar", "front_share": 0.6}},
+              {"lift": {"at_most": 0.0},
+               "roll": {"at_most": 0.5 * PASSIVE_FISHHOOK_ROLL_DEG}}),
 )}
 """Scenario name → its tables."""

@@ -1,5 +1,6 @@
 """Controllers that a scenario file designs rather than configures: an LQR by signal names on
-a linear model of the scenario's own vehicle, closed around the plant as state feedback.
+a linear model of the scenario's own vehicle, closed around the plant as state feedback; the
+ride controllers on the scenario's own ride parameters.
 
 The linear model's states must be signals of the plant (measured outputs) or of the
 manoeuvre's references: ``bicycle`` in its ``side_slip`` form has the states ``side_slip`` and
@@ -13,12 +14,18 @@ from collections.abc import Mapping
 
 from controllers.optimal.lqr import lqr
 from controllers.optimal.state_feedback import StateFeedback
+from controllers.predictive.mpc import LinearMPC
+from controllers.ride.h2_suspension import h2_suspension
+from controllers.ride.hook_damping import HookDamping
+from controllers.ride.road_preview import RoadPreview
+from controllers.ride.suspension_mpc import suspension_mpc
 from linear_models import BICYCLE_FORMS, bicycle
 from vdc.maneuvers import KPH
-from vdc.params import VehicleParams
-from vdc.validation import choice_argument, positive_argument
+from vdc.params import QuarterCarParams, VehicleParams
+from vdc.validation import choice_argument, instance_argument, positive_argument
 
-__all__ = ["LINEAR_MODELS", "lqr_state_feedback"]
+__all__ = ["LINEAR_MODELS", "h2_state_feedback", "hook_damping", "lqr_state_feedback",
+           "preview_suspension_mpc"]
 
 LINEAR_MODELS = ("bicycle",)
 """Linear models an LQR of a scenario file may be designed on."""
@@ -58,3 +65,39 @@ def lqr_state_feedback(
     design = lqr(bicycle(vehicle, speed, form=form), dict(state_weights) or None,
                  dict(input_weights) or None)
     return StateFeedback(design, dt=dt, limits=dict(limits) or None)
+
+
+def hook_damping(*, params: QuarterCarParams, mode: str = "continuous",
+                 sky_damping: float = 2500.0, ground_damping: float = 0.0,
+                 relative_damping: float = 300.0,
+                 damper_range: tuple[float, float] = (300.0, 4000.0),
+                 damper_bandwidth: float | None = 30.0, max_force: float = 3000.0,
+                 dt: float = 0.001) -> HookDamping:
+    """Sky/groundhook damping (:class:`controllers.ride.hook_damping.HookDamping`) on the
+    scenario's quarter car, compensating its own passive damper; settings as there [N s/m,
+    Hz, N, s]."""
+    instance_argument("params", params, QuarterCarParams)
+    return HookDamping(sky_damping=sky_damping, ground_damping=ground_damping,
+                       relative_damping=relative_damping, mode=mode,
+                       damper_range=tuple(damper_range), passive_damping=params.damping,
+                       damper_bandwidth=damper_bandwidth, max_force=max_force, dt=dt)
+
+
+def h2_state_feedback(*, params, weights: Mapping[str, float] = NO_WEIGHTS,
+                      max_force: float = 3000.0, dt: float = 0.001) -> StateFeedback:
+    """The H2 active suspension (:func:`controllers.ride.h2_suspension.h2_suspension`) of the
+    scenario's quarter, half or full car, its forces clipped to ±``max_force`` [N]."""
+    design = h2_suspension(params, weights=dict(weights) or None)
+    return design.controller(dt=dt, max_force=max_force)
+
+
+def preview_suspension_mpc(*, params: QuarterCarParams, road, preview: bool = True,
+                           dt: float = 0.005, horizon: int = 30, max_force: float = 2000.0,
+                           stroke: float = 0.07) -> LinearMPC:
+    """The predictive active suspension (:func:`controllers.ride.suspension_mpc.
+    suspension_mpc`) of the scenario's quarter car, previewing the scenario's road when
+    ``preview``; settings as there [s, -, N, m]."""
+    look_ahead = (RoadPreview(road.profile, road.speed, dt, horizon * dt) if preview
+                  else None)
+    return suspension_mpc(params, dt=dt, horizon=horizon, max_force=max_force, stroke=stroke,
+                          preview=look_ahead)

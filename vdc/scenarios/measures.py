@@ -26,9 +26,13 @@ from vdc.metrics import (
     ideal_stopping_distance,
     longest_lock,
     path_deviation,
+    peak_load_transfer_ratio,
+    peak_roll_angle,
     rms,
+    rollover_index,
     step_response_metrics,
     weighted_rms_acceleration,
+    wheel_lift_time,
 )
 from vdc.metrics import stopping_distance as distance_after
 from vdc.results import SimResult
@@ -403,7 +407,37 @@ def weighted_rms_acceleration_wk(context: RunContext,
 
 @_measure("-", PHYSICAL)
 def dynamic_tire_load(context: RunContext, wheel: str = "fl") -> float:
-    """RMS dynamic tyre force of a wheel over its static load."""
-    choice_argument("wheel", wheel, WHEELS)
-    load = context.vehicle_plant.static_tire_loads[WHEELS.index(wheel)]
-    return dynamic_tire_load_ratio(context.signal(f"dynamic_tire_force_{wheel}"), load)
+    """RMS dynamic tyre force of a wheel over its static load (``wheel = ""``: the quarter
+    car's)."""
+    choice_argument("wheel", wheel, (*WHEELS, ""))
+    loads = context.vehicle_plant.static_tire_loads
+    load = loads[0] if wheel == "" else loads[WHEELS.index(wheel)]
+    name = f"dynamic_tire_force_{wheel}" if wheel else "dynamic_tire_force"
+    return dynamic_tire_load_ratio(context.signal(name), load)
+
+
+# ---------------------------------------------------------------- roll and rollover
+@_measure("s", SAMPLED_TIME)
+def wheel_lift(context: RunContext) -> float:
+    """Time [s] during which any wheel carries no load."""
+    loads = np.column_stack([context.signal(f"normal_load_{w}") for w in WHEELS])
+    return wheel_lift_time(context.run.time, loads)
+
+
+@_measure("deg", PHYSICAL)
+def peak_roll_angle_deg(context: RunContext) -> float:
+    """Largest |roll angle| [deg]."""
+    return float(np.degrees(peak_roll_angle(context.signal("roll_angle"))))
+
+
+@_measure("-", SHARE)
+def peak_load_transfer(context: RunContext) -> float:
+    """Largest |load-transfer ratio| (:func:`vdc.metrics.peak_load_transfer_ratio`)."""
+    return peak_load_transfer_ratio(context.run)
+
+
+@_measure("-", SHARE)
+def rollover_index_peak(context: RunContext) -> float:
+    """Peak |a_y| over the static stability factor times g (:func:`vdc.metrics.
+    rollover_index`)."""
+    return rollover_index(context.run, context.parameters)

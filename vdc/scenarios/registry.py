@@ -9,8 +9,8 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 
-__all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "PROCEDURES", "ControllerType", "PlantType",
-           "resolve"]
+__all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "PLANT_MANEUVERS", "PROCEDURES",
+           "ControllerType", "PlantType", "resolve"]
 
 
 def resolve(path: str) -> type:
@@ -46,6 +46,8 @@ PLANTS: dict[str, PlantType] = {
                         "vehicle", takes_tires=True),
     "full_car": PlantType("vdc.plants.ride:FullCar", "vdc.params:FullCarParams", "params",
                           takes_tires=False),
+    "quarter_car": PlantType("vdc.plants.ride:QuarterCar", "vdc.params:QuarterCarParams",
+                             "params", takes_tires=False),
 }
 """Plant model name → its type."""
 ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicBrake"}
@@ -58,9 +60,19 @@ CONTROLLERS: dict[str, ControllerType] = {
                                          ("vehicle",), design_vehicle=True),
     "preview_driver": ControllerType("vdc.driver:PreviewDriver", ("path", "vehicle")),
     "speed_driver": ControllerType("vdc.driver:SpeedDriver"),
+    "hook_damping": ControllerType("vdc.scenarios.designs:hook_damping", ("params",)),
+    "h2_suspension": ControllerType("vdc.scenarios.designs:h2_state_feedback", ("params",)),
+    "suspension_mpc": ControllerType("vdc.scenarios.designs:preview_suspension_mpc",
+                                     ("params", "road")),
+    "active_anti_roll_bar": ControllerType(
+        "controllers.ride.active_anti_roll_bar:ActiveAntiRollBar", ("vehicle",)),
 }
 """Controller type → class (or design function). ESC and the LQR are designed on the plant's
-own bicycle parameters; a preview driver follows the manoeuvre's path."""
+own bicycle parameters; a preview driver follows the manoeuvre's path; ride controllers are
+designed on the scenario's ride parameters (``params``) and the MPC previews its road."""
+PLANT_MANEUVERS: dict[str, str] = {"nhtsa_fishhook": "vdc.fishhook:nhtsa_fishhook"}
+"""Manoeuvres measured on the plant itself (the fishhook's amplitude is 6.5 times the
+plant's 0.3 g handwheel angle)."""
 PROCEDURES: dict[str, dict[str, object]] = {
     "fmvss126_series": {"amplitudes_deg": (), "direction": 1},
 }

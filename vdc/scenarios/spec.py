@@ -22,7 +22,14 @@ from vdc.params import preset
 from vdc.roads import ISO8608_CLASSES
 from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
-from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, PROCEDURES, resolve
+from vdc.scenarios.registry import (
+    ACTUATORS,
+    CONTROLLERS,
+    PLANT_MANEUVERS,
+    PLANTS,
+    PROCEDURES,
+    resolve,
+)
 from vdc.scenarios.tables import Table, check_options, settable_defaults
 from vdc.system import INTEGRATORS
 from vdc.tires import MODELS as TIRES
@@ -125,7 +132,15 @@ def _road(table: Table | None):
         mu = dict.fromkeys(WHEELS, table.positive("mu"))
     profile = table.table("profile")
     road_profile = None
-    if profile is not None:
+    if profile is not None and profile.has("bump_height"):  # one cosine bump, both tracks
+        road_profile = {
+            "bump_height": profile.positive("bump_height"),
+            "bump_length": profile.positive("bump_length", 2.0),
+            "bump_position": profile.positive("bump_position", 5.0),
+            "length": profile.positive("length", 100.0),
+        }
+        profile.finish()
+    elif profile is not None:
         road_profile = {
             "iso8608_class": profile.choice("iso8608_class", ISO8608_CLASSES),
             "length": profile.positive("length", 400.0),
@@ -208,6 +223,8 @@ def _plant(top: Table) -> tuple[ComponentSpec, tuple[str, ...]]:
 def _maneuver_options(kind: str) -> dict[str, object]:
     if kind in PROCEDURES:
         return PROCEDURES[kind]
+    if kind in PLANT_MANEUVERS:
+        return settable_defaults(resolve(PLANT_MANEUVERS[kind]), ("plant", "vehicle"))
     return settable_defaults(MANEUVERS[kind], ("vehicle",))
 
 
@@ -239,7 +256,8 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
         raise top.error("tire", f"plant {plant.kind!r} has no tyre model; remove [tire] "
                                 "and [tire_rear]")
     maneuver = _component(top.table("maneuver", required=True), "name",
-                          (*MANEUVERS, *PROCEDURES), _maneuver_options, "manoeuvre")
+                          (*MANEUVERS, *PLANT_MANEUVERS, *PROCEDURES), _maneuver_options,
+                          "manoeuvre")
     if maneuver.kind in PROCEDURES and maneuver.settings.get("direction", 1) not in (1, -1):
         raise top.error("maneuver", "direction must be 1 (left first) or -1 (right first)")
 

@@ -34,6 +34,23 @@ def _column(result, name: str, what: str) -> np.ndarray:
     return result.table[name].to_numpy()
 
 
+def _positions(result, name: str) -> tuple[np.ndarray, list[str] | None]:
+    """A parameter's values as axis positions: the numbers themselves, or, for a setting that
+    is a name (a road class), the index of each name in sorted order with the names as tick
+    labels."""
+    values = _column(result, name, "parameter")
+    try:
+        return values.astype(float), None
+    except (TypeError, ValueError):
+        names = sorted({str(v) for v in values})
+        return np.array([names.index(str(v)) for v in values], dtype=float), names
+
+
+def _label_ticks(axis, which: str, names: list[str] | None) -> None:
+    if names is not None:
+        getattr(axis, f"set_{which}ticks")(range(len(names)), names)
+
+
 def _verdict_colours(result) -> list[str]:
     return [ERROR if status != "ok" else PASSED if passed else FAILED
             for status, passed in zip(result.table["status"], result.table["passed"],
@@ -43,8 +60,9 @@ def _verdict_colours(result) -> list[str]:
 def metric_figure(result, metric: str, over: str) -> Figure:
     """``metric`` of every run against the parameter ``over``: one line per combination of the
     other parameters, points coloured by verdict; the runs that raised are marked × on the
-    bottom edge at their ``over`` value."""
-    x = _column(result, over, "parameter").astype(float)
+    bottom edge at their ``over`` value. A named setting (a road class) is spread evenly in
+    sorted order."""
+    x, names = _positions(result, over)
     y = _column(result, metric, "metric").astype(float)
     colours = np.array(_verdict_colours(result))
     others = [name for name in result.parameters if name != over]
@@ -66,6 +84,7 @@ def metric_figure(result, metric: str, over: str) -> Figure:
     for label, colour in (("passed", PASSED), ("failed", FAILED)):
         if colour in colours[ran]:
             axis.scatter([], [], c=colour, label=label)
+    _label_ticks(axis, "x", names)
     axis.set_xlabel(parameter_label(over))
     axis.set_ylabel(f"{metric} [{result.units.get(metric) or '-'}]")
     axis.set_title(f"{result.scenario}: {metric} over {over}")
@@ -77,8 +96,8 @@ def metric_figure(result, metric: str, over: str) -> Figure:
 def pass_fail_figure(result, x: str, y: str) -> Figure:
     """Every run at its (x, y) parameter values, green where the scenario passed, red where it
     failed, grey where it raised."""
-    xs = _column(result, x, "parameter").astype(float)
-    ys = _column(result, y, "parameter").astype(float)
+    xs, x_names = _positions(result, x)
+    ys, y_names = _positions(result, y)
     colours = _verdict_colours(result)
     figure = Figure(figsize=(8, 5.5), layout="constrained")
     axis = figure.subplots()
@@ -86,6 +105,8 @@ def pass_fail_figure(result, x: str, y: str) -> Figure:
     for label, colour in (("passed", PASSED), ("failed", FAILED), ("raised", ERROR)):
         if colour in colours:
             axis.scatter([], [], c=colour, s=60, label=label)
+    _label_ticks(axis, "x", x_names)
+    _label_ticks(axis, "y", y_names)
     axis.set_xlabel(parameter_label(x))
     axis.set_ylabel(parameter_label(y))
     axis.set_title(f"{result.scenario}: verdict over\n{x} and {y}", fontsize="medium")
