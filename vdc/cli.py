@@ -1,5 +1,5 @@
 """Command line: ``vdc suite``, ``vdc regress``, ``vdc baseline``, ``vdc run``, ``vdc scenarios``,
-``vdc tires``.
+``vdc sweep``, ``vdc tune``, ``vdc tires``.
 
 Exit status: 0 every requirement holds and (``regress``) nothing moved from the baseline; 1 a
 requirement failed or a metric moved; 2 a usage or configuration error, reported on one line
@@ -208,6 +208,106 @@ def _sweep(arguments: argparse.Namespace) -> int:
     return OK
 
 
+def _tunable(item: str):
+    """``PATH=LOW:HIGH`` or ``PATH=LOW:HIGH:log``."""
+    from vdc.scenarios.tuning import Tunable
+
+    name, separator, text = item.partition("=")
+    parts = text.split(":")
+    if not separator or not name or len(parts) not in (2, 3) or (
+            len(parts) == 3 and parts[2] != "log"):
+        raise UsageError(f"--param takes PATH=LOW:HIGH or PATH=LOW:HIGH:log; got {item!r}")
+    try:
+        low, high = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise UsageError(f"--param {item!r}: LOW and HIGH must be numbers") from None
+    return Tunable(name, low, high, log=len(parts) == 3)
+
+
+def _bound(item: str):
+    """``METRIC<=VALUE`` or ``METRIC>=VALUE``."""
+    from vdc.scenarios.tuning import Bound
+
+    for operator, key in (("<=", "at_most"), (">=", "at_least")):
+        name, separator, text = item.partition(operator)
+        if separator:
+            try:
+                return Bound(name.strip(), **{key: float(text)})
+            except ValueError:
+                break
+    raise UsageError(f"--constraint takes METRIC<=VALUE or METRIC>=VALUE; got {item!r}")
+
+
+def _cases(items: list[str] | None) -> list[dict]:
+    """``--case PATH=V1,V2,...`` (repeatable): every combination is a case."""
+    from vdc.scenarios.sweep_samples import grid, parse_values
+
+    values = {}
+    for item in items or []:
+        name, separator, text = item.partition("=")
+        if not separator or not name:
+            raise UsageError(f"--case takes PATH=VALUES such as road.mu=0.9,0.2; got {item!r}")
+        values[name] = parse_values(text)
+    return grid(values) if values else [{}]
+
+
+def _tune(arguments: argparse.Namespace) -> int:
+    from vdc.figures import save_figures
+    from vdc.params.toml_io import toml_text
+    from vdc.scenarios.baseline import write_atomically
+    from vdc.scenarios.tuning import pareto_front, tune, tuned_tables
+    from vdc.scenarios.tuning_figures import comparison_figure, convergence_figure, front_figure
+
+    parameters = [_tunable(item) for item in arguments.param]
+    constraints = [_bound(item) for item in arguments.constraint or []]
+    cases = _cases(arguments.case)
+    out = _writable_folder(arguments.out, "--out")
+    options = {"cases": cases, "constraints": constraints, "seed": arguments.seed,
+               "workers": arguments.workers, "scheduler": arguments.scheduler,
+               "cache": out / "tune_cache.jsonl", "progress": True}
+    if len(arguments.objective) == 2:
+        front = pareto_front(arguments.scenario, parameters, tuple(arguments.objective),
+                             samples=arguments.samples, aggregate=arguments.aggregate,
+                             **options)
+        sys.stdout.write(front.front.to_string(index=False) + "\n")
+        front.samples.to_csv(out / "front.csv", index=False)
+        paths = save_figures({"tune_front.png": front_figure(front, ("-", "-"))}, out)
+        sys.stdout.write("".join(f"{path}\n" for path in [out / "front.csv", *paths]))
+        return OK
+    if len(arguments.objective) != 1:
+        raise UsageError("--objective takes one metric (tuning) or two (a trade-off front)")
+    result = tune(arguments.scenario, parameters, arguments.objective[0],
+                  aggregate=arguments.aggregate, maximize=arguments.maximize,
+                  generations=arguments.generations, population=arguments.population,
+                  **options)
+    sys.stdout.write(f"{'':14s}{result.objective_metric:>24s}  feasible\n")
+    sys.stdout.write(f"{'as shipped':14s}{result.baseline['objective']:24.6g}  "
+                     f"{result.baseline['feasible']}\n")
+    sys.stdout.write(f"{'tuned':14s}{result.objective:24.6g}  {result.feasible}\n")
+    for name, value in result.best.items():
+        sys.stdout.write(f"  {name} = {value:.6g}\n")
+    sys.stdout.write(f"{result.runs} runs\n")
+    tables = tuned_tables(arguments.scenario, result)
+    scenario_file = write_atomically(out / f"{tables['name']}.toml",
+                                     toml_text(tables, "written by `vdc tune`"))
+    result.history.to_csv(out / "tune_history.csv", index=False)
+    unit = _metric_unit(arguments.scenario, result.objective_metric)
+    paths = save_figures({"tune_convergence.png": convergence_figure(result, unit),
+                          "tune_comparison.png": comparison_figure(result, unit)}, out)
+    sys.stdout.write("".join(f"{path}\n" for path in [scenario_file,
+                                                        out / "tune_history.csv", *paths]))
+    return OK
+
+
+def _metric_unit(scenario: str, metric: str) -> str:
+    from vdc.scenarios import scenario_tables
+    from vdc.scenarios.measures import get_measure
+
+    table = scenario_tables(scenario).tables.get("metrics", {}).get(metric, {})
+    measure = get_measure(table.get("compute", metric))
+    return measure.unit_for({k: v for k, v in table.items() if k in measure.options}) or "-"
+
+
 def _tires(arguments: argparse.Namespace) -> int:
     _writable_folder(arguments.out, "--out")
     if arguments.tir is not None:
@@ -296,6 +396,36 @@ def build_parser() -> argparse.ArgumentParser:
                                "\"vdc[distributed]\")")
     sweeping.add_argument("--out", default="out", help="output folder (default: out)")
     sweeping.set_defaults(handler=_sweep)
+
+    tuning = commands.add_parser(
+        "tune", help="optimise parameters of one scenario on a metric over cases, with "
+                     "constraints; or a trade-off front of two metrics")
+    tuning.add_argument("scenario", help="a built-in name or a .toml file")
+    tuning.add_argument("--param", action="append", required=True,
+                        metavar="PATH=LOW:HIGH[:log]", help="a parameter by its path and its "
+                        "bounds, e.g. controllers.abs.slip_release=0.03:0.15 (repeat)")
+    tuning.add_argument("--objective", action="append", required=True, metavar="METRIC",
+                        help="the metric to minimise; twice for a trade-off front")
+    tuning.add_argument("--maximize", action="store_true", help="maximise the objective")
+    tuning.add_argument("--aggregate", choices=("mean", "max"), default="mean",
+                        help="the objective over the cases: mean or worst (default mean)")
+    tuning.add_argument("--constraint", action="append", metavar="METRIC<=VALUE",
+                        help="a bound on a metric on every case (repeat); the scenario's "
+                             "own requirements hold too")
+    tuning.add_argument("--case", action="append", metavar="PATH=VALUES",
+                        help="cases to hold on, e.g. road.mu=0.9,0.6,0.35,0.2 (repeat: every "
+                             "combination)")
+    tuning.add_argument("--generations", type=int, default=10)
+    tuning.add_argument("--population", type=int, default=8,
+                        help="candidates per parameter and generation")
+    tuning.add_argument("--samples", type=int, default=32, help="points of a front")
+    tuning.add_argument("--seed", type=int, default=0)
+    tuning.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    tuning.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                        help="run on this Dask cluster (pip install \"vdc[distributed]\")")
+    tuning.add_argument("--out", default="out", help="output folder (default: out); its "
+                        "tune_cache.jsonl makes a repeated run resume")
+    tuning.set_defaults(handler=_tune)
 
     tires = commands.add_parser(
         "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from controllers.optimal.lqr import lqr
 from controllers.optimal.state_feedback import StateFeedback
 from controllers.predictive.mpc import LinearMPC
-from controllers.ride.h2_suspension import h2_suspension
+from controllers.ride.h2_suspension import default_weights, h2_suspension
 from controllers.ride.hook_damping import HookDamping
 from controllers.ride.road_preview import RoadPreview
 from controllers.ride.suspension_mpc import suspension_mpc
@@ -86,9 +86,13 @@ def hook_damping(*, params: QuarterCarParams, mode: str = "continuous",
 def h2_state_feedback(*, params, weights: Mapping[str, float] = NO_WEIGHTS,
                       max_force: float = 3000.0, dt: float = 0.001) -> StateFeedback:
     """The H2 active suspension (:func:`controllers.ride.h2_suspension.h2_suspension`) of the
-    scenario's quarter, half or full car, its forces clipped to ±``max_force`` [N]."""
-    design = h2_suspension(params, weights=dict(weights) or None)
-    return design.controller(dt=dt, max_force=max_force)
+    scenario's quarter, half or full car, its forces clipped to ±``max_force`` [N];
+    ``weights`` replace the default weights of the outputs they name (the others stay)."""
+    default = h2_suspension(params)
+    if not weights:
+        return default.controller(dt=dt, max_force=max_force)
+    merged = {**default_weights(default.model), **dict(weights)}
+    return h2_suspension(params, weights=merged).controller(dt=dt, max_force=max_force)
 
 
 def preview_suspension_mpc(*, params: QuarterCarParams, road, preview: bool = True,
