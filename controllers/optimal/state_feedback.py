@@ -59,6 +59,10 @@ class StateFeedback:
         x₀ and u₀ by name (default zero).
     schedule_signal : str
         Measured signal the schedule is interpolated at (default ``vx``).
+    gains_given : bool
+        The symbolic law reads each gain entry from ``r`` under :meth:`gain_names` (default
+        the design's value): what :func:`vdc.loop_gradient.loop_gradient` differentiates a
+        metric by. The numeric ``step`` always uses the design's gains. Not with a schedule.
     """
 
     design: LQRDesign | GainSchedule
@@ -66,6 +70,7 @@ class StateFeedback:
     limits: Mapping[str, tuple[float, float]] | None = None
     operating_point: Mapping[str, float] | None = None
     schedule_signal: str = "vx"
+    gains_given: bool = False
     output_names: tuple[str, ...] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -73,6 +78,8 @@ class StateFeedback:
             raise TypeError("design must be an LQRDesign or a GainSchedule; got "
                             f"{type(self.design).__name__}")
         positive_argument("dt", self.dt, "s")
+        if self.gains_given and isinstance(self.design, GainSchedule):
+            raise ConfigError("gains_given needs one LQRDesign, not a gain schedule")
         self.output_names = tuple(self.design.input_names)
         self._lower = np.full(len(self.output_names), -np.inf)
         self._upper = np.full(len(self.output_names), np.inf)
@@ -100,6 +107,12 @@ class StateFeedback:
     def reset(self) -> None:
         """Error integrals back to zero."""
         self._state = np.zeros(len(self.design.state_names))
+
+    def gain_names(self) -> dict[str, float]:
+        """``gain[<input>,<state>]`` → K entry: the names a ``gains_given`` law reads."""
+        return {f"gain[{u},{x}]": float(self.design.gain[i, j])
+                for i, u in enumerate(self.output_names)
+                for j, x in enumerate(self.design.state_names)}
 
     def gain(self, y: Mapping[str, float]) -> np.ndarray:
         """K for this sample (interpolated in a schedule)."""
@@ -143,6 +156,8 @@ class StateFeedback:
         wanted = list(dict.fromkeys(wanted))
         reads = tuple(n for n in wanted if n in measured)
         given = {n: None for n in wanted if n not in measured}
+        if self.gains_given:
+            given.update(self.gain_names())
         return build_law(self, measured, reads, given, np.zeros(len(names)), self.sample)
 
     def sample(self, memory, y, r):
@@ -154,8 +169,12 @@ class StateFeedback:
             return y[name] if name in y else r[name]
 
         x = [memory[i] if i in integrals else value(n) for i, n in enumerate(names)]
-        gain = (self.design.gain_entries(value(self.schedule_signal))
-                if isinstance(self.design, GainSchedule) else self.design.gain.tolist())
+        if isinstance(self.design, GainSchedule):
+            gain = self.design.gain_entries(value(self.schedule_signal))
+        elif self.gains_given and bk.is_symbolic(*r.values()):
+            gain = [[r[f"gain[{u},{state}]"] for state in names] for u in self.output_names]
+        else:
+            gain = self.design.gain.tolist()
         wanted, command = [], []
         for j, row in enumerate(gain):
             total = float(self._u0[j])
