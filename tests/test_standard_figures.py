@@ -136,6 +136,21 @@ def test_the_ride_figure_puts_the_road_in_its_class():
     assert np.median(ratio) == pytest.approx(1.0, rel=0.3)  # the road is a class C road
 
 
+def test_the_ride_figure_of_a_bump_shows_its_time_history():
+    """A road of no ISO 8608 class (a bump): the road and the body acceleration against
+    time, the W_k RMS in the legend, instead of spectra of a short event."""
+    time = np.arange(0.0, 1.5, DT)
+    bump = 0.04 * (1 - np.cos(2 * np.pi * np.clip((time - 0.5) / 0.2, 0, 1)))
+    run = SimResult.from_signals(time, {
+        "road_displacement": bump, "body_acceleration": np.gradient(np.gradient(bump, DT), DT),
+        "suspension_travel": -0.5 * bump, "dynamic_tire_force": 1e4 * bump})
+    road, comfort = ride_figure(run, speed=10.0).axes[:2]
+    assert road.get_xlabel() == comfort.get_xlabel() == "time [s]"
+    assert road.get_ylabel() == "road under the wheel [mm]"
+    assert max(road.lines[0].get_ydata()) == pytest.approx(80.0)  # 2 × 40 mm, in mm
+    assert "W_k RMS" in comfort.lines[0].get_label()
+
+
 def test_standard_figures_pick_the_family_and_say_what_they_need():
     assert manoeuvre_family(_braking_run()) == "braking"
     assert manoeuvre_family(_swd_run()) == "sine_with_dwell"

@@ -43,7 +43,8 @@ def _welch(values: np.ndarray, sampling: float) -> tuple[np.ndarray, np.ndarray]
 
 def ride_figure(run, *, speed: float, road_class: str | None = None,
                 title: str = "") -> Figure:
-    """Road PSD against its class, heave-acceleration PSD and W_k RMS, travel, tyre force.
+    """Road PSD against its class, heave-acceleration PSD and W_k RMS, travel, tyre force (a
+    road of no class: road and acceleration against time).
 
     Parameters
     ----------
@@ -53,19 +54,25 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
     speed : float
         Forward speed v [m/s]: the road's spatial frequency is n = f / v.
     road_class : str, optional
-        ISO 8608 class (A–H) the road was drawn from.
+        ISO 8608 class (A–H) the road was drawn from: its spectra are drawn against the class.
+        ``None``: a road of no class (a bump, a pothole), whose road and body acceleration are
+        drawn against time instead.
     title : str
     """
     dt = float(np.mean(np.diff(run.time)))
     figure = Figure(figsize=(12, 8), layout="constrained")
     (road, comfort), (travel, holding) = figure.subplots(2, 2)
     road_name = _corner_name(run, "road_displacement")
-    if road_name is not None:
+    if road_class is None:  # a bump or a pothole: its time history says more than a PSD
+        _event_panels(run, road, comfort, road_name)
+    elif road_name is not None:
         frequency, psd = _welch(run[road_name], 1 / dt)
         spatial = frequency / speed
         keep = (spatial >= ISO8608_BAND[0]) & (spatial <= ISO8608_BAND[1])  # the road's band
+        corner = road_name[len("road_displacement_"):] if road_name != "road_displacement" \
+            else "the wheel"
         road.loglog(spatial[keep], psd[keep] * speed, color="black", linewidth=1.0,
-                    label=f"road under {road_name.rsplit('_', 1)[-1]} (Welch)")
+                    label=f"road under {corner} (Welch)")
         road.set_xlim(*ISO8608_BAND)
         if road_class is not None:
             band = np.geomspace(*ISO8608_BAND, 50)
@@ -74,11 +81,11 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
                               label=f"ISO 8608 class {road_class} limits")
             road.loglog(band, mean, color="tab:blue", linestyle="--", linewidth=1.0,
                         label=f"class {road_class} mean")
-    road.set_xlabel("spatial frequency n [cycle/m]")
-    road.set_ylabel("road displacement PSD G_d [m³]")
     acceleration = "heave_acceleration" if "heave_acceleration" in run else _corner_name(
         run, "body_acceleration")
-    if acceleration is not None:
+    if road_class is None:
+        pass
+    elif acceleration is not None:
         frequency, psd = _welch(run[acceleration], 1 / dt)
         keep = frequency > 0
         weighted = psd * iso2631_wk_response(frequency) ** 2
@@ -89,8 +96,11 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
                        label=f"W_k weighted: RMS {wk_rms:.3f} m/s²")
         comfort.set_xlim(0.5, 80.0)
         comfort.set_ylim(bottom=float(np.max(psd[keep])) * DYNAMIC_RANGE)
-    comfort.set_xlabel("frequency [Hz]")
-    comfort.set_ylabel("acceleration PSD [(m/s²)²/Hz]")
+    if road_class is not None:
+        road.set_xlabel("spatial frequency n [cycle/m]")
+        road.set_ylabel("road displacement PSD G_d [m³]")
+        comfort.set_xlabel("frequency [Hz]")
+        comfort.set_ylabel("acceleration PSD [(m/s²)²/Hz]")
     corners = [c for c in CORNERS if (f"suspension_travel_{c}" if c else "suspension_travel")
                in run]
     shown = for_drawing(run)
@@ -106,6 +116,26 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
             axis.legend(fontsize="small")
     figure.suptitle(title or f"Ride at {speed * 3.6:.0f} km/h")
     return figure
+
+
+def _event_panels(run, road, comfort, road_name: str | None) -> None:
+    """The road under each wheel and the body acceleration against time, for a road that is
+    no ISO 8608 class (a bump, a pothole)."""
+    shown = for_drawing(run)
+    corners = [c for c in CORNERS if (f"road_displacement_{c}" if c else "road_displacement")
+               in run]
+    if road_name is not None:
+        _corner_lines(road, shown, "road_displacement", corners)
+    road.set_ylabel(quantity_label("road_displacement", "road under the wheel"))
+    acceleration = "heave_acceleration" if "heave_acceleration" in run else _corner_name(
+        run, "body_acceleration")
+    if acceleration is not None:
+        wk_rms = weighted_rms_acceleration(run.time, run[acceleration])
+        comfort.plot(run.time, run[acceleration], color="black", linewidth=1.0,
+                     label=f"{acceleration.replace('_', ' ')}; W_k RMS {wk_rms:.3f} m/s²")
+        comfort.set_ylabel(quantity_label(acceleration, acceleration.replace("_", " ")))
+    for axis in (road, comfort):
+        axis.set_xlabel("time [s]")
 
 
 def _corner_lines(axis, run, base: str, corners) -> None:
