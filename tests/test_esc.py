@@ -252,3 +252,30 @@ def test_esc_needs_the_road_friction_it_is_told():
     assert told.stable
     with pytest.raises(ParameterError, match="mu"):
         sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, base=20.6, amplitudes=(60.0,), mu=-1)
+
+
+def test_esc_weights_reach_a_named_law_and_are_refused_elsewhere():
+    from controllers.yaw.esc import ESC
+    from vdc.errors import ConfigError, ParameterError
+    from vdc.plants import PlanarVehicle
+
+    vehicle = PlanarVehicle().bicycle_parameters()
+    esc = ESC(vehicle, state_weights={"vy": 2.0}, moment_weight=2e-8)
+    assert esc.law.state_weights == {"vy": 2.0, "yaw_rate_error_integral": 30.0}
+    assert esc.law.moment_weight == 2e-8
+    with pytest.raises(ConfigError, match="upper 'sliding_mode' has none"):
+        ESC(vehicle, upper="sliding_mode", state_weights={"vy": 2.0})
+    with pytest.raises(ParameterError, match="moment_weight"):
+        ESC(vehicle, moment_weight=-1.0)
+
+
+def test_brake_effort_is_the_integral_of_the_pressures():
+    from vdc.fmvss126 import brake_effort
+    from vdc.results import SimResult
+
+    time = np.arange(0.0, 2.0, 0.001)
+    pressures = {f"brake_pressure_{w}": np.full(time.size, 10e5 * (i + 1))
+                 for i, w in enumerate(("fl", "fr", "rl", "rr"))}
+    run = SimResult.from_signals(time, {**pressures, "brake_pressure_command_fl": time * 1e9})
+    assert brake_effort(run) == pytest.approx((10 + 20 + 30 + 40) * 2.0)  # bar s, commands out
+    assert brake_effort(SimResult.from_signals(time, {"vx": time})) == 0.0

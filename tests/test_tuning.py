@@ -54,6 +54,27 @@ def test_a_search_run_again_replays_its_cache(abs_tuning):
     assert again.best == result.best and again.objective == result.objective
 
 
+@pytest.mark.slow
+def test_tuned_esc_weights_lower_the_largest_ratio_at_no_more_brake_effort():
+    """The LQR ESC's R and its yaw-rate-error integral weight, tuned on the largest FMVSS 126
+    ratio with the shipped design's brake effort as a bound: every amplitude still passes."""
+    shipped = sweep("esc_lqr_sine_with_dwell", [{}]).table.iloc[0]
+    result = tune("esc_lqr_sine_with_dwell",
+                  [Tunable("controllers.esc.moment_weight", 3e-9, 3e-8, log=True),
+                   Tunable("controllers.esc.state_weights.yaw_rate_error_integral", 10.0,
+                           100.0, log=True)],
+                  "max_ratio_at_1_00",
+                  constraints=[Bound("brake_effort_bar_s",
+                                     at_most=float(shipped["brake_effort_bar_s"]))],
+                  generations=1, population=3, seed=2, workers=2)
+    assert result.baseline["objective"] == pytest.approx(shipped["max_ratio_at_1_00"])
+    assert result.feasible  # every amplitude of the series passes, effort within the bound
+    tuned = result.per_case[0]
+    assert tuned["max_ratio_at_1_00"] < 0.8 * shipped["max_ratio_at_1_00"]
+    assert tuned["max_ratio_at_1_75"] <= 0.2 and tuned["min_lateral_displacement_m"] >= 1.83
+    assert tuned["brake_effort_bar_s"] <= shipped["brake_effort_bar_s"]
+
+
 def test_the_ride_front_is_monotone_and_beats_passive_and_skyhook():
     front = pareto_front("ride_quarter_car_h2",
                          [Tunable("controllers.h2.weights.tire_deflection", 1e3, 1e6, log=True)],

@@ -37,10 +37,11 @@ from vdc.system import Plant
 from vdc.validation import positive_argument
 
 __all__ = [
-    "SeriesResult", "base_amplitude", "judge", "on_road", "sine_with_dwell_run",
+    "SeriesResult", "base_amplitude", "brake_effort", "judge", "on_road", "sine_with_dwell_run",
     "sine_with_dwell_series", "sine_with_dwell_test",
 ]
 
+PASCAL_PER_BAR = 1e5
 RESPONSIVENESS_FROM = 5.0
 """The displacement criterion applies from 5 A on (S5.2.3)."""
 
@@ -93,11 +94,15 @@ def sine_with_dwell_run(
 
 @dataclass(frozen=True)
 class SeriesResult:
-    """The amplitude series: A, and per run the amplitude [deg] and its metrics."""
+    """The amplitude series: A, and per run the amplitude [deg], its metrics and its brake
+    effort."""
 
     base_amplitude: float
     amplitudes: tuple[float, ...]
     results: tuple[SineWithDwellMetrics, ...]
+    brake_efforts: tuple[float, ...] = ()
+    """Per run, ∫ Σ_wheels p_brake dt [bar s] (:func:`brake_effort`); empty for a plant
+    without brake pressures."""
 
     def responsive_required(self, amplitude: float) -> bool:
         return amplitude >= RESPONSIVENESS_FROM * self.base_amplitude - 1e-9
@@ -156,11 +161,25 @@ def sine_with_dwell_series(
     a = base_amplitude(plant, vehicle) if base is None else float(base)
     series = tuple(fmvss126_amplitudes(a) if amplitudes is None else amplitudes)
     bar = ProgressBar(len(series), progress, "sine with dwell", "runs")
-    results = []
+    results, efforts = [], []
     for done, amplitude in enumerate(series, start=1):
         controllers = None if make_controllers is None else make_controllers()
-        results.append(sine_with_dwell_run(plant, vehicle, direction * amplitude,
-                                           controllers, mu=mu)[0])
+        metrics, run = sine_with_dwell_run(plant, vehicle, direction * amplitude, controllers,
+                                           mu=mu)
+        results.append(metrics)
+        efforts.append(brake_effort(run))
         bar.update(done)
     bar.close()
-    return SeriesResult(a, series, tuple(results))
+    has_brakes = any(name.startswith("brake_pressure_") for name in plant.output_names)
+    return SeriesResult(a, series, tuple(results), tuple(efforts) if has_brakes else ())
+
+
+def brake_effort(run: SimResult) -> float:
+    """∫ Σ_wheels p_brake dt [bar s] of a run with ``brake_pressure_<wheel>`` signals (0 for
+    a run without): what an ESC spends on its intervention."""
+    names = [name for name in run.signal_names if name.startswith("brake_pressure_")
+             and not name.startswith("brake_pressure_command")]
+    if not names:
+        return 0.0
+    total = np.sum([run[name] for name in names], axis=0) / PASCAL_PER_BAR
+    return float(np.sum(total) * float(np.mean(np.diff(run.time))))

@@ -25,6 +25,7 @@ van Zanten 2000 (SAE 2000-01-1633); Rajamani 2012, ch. 8; lecture note #2, slide
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -33,7 +34,13 @@ import numpy as np
 from controllers.yaw.brake_allocation import QPAllocation, SingleWheelAllocation
 from controllers.yaw.esc_reference import ActivationLogic, YawRateReference
 from controllers.yaw.interfaces import BrakeAllocation, YawMomentLaw
-from controllers.yaw.yaw_moment import LQRYawMoment, SlidingModeYawMoment
+from controllers.yaw.yaw_moment import (
+    DEFAULT_MOMENT_WEIGHT,
+    DEFAULT_TRACKING_WEIGHTS,
+    LQRYawMoment,
+    SlidingModeYawMoment,
+    TrackingLawSettings,
+)
 from controllers.yaw.yaw_moment_mpc import MPCYawMoment
 from vdc import backend as bk
 from vdc.conventions import WHEELS
@@ -78,6 +85,13 @@ class ESC:
     activation : ActivationLogic
     max_torque : float
         Brake torque limit per wheel [N m] for the allocation.
+    state_weights : mapping
+        Overrides of the LQR / MPC law's Q by state name (``vy``,
+        ``yaw_rate_error_integral``, ... : :func:`controllers.yaw.yaw_moment.tracking_weights`)
+        when ``upper`` is named; the others keep their defaults. What a tuning varies.
+    moment_weight : float
+        R on M_z [1/(N m)²] of a named LQR / MPC law (default theirs,
+        :data:`controllers.yaw.yaw_moment.DEFAULT_MOMENT_WEIGHT`).
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)
@@ -88,6 +102,8 @@ class ESC:
     dt: float = 0.01
     activation: ActivationLogic = field(default_factory=ActivationLogic)
     max_torque: float = 3000.0
+    state_weights: Mapping[str, float] = field(default_factory=dict)
+    moment_weight: float = DEFAULT_MOMENT_WEIGHT
     output_names: tuple[str, ...] = field(init=False)
     published_names = PUBLISHED
     """What ESC publishes each sample: its reference r_d [rad/s], the side-slip bound β_max
@@ -109,9 +125,21 @@ class ESC:
         self.reset()
 
     def _upper_level(self, upper) -> YawMomentLaw:
+        positive_argument("moment_weight", self.moment_weight, "1/(N m)²")
+        weighted = bool(self.state_weights) or self.moment_weight != DEFAULT_MOMENT_WEIGHT
         if isinstance(upper, str):
-            return UPPER_LEVELS[choice_argument("upper", upper, UPPER_LEVELS)](self.vehicle,
-                                                                              self.dt)
+            law = UPPER_LEVELS[choice_argument("upper", upper, UPPER_LEVELS)]
+            if not weighted:
+                return law(self.vehicle, self.dt)
+            if not issubclass(law, TrackingLawSettings):
+                raise ConfigError(f"state_weights and moment_weight set the LQR and MPC laws; "
+                                  f"upper {upper!r} has none")
+            return law(self.vehicle, self.dt,
+                       state_weights={**DEFAULT_TRACKING_WEIGHTS, **self.state_weights},
+                       moment_weight=self.moment_weight)
+        if weighted:
+            raise ConfigError("state_weights and moment_weight set a law named by upper; give "
+                              "the weights to the law object itself")
         if not isinstance(upper, YawMomentLaw):
             raise ConfigError(f"upper must be one of {tuple(UPPER_LEVELS)} or have reset(), "
                               f"start() and moment(signals); got {type(upper).__name__}")

@@ -175,6 +175,7 @@ def _esc_series(name: str, description: str, upper: str, allocation: str) -> dic
                                   "at_most": FMVSS126_RATIO_LIMITS[1.75]},
             "min_lateral_displacement_m": {"compute": "series_min_lateral_displacement",
                                            "at_least": FMVSS126_DISPLACEMENT_LIMIT},
+            "brake_effort_bar_s": {"compute": "series_brake_effort"},
         },
         "figures": {"signals": ["steer_front", "yaw_rate", "brake_pressure_fl",
                                 "brake_pressure_fr"]},

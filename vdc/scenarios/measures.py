@@ -338,6 +338,15 @@ def series_min_lateral_displacement(context: RunContext) -> float:
     return context.series.worst()["lateral_displacement"]
 
 
+@_measure("bar s", PHYSICAL, needs_series=True)
+def series_brake_effort(context: RunContext) -> float:
+    """∫ Σ_wheels p_brake dt summed over the runs of the series [bar s]: what the ESC spent."""
+    efforts = context.series.brake_efforts
+    if not efforts:
+        raise ConfigError("series_brake_effort needs a plant with brake pressures")
+    return float(sum(efforts))
+
+
 # ---------------------------------------------------------------- path following
 def _path(context: RunContext):
     if context.maneuver.path is None:
