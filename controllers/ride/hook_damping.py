@@ -115,9 +115,13 @@ class HookDamping:
         self.corners = tuple(self.corners)
         self.output_names = corner_signal_names("actuator_force", self.corners)
         self.published_names = corner_signal_names("damper_coefficient", self.corners)
-        self._reads = tuple(name for base in ("body_velocity", "wheel_velocity",
-                                              "suspension_velocity")
-                            for name in corner_signal_names(base, self.corners))
+        self._corner_reads = tuple(zip(*(corner_signal_names(base, self.corners) for base in (
+            "body_velocity", "wheel_velocity", "suspension_velocity")), strict=True))
+        """Per corner: the names of its body, wheel and suspension velocities."""
+        self._reads = tuple(name for names in self._corner_reads for name in names)
+        self._lag = (1.0 if self.damper_bandwidth is None else
+                     1.0 - math.exp(-2 * math.pi * self.damper_bandwidth * self.dt))
+        """Share of the way to its command the damper coefficient moves in one sample."""
         self.reset()
 
     @staticmethod
@@ -131,13 +135,6 @@ class HookDamping:
             raise ParameterError("damper_range must satisfy 0 <= c_min <= c_max [N s/m]; got "
                                  f"({low:g}, {high:g})")
         return low, high
-
-    @property
-    def _lag(self) -> float:
-        """Share of the way to its command the damper coefficient moves in one sample."""
-        if self.damper_bandwidth is None:
-            return 1.0
-        return 1.0 - math.exp(-2 * math.pi * self.damper_bandwidth * self.dt)
 
     def reset(self) -> None:
         """Each damper back to the passive coefficient (into the damper range when
@@ -166,10 +163,8 @@ class HookDamping:
         coefficients by name)."""
         low, high = self.damper_range
         values, next_memory = {}, []
-        for i, corner in enumerate(self.corners):
-            body, wheel, rate = (y[name] for name in (
-                corner_signal_names(base, (corner,))[0]
-                for base in ("body_velocity", "wheel_velocity", "suspension_velocity")))
+        for i, names in enumerate(self._corner_reads):
+            body, wheel, rate = (y[name] for name in names)
             wanted = (-self.sky_damping * body + self.ground_damping * wheel
                       - self.relative_damping * rate)
             if self.mode == "active":

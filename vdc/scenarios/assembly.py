@@ -175,6 +175,7 @@ def _maneuver(spec: ScenarioSpec, plant, parameters) -> Maneuver | None:
 def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
     """A function that builds fresh controllers of ``spec`` at each call."""
     classes = {name: resolve(CONTROLLERS[c.kind].cls) for name, c in spec.controllers.items()}
+    road: list[ScenarioRoad] = []  # built on first use, shared by every run's controllers
 
     def wiring(name: str) -> dict[str, object]:
         component = spec.controllers[name]
@@ -194,7 +195,9 @@ def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
             if spec.road_profile is None or test is None:
                 raise _fail(spec, component.where, "a previewing controller needs a [road."
                                                    "profile] and a manoeuvre")
-            supplied["road"] = ScenarioRoad(road_profiles(spec)[0], test.initial_speed)
+            if not road:
+                road.append(ScenarioRoad(road_profiles(spec)[0], test.initial_speed))
+            supplied["road"] = road[0]
         return supplied
 
     def make() -> dict[str, object]:

@@ -207,15 +207,18 @@ class _Evaluator:
         return [[self.records[self._key(values, case)] for case in self.cases]
                 for values in candidates]
 
-    def judge(self, records: list[dict]) -> tuple[float, bool, float]:
-        """(aggregated objective, feasible, summed relative violation) of one candidate."""
+    def judge(self, records: list[dict], metric: str | None = None
+              ) -> tuple[float, bool, float]:
+        """(aggregated objective — or ``metric`` — feasible, summed relative violation) of
+        one candidate."""
+        metric = metric or self.objective
         violation, values = 0.0, []
         for record in records:
             if record["status"] != STATUS_OK:
                 violation += 1.0
                 continue
             metrics = record["metrics"]
-            values.append(metrics[self.objective])
+            values.append(metrics[metric])
             violation += 0.0 if record["passed"] or not self.requirements else 1.0
             violation += sum(bound.violation(metrics[bound.metric])
                              for bound in self.constraints)
@@ -248,7 +251,7 @@ class _Evaluator:
         return scores
 
 
-def _checked(source, parameters, objective, constraints, cases) -> None:
+def _checked(source, parameters, objectives: Sequence[str], constraints, cases) -> None:
     """Every path, metric and case checked before any run (ConfigError naming the first)."""
     from vdc.scenarios.spec import parse_spec
 
@@ -265,7 +268,7 @@ def _checked(source, parameters, objective, constraints, cases) -> None:
         spec = parse_spec(with_values(source.tables, {**case, **middle}), source.source,
                           source.folder)
     metrics = tuple(m.name for m in spec.metrics)
-    for name in (objective, *(b.metric for b in constraints)):
+    for name in (*objectives, *(b.metric for b in constraints)):
         if name not in metrics:
             raise ConfigError(f"scenario {source.name!r} has no metric {name!r}; it has "
                               f"{metrics}.{did_you_mean(name, metrics)}")
@@ -327,7 +330,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
             raise ConfigError(f"{name} must be a whole number >= 1; got {value!r}")
     source = _source(scenario)
     cases = [dict(c) for c in cases] or [{}]
-    _checked(source, parameters, objective, constraints, cases)
+    _checked(source, parameters, (objective,), constraints, cases)
     evaluator = _Evaluator(scenario, list(parameters), objective, aggregate, maximize,
                            list(constraints), cases, workers, scheduler,
                            None if cache is None else Path(cache), False, requirements)
@@ -339,7 +342,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
         bar.update(len(evaluator.convergence) - 1)
         return False
 
-    outcome = scipy.optimize.differential_evolution(
+    scipy.optimize.differential_evolution(  # the history holds every candidate it tried
         lambda x: 0.0, [p.search_bounds for p in parameters], maxiter=generations,
         popsize=population, seed=seed, workers=evaluator.map, updating="deferred",
         polish=False, init="latinhypercube", callback=after_generation, tol=0.0)
@@ -348,7 +351,6 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
     best_row = history.loc[history["score"].idxmin()]
     best = {p.path: float(best_row[p.path]) for p in parameters}
     per_case = evaluator.run([best])[0]
-    del outcome  # its x is the best of the last population; the history holds every one
     return TuneResult(
         best, float(best_row["objective"]), bool(best_row["feasible"]),
         {"objective": base_objective, "feasible": base_feasible,
@@ -399,21 +401,17 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
         raise ConfigError(f"a front needs two objectives; got {tuple(objectives)}")
     source = _source(scenario)
     cases = [dict(c) for c in cases] or [{}]
-    _checked(source, parameters, objectives[0], constraints, cases)
-    _checked(source, parameters, objectives[1], (), cases)
+    _checked(source, parameters, objectives, constraints, cases)
     ranges = {p.path: p.search_bounds for p in parameters}
     points = latin_hypercube(ranges, samples, seed)
-    evaluators = [_Evaluator(scenario, list(parameters), name, aggregate, False,
-                             list(constraints), cases, workers, scheduler,
-                             None if cache is None else Path(cache), progress, requirements)
-                  for name in objectives]
-    first = evaluators[0]
-    candidates = [first.values([point[p.path] for p in parameters]) for point in points]
-    records = first.run(candidates)
+    evaluator = _Evaluator(scenario, list(parameters), objectives[0], aggregate, False,
+                           list(constraints), cases, workers, scheduler,
+                           None if cache is None else Path(cache), progress, requirements)
+    candidates = [evaluator.values([point[p.path] for p in parameters]) for point in points]
     rows = []
-    for values, runs in zip(candidates, records, strict=True):
-        one, feasible, _ = first.judge(runs)
-        two, _, _ = evaluators[1].judge(runs)
+    for values, runs in zip(candidates, evaluator.run(candidates), strict=True):
+        one, feasible, _ = evaluator.judge(runs)
+        two, _, _ = evaluator.judge(runs, objectives[1])
         rows.append({**values, objectives[0]: one, objectives[1]: two, "feasible": feasible})
     table = pd.DataFrame(rows)
     a, b = table[objectives[0]].to_numpy(), table[objectives[1]].to_numpy()
