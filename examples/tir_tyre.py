@@ -56,7 +56,8 @@ def on_the_car(tires: dict) -> pd.DataFrame:
     test = maneuver("step_steer", speed_kph=80.0, amplitude_deg=25.0)
     rows = []
     for name, tire in tires.items():
-        car = PlanarVehicle(vehicle=preset("midsize_sedan"), tire=tire)
+        car = PlanarVehicle(vehicle=preset("midsize_sedan"), tire=tire,
+                            cornering_stiffness="tires")  # the file's own stiffness
         run = simulate(car, None, test)
         step = step_response_metrics(run)
         rows.append({

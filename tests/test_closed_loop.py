@@ -105,14 +105,16 @@ def test_schedules_are_sampled_at_the_middle_of_each_step():
     plant = SingleWheel()
     result = simulate(plant, None, {"drive_torque": lambda t: 1000.0 * t}, t_final=0.01,
                       x0=plant.initial_state(10.0), plant_dt=1e-3)
-    np.testing.assert_allclose(result["drive_torque"], 1000.0 * (result.time + 5e-4))
+    steps = result.time[:-1]  # the last row is the state at t_final, under the last input
+    np.testing.assert_allclose(result["drive_torque"][:-1], 1000.0 * (steps + 5e-4))
+    assert result.time[-1] == 0.01 and result["drive_torque"][-1] == result["drive_torque"][-2]
 
 
 def test_result_signals_pandas_and_plot(tmp_path):
     plant = PlanarVehicle()
     result = simulate(plant, None, {"steer_front": 0.01}, t_final=0.2,
                       x0=plant.initial_state(20.0))
-    assert result.time.shape == (200,) and result.time[-1] == pytest.approx(0.199)
+    assert result.time.shape == (201,) and result.time[-1] == pytest.approx(0.2)
     frame = result.to_pandas()
     assert frame.index.name == "time" and "yaw_rate" in frame and "steer_front" in frame
     np.testing.assert_array_equal(frame["yaw_rate"].to_numpy(), result["yaw_rate"])
@@ -273,3 +275,45 @@ def test_a_partial_initial_state_rolls_the_wheels_at_the_given_speed():
     assert abs(run["longitudinal_slip_fl"][0]) < 1e-12
     with pytest.raises(ParameterError, match=r"x0\['vx'\] must be a finite speed"):
         simulate(car, None, t_final=0.01, x0={"vx": "fast"})
+
+
+COAST_DOWN_AGREEMENT = 1e-6
+"""[m/s] RK4 at 1 ms against LSODA at tight tolerances on a 2 s coast-down (the gap is ~1e-11:
+the coast-down is smooth, so only the end instant can make it larger)."""
+
+
+def test_a_run_ends_where_it_was_asked_and_its_final_state_is_there():
+    """The last row is t_final, and the final state equals an independent integration (LSODA)
+    of the plant's own derivative to that instant."""
+    from scipy.integrate import solve_ivp
+
+    plant = LongitudinalVehicle()
+    inputs = plant.input_vector()
+    exact = solve_ivp(lambda t, x: np.asarray(plant.derivative(t, x, inputs)).ravel(),
+                      (0.0, 2.0), plant.initial_state(30.0), method="LSODA", rtol=1e-11,
+                      atol=1e-12).y[:, -1]
+    for fused in (False, True):
+        run = simulate(plant, None, {}, t_final=2.0, x0={"vx": 30.0}, fused=fused)
+        assert run.time[-1] == 2.0 and run.stop_reason == "time"
+        final = np.array([run.final_state[name] for name in plant.state_names])
+        radius = plant.vehicle.wheel_radius
+        scale = np.array([1.0 if name == "vx" else radius if "wheel" in name else 0.0
+                          for name in plant.state_names])
+        assert np.max(np.abs((final - exact) * scale)) < COAST_DOWN_AGREEMENT
+        np.testing.assert_allclose(run.states[-1], final)
+        np.testing.assert_allclose(run.outputs[-1], np.asarray(plant.output(
+            2.0, final, run.inputs[-1])).ravel())
+
+
+@pytest.mark.parametrize(("t_final", "plant_dt", "nearest"), [
+    (1.0, 0.3, r"take 0.9 s or 1.2 s"), (0.0004, 1e-3, r"take 0.001 s$")])
+def test_an_end_time_off_the_plant_step_is_refused_with_the_nearest_ones(t_final, plant_dt,
+                                                                        nearest):
+    with pytest.raises(ConfigError, match=rf"t_final = {t_final} s is not a whole multiple of "
+                                          rf"plant_dt = {plant_dt} s.*{nearest}"):
+        simulate(SingleWheel(), None, {}, t_final=t_final, plant_dt=plant_dt)
+
+
+def test_a_run_too_long_to_log_is_refused_before_it_allocates():
+    with pytest.raises(ParameterError, match=r"t_final = 1e\+09 s is 1e\+12 plant steps"):
+        simulate(SingleWheel(), None, {}, t_final=1e9)

@@ -196,7 +196,7 @@ def test_what_cannot_be_fused_is_named():
     with pytest.raises(ConfigError, match=r"'plain' \(Plain\) has no symbolic_law"):
         simulate(CAR, {"plain": Plain()}, step_steer(30.0), t_final=0.1, fused=True)
     auto = simulate(CAR, {"plain": Plain()}, step_steer(30.0), t_final=0.1)  # numeric
-    assert auto.time.size == 100
+    assert auto.time.size == 101
     with pytest.raises(ConfigError, match="cannot be fused as configured"):
         simulate(HYDRAULIC, {"esc": ESC(CAR.bicycle_parameters(), upper="mpc")},
                  step_steer(30.0), t_final=0.1, fused=True)
@@ -280,7 +280,7 @@ def test_a_failing_run_of_a_batch_is_named_or_kept_in_its_place():
     for backend in ("processes", "threads"):
         results = simulate_batch(CAR, [YawDamper()], [good, bad, good], t_final=0.1,
                                  strict=False, backend=backend, workers=2)
-        assert isinstance(results[1], SimulationError) and results[2].time.size == 100
+        assert isinstance(results[1], SimulationError) and results[2].time.size == 101
     with pytest.raises(ConfigError, match="has no symbolic_law"):
         simulate_batch(CAR, [type("Plain", (YawDamper,), {"symbolic_law": None})()], [good],
                        t_final=0.1)

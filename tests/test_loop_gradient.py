@@ -40,7 +40,8 @@ def test_the_metric_is_the_fused_runs(gradient):
     result, test = gradient
     run = simulate(PLANT, {"lqr": StateFeedback(_design(), dt=0.01)}, test, t_final=DURATION)
     assert run.substeps is None or run.substeps.max() == 1  # no guard substeps on this run
-    measured = float(np.sum((run["yaw_rate"] - REFERENCE) ** 2) * 1e-3)  # Σ e² Δt
+    steps = run["yaw_rate"][:-1]  # J = Σ_k<N e_k² Δt over the steps; the last row is t_final
+    measured = float(np.sum((steps - REFERENCE) ** 2) * 1e-3)
     assert result.value == pytest.approx(measured, rel=1e-9)
 
 
@@ -66,7 +67,7 @@ def test_gradient_refinement_lowers_the_error_and_the_plant_agrees(gradient):
     design = type(design)(**{**design.__dict__, "gain": np.array(
         [[best[f"gain[yaw_moment,{state}]"] for state in design.state_names]])})
     run = simulate(PLANT, {"lqr": StateFeedback(design, dt=0.01)}, test, t_final=DURATION)
-    assert float(np.sum(run["yaw_rate"] ** 2) * 1e-3) == pytest.approx(value, rel=1e-9)
+    assert float(np.sum(run["yaw_rate"][:-1] ** 2) * 1e-3) == pytest.approx(value, rel=1e-9)
 
 
 def test_gains_given_leaves_the_run_unchanged_when_nothing_sets_them():

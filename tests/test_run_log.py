@@ -26,8 +26,8 @@ def test_a_600_s_run_logged_every_tenth_step_holds_a_tenth_of_the_memory():
                     600.0, 20.0)
     full = simulate(plant, None, test)
     tenth = simulate(plant, None, test, log_every=10)
-    assert full.time.size == 600_000 and tenth.time.size == 60_000
-    assert _memory(tenth) / _memory(full) == pytest.approx(0.1, rel=1e-9)
+    assert full.time.size == 600_001 and tenth.time.size == 60_001  # t = 0 to 600 s
+    assert _memory(tenth) / _memory(full) == pytest.approx(60_001 / 600_001, rel=1e-9)
     for name in full.signal_names:
         np.testing.assert_array_equal(tenth[name], full[name][::10], err_msg=name)
 

@@ -240,7 +240,7 @@ def test_to_iosys_and_linearize_refuse_zero_friction_by_name():
 def test_cornering_trim_is_a_steady_turn_with_the_linear_understeer():
     """Linear tyres, small a_y: δ = L/R + (m_f/C_f − m_r/C_r) v²/R (Gillespie eq. 6-11)."""
     tire = LinearTire(cornering_stiffness=60_000.0)
-    plant = NonlinearBicycle(tire=tire)
+    plant = NonlinearBicycle(tire=tire, cornering_stiffness="tires")
     speed, radius = 10.0, 200.0
     point = cornering_trim(plant, speed, radius)
     x, u = plant.state_vector(point.state), plant.input_vector(point.input)

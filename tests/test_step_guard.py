@@ -66,8 +66,16 @@ LOCK_LIMIT = _locked_wheel_limit(BRAKE)
 """[s] RK4's limit for the wheel locked at 2500 N m (1.34 ms)."""
 
 
-def _braked_wheel(plant_dt: float, **options):
-    return simulate(SingleWheel(), inputs={"brake_torque": BRAKE}, t_final=1.0,
+def _whole_steps(duration: float, plant_dt: float) -> float:
+    """[s] the whole plant steps nearest ``duration``: a run ends at a whole step."""
+    return plant_dt * max(1, round(duration / plant_dt))
+
+
+def _braked_wheel(plant_dt: float, ends_on: float | None = None, **options):
+    """The braked wheel for about 1 s, ending on a whole step of ``ends_on`` (default
+    ``plant_dt``), so that a finer run ends where a coarse one does."""
+    return simulate(SingleWheel(), inputs={"brake_torque": BRAKE},
+                    t_final=_whole_steps(1.0, ends_on or plant_dt),
                     x0={"vx": START_SPEED}, plant_dt=plant_dt, **options)
 
 
@@ -88,12 +96,13 @@ def _run_or_refused(run, plant_dt: float):
 
 
 def test_a_locked_wheel_at_a_large_step_is_integrated_right():
-    """At 20 ms, without the guard the wheel spins backwards at 23.7 rad/s; with it the run
+    """At 20 ms, without the guard the locked wheel oscillates up to 60 rad/s; with it the run
     agrees with one at 0.1 ms, and says which mode needed the substeps."""
     radius = VehicleParams().wheel_radius
     guarded, fine = _braked_wheel(0.02), _braked_wheel(2e-3 / 10)
     unguarded = _braked_wheel(0.02, stability_guard=False)
-    assert abs(unguarded["wheel_speed"][-1]) > 10.0  # what the guard is for
+    # what the guard is for: the wheel locked at 2500 N m reads 0, unguarded it oscillates
+    assert np.abs(unguarded["wheel_speed"][-10:]).max() > 10.0
     assert _largest_gap(guarded, fine, "vx") < 1e-3 * START_SPEED
     assert _largest_gap(guarded, fine, "wheel_speed") * radius < 1e-3 * START_SPEED
     assert guarded.substeps.max() > 1
@@ -111,7 +120,7 @@ def test_no_step_up_to_five_times_the_limit_gives_a_silent_wrong_answer(plant_dt
     coarse = _run_or_refused(_braked_wheel, plant_dt)
     if coarse is None:
         return
-    fine = _braked_wheel(plant_dt / 10)
+    fine = _braked_wheel(plant_dt / 10, ends_on=plant_dt)
     assert _largest_gap(coarse, fine, "vx") < 1e-3 * START_SPEED
     assert _largest_gap(coarse, fine, "wheel_speed") * radius < 1e-3 * START_SPEED
 
@@ -184,10 +193,11 @@ PLANAR_BRAKE = 1500.0
 PLANAR_LIMIT = _locked_wheel_limit(PLANAR_BRAKE)
 
 
-def _braked_turn(plant_dt: float):
+def _braked_turn(plant_dt: float, ends_on: float | None = None):
     inputs = {"steer_front": 0.03, **{f"brake_torque_{w}": PLANAR_BRAKE
                                        for w in ("fl", "fr", "rl", "rr")}}
-    return simulate(PlanarVehicle(), None, inputs, t_final=1.5, x0={"vx": 20.0},
+    return simulate(PlanarVehicle(), None, inputs, t_final=_whole_steps(1.5, ends_on or plant_dt),
+                    x0={"vx": 20.0},
                     plant_dt=plant_dt)
 
 
@@ -199,7 +209,7 @@ def test_the_planar_vehicle_braked_in_a_turn_is_right_at_any_step(plant_dt):
     coarse = _run_or_refused(_braked_turn, plant_dt)
     if coarse is None:
         return
-    fine = _braked_turn(plant_dt / 10)
+    fine = _braked_turn(plant_dt / 10, ends_on=plant_dt)
     radius = VehicleParams().wheel_radius
     for signal, scale in (("vx", 20.0), ("vy", 20.0), ("wheel_speed_fl", 20.0 / radius),
                           ("yaw_rate", np.abs(fine["yaw_rate"]).max()),

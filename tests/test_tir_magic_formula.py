@@ -237,7 +237,7 @@ def test_bad_input_is_refused_with_its_name(pacejka, call, message):
 
 def test_a_casadi_nmpc_with_tir_tyres_solves():
     tire = load_tir("MagicFormula61_Parameters")
-    plant = NonlinearBicycle(tire=tire, tire_rear=tire)
+    plant = NonlinearBicycle(tire=tire, tire_rear=tire, cornering_stiffness="tires")
     mpc = NonlinearMPC(plant, 0.05, 15, ("steer_front",),
                        {"y_position": 1.0, "yaw_angle": 10.0, "vy": 0.1, "yaw_rate": 1.0},
                        {"steer_front": 1.0},
@@ -281,11 +281,12 @@ def test_the_plants_mount_a_handed_tyre_as_mirror_images_left_and_right():
         -right.forces(0.0, 0.0, 4000.0).Fy, rel=1e-12)
     assert abs(right.forces(0.0, 0.0, 4000.0).Fy) > 10.0
     straight = Maneuver("straight", {}, 2.0, 25.0)
-    for plant in (PlanarVehicle(tire=tire), NonlinearBicycle(tire=tire)):
+    for plant in (PlanarVehicle(tire=tire, cornering_stiffness="tires"),
+                  NonlinearBicycle(tire=tire, cornering_stiffness="tires")):
         run = simulate(plant, None, straight)
         assert abs(run["y_position"][-1]) < 1e-9 and abs(run["yaw_rate"][-1]) < 1e-12
     # one side only (the tyre forced onto the right at all four wheels) would drift
-    one_sided = PlanarVehicle(tire=_RightEverywhere(tire))
+    one_sided = PlanarVehicle(tire=_RightEverywhere(tire), cornering_stiffness="tires")
     assert abs(simulate(one_sided, None, straight)["y_position"][-1]) > 0.01
     # a model without a handed fit is the same tyre on both sides
     symmetric = MagicFormula()
@@ -330,7 +331,8 @@ def test_planar_vehicle_on_tir_tyres_linearises_to_the_bicycle_of_their_stiffnes
     steer turns sideways: 1e-4 on A, 1e-3 on B."""
     car = dataclasses.replace(preset("midsize_sedan"), rolling_resistance=0.0,
                               drag_coefficient=0.0, track_front=1e-3, track_rear=1e-3)
-    plant = PlanarVehicle(vehicle=car, tire=load_tir("MagicFormula61_Parameters"))
+    plant = PlanarVehicle(vehicle=car, tire=load_tir("MagicFormula61_Parameters"),
+                          cornering_stiffness="tires")
     linear = plant.linearize(plant.initial_state(speed), {})
     bicycle = lm.bicycle(plant.bicycle_parameters(), speed)
     rows = [linear.state_labels.index(s) for s in ("vy", "yaw_rate")]
@@ -354,3 +356,27 @@ def test_mf52_relaxation_lengths_follow_the_tno_manual():
     assert out["sigmax"] == pytest.approx(sigma_kappa, rel=1e-12)
     assert out["sigmay"] == pytest.approx(sigma_alpha, rel=1e-12)
     assert 0.05 < out["sigmax"] < 0.5 and 0.05 < out["sigmay"] < 1.0  # tyre-sized lengths
+
+
+def test_the_mf52_aligning_moment_takes_the_kappa_induced_side_force_out_whole():
+    """MF 5.2: M_z = −t F'_y + M_zr + s F_x with F'_y = F_y − S_Vyκ (Pacejka 2006, 4.E74), the
+    S_Vyκ of F_y itself. So with the F_y term of s removed (SSZ2 = 0), M_z does not depend on
+    S_Vyκ's coefficients at all, camber and κ ≠ 0 included. (S_Vyκ taken at γ = 0 left a
+    camber residue: 0.0054 N m at 12 kN, γ = 0.03, κ = 0.1, α = 0.05.)"""
+    from vdc.tires.mf_coefficients import MFCoefficients
+    from vdc.tires.mf_steady_state import steady_state
+
+    base = load_tir("MagicFormula52_Parameters").coefficients
+    assert base.is_mf52
+
+    def with_values(**values) -> MFCoefficients:
+        return MFCoefficients({**base, "SSZ2": 0.0, **values}, fittyp=base.fittyp,
+                              source=base.source, tyre_side=base.tyre_side)
+
+    kappa, alpha = np.meshgrid([-0.1, 0.05, 0.1], [-0.05, 0.02, 0.05])
+    reference = steady_state(with_values(), kappa, alpha, 12000.0, 0.03)["Mz"]
+    for changed in ({"RVY1": 0.3}, {"RVY3": -2.0}, {"RVY5": 3.0, "RVY6": 20.0}):
+        varied = steady_state(with_values(**changed), kappa, alpha, 12000.0, 0.03)
+        np.testing.assert_allclose(varied["Mz"], reference, rtol=0, atol=1e-9, err_msg=changed)
+        assert np.max(np.abs(varied["Fy"] - steady_state(with_values(), kappa, alpha, 12000.0,
+                                                         0.03)["Fy"])) > 1.0  # it does move F_y

@@ -113,10 +113,12 @@ def test_a_small_slip_tyre_model_stops_the_run_where_it_ends():
     test = step_steer(180.0, speed_kph=80.0)
     with pytest.raises(ValidityError, match=r"slip_angle_f[lr] = 0\.1.*\|slip_angle_f[lr]\| < "
                                             r"0\.1: LinearTire holds for small slip only"):
-        simulate(PlanarVehicle(tire=LinearTire()), None, test)
+        simulate(PlanarVehicle(tire=LinearTire(), cornering_stiffness="tires"), None, test)
     with pytest.raises(ValidityError, match="slip_angle_front"):
-        simulate(NonlinearBicycle(tire=LinearTire()), None, test)
-    run = simulate(PlanarVehicle(tire=LinearTire(saturate=True)), None, test)
+        simulate(NonlinearBicycle(tire=LinearTire(), cornering_stiffness="tires"), None,
+                 test)
+    run = simulate(PlanarVehicle(tire=LinearTire(saturate=True), cornering_stiffness="tires"),
+                   None, test)
     assert np.abs(run["slip_angle_fl"]).max() > 0.1
     assert LinearTire().slip_range() == (0.1, 0.1)
     assert LinearTire(saturate=True).slip_range() is None
@@ -127,7 +129,7 @@ def test_the_period_function_says_whether_a_period_is_sound(compiled):
     """ok = 1 only when every value is finite and inside every limit: a period with one slip
     beyond the linear tyre's range, or one non-finite state, is 0 (so that the loop examines
     it), a period well inside is 1."""
-    plant = PlanarVehicle(tire=LinearTire())
+    plant = PlanarVehicle(tire=LinearTire(), cornering_stiffness="tires")
     function = plant.period_function(1e-3, 4, compiled=compiled, checked=True)
     inputs = np.repeat(plant.input_vector()[:, None], 4, axis=1)
     straight = plant.initial_state(20.0)

@@ -36,7 +36,8 @@ def test_locked_wheels_stop_at_the_friction_limit_without_chatter(bench):
     car = _no_resistance(PlanarVehicle().vehicle)
     tire = LinearTire(saturate=True)  # constant friction: |F| = μ F_z once sliding
     plants = {
-        "planar": (PlanarVehicle(vehicle=car, tire=tire), ("fl", "fr", "rl", "rr")),
+        "planar": (PlanarVehicle(vehicle=car, tire=tire, cornering_stiffness="tires"),
+                   ("fl", "fr", "rl", "rr")),
         "single_wheel": (SingleWheel(vehicle=car, tire=tire), ("",)),
     }
     if bench == "longitudinal":
@@ -96,9 +97,12 @@ def test_rk4_at_one_millisecond_matches_a_tenth_of_a_millisecond_in_sine_with_dw
     test = maneuver("sine_with_dwell", amplitude_deg=100.0, speed_kph=80.0)
     coarse = simulate(plant, None, test, plant_dt=1e-3)
     fine = simulate(plant, None, test, plant_dt=1e-4)
+    # the test's duration is no whole millisecond: each run ends on the first step after it
+    common = min(coarse.time.size, fine.time[::10].size)
+    np.testing.assert_allclose(coarse.time[:common], fine.time[::10][:common], atol=1e-12)
     for name in ("vx", "vy", "yaw_rate", "yaw_angle", "y_position", "wheel_speed_fl"):
-        reference = fine[name][::10]
-        error = np.max(np.abs(coarse[name] - reference)) / np.max(np.abs(reference))
+        reference = fine[name][::10][:common]
+        error = np.max(np.abs(coarse[name][:common] - reference)) / np.max(np.abs(reference))
         assert error < INTEGRATOR_TOLERANCE, name
 
 
@@ -107,7 +111,7 @@ def test_constant_radius_test_gives_the_linear_understeer_gradient():
     # typical passenger car (the default pair is nearly neutral, 0.5 deg/g, where the load
     # transfer's share of K is large).
     rear = MagicFormula(lateral=LateralCoefficients(a3=1.5 * LateralCoefficients().a3))
-    plant = PlanarVehicle(tire_rear=rear)
+    plant = PlanarVehicle(tire_rear=rear, cornering_stiffness="tires")
     test = maneuver("constant_radius", radius=100.0, start_speed_kph=20.0, end_speed_kph=63.0,
                     duration=60.0)
     result = simulate(plant, {"driver": PreviewDriver(test.path), "speed": SpeedDriver()}, test)
@@ -121,10 +125,12 @@ def test_constant_radius_test_gives_the_linear_understeer_gradient():
 
 def test_the_oversteer_car_spins_in_sine_with_dwell_while_the_understeer_car_recovers():
     stable = PlanarVehicle(tire_rear=MagicFormula(
-        lateral=LateralCoefficients(a3=1.5 * LateralCoefficients().a3)))
+        lateral=LateralCoefficients(a3=1.5 * LateralCoefficients().a3)),
+        cornering_stiffness="tires")
     result = simulate(stable, None, maneuver("sine_with_dwell", amplitude_deg=120.0))
     assert abs(result["yaw_rate"][-1]) < 0.05
     loose = PlanarVehicle(tire_rear=MagicFormula(
-        lateral=LateralCoefficients(a3=0.7 * LateralCoefficients().a3)))
+        lateral=LateralCoefficients(a3=0.7 * LateralCoefficients().a3)),
+        cornering_stiffness="tires")
     result = simulate(loose, None, maneuver("sine_with_dwell", amplitude_deg=120.0))
     assert abs(result["yaw_angle"][-1]) > np.pi / 2

@@ -43,8 +43,15 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from vdc import interrupts
 from vdc.conventions import PARAMETER
-from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
+from vdc.errors import (
+    ConfigError,
+    ParameterError,
+    RunInterrupted,
+    SimulationError,
+    did_you_mean,
+)
 from vdc.loop_checks import (
     Schedule,
     evaluate_schedule,
@@ -54,7 +61,7 @@ from vdc.loop_checks import (
 )
 from vdc.progress import ProgressBar
 from vdc.results import SimResult
-from vdc.run_log import RunLog
+from vdc.run_log import MAX_PLANT_STEPS, RunLog
 from vdc.signals import signal_unit
 from vdc.step_guard import StepGuard
 from vdc.system import NamedValues, Plant, index_map
@@ -194,6 +201,37 @@ def _steps(value: float, plant_dt: float, what: str) -> int:
     return steps
 
 
+def _total_steps(t_final, maneuver, plant_dt: float) -> int:
+    """The plant steps of a run that ends at ``t_final``: a whole multiple of ``plant_dt``
+    (else a ConfigError naming the nearest ones), or, where ``t_final`` is not given, the first
+    plant step at or after the manoeuvre's duration."""
+    given = t_final is not None
+    if not given:
+        t_final = getattr(maneuver, "duration", None)
+        if t_final is None:
+            raise ParameterError("t_final must be given when the inputs carry no duration")
+    if isinstance(t_final, bool) or not isinstance(t_final, Real):
+        raise ParameterError(f"t_final must be a time [s]; got {t_final!r:.60}")
+    t_final = float(t_final)
+    if not (math.isfinite(t_final) and t_final > 0):
+        raise ParameterError(f"t_final must be a finite time > 0 [s]; got {t_final!r}")
+    steps = t_final / plant_dt
+    if steps > MAX_PLANT_STEPS:
+        raise ParameterError(
+            f"t_final = {t_final:g} s is {steps:.3g} plant steps of {plant_dt:g} s, more than "
+            f"the {MAX_PLANT_STEPS:.0e} a run may take (its log alone would not fit in memory); "
+            f"split the run or take a longer plant_dt")
+    whole = round(steps)
+    if abs(whole - steps) <= TIMING_TOLERANCE * max(steps, 1.0) and whole >= 1:
+        return whole
+    if given:
+        nearest = [f"{n * plant_dt:.10g} s" for n in (math.floor(steps), math.ceil(steps)) if n]
+        raise ConfigError(
+            f"t_final = {t_final!r} s is not a whole multiple of plant_dt = {plant_dt!r} s: the "
+            f"run would end elsewhere; take {' or '.join(nearest)}")
+    return math.ceil(steps)
+
+
 def simulate(
     plant: Plant, controllers=None, inputs=None, t_final: float | None = None, *,
     x0=None, plant_dt: float = 1e-3, integrator: str = "rk4", stop: Sequence = (),
@@ -212,7 +250,10 @@ def simulate(
         :class:`~vdc.maneuvers.Maneuver` brings ``signals`` (plant inputs), ``references``
         (for controllers), a duration and an initial speed.
     t_final : float
-        End time [s] > 0 (default: the manoeuvre's duration).
+        End time [s] > 0, a whole multiple of ``plant_dt`` (default: the manoeuvre's
+        duration, rounded up to a whole plant step). A run that is not stopped early logs
+        ``t_final`` as its last row: the state reached there, with the inputs and published
+        values held from the last step.
     x0 : mapping or array, optional
         Initial state by name or a full vector. By name, the states left out are made
         consistent with the given ones: ``plant.initial_state(speed)`` at the given ``vx``
@@ -347,20 +388,13 @@ def _wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compile
           validity_limits: bool) -> _Wiring:
     named_controllers = _controllers(controllers)
     schedules, references, maneuver = _schedules(inputs)
-    if t_final is None:
-        t_final = getattr(maneuver, "duration", None)
-        if t_final is None:
-            raise ParameterError("t_final must be given when the inputs carry no duration")
-    t_final = float(t_final)
-    if not (math.isfinite(t_final) and t_final > 0):
-        raise ParameterError(f"t_final must be a finite time > 0 [s]; got {t_final!r}")
-    if not (math.isfinite(plant_dt) and plant_dt > 0):
+    if not (isinstance(plant_dt, Real) and math.isfinite(plant_dt) and plant_dt > 0):
         raise ParameterError(f"plant_dt must be > 0 [s]; got {plant_dt!r}")
+    total = _total_steps(t_final, maneuver, plant_dt)
     _check_wiring(plant, named_controllers, schedules)
     published = _published_units(plant, named_controllers, schedules, references)
     _check_reads(plant, named_controllers, {*schedules, *references, *published})
     initial = _initial_state(plant, x0, maneuver)
-    total = max(1, round(t_final / plant_dt))
     rates = {k: _steps(c.dt, plant_dt, f"controller {k!r} dt") for k, c in
              named_controllers.items()}
     period = math.gcd(*rates.values()) if rates else max(1, round(OPEN_LOOP_PERIOD / plant_dt))
@@ -432,7 +466,16 @@ def _sample_controllers(wiring: _Wiring, k: int, time: np.ndarray, u: np.ndarray
     demands.update(sampled)
     for name, controller in wiring.controllers.items():
         if k % wiring.rates[name] == 0:
-            command = controller.step(float(time[0]), measured, {**demands, **published})
+            try:
+                command = controller.step(float(time[0]), measured, {**demands, **published})
+            except (SimulationError, ConfigError):
+                raise
+            except Exception as error:  # the user's controller: named, with the run so far
+                raise SimulationError(
+                    f"controller {name!r} raised at t = {time[0]:.4f} s: "
+                    f"{type(error).__name__}: {error}") from error
+            if k == 0:
+                _check_first_command(controller, command, name)
             _apply_command(held, wiring.inputs_index, controller, command, name, time[0],
                            published)
     for row in wiring.controlled:
@@ -474,14 +517,34 @@ def _run(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGuard | Non
         "states": plant.state_names, "inputs": plant.input_names,
         "outputs": plant.output_names, "published": tuple(wiring.published_units)},
         log_signals)
-    if laws is None:
-        end, stop_reason = _numeric_loop(wiring, stop, progress, guard, log)
-    else:
-        from vdc.fused_loop import run_fused
+    try:
+        with interrupts.watching():
+            if laws is None:
+                end, stop_reason = _numeric_loop(wiring, stop, progress, guard, log)
+            else:
+                from vdc.fused_loop import run_fused
 
-        end, stop_reason = run_fused(wiring, laws, stop, progress, guard, log,
-                                     wiring.fused_compiled)
-    rows = log.rows(end)
+                end, stop_reason = run_fused(wiring, laws, stop, progress, guard, log,
+                                             wiring.fused_compiled)
+    except BaseException as error:
+        steps = log.steps
+        if interrupts.interrupted(error):  # also where CasADi turned Ctrl-C into an error
+            raise RunInterrupted(f"interrupted at t = {steps * wiring.plant_dt:.4f} s; the run "
+                                 f"so far is in .result", _result(
+                                     wiring, guard, log, log.rows(steps), "interrupted")
+                                 ) from error
+        if isinstance(error, SimulationError):
+            error.result = _result(wiring, guard, log, log.rows(steps), f"error: {error}")
+        raise
+    rows = (log.finish(end, end * wiring.plant_dt, plant.output) if stop_reason == "time"
+            else log.rows(end))
+    return _result(wiring, guard, log, rows, stop_reason)
+
+
+def _result(wiring: _Wiring, guard: StepGuard | None, log: RunLog, rows: int,
+            stop_reason: str) -> SimResult:
+    """The first ``rows`` rows of ``log`` as the run's result."""
+    plant = wiring.plant
     tables, names = {t: v[:rows] for t, v in log.tables.items()}, log.names
     return SimResult(
         time=log.time[:rows], states=tables["states"], inputs=tables["inputs"],
@@ -511,6 +574,7 @@ def _numeric_loop(wiring: _Wiring, stop: Sequence, progress: bool, guard: StepGu
     block, block_end = None, 0
     block_steps = -(-max(round(OPEN_LOOP_PERIOD / plant_dt), period) // period) * period
     while k < total:
+        interrupts.raise_if_requested()
         steps = min(period, total - k)
         end = k + steps
         time = log_time[k:end]
@@ -587,6 +651,18 @@ def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
     if compiler() is None or total_steps < AUTO_COMPILE_STEPS:
         return False
     return True if total_steps >= FUSED_AUTO_COMPILE_STEPS else "cached"
+
+
+def _check_first_command(controller, command, name: str) -> None:
+    """A controller's first command sets every output it declares (later ones may hold some):
+    an output never set would stay at 0 without a word."""
+    if isinstance(command, Mapping):
+        unset = [signal for signal in controller.output_names if signal not in command]
+        if unset:
+            raise ConfigError(f"controller {name!r} returned no value for {unset} at its first "
+                              f"sample; step() must command each of its output_names "
+                              f"{tuple(controller.output_names)} then (later samples may leave "
+                              f"one out to hold it)")
 
 
 def _apply_command(held, index, controller, command, name, t,

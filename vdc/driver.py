@@ -53,6 +53,10 @@ class PreviewDriver:
 
     limited to ± ``max_handwheel_deg`` over the steering ratio (no integration at the stop).
 
+    The defaults (τ at 0.85 of the side-slip time constant, k_p = 1, k_i = 6 1/s) were chosen
+    on the built-in sedan on a grid of τ 0.85-1.15 and k_i 3-6: both cone tests clear with the
+    smallest path deviation (18 m slalom at 60 km/h 0.108 m, ISO 3888-1 at 80 km/h 0.075 m).
+
     The lecture's law, a PID on the lateral error of the point 20 m ahead (slide 140), cannot
     follow a cone test at that preview: its path gain on the 18 m slalom is 0.16 and it hits
     every cone; the path's curvature is what a driver who sees the path ahead steers by.
@@ -83,9 +87,9 @@ class PreviewDriver:
     path: Path
     vehicle: VehicleParams = field(default_factory=VehicleParams)
     preview_distance: float = PREVIEW_DISTANCE
-    lag_fraction: float = 0.75
+    lag_fraction: float = 0.85
     curvature_feedback: float = 1.0
-    curvature_integral: float = 2.0
+    curvature_integral: float = 6.0
     dt: float = 0.01
     max_handwheel_deg: float = 720.0
     output_names: tuple[str, ...] = ("steer_front",)

@@ -17,6 +17,7 @@ __all__ = [
     "SimulationError",
     "SolverError",
     "TirFormatError",
+    "RunInterrupted",
     "ValidityError",
     "did_you_mean",
 ]
@@ -82,7 +83,21 @@ class SolverError(RuntimeError):
 
 
 class SimulationError(RuntimeError):
-    """A simulation produced a non-finite state or cannot continue (names the state and time)."""
+    """A simulation produced a non-finite state or cannot continue (names the state and time).
+
+    ``result``: where the loop raised it, the :class:`~vdc.results.SimResult` of the run up to
+    there (``None`` otherwise).
+    """
+
+    result = None
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a run: ``result`` holds the :class:`~vdc.results.SimResult` so far."""
+
+    def __init__(self, message: str, result=None) -> None:
+        super().__init__(message)
+        self.result = result
 
 
 class ValidityError(SimulationError):

@@ -47,11 +47,13 @@ RESPONSIVENESS_FROM = 5.0
 """The displacement criterion applies from 5 A on (S5.2.3)."""
 
 
-def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0) -> float:
-    """Handwheel angle A [deg] at 0.3 g in the 13.5 °/s slowly increasing steer."""
+def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0, *,
+                   plant_dt: float = 1e-3, integrator: str = "rk4") -> float:
+    """Handwheel angle A [deg] at 0.3 g in the 13.5 °/s slowly increasing steer (run at the
+    plant step ``plant_dt`` [s] with ``integrator``, as :func:`vdc.simulate`)."""
     test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=vehicle,
                     speed_kph=speed_kph)
-    run = simulate(plant, None, test)
+    run = simulate(plant, None, test, plant_dt=plant_dt, integrator=integrator)
     handwheel = np.degrees(run["steer_front"]) * vehicle.steering_ratio
     return handwheel_angle_at(run["lateral_acceleration"], handwheel)
 
@@ -85,11 +87,13 @@ def judge(run: SimResult, test: Maneuver) -> SineWithDwellMetrics:
 
 def sine_with_dwell_run(
     plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
-    controllers: Mapping | None = None, speed_kph: float = 80.0, mu: float | None = None,
+    controllers: Mapping | None = None, speed_kph: float = 80.0, mu: float | None = None, *,
+    plant_dt: float = 1e-3, integrator: str = "rk4",
 ) -> tuple[SineWithDwellMetrics, SimResult]:
-    """One sine with dwell (:func:`sine_with_dwell_test`), simulated and judged."""
+    """One sine with dwell (:func:`sine_with_dwell_test`), simulated at the plant step
+    ``plant_dt`` [s] with ``integrator`` and judged."""
     test = sine_with_dwell_test(plant, vehicle, amplitude_deg, speed_kph, mu)
-    run = simulate(plant, controllers, test)
+    run = simulate(plant, controllers, test, plant_dt=plant_dt, integrator=integrator)
     return judge(run, test), run
 
 
@@ -148,25 +152,27 @@ def sine_with_dwell_series(
     plant: Plant, vehicle: VehicleParams,
     make_controllers: Callable[[], Mapping] | None = None, *,
     base: float | None = None, direction: int = 1, amplitudes=None, progress: bool = False,
-    mu: float | None = None,
+    mu: float | None = None, plant_dt: float = 1e-3, integrator: str = "rk4",
 ) -> SeriesResult:
     """The FMVSS 126 series on ``plant``; ``make_controllers()`` gives each run its controllers.
 
     ``base``: A [deg] (default measured on ``plant`` without controllers, on the plant's
     default road); ``direction``: +1 left first, −1 right first; ``amplitudes``: override the
-    series (e.g. a quick subset); ``mu``: road friction of the sine-with-dwell runs.
+    series (e.g. a quick subset); ``mu``: road friction of the sine-with-dwell runs;
+    ``plant_dt`` [s] and ``integrator``: every run's plant step and integrator.
     """
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 (left first) or -1 (right first); got "
                          f"{direction!r}")
-    a = base_amplitude(plant, vehicle) if base is None else float(base)
+    a = (base_amplitude(plant, vehicle, plant_dt=plant_dt, integrator=integrator)
+         if base is None else float(base))
     series = tuple(fmvss126_amplitudes(a) if amplitudes is None else amplitudes)
     bar = ProgressBar(len(series), progress, "sine with dwell", "runs")
     results, efforts = [], []
     for done, amplitude in enumerate(series, start=1):
         controllers = None if make_controllers is None else make_controllers()
         metrics, run = sine_with_dwell_run(plant, vehicle, direction * amplitude, controllers,
-                                           mu=mu)
+                                           mu=mu, plant_dt=plant_dt, integrator=integrator)
         results.append(metrics)
         efforts.append(brake_effort(run))
         bar.update(done)

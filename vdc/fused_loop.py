@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from vdc import interrupts
 from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import ConfigError, SimulationError
 from vdc.loop_checks import (
@@ -430,6 +431,7 @@ def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
     k, substeps, start_substeps, stop_reason = 0, None, None, "time"
     length = loop.length
     while k < total:
+        interrupts.raise_if_requested()
         ticks = loop.ticks_to_boundary(k, total) if not start_substeps else 0
         one_step = substeps in (None, 1) and (guard is None or guard.jacobian_substeps == 1)
         results = None

@@ -10,10 +10,11 @@ exact gradient. The metric is
 
     J = Σ_k (y_k − y_ref)² Δt                                              [unit² s]
 
-over the plant steps of the run: an integrated squared error of one plant output against a
-constant reference (a step response's tracking error, say). The run is the fused loop's
-tick for tick, without the RK4 guard's substeps (a run that needs them has no smooth metric
-near it): on a run that takes none, J equals the one computed from
+over the N plant steps of the run, k = 0 … N − 1 (the output at each step's start; the
+simulate log's last row, at t_final, ends the sum): an integrated squared error of one
+plant output against a constant reference (a step response's tracking error, say). The run
+is the fused loop's tick for tick, without the RK4 guard's substeps (a run that needs them
+has no smooth metric near it): on a run that takes none, J equals the one computed from
 :func:`vdc.simulate`'s log (tested to 1e-9).
 
 References

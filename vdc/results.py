@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import zipfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,6 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.files import replacing
 from vdc.signals import axis_label, display_unit, signal_unit
 
 if TYPE_CHECKING:
@@ -153,14 +155,17 @@ class SimResult:
         suffix = _file_format(path)
         meta = json.dumps(self._metadata(), default=_json_value)
         if suffix == ".npz":
-            np.savez_compressed(path, time=self.time, substeps=_or_empty(self.substeps),
-                                metadata=np.array(meta), **{t: getattr(self, t) for t in TABLES})
+            with replacing(path) as temporary:  # whole or not at all (a full disk, Ctrl-C)
+                np.savez_compressed(temporary, time=self.time,
+                                    substeps=_or_empty(self.substeps), metadata=np.array(meta),
+                                    **{t: getattr(self, t) for t in TABLES})
             return path
         pa, pq = _pyarrow()
         table = pa.Table.from_pandas(self.to_pandas(), preserve_index=True)
         schema = table.schema.with_metadata({**(table.schema.metadata or {}),
                                              METADATA_KEY: meta.encode()})
-        pq.write_table(table.cast(schema), path)
+        with replacing(path) as temporary:
+            pq.write_table(table.cast(schema), temporary)
         return path
 
     @classmethod
@@ -171,9 +176,13 @@ class SimResult:
         if not path.is_file():
             raise ConfigError(f"no result file {str(path)!r}")
         if suffix == ".npz":
-            with np.load(path, allow_pickle=False) as archive:
-                meta = json.loads(str(archive["metadata"]))
-                arrays = {name: archive[name] for name in (*TABLES, "time", "substeps")}
+            try:
+                with path.open("rb") as handle, np.load(handle, allow_pickle=False) as archive:
+                    meta = json.loads(str(archive["metadata"]))
+                    arrays = {name: archive[name] for name in (*TABLES, "time", "substeps")}
+            except (zipfile.BadZipFile, EOFError, KeyError, ValueError, OSError) as error:
+                raise ConfigError(f"{str(path)!r} is no complete vdc result ({error}); was its "
+                                  f"writing cut short?") from None
         else:
             _, pq = _pyarrow()
             table = pq.read_table(path)

@@ -9,13 +9,16 @@ kept of it (the kept rows equal the full log's rows at the same instants).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 
-__all__ = ["LOOKUP_ORDER", "RunLog"]
+__all__ = ["LOOKUP_ORDER", "MAX_PLANT_STEPS", "RunLog"]
+
+MAX_PLANT_STEPS = 100_000_000
+"""Plant steps a run may take at most: 1e8 rows of a planar vehicle's log are ~80 GB."""
 
 LOOKUP_ORDER = ("outputs", "states", "inputs", "published")
 """The tables in the order a result looks a name up; a chosen name is kept in the first that
@@ -46,11 +49,13 @@ class RunLog:
         self.columns = self._columns(names, keep)
         self.names = {table: tuple(names[table][c] for c in cols)
                       for table, cols in self.columns.items()}
-        rows = self.rows(total)
+        rows = self.rows(total + 1)  # the state at t_final too (:meth:`finish`)
         self.time = np.empty(rows)
         self.tables = {table: np.empty((rows, len(cols))) for table, cols in
                        self.columns.items()}
         self.substeps = np.ones(rows, dtype=int)
+        self.steps = 0
+        """Plant steps logged so far (what a run cut short keeps)."""
         self._everything = self.every == 1 and all(
             len(cols) == len(names[table]) for table, cols in self.columns.items())
 
@@ -82,6 +87,8 @@ class RunLog:
         """
         per_step = published.ndim == 2
         end = k + len(time)
+        self._last = (x_next[:, -1], u[:, -1], published[:, -1] if per_step else published)
+        self.steps = end
         if self._everything:  # the full log: plain slices, no copies or index arrays
             self.time[k:end], self.substeps[k:end] = time, substeps
             states = self.tables["states"]
@@ -105,6 +112,23 @@ class RunLog:
             columns = self.columns["published"]
             self.tables["published"][rows] = (published[np.ix_(columns, offsets)].T if per_step
                                               else published[columns])
+
+    def finish(self, total: int, t_final: float, output: Callable) -> int:
+        """Log the state reached after the last of ``total`` plant steps, at ``t_final``,
+        with the inputs and published values held from the last step and the outputs
+        ``output(t_final, state, inputs)``; returns the rows kept (a run that ran its whole
+        time ends where it was asked, the row kept where ``total`` is on the decimation grid).
+        """
+        if total % self.every:
+            return self.rows(total)
+        state, inputs, published = self._last
+        row = total // self.every
+        self.time[row], self.substeps[row] = t_final, self.substeps[row - 1]
+        values = {"states": state, "inputs": inputs, "published": published,
+                  "outputs": np.asarray(output(t_final, state, inputs), float).ravel()}
+        for table, columns in self.columns.items():
+            self.tables[table][row] = values[table][columns]
+        return row + 1
 
     def rows(self, end: int) -> int:
         """Rows kept of a run that ended after ``end`` plant steps."""

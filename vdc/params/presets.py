@@ -17,7 +17,8 @@ __all__ = ["PRESETS", "preset", "preset_names"]
 
 
 def _midsize_sedan() -> VehicleParams:
-    """The ``VehicleParams`` defaults: representative mid-size sedan, K ≈ 1.6 deg/g.
+    """The ``VehicleParams`` defaults: representative mid-size sedan on the default Magic Formula
+    tyres (C_f = 118.4, C_r = 109.3 kN/rad, their stiffness at its static loads), K ≈ 0.53 deg/g.
 
     Source: representative values chosen for vdc within the ranges of Rajamani (2006) ch. 2–3
     and Jazar (2008) ch. 7; not a particular production car.
@@ -26,12 +27,14 @@ def _midsize_sedan() -> VehicleParams:
 
 
 def _oversteer_sedan() -> VehicleParams:
-    """The mid-size sedan with a weak rear axle (C_r = 65 kN/rad): oversteering, K < 0.
+    """The mid-size sedan with a weak rear axle (C_r = 74.4 kN/rad): oversteering, K ≈ −1.1 deg/g.
 
-    Its critical speed sqrt(g L / −K) is about 37.5 m/s (135 km/h). Source: derived from
+    Its critical speed sqrt(g L / −K) is about 37.5 m/s (135 km/h). The plants reach it by
+    their rear tyres' cornering stiffness scaled to 74.4 kN/rad (0.68 x the sedan's;
+    :mod:`vdc.tires.axle_tires`), their grip unchanged. Source: derived from
     ``midsize_sedan`` for stability studies; not a production car.
     """
-    return dataclasses.replace(VehicleParams(), cornering_stiffness_rear=65_000.0)
+    return dataclasses.replace(VehicleParams(), cornering_stiffness_rear=74_400.0)
 
 
 def _high_cg_suv() -> VehicleParams:
@@ -40,14 +43,15 @@ def _high_cg_suv() -> VehicleParams:
 
     Production SUVs have SSF 1.0–1.3 (Walz, NHTSA DOT HS 809 868, 2005); this one is taller
     so that on vdc's μ = 1 tyres (≈ 0.78 g) the NHTSA fishhook lifts a wheel, as it does on
-    the tall vehicles of the test programme. Source: representative values within Gillespie
+    the tall vehicles of the test programme. Its cornering stiffness is that of the default
+    Magic Formula tyres at its static loads. Source: representative values within Gillespie
     (1992) ch. 9 and the SSF range above; not a particular vehicle.
     """
     return VehicleParams(
         mass=2200.0, sprung_mass=2000.0, yaw_inertia=4200.0, roll_inertia=1800.0,
         pitch_inertia=3800.0, lf=1.30, lr=1.50, track_front=1.55, track_rear=1.55,
-        cg_height=0.95, roll_center_height=0.25, cornering_stiffness_front=140_000.0,
-        cornering_stiffness_rear=170_000.0, wheel_radius=0.36, wheel_inertia=1.8,
+        cg_height=0.95, roll_center_height=0.25, cornering_stiffness_front=123_490.0,
+        cornering_stiffness_rear=122_860.0, wheel_radius=0.36, wheel_inertia=1.8,
         drag_coefficient=0.40, frontal_area=2.9, steering_ratio=17.0,
         roll_stiffness_front=90_000.0, roll_stiffness_rear=60_000.0,
         roll_damping_front=5_000.0, roll_damping_rear=4_000.0)

@@ -24,8 +24,9 @@ class VehicleParams:
     """Parameters of a four-wheeled vehicle, SI units.
 
     The defaults describe a representative mid-size passenger car (front-engined sedan,
-    1500 kg, 2.7 m wheelbase, mildly understeering: K ≈ 1.6 deg/g). They are not a particular
-    production car; the ranges follow Rajamani (2006) ch. 2–3 and Jazar (2008) ch. 7–10.
+    1500 kg, 2.7 m wheelbase, mildly understeering: K ≈ 0.53 deg/g on its Magic Formula
+    tyres). They are not a particular production car; the ranges follow Rajamani (2006)
+    ch. 2–3 and Jazar (2008) ch. 7–10.
     Use ``dataclasses.replace`` for variants and :mod:`vdc.params.presets` for named sets.
     """
 
@@ -52,10 +53,13 @@ class VehicleParams:
     """Height of the centre of gravity above ground, h_cg [m]."""
     roll_center_height: float = 0.10
     """Height of the roll axis under the centre of gravity, h_rc [m]."""
-    cornering_stiffness_front: float = 100_000.0
-    """Front axle cornering stiffness (both tyres), C_f [N/rad]."""
-    cornering_stiffness_rear: float = 120_000.0
-    """Rear axle cornering stiffness (both tyres), C_r [N/rad]."""
+    cornering_stiffness_front: float = 118_420.0
+    """Front axle cornering stiffness (both tyres), C_f [N/rad]: the default Magic Formula
+    tyre's at the static front wheel load, 2 C_α(F_zf / 2). The nonlinear plants fit their
+    tyres to it (:mod:`vdc.tires.axle_tires`)."""
+    cornering_stiffness_rear: float = 109_340.0
+    """Rear axle cornering stiffness (both tyres), C_r [N/rad]: the default Magic Formula
+    tyre's at the static rear wheel load."""
     wheel_radius: float = 0.31
     """Effective rolling radius of each wheel, R [m]."""
     wheel_inertia: float = 1.2

@@ -17,6 +17,7 @@ model for lateral control design and nonlinear MPC, whose small-slip linearisati
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,7 +26,8 @@ from vdc import backend as bk
 from vdc.conventions import CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER, V_MIN
 from vdc.params import VehicleParams
 from vdc.system import Plant
-from vdc.tires import MagicFormula, TireModel
+from vdc.tires import TireModel
+from vdc.tires.axle_tires import axle_tires, plant_tires
 from vdc.tires.base import axle_lateral_force, tire_slip_limits
 from vdc.validation import instance_argument
 from vdc.validity import ValidityLimit
@@ -41,10 +43,13 @@ class NonlinearBicycle(Plant):
     ----------
     vehicle : VehicleParams
         Mass m, yaw inertia I_z, l_f, l_r.
-    tire : TireModel
-        Front tyre (any model of :mod:`vdc.tires`).
+    tire : TireModel, optional
+        Front tyre (any model of :mod:`vdc.tires`; default the lecture's Magic Formula).
     tire_rear : TireModel, optional
         Rear tyre (default the front one).
+    cornering_stiffness : {"auto", "vehicle", "tires"}
+        Where the axle cornering stiffness comes from, as for
+        :class:`~vdc.plants.PlanarVehicle` (:mod:`vdc.tires.axle_tires`).
 
     Signals
     -------
@@ -56,8 +61,9 @@ class NonlinearBicycle(Plant):
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)
-    tire: TireModel = field(default_factory=MagicFormula)
+    tire: TireModel | None = None
     tire_rear: TireModel | None = None
+    cornering_stiffness: str = "auto"
 
     state_names = ("x_position", "y_position", "yaw_angle", "vx", "vy", "yaw_rate")
     input_names = ("steer_front", "yaw_moment", "longitudinal_force", "mu")
@@ -66,6 +72,17 @@ class NonlinearBicycle(Plant):
 
     def __post_init__(self) -> None:
         instance_argument("vehicle", self.vehicle, VehicleParams)
+        tire, vehicle = plant_tires(self.vehicle, self.tire, self.tire_rear,
+                                    self.cornering_stiffness)
+        object.__setattr__(self, "tire", tire)
+        object.__setattr__(self, "vehicle", vehicle)
+        _ = self.axle_tires  # refused here where the vehicle and its tyres disagree
+
+    @functools.cached_property
+    def axle_tires(self) -> tuple[TireModel, TireModel]:
+        """(front, rear): the tyres as the plant runs them, fitted to the vehicle's cornering
+        stiffness (:func:`vdc.tires.axle_tires.axle_tires`)."""
+        return axle_tires(self.vehicle, self.tire, self.rear_tire)
 
     @property
     def rear_tire(self) -> TireModel:
@@ -80,8 +97,8 @@ class NonlinearBicycle(Plant):
         range of a small-slip tyre model."""
         return (ValidityLimit("vx", lower=0.0, reason="the single-track model has no wheel "
                               "spin and takes its slip angles from forward travel"),
-                *tire_slip_limits(self.tire, (), ("slip_angle_front",)),
-                *tire_slip_limits(self.rear_tire, (), ("slip_angle_rear",)))
+                *tire_slip_limits(self.axle_tires[0], (), ("slip_angle_front",)),
+                *tire_slip_limits(self.axle_tires[1], (), ("slip_angle_rear",)))
 
     def declared_input_roles(self) -> dict[str, str]:
         """Steer and longitudinal force are the driver's, μ a parameter, M_z the control."""
@@ -96,8 +113,9 @@ class NonlinearBicycle(Plant):
     def bicycle_parameters(self) -> VehicleParams:
         """The vehicle with C_f = 2 C_α(F_zf / 2), C_r = 2 C_α(F_zr / 2) of these tyres."""
         v = self.vehicle
-        front = 2 * float(self.tire.slip_stiffness(v.static_load_front / 2)[1])
-        rear = 2 * float(self.rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
+        front_tire, rear_tire = self.axle_tires
+        front = 2 * float(front_tire.slip_stiffness(v.static_load_front / 2)[1])
+        rear = 2 * float(rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
         return dataclasses.replace(v, cornering_stiffness_front=front,
                                    cornering_stiffness_rear=rear)
 
@@ -106,8 +124,9 @@ class NonlinearBicycle(Plant):
         speed = bk.maximum(x.vx, V_MIN)
         alpha_front = u.steer_front - bk.arctan2(x.vy + v.lf * x.yaw_rate, speed)
         alpha_rear = -bk.arctan2(x.vy - v.lr * x.yaw_rate, speed)
-        front = axle_lateral_force(self.tire, alpha_front, v.static_load_front / 2, u.mu)
-        rear = axle_lateral_force(self.rear_tire, alpha_rear, v.static_load_rear / 2, u.mu)
+        front_tire, rear_tire = self.axle_tires
+        front = axle_lateral_force(front_tire, alpha_front, v.static_load_front / 2, u.mu)
+        rear = axle_lateral_force(rear_tire, alpha_rear, v.static_load_rear / 2, u.mu)
         cos_d, sin_d = bk.cos(u.steer_front), bk.sin(u.steer_front)
         vy_dot = (front * cos_d + rear) / v.mass - x.vx * x.yaw_rate
         cos_psi, sin_psi = bk.cos(x.yaw_angle), bk.sin(x.yaw_angle)

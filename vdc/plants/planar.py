@@ -45,7 +45,8 @@ from vdc.conventions import (
 from vdc.conventions import slip_angles as corner_slip_angles
 from vdc.params import VehicleParams
 from vdc.system import Plant
-from vdc.tires import MagicFormula, TireModel
+from vdc.tires import TireModel
+from vdc.tires.axle_tires import axle_tires, plant_tires
 from vdc.tires.base import mounted, tire_slip_limits
 from vdc.validation import instance_argument, positive_argument
 from vdc.validity import ValidityLimit
@@ -67,9 +68,21 @@ class PlanarVehicle(Plant):
     Parameters
     ----------
     vehicle : VehicleParams
-    tire : TireModel
-        Tyre of the front wheels (and of the rear ones unless ``tire_rear`` is given).
+    tire : TireModel, optional
+        Tyre of the front wheels (and of the rear ones unless ``tire_rear`` is given);
+        default the lecture's Magic Formula.
     tire_rear : TireModel, optional
+    cornering_stiffness : {"auto", "vehicle", "tires"}
+        Where the axle cornering stiffness comes from (:mod:`vdc.tires.axle_tires`):
+        ``"vehicle"`` scales the tyres' slip-angle stiffness so that each axle has the
+        vehicle's ``cornering_stiffness_front/rear`` at its static load (the tyres' peaks
+        unchanged; a scaling beyond 0.25-4 x is refused); ``"tires"`` keeps the tyres as
+        given and replaces the vehicle's two values by theirs (a ``.tir`` tyre's own
+        stiffness). ``"auto"`` (default): ``"vehicle"`` where no tyre is given (the default
+        Magic Formula fitted to the car: a preset reaches the plant), and where tyres are
+        given, the vehicle's only if they agree with it within 5 %, else a
+        ``ParameterError`` asks which. Either way the linear bicycle of ``vehicle``
+        (= ``bicycle_parameters()``) is this plant's small-slip limit.
     roll : bool
         Add the roll degree of freedom (states ``roll_angle``, ``roll_rate``; inputs
         ``roll_moment_front``, ``roll_moment_rear`` [N m] from active anti-roll bars).
@@ -104,8 +117,9 @@ class PlanarVehicle(Plant):
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)
-    tire: TireModel = field(default_factory=MagicFormula)
+    tire: TireModel | None = None
     tire_rear: TireModel | None = None
+    cornering_stiffness: str = "auto"
     roll: bool = False
     rear_steer: bool = False
     load_transfer_time_constant: float = LOAD_TRANSFER_TIME_CONSTANT
@@ -123,6 +137,11 @@ class PlanarVehicle(Plant):
             if tire is not None and not isinstance(tire, TireModel):
                 raise TypeError(f"{name} must be a tyre model with forces() and "
                                 f"slip_stiffness(); got {tire!r:.60}")
+        tire, vehicle = plant_tires(self.vehicle, self.tire, self.tire_rear,
+                                    self.cornering_stiffness)
+        object.__setattr__(self, "tire", tire)
+        object.__setattr__(self, "vehicle", vehicle)
+        _ = self.axle_tires  # refused here where the vehicle and its tyres disagree
 
     # ------------------------------------------------------------------ signal names
     @functools.cached_property
@@ -166,7 +185,7 @@ class PlanarVehicle(Plant):
             limits += (ValidityLimit("roll_angle", -self.roll_angle_limit, self.roll_angle_limit,
                                      "the linear roll model (roll stiffness without bump "
                                      "stops, small angles) ends there"),)
-        for tire, wheels in ((self.tire, ("fl", "fr")), (self.rear_tire, ("rl", "rr"))):
+        for tire, wheels in zip(self.axle_tires, (("fl", "fr"), ("rl", "rr")), strict=True):
             limits += tire_slip_limits(tire, [f"longitudinal_slip_{w}" for w in wheels],
                                        [f"slip_angle_{w}" for w in wheels])
         return limits
@@ -190,8 +209,9 @@ class PlanarVehicle(Plant):
     # ------------------------------------------------------------------ physics
     def equations(self, x, u):
         v = self.vehicle
-        tires = Corners(mounted(self.tire, "left"), mounted(self.tire, "right"),
-                        mounted(self.rear_tire, "left"), mounted(self.rear_tire, "right"))
+        front, rear = self.axle_tires
+        tires = Corners(mounted(front, "left"), mounted(front, "right"),
+                        mounted(rear, "left"), mounted(rear, "right"))
         steer_rear = u.steer_rear if self.rear_steer else 0.0
         steer = Corners(u.steer_front, u.steer_front, steer_rear, steer_rear)
         positions_x, positions_y = corner_positions(v)
@@ -271,16 +291,24 @@ class PlanarVehicle(Plant):
             for i, wheel in enumerate(WHEELS)}
 
     def bicycle_parameters(self) -> VehicleParams:
-        """The vehicle with the axle cornering stiffnesses of this plant's tyres.
+        """The vehicle, whose axle cornering stiffnesses are this plant's.
 
-        C_f = 2 C_α(F_zf / 2) and C_r = 2 C_α(F_zr / 2) at the static wheel loads: the bicycle
-        model (and :mod:`vdc.cornering`) of these parameters is the plant's small-slip limit.
+        C_f = 2 C_α(F_zf / 2) and C_r = 2 C_α(F_zr / 2) of the tyres as the plant runs them, at
+        the static wheel loads (:attr:`axle_tires`): the bicycle model (and
+        :mod:`vdc.cornering`) of these parameters is the plant's small-slip limit.
         """
+        front, rear = self.axle_tires
         v = self.vehicle
-        front = 2 * float(self.tire.slip_stiffness(v.static_load_front / 2)[1])
-        rear = 2 * float(self.rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
-        return dataclasses.replace(v, cornering_stiffness_front=front,
-                                   cornering_stiffness_rear=rear)
+        per_tire = (float(front.slip_stiffness(v.static_load_front / 2)[1]),
+                    float(rear.slip_stiffness(v.static_load_rear / 2)[1]))
+        return dataclasses.replace(v, cornering_stiffness_front=2 * per_tire[0],
+                                   cornering_stiffness_rear=2 * per_tire[1])
+
+    @functools.cached_property
+    def axle_tires(self) -> tuple[TireModel, TireModel]:
+        """(front, rear): the tyres as the plant runs them, fitted to the vehicle's cornering
+        stiffness (:func:`vdc.tires.axle_tires.axle_tires`)."""
+        return axle_tires(self.vehicle, self.tire, self.rear_tire)
 
     @property
     def rear_tire(self) -> TireModel:

@@ -18,7 +18,7 @@ from functools import partial
 import numpy as np
 
 from vdc.conventions import WHEELS
-from vdc.errors import ConfigError
+from vdc.errors import ConfigError, did_you_mean
 from vdc.maneuvers import MANEUVERS, Maneuver
 from vdc.params import load_toml, preset
 from vdc.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
@@ -103,12 +103,15 @@ def _plant(spec: ScenarioSpec, parameters):
 
 def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
     """The manoeuvre with the road's friction per wheel and its profile under the wheels."""
-    signals = dict(test.signals)
+    signals, info = dict(test.signals), dict(test.info)
     if spec.road_mu is not None:
         missing = [f"mu_{w}" for w in WHEELS if f"mu_{w}" not in plant.input_names]
         if missing:
             raise _fail(spec, "road", f"the plant has no friction inputs {missing}")
         signals.update({f"mu_{w}": spec.road_mu[w] for w in WHEELS})
+        # the road's friction replaces the manoeuvre's default one: its info says so
+        info = {key: value for key, value in info.items() if not _is_friction_key(key)}
+        info["road_mu"] = dict(spec.road_mu)
     if spec.road_profile is not None:
         left, right = road_profiles(spec)
         vehicle = getattr(parameters, "vehicle", parameters)
@@ -120,11 +123,14 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
         if absent:
             raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
         signals.update(roads)
-        info = dict(test.info)
         if "iso8608_class" in spec.road_profile:
             info["iso8608_class"] = str(spec.road_profile["iso8608_class"]).upper()
-        return dataclasses.replace(test, signals=signals, info=info)
-    return dataclasses.replace(test, signals=signals)
+    return dataclasses.replace(test, signals=signals, info=info)
+
+
+def _is_friction_key(name: str) -> bool:
+    """Whether a manoeuvre setting or info entry is a road friction (``mu``, ``mu_left``)."""
+    return name == "mu" or name.startswith("mu_")
 
 
 def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
@@ -219,6 +225,17 @@ def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
     return make
 
 
+def _check_figure_signals(spec: ScenarioSpec, plant, controllers) -> None:
+    """Every signal ``[figures]`` names is one of the run's (a ConfigError before any run)."""
+    known = {*plant.state_names, *plant.input_names, *plant.output_names,
+             *(name for c in controllers.values()
+               for name in getattr(c, "published_names", ()) or ())}
+    for name in spec.figure_signals:
+        if name not in known:
+            raise ConfigError(f"{spec.source}: [figures] signals: {name!r} is no signal of "
+                              f"this run.{did_you_mean(name, sorted(known))}")
+
+
 def assemble(spec: ScenarioSpec) -> Assembled:
     """Build the parameters, tyres, plant, manoeuvre and controllers of ``spec``.
 
@@ -227,10 +244,13 @@ def assemble(spec: ScenarioSpec) -> Assembled:
     ConfigError
         Naming the file and table of the first thing that does not fit.
     """
-    parameters = _parameters(spec)
-    vehicle_plant, plant = _plant(spec, parameters)
+    given = _parameters(spec)
+    vehicle_plant, plant = _plant(spec, given)
+    # the car as the plant runs it (its cornering stiffness its tyres' where they rule): what
+    # the manoeuvres, drivers and controllers know of it
+    parameters = getattr(vehicle_plant, "vehicle", given)
     test = _maneuver(spec, plant, parameters)
     make = _controller_factory(spec, parameters, vehicle_plant, test)
-    make()  # every controller once, so that a bad setting fails now, not in the run
+    _check_figure_signals(spec, plant, make())  # every controller once: a bad setting
     return Assembled(spec, parameters, getattr(vehicle_plant, "tire", None), vehicle_plant,
                      plant, test, make)

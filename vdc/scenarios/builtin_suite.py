@@ -273,7 +273,8 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
         "name": "esc_lqr_sine_with_dwell_mf61",
         "description": "FMVSS 126 sine with dwell at 270° with LQR ESC on MF 6.1 tyres read "
                        "from a .tir file: ratios ≤ 35 %/20 %, lateral displacement ≥ 1.83 m.",
-        "vehicle": SEDAN, "tire": MF61_TIR, "plant": PLANAR_WITH_BRAKES,
+        "vehicle": SEDAN, "tire": MF61_TIR,
+        "plant": {**PLANAR_WITH_BRAKES, "cornering_stiffness": "tires"},
         "maneuver": {"name": "sine_with_dwell", "amplitude_deg": 270.0},
         "controllers": {"esc": {"type": "esc", "upper": "lqr", "allocation": "single_wheel"}},
         "metrics": {
@@ -297,7 +298,7 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                        "model within 3 %.",
         "vehicle": SEDAN, "tire": MAGIC_FORMULA,
         "tire_rear": {"model": "magic_formula", "lateral": {"a3": STIFF_REAR_A3}},
-        "plant": PLANAR,
+        "plant": {**PLANAR, "cornering_stiffness": "tires"},
         "maneuver": {"name": "constant_radius", "radius": 100.0, "start_speed_kph": 20.0,
                      "end_speed_kph": 63.0, "duration": 60.0},
         "controllers": {"driver": {"type": "preview_driver"},

@@ -8,6 +8,7 @@ forces at zero slip, zero load, negative load (zero force) and a locked wheel, a
 """
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.tires.axle_tires import CorneringScaled, vehicle_on_tires
 from vdc.tires.base import TireForces, TireModel
 from vdc.tires.brush import BrushTire
 from vdc.tires.carpet import CarpetTire
@@ -30,6 +31,7 @@ __all__ = [
     "AligningCoefficients",
     "BrushTire",
     "CarpetTire",
+    "CorneringScaled",
     "DugoffTire",
     "ExponentialTire",
     "LateralCoefficients",
@@ -48,6 +50,7 @@ __all__ = [
     "default_models",
     "load_tir",
     "tire_model",
+    "vehicle_on_tires",
 ]
 
 MODELS = {

@@ -272,10 +272,10 @@ def _aligning_moment(c, op, lateral, lateral_uncambered, Kxk, Fx, Fy, Gyk):
     bt = Bt * alpha_t_eq
     t = (Dt * bk.cos(Ct * bk.arctan(bt - Et * (bt - bk.arctan(bt)))) * op.cos_alpha_prime
          * c["LFZO"] * op.smooth)
-    if c.is_mf52:
-        SVyk = _kappa_induced_side_force(c, op, lateral_uncambered.muy)
-        Mz = -t * (Fy - SVyk) + Mzr + s * Fx
-    else:
+    if c.is_mf52:  # F'_y = F_y − S_Vyκ (Pacejka 2006, 4.E74): the same S_Vyκ as in F_y,
+        # with the camber's μ_y; taking it at γ = 0 left a camber residue of S_Vyκ in M_z
+        Mz = -t * Gyk * lateral.Fy0 + Mzr + s * Fx
+    else:  # MF 6.x: F'_y = G_yκ F_y0 at γ = 0 (Pacejka 2012, 4.E74)
         Mz = -t * Gyk * lateral_uncambered.Fy0 + Mzr + s * Fx
     return Mz, t, Mzr
 
