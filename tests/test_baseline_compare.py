@@ -144,3 +144,24 @@ def test_ctrl_c_during_a_suite_leaves_no_metrics_that_look_current(tmp_path, mon
     assert main(["suite", "--only", "step_steer", "--out", str(tmp_path)]) == 130
     assert not (tmp_path / "metrics.json").exists()
     assert "interrupted; no metrics written" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("passed", "false", r"passed must be true or false; found 'false'"),
+    ("passed", 0, r"passed must be true or false; found 0"),
+    ("value", True, r"a metric value must be a number; found True"),
+    ("value", "50.0", r"a metric value must be a number; found '50.0'"),
+])
+def test_a_verdict_or_value_of_the_wrong_type_is_refused_not_read_loosely(baseline, field,
+                                                                          value, message):
+    """``"passed": "false"`` is a true string in Python and ``true`` a 1.0: read loosely, a
+    changed verdict or a doctored value would pass the comparison."""
+    data = json.loads(baseline.read_text(encoding="utf-8"))
+    entry = data["scenarios"]["braking"]
+    if field == "passed":
+        entry["passed"] = value
+    else:
+        entry["metrics"]["distance_m"]["value"] = value
+    baseline.write_text(json.dumps(data), encoding="utf-8")
+    with pytest.raises(ConfigError, match=rf"scenario 'braking'.*{message}"):
+        compare(_results(), baseline)

@@ -34,7 +34,8 @@ MALFORMED = {
     "misspelt manoeuvre": ({'name = "pedal_braking"': 'name = "pedal_brakng"'},
                            r"\[maneuver\] name: unknown 'pedal_brakng'.*'pedal_braking'"),
     "string for a number": ({"speed_kph = 100.0": 'speed_kph = "100"'},
-                            r"\[maneuver\] speed_kph: expected a number; found the string"),
+                            r"\[maneuver\] speed_kph: '100' is a number without its unit in a "
+                            r"string; write the number \(km/h\)"),
     "negative duration": ({"stop_at_standstill = true":
                            "stop_at_standstill = true\nduration_s = -1.0"},
                           r"\[simulation\] duration_s: must be > 0"),
@@ -47,7 +48,8 @@ MALFORMED = {
                             r"\[controllers\.abs\] type: unknown.*'rule_based_abs'"),
     "controller value out of range": (
         {'type = "rule_based_abs"': 'type = "rule_based_abs"\nslip_release = -0.1'},
-        r"\[controllers\.abs\]: .*slip_release"),
+        r"\[controllers\.abs\] slip_release: -0\.1 is implausible for ABS release slip "
+        r"\(expected 0\.001 to 1\)"),
     "misspelt measure": ({'compute = "longest_wheel_lock"': 'compute = "longest_wheel_lck"'},
                          r"\[metrics\.longest_lock_s\] compute: .*'longest_wheel_lock'"),
     "unknown top-level table": ({"[figures]": "[figure]"},
@@ -63,6 +65,30 @@ MALFORMED = {
                                   r"\[metrics\] stopping_distance_m: measure 'series_runs' "
                                   r"does not apply to one run"),
     "not TOML": ({"[vehicle]": "[vehicle"}, r"not valid TOML"),
+    "friction given twice": (
+        {'name = "pedal_braking"\nspeed_kph = 100.0\npressure_bar = 150.0':
+         'name = "straight_braking"\nmu = 0.3\nspeed_kph = 100.0'},
+        r"\[road\] mu: the road friction is given twice: here and as \[maneuver\] mu = 0\.3"),
+    "unknown figure signal": ({'signals = ["vx",': 'signals = ["no_such_signal", "vx",'},
+                              r"\[figures\] signals: 'no_such_signal' is no signal of this "
+                              r"run"),
+    "a name that leaves the output folder": ({'name = "abs_dry"': 'name = "../x"'},
+                                             r"name: '\.\./x': a scenario name names its "
+                                             r"output files"),
+    "cornering stiffness twice": (
+        {'preset = "midsize_sedan"': 'preset = "midsize_sedan"\n'
+                                     'cornering_stiffness_rear = 100000.0',
+         'model = "planar"': 'model = "planar"\ncornering_stiffness = "tires"'},
+        r"\[vehicle\] cornering_stiffness_rear: given here, and \[plant\] "
+        r"cornering_stiffness = \"tires\" takes it from the tyres"),
+    "a wheelbase of nanometres": ({'preset = "midsize_sedan"':
+                                   'preset = "midsize_sedan"\nlf = 2e-9'},
+                                  r"\[vehicle\] lf: 2e-09 m is implausible for CG to front "
+                                  r"axle l_f \(expected 0\.2 to 10 m\)"),
+    "a run too long to log": ({"stop_at_standstill = true":
+                               "stop_at_standstill = true\nduration_s = 1e9"},
+                              r"\[simulation\] duration_s: 1e\+09 s at plant_step_s = 0\.0005 s "
+                              r"is 2e\+12 plant steps"),
 }
 
 
@@ -98,8 +124,16 @@ def test_a_vehicle_parameter_file_and_field_overrides(tmp_path):
     path = tmp_path / "scenario.toml"
     path.write_text(_abs_dry_text(**{'preset = "midsize_sedan"':
                                      'file = "car.toml"\nlf = 1.2'}), encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"\[plant\]: the tyres given give a rear axle "
+                                          r"cornering stiffness of 114905 N/rad"):
+        load(path).assemble()  # the 1700 kg car keeps the 1500 kg car's stiffness: which?
+    path.write_text(_abs_dry_text(**{'preset = "midsize_sedan"': 'file = "car.toml"\nlf = 1.2',
+                                     'model = "planar"':
+                                     'model = "planar"\ncornering_stiffness = "tires"'}),
+                    encoding="utf-8")
     assembled = load(path).assemble()
     assert assembled.parameters.mass == 1700.0 and assembled.parameters.lf == 1.2
+    assert assembled.parameters.cornering_stiffness_rear == pytest.approx(114_905, rel=1e-4)
 
 
 def test_a_preset_of_the_wrong_kind_is_refused(tmp_path):
@@ -248,3 +282,31 @@ def test_an_unknown_tir_file_in_a_scenario_names_the_table_and_the_nearest_shipp
     with pytest.raises(ConfigError, match=r"\[tire\] file: no such \.tir file.*Did you mean "
                                           r"'MagicFormula61_Parameters'"):
         load(path)
+
+
+def test_the_fmvss_126_series_honours_its_step_and_refuses_a_duration():
+    """The series ran at 1 ms with RK4 whatever [simulation] said."""
+    tables = dict(BUILTIN_TABLES["sine_with_dwell_no_esc"])
+    spec = parse_spec({**tables, "maneuver": {"name": "fmvss126_series",
+                                              "amplitudes_deg": [90.0]},
+                       "metrics": {"runs": {"compute": "series_runs"}},
+                       "simulation": {"plant_step_s": 0.002}}, "series.toml")
+    assert spec.plant_step == 0.002
+    from vdc.scenarios import Scenario
+
+    result = Scenario(spec).run()
+    run = result.runs["run"]
+    assert run.time[1] - run.time[0] == pytest.approx(0.002)
+    with pytest.raises(ConfigError, match=r"\[simulation\] duration_s: the fmvss126_series "
+                                          r"runs each test for as long as FMVSS 126 says"):
+        parse_spec({**tables, "maneuver": {"name": "fmvss126_series"},
+                    "metrics": {"runs": {"compute": "series_runs"}},
+                    "simulation": {"duration_s": 3.0}}, "series.toml")
+
+
+def test_the_road_friction_replaces_the_manoeuvres_default_and_its_info_says_so(tmp_path):
+    path = tmp_path / "scenario.toml"
+    path.write_text(_abs_dry_text(**{"mu = 0.9": "mu = 0.3"}), encoding="utf-8")
+    assembled = load(path).assemble()
+    assert assembled.maneuver.info["road_mu"] == dict.fromkeys(("fl", "fr", "rl", "rr"), 0.3)
+    assert "mu" not in assembled.maneuver.info

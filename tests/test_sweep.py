@@ -68,17 +68,33 @@ def step_sweep():
     return sweep("step_steer", grid({SPEED: [60, 80], AMPLITUDE: [20.0, 0.0]}))
 
 
-def test_a_run_that_raises_is_kept_with_its_error_and_the_others_complete(step_sweep):
+def test_a_run_whose_metrics_cannot_judge_fails_with_the_reason_and_the_others_complete(
+        step_sweep):
+    """No steer: the step-response metrics cannot judge it; the run is kept, failed, its
+    metrics NaN and the reason in ``error``."""
     table = step_sweep.table
     assert list(table.columns[:2]) == [SPEED, AMPLITUDE] and len(table) == 4
-    assert list(table["status"]) == ["ok", "error", "ok", "error"]
-    assert table["error"][1].startswith("MetricError: step_response_metrics needs a step steer")
-    assert list(table["passed"]) == [True, None, True, None]  # no verdict for a run that raised
-    ran = table[table["status"] == "ok"]
-    assert ran["steady_lateral_acceleration"].gt(1.0).all()
+    assert list(table["status"]) == ["ok"] * 4
+    assert "could not judge: step_response_metrics needs a step steer" in table["error"][1]
+    assert table["error"][0] == ""
+    assert list(table["passed"]) == [True, False, True, False]
+    judged = table[table["error"] == ""]
+    assert judged["steady_lateral_acceleration"].gt(1.0).all()
     assert np.isnan(table["yaw_rate_overshoot"][3])
     assert step_sweep.units["steady_lateral_acceleration"] == "m/s²"
-    assert len(step_sweep.failed_runs) == 2
+    assert len(step_sweep.failed_runs) == 0
+
+
+def test_a_run_that_raises_is_kept_with_its_error_and_a_sweep_whose_every_run_raised_exits_1(
+        tmp_path, capsys):
+    """An ABS sample time that is no whole number of plant steps: every run raises."""
+    result = sweep("abs_dry", grid({"controllers.abs.dt": [0.0013, 0.002]}))
+    assert list(result.table["status"]) == ["error", "ok"]
+    assert "dt = 0.0013 s must be a whole multiple" in result.table["error"][0]
+    status = main(["sweep", "abs_dry", "--param", "controllers.abs.dt=0.0013,0.0017",
+                   "--out", str(tmp_path)])
+    error = capsys.readouterr().err
+    assert status == 1 and "vdc sweep: run failed: every run raised; the first: " in error
 
 
 def test_a_sweep_in_a_process_pool_is_the_sweep_one_by_one(step_sweep):
@@ -136,11 +152,8 @@ class _BrokenPool:
     def __init__(self, **options):
         pass
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exception):
-        return False
+    def shutdown(self, **options):
+        pass
 
     def submit(self, function, *arguments):
         from concurrent.futures import Future

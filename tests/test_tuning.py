@@ -4,6 +4,9 @@ bad input refused before a run."""
 
 from __future__ import annotations
 
+import json
+import re
+
 import numpy as np
 import pytest
 
@@ -151,12 +154,14 @@ def test_the_tune_command_writes_a_scenario_file_and_figures(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert status == 0 and "as shipped" in printed and "tuned" in printed
     written = tmp_path / "ride_quarter_car_h2_tuned.toml"
+    assert "no candidate beats" not in printed  # a lower comfort weight does beat it
     assert "tire_deflection" in written.read_text()
     for name in ("tune_convergence.png", "tune_comparison.png"):
         assert (tmp_path / name).read_bytes().startswith(b"\x89PNG"), name
     history = (tmp_path / "tune_history.csv").read_text().splitlines()
     assert history[0].startswith("generation,")
-    assert {line.split(",")[0] for line in history[1:]} == {"0", "1"}  # initial, 1 generation
+    # the scenario as shipped (-1), the initial population (0) and one generation
+    assert {line.split(",")[0] for line in history[1:]} == {"-1", "0", "1"}
     status = main(["tune", "ride_quarter_car_h2", "--param",
                    "controllers.h2.weights.tire_deflection=1e4:1e5:log", "--objective",
                    "wk_weighted_rms_m_s2", "--objective", "dynamic_tire_load_ratio", "--case",
@@ -164,3 +169,144 @@ def test_the_tune_command_writes_a_scenario_file_and_figures(tmp_path, capsys):
     assert status == 0 and (tmp_path / "tune_front.png").read_bytes().startswith(b"\x89PNG")
     assert main(["tune", "abs_dry", "--param", "controllers.abs.slip_release=0.1",
                  "--objective", "stopping_distance_m"]) == 2
+
+
+def _judge_one(evaluator, record):
+    return evaluator.judged([record])
+
+
+def test_the_penalty_grows_with_the_requirement_violation_and_names_it():
+    """Deb's rule graded: a run 10 % over its requirement scores less than one 50 % over, and
+    the history says which requirement failed."""
+    requirement = Bound("distance_over_ideal", at_most=1.15)
+    evaluator = tuning._Evaluator("abs_dry", list(ABS_THRESHOLDS), "stopping_distance_m",
+                                  "mean", False, [], [{}], 1, None, None, False,
+                                  requirement_bounds=[requirement])
+
+    def failing(ratio):
+        return {"status": "ok", "passed": False,
+                "metrics": {"stopping_distance_m": 60.0, "distance_over_ideal": ratio}}
+
+    _, feasible, near, failed = evaluator.judged([failing(1.15 * 1.1)])
+    _, _, far, _ = evaluator.judged([failing(1.15 * 1.5)])
+    assert not feasible and near == pytest.approx(0.1) and far == pytest.approx(0.5)
+    assert failed == ["distance_over_ideal (case 0)"]
+    assert evaluator.score(60.0, False, near) < evaluator.score(60.0, False, far)
+    _, _, violation, failed = evaluator.judged([{"status": "error", "error": "x"}])
+    assert violation == 1.0 and failed == ["raised (case 0)"]
+    nan = {"status": "ok", "passed": False,
+           "metrics": {"stopping_distance_m": 60.0, "distance_over_ideal": float("nan")}}
+    assert evaluator.judged([nan])[2] == 1.0
+
+
+@pytest.mark.slow
+def test_the_cache_of_one_scenario_is_not_replayed_for_a_changed_one(tmp_path):
+    """The same cache with the car made 1000 kg heavier makes new runs (it replayed the
+    lighter car's before, "0 runs"), and the shipped setting is among the candidates."""
+    from vdc.scenarios import scenario_tables
+
+    cache = tmp_path / "cache.jsonl"
+    search = {"generations": 1, "population": 2, "seed": 3, "cache": cache}
+    parameter = [Tunable("controllers.abs.slip_release", 0.04, 0.08)]
+    light = tune("abs_dry", parameter, "stopping_distance_m", **search)
+    tables = scenario_tables("abs_dry").tables
+    heavy_tables = {**tables, "vehicle": {**tables["vehicle"], "mass": 2500.0},
+                    # the heavier car on the same tyres: their stiffness at its loads
+                    "plant": {**tables["plant"], "cornering_stiffness": "tires"}}
+    heavy = tune(heavy_tables, parameter, "stopping_distance_m", **search)
+    assert light.runs > 0 and heavy.runs == light.runs  # nothing replayed across the cars
+    assert heavy.baseline["objective"] > light.baseline["objective"]
+    again = tune(heavy_tables, parameter, "stopping_distance_m", **search)
+    assert again.runs == 0 and again.best == heavy.best  # its own runs replay
+    shipped = heavy.history[heavy.history["generation"] == tuning.SHIPPED_GENERATION]
+    assert len(shipped) == 1 and np.isnan(shipped["controllers.abs.slip_release"].iloc[0])
+    assert shipped["objective"].iloc[0] == heavy.baseline["objective"]
+
+
+@pytest.mark.slow
+def test_a_tune_that_cannot_beat_the_shipped_setting_says_so_and_writes_no_tuned_file(
+        tmp_path, capsys):
+    """Release slips of 0.012-0.02 release the brakes far too early: every candidate stops
+    longer than the shipped 0.06 (76 m against 52 m), beyond its 1.15 x ideal."""
+    (tmp_path / "abs_dry_tuned.toml").write_text("# an older search's result\n")
+    status = main(["tune", "abs_dry", "--param", "controllers.abs.slip_release=0.012:0.02",
+                   "--objective", "stopping_distance_m", "--generations", "1",
+                   "--population", "2", "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert status == 0
+    assert "no candidate beats the scenario as shipped: no tuned file written" in printed
+    assert not (tmp_path / "abs_dry_tuned.toml").exists()
+
+
+def test_a_tune_whose_every_run_raised_exits_1(tmp_path, capsys):
+    """A case with an ABS sample time that is no whole number of plant steps: every run
+    raises (a ConfigError inside the run, kept as the sweep row's error)."""
+    status = main(["tune", "abs_dry", "--param", "controllers.abs.slip_release=0.05:0.07",
+                   "--objective", "stopping_distance_m", "--case",
+                   "controllers.abs.dt=0.0013", "--generations", "1", "--population", "2",
+                   "--out", str(tmp_path)])
+    error = capsys.readouterr().err
+    assert status == 1
+    assert "run failed: every run of the tune of 'abs_dry' raised" in error
+    assert "dt = 0.0013 s must be a whole multiple" in error
+    assert len(error.strip().splitlines()) == 1
+    assert not (tmp_path / "abs_dry_tuned.toml").exists()
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["--param", "controllers.abs.slip_release=0.15:0.03"], r"bounds must be finite with low < "
+                                                            r"high; got \(0\.15, 0\.03\)"),
+    (["--param", "controllers.abs.slip_release=nan:0.1"], r"bounds must be finite"),
+    (["--param", "controllers.abs.slip_release=0.03:0.1", "--generations", "0"],
+     r"generations must be a whole number >= 1; got 0"),
+])
+def test_bad_tune_arguments_exit_2_on_one_line(tmp_path, capsys, monkeypatch, arguments,
+                                               message):
+    monkeypatch.setattr(tuning, "sweep", lambda *a, **k: pytest.fail("a run started"))
+    status = main(["tune", "abs_dry", *arguments, "--objective", "stopping_distance_m",
+                   "--out", str(tmp_path)])
+    error = capsys.readouterr().err
+    assert status == 2 and len(error.strip().splitlines()) == 1, error
+    assert re.search(message, error), error
+
+
+def test_a_cache_line_cut_by_an_interruption_is_dropped_and_any_other_bad_line_refused(
+        tmp_path):
+    good = json.dumps({"key": "k", "record": {"status": "ok"}})
+    cache = tmp_path / "cache.jsonl"
+    cache.write_text(good + "\n" + good[:17], encoding="utf-8")  # the last line cut
+    evaluator = tuning._Evaluator("abs_dry", list(ABS_THRESHOLDS), "stopping_distance_m",
+                                  "mean", False, [], [{}], 1, None, cache, False)
+    assert evaluator.records == {"k": {"status": "ok"}}
+    assert cache.read_text(encoding="utf-8") == good + "\n"  # rewritten without it
+    cache.write_text("not json\n" + good + "\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"cache.jsonl: line 1 is no cache record"):
+        tuning._Evaluator("abs_dry", list(ABS_THRESHOLDS), "stopping_distance_m", "mean",
+                          False, [], [{}], 1, None, cache, False)
+
+
+def test_ctrl_c_in_a_batch_caches_the_runs_that_finished(tmp_path, monkeypatch):
+    """A search interrupted in the middle of a generation resumes with its finished runs."""
+    import pandas as pd
+
+    from vdc.errors import RunInterrupted
+    from vdc.scenarios.sweep import SweepResult
+
+    def interrupted_after_one(scenario, samples, **options):
+        row = {**samples[0], "stopping_distance_m": 50.0, "passed": True, "status": "ok",
+               "error": ""}
+        raise RunInterrupted("interrupted", SweepResult(
+            "abs_dry", tuple(samples[0]), ("stopping_distance_m",), {"stopping_distance_m": "m"},
+            pd.DataFrame([row])))
+
+    monkeypatch.setattr(tuning, "sweep", interrupted_after_one)
+    cache = tmp_path / "cache.jsonl"
+    evaluator = tuning._Evaluator("abs_dry", list(ABS_THRESHOLDS), "stopping_distance_m",
+                                  "mean", False, [], [{}], 1, None, cache, False)
+    first, second = ({"controllers.abs.slip_release": 0.05},
+                     {"controllers.abs.slip_release": 0.07})
+    with pytest.raises(KeyboardInterrupt):
+        evaluator.run([first, second])
+    resumed = tuning._Evaluator("abs_dry", list(ABS_THRESHOLDS), "stopping_distance_m",
+                                "mean", False, [], [{}], 1, None, cache, False)
+    assert list(resumed.records) == [resumed._key(first, {})]

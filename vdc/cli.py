@@ -10,23 +10,40 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import tempfile
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 
 from vdc._version import __version__
-from vdc.errors import ConfigError, TirFormatError
+from vdc.errors import (
+    ConfigError,
+    MetricError,
+    ParameterError,
+    RunInterrupted,
+    SimulationError,
+    SolverError,
+    TirFormatError,
+)
 
 __all__ = ["main"]
 
 OK, FAILED, USAGE, INTERRUPTED = 0, 1, 2, 130
+METRICS_COMMANDS = ("suite", "run", "regress", "baseline")
+"""The commands that write the suite's metrics (only after every scenario ran)."""
 METRICS_NAME = "metrics.json"
 """The suite's metrics in the output folder (the baseline format)."""
 
 
 class UsageError(Exception):
     """A command-line error found before anything ran."""
+
+
+def _one_line(error: BaseException) -> str:
+    """An error's message on one line."""
+    return " ".join(str(error).split())
 
 
 def _positive_float(text: str) -> float:
@@ -68,6 +85,8 @@ def _results_table(results) -> str:
         for metric, value in result.metrics.items():
             check = result.check_of(metric)
             verdict = ("pass" if check.passed else "FAIL") if check else ""
+            if value.reason:
+                verdict = f"FAIL: could not judge: {_one_line(value.reason)}"
             rows.append(f"{name:<{width}}{metric:<30}{value.value:>12.4g} {value.unit:<7} "
                         f"{str(check) if check else '':<12} {verdict}")
     return "\n".join(rows)
@@ -151,11 +170,13 @@ def _list(arguments: argparse.Namespace) -> int:
         from vdc.params.toml_io import toml_text
         from vdc.scenarios.baseline import write_atomically
         from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+        from vdc.scenarios.setting_units import unit_comment
 
         folder = _writable_folder(arguments.export, "--export")
         for name, table in BUILTIN_TABLES.items():
             text = toml_text(table, f"vdc built-in scenario {name} (written by `vdc scenarios "
-                                    "--export`); format: docs/scenarios.md")
+                                    "--export`); format: docs/scenarios.md",
+                             unit_of=unit_comment)
             sys.stdout.write(f"{write_atomically(folder / f'{name}.toml', text)}\n")
         return OK
     from vdc.scenarios.baseline import name_width
@@ -187,13 +208,18 @@ def _sweep(arguments: argparse.Namespace) -> int:
         design = latin_hypercube if arguments.method == "lhs" else monte_carlo
         samples = design(ranges, arguments.samples, arguments.seed)
     out = _writable_folder(arguments.out, "--out")
-    result = sweep(arguments.scenario, samples, workers=arguments.workers, progress=True,
-                   scheduler=arguments.scheduler)
-    sys.stdout.write(result.table.to_string(index=False) + "\n")
+    for stale in ("sweep.parquet", "sweep.csv"):  # an older sweep's table must not stay
+        (out / stale).unlink(missing_ok=True)
     try:
-        table = result.save(out / "sweep.parquet")
-    except ConfigError:  # no pyarrow: the same table as text
-        table = result.save(out / "sweep.csv")
+        result = sweep(arguments.scenario, samples, workers=arguments.workers, progress=True,
+                       scheduler=arguments.scheduler)
+    except RunInterrupted as interrupt:
+        table = _save_sweep_table(interrupt.result, out)
+        sys.stderr.write(f"vdc sweep: interrupted; the {len(interrupt.result.table)} runs "
+                         f"that finished are in {table}\n")
+        return INTERRUPTED
+    sys.stdout.write(result.table.to_string(index=False) + "\n")
+    table = _save_sweep_table(result, out)
     sys.stdout.write(f"{table}\n")
     figures = {f"sweep_{metric}.png": metric_figure(result, metric, result.parameters[0])
                for metric in result.metrics}
@@ -205,7 +231,19 @@ def _sweep(arguments: argparse.Namespace) -> int:
     failed = int((result.table["passed"] == False).sum())  # noqa: E712 - None for errors
     sys.stdout.write(f"{len(samples)} runs: {len(samples) - failed - errors} pass, {failed} "
                      f"fail their requirements, {errors} raised\n")
+    if errors == len(samples):
+        sys.stderr.write(f"vdc sweep: run failed: every run raised; the first: "
+                         f"{_one_line(result.failed_runs['error'].iloc[0])}\n")
+        return FAILED
     return OK
+
+
+def _save_sweep_table(result, out: Path) -> Path:
+    """The sweep's table as Parquet (as text where pyarrow is missing), written atomically."""
+    try:
+        return result.save(out / "sweep.parquet")
+    except ConfigError:  # no pyarrow: the same table as text
+        return result.save(out / "sweep.csv")
 
 
 def _tunable(item: str):
@@ -287,15 +325,21 @@ def _tune(arguments: argparse.Namespace) -> int:
     for name, value in result.best.items():
         sys.stdout.write(f"  {name} = {value:.6g}\n")
     sys.stdout.write(f"{result.runs} runs\n")
-    tables = tuned_tables(arguments.scenario, result)
-    scenario_file = write_atomically(out / f"{tables['name']}.toml",
-                                     toml_text(tables, "written by `vdc tune`"))
-    result.history.to_csv(out / "tune_history.csv", index=False)
+    written = []
+    if result.improved:
+        tables = tuned_tables(arguments.scenario, result)
+        written.append(write_atomically(out / f"{tables['name']}.toml",
+                                        toml_text(tables, "written by `vdc tune`")))
+    else:
+        stale = out / f"{result.scenario}_tuned.toml"
+        stale.unlink(missing_ok=True)  # an older search's file must not look like this one's
+        sys.stdout.write("no candidate beats the scenario as shipped: no tuned file written\n")
+    written.append(write_atomically(out / "tune_history.csv",
+                                    result.history.to_csv(index=False)))
     unit = _metric_unit(arguments.scenario, result.objective_metric)
     paths = save_figures({"tune_convergence.png": convergence_figure(result, unit),
                           "tune_comparison.png": comparison_figure(result, unit)}, out)
-    sys.stdout.write("".join(f"{path}\n" for path in [scenario_file,
-                                                        out / "tune_history.csv", *paths]))
+    sys.stdout.write("".join(f"{path}\n" for path in [*written, *paths]))
     return OK
 
 
@@ -443,16 +487,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``vdc`` command; returns the exit status."""
     parser = build_parser()
     arguments = parser.parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        # Ctrl-C always ends a run with 130, also where the shell started vdc ignoring it (a
+        # background job of a script inherits SIGINT ignored)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     if arguments.command is None:
         parser.print_help()
         return OK
     try:
         return arguments.handler(arguments)
-    except (UsageError, ConfigError, TirFormatError) as error:
-        sys.stderr.write(f"vdc {arguments.command}: error: {error}\n")
+    except (UsageError, ConfigError, TirFormatError, ParameterError) as error:
+        sys.stderr.write(f"vdc {arguments.command}: error: {_one_line(error)}\n")
         return USAGE
+    except (SimulationError, SolverError, MetricError) as error:
+        sys.stderr.write(f"vdc {arguments.command}: run failed: {_one_line(error)}\n")
+        return FAILED
+    except OSError as error:
+        place = f" {error.filename}" if error.filename else ""
+        sys.stderr.write(f"vdc {arguments.command}: error:{place}: "
+                         f"{error.strerror or error}\n")
+        return FAILED
     except KeyboardInterrupt:
-        sys.stderr.write(f"vdc {arguments.command}: interrupted; no metrics written\n")
+        unwritten = "; no metrics written" if arguments.command in METRICS_COMMANDS else ""
+        sys.stderr.write(f"vdc {arguments.command}: interrupted{unwritten}\n")
         return INTERRUPTED
     except BrokenPipeError:  # pragma: no cover - output piped into a closed reader
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -23,7 +23,9 @@ spins); under braking it is the fastest undriven wheel. Below ``low_speed`` the 
 correct the estimate only slowly (τ_slow): a pulse wheel's reading is an edge or more old at a
 crawl, so the accelerometer carries the estimate through a launch.
 
-The accelerometer bias is corrected through the wheels (τ_slow while they slip). Reference:
+A reading that is not finite (a faulty sample, a lost message) is left out of its sample; with
+no wheel usable the accelerometer alone carries the estimate, so one bad sample cannot stay
+in it. The accelerometer bias is corrected through the wheels (τ_slow while they slip). Reference:
 Bosch, *Automotive Handbook*, "Antilock braking system" (the reference speed from the wheel
 speeds); Kiencke & Nielsen 2005 (vehicle speed estimation with an accelerometer).
 """
@@ -118,11 +120,19 @@ class VehicleSpeedEstimator:
         wheels = (self.vehicle.wheel_radius * np.array([signals[n] for n in self.wheel_signals])
                   + self._lateral * yaw_rate)
         acceleration = signals[self.acceleration_signal]
-        free = wheels[self._free]
+        if not math.isfinite(acceleration):  # a faulty sample: no prediction from it
+            acceleration = 0.0
+        valid = np.isfinite(wheels)  # a faulty wheel reading is left out of this sample
+        free = wheels[self._free & valid]
+        wheels = wheels[valid]
         if self.estimate is None:  # the free-rolling wheels' mean
-            self.estimate = float(np.mean(free))
-            return {"vx_estimate": self.estimate}
+            if free.size:
+                self.estimate = float(np.mean(free))
+            return {"vx_estimate": math.nan if self.estimate is None else self.estimate}
         predicted = self.estimate + acceleration * self.dt
+        if not free.size or not wheels.size:  # no usable wheel now: the accelerometer alone
+            self.estimate = max(predicted, 0.0)
+            return {"vx_estimate": self.estimate}
         if acceleration < -self.acceleration_threshold:
             reference = float(np.max(free))
             gain = self._gains["fast" if reference > predicted else "slow"]

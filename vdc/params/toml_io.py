@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -103,22 +103,28 @@ def _format_value(value: Any) -> str:
     raise ConfigError(f"cannot write a value of type {type(value).__name__} to TOML")
 
 
-def _write_table(lines: list[str], table: Mapping[str, Any], prefix: str) -> None:
+def _write_table(lines: list[str], table: Mapping[str, Any], prefix: str,
+                 unit_of: Callable[[str], str | None]) -> None:
     for key, value in table.items():
         if not isinstance(value, Mapping):
-            lines.append(f"{key} = {_format_value(value)}")
+            unit = unit_of(key) if isinstance(value, float) else None
+            lines.append(f"{key} = {_format_value(value)}" + (f"  # {unit}" if unit else ""))
     for key, value in table.items():
         if isinstance(value, Mapping):
             name = f"{prefix}.{key}" if prefix else key
             if not value or any(not isinstance(v, Mapping) for v in value.values()):
                 lines.extend(["", f"[{name}]"])  # a table of tables needs no header of its own
-            _write_table(lines, value, name)
+            _write_table(lines, value, name, unit_of)
 
 
-def toml_text(table: Mapping[str, Any], header: str = "") -> str:
-    """TOML text of a mapping (nested mappings become tables); floats are written exactly."""
+def toml_text(table: Mapping[str, Any], header: str = "",
+              unit_of: Callable[[str], str | None] | None = None) -> str:
+    """TOML text of a mapping (nested mappings become tables); floats are written exactly.
+
+    ``unit_of(key)``: the unit written as a comment after a number of that key (None: none).
+    """
     lines = [f"# {line}" for line in header.splitlines()]
-    _write_table(lines, table, "")
+    _write_table(lines, table, "", unit_of or (lambda key: None))
     return "\n".join(lines).lstrip("\n") + "\n"
 
 

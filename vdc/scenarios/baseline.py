@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 from vdc.errors import ConfigError
+from vdc.files import write_atomically
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.result import ScenarioResult
 
@@ -118,31 +117,6 @@ def row_values(row: Row) -> tuple[str, str, str]:
     return _number(row.baseline), _number(row.now), _number(row.change)
 
 
-def write_atomically(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
-
-    An interrupted write leaves the old file (or none), never a half-written one.
-    """
-    target = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
-                                         suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; keep the usual mode
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return target
-
-
-def _umask() -> int:
-    current = os.umask(0)
-    os.umask(current)
-    return current
-
-
 def write_baseline(results: Mapping[str, ScenarioResult], path: str | Path) -> Path:
     """Record ``results`` (metrics with units and tolerances, verdicts) as a baseline."""
     data = {"format": FORMAT,
@@ -167,12 +141,24 @@ def read_baseline(path: str | Path) -> dict[str, dict]:
     scenarios = {}
     for name, entry in data.get("scenarios", {}).items():
         try:
-            metrics = {k: float(v["value"]) for k, v in entry["metrics"].items()}
-            scenarios[name] = {"passed": bool(entry["passed"]), "metrics": metrics}
-        except (KeyError, TypeError, ValueError) as error:
-            raise ConfigError(f"{path}: scenario {name!r} is malformed ({error!r}); expected "
+            passed = entry["passed"]
+            metrics = {k: _recorded_number(v["value"]) for k, v in entry["metrics"].items()}
+        except (KeyError, TypeError, ValueError, AttributeError) as error:
+            raise ConfigError(f"{path}: scenario {name!r} is malformed ({error}); expected "
                               "passed and metrics with a value each") from None
+        if type(passed) is not bool:  # "false" is a true string, 0 no verdict
+            raise ConfigError(f"{path}: scenario {name!r}: passed must be true or false; "
+                              f"found {passed!r}")
+        scenarios[name] = {"passed": passed, "metrics": metrics}
     return scenarios
+
+
+def _recorded_number(value) -> float:
+    """A recorded metric value: a JSON number (NaN and infinities as the writer spells them),
+    never a boolean or a string."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"a metric value must be a number; found {value!r}")
+    return float(value)
 
 
 def _metric_row(name: str, metric: str, baseline: float | None, now, tolerance: Tolerance,

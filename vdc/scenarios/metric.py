@@ -78,6 +78,9 @@ class Metric:
     tolerance: Tolerance = EXACT
     """Change that still counts as unchanged (see :class:`Tolerance`)."""
     description: str = ""
+    reason: str = ""
+    """Why the metric could not judge the run (its value is then NaN and the scenario
+    fails); empty when it did."""
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,15 @@ class ScenarioResult:
 
     @property
     def passed(self) -> bool:
-        """Every check holds (a scenario without checks is informational and passes)."""
-        return all(check.passed for check in self.checks)
+        """Every check holds and every metric could judge the run (a scenario without checks
+        is informational and passes)."""
+        return (all(check.passed for check in self.checks)
+                and not any(metric.reason for metric in self.metrics.values()))
+
+    @property
+    def unjudged(self) -> dict[str, str]:
+        """Metric → why it could not judge the run."""
+        return {name: m.reason for name, m in self.metrics.items() if m.reason}
 
     @property
     def values(self) -> dict[str, float]:
@@ -50,7 +57,8 @@ class ScenarioResult:
         return {
             "passed": bool(self.passed),
             "metrics": {name: {"value": float(m.value), "unit": m.unit,
-                               "tolerance": m.tolerance.to_dict()}
+                               "tolerance": m.tolerance.to_dict(),
+                               **({"reason": m.reason} if m.reason else {})}
                         for name, m in self.metrics.items()},
             "checks": [{"metric": c.metric, "value": float(c.value), "relation": c.relation,
                         "limit": float(c.limit), "passed": bool(c.passed)}

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 from vdc.closed_loop import Standstill, simulate
+from vdc.errors import MetricError
 from vdc.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
 from vdc.scenarios.assembly import Assembled
 from vdc.scenarios.measures import RunContext, get_measure
@@ -20,18 +23,23 @@ def _series(scenario: Assembled, progress: bool):
     direction = options.get("direction", 1)
     result = sine_with_dwell_series(
         scenario.plant, scenario.parameters, scenario.make_controllers, direction=direction,
-        amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu)
+        amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu,
+        plant_dt=spec.plant_step, integrator=spec.integrator)
     test = sine_with_dwell_test(scenario.plant, scenario.parameters,
                                 direction * result.amplitudes[-1], mu=mu)
     controllers = scenario.make_controllers()
-    return simulate(scenario.plant, controllers, test), test, controllers, result
+    run = simulate(scenario.plant, controllers, test, plant_dt=spec.plant_step,
+                   integrator=spec.integrator)
+    return run, test, controllers, result
 
 
 def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult:
     """Simulate ``scenario`` and compute its metrics and requirement checks.
 
     A metric that comes out NaN or infinite stays in the result as it is: the comparison with a
-    baseline fails on it, and a requirement on it fails.
+    baseline fails on it, and a requirement on it fails. A metric that cannot judge the run (a
+    car that did not stop, a run cut before the steer: a ``MetricError``) is NaN with its
+    reason, and the scenario fails; the other metrics are kept.
     """
     spec = scenario.spec
     series = None
@@ -48,9 +56,13 @@ def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult
     metrics, checks, limits = {}, [], {}
     for item in spec.metrics:
         measure = get_measure(item.compute)
-        value = float(measure.function(context, **item.options))
+        try:
+            value, reason = float(measure.function(context, **item.options)), ""
+        except MetricError as error:  # reported as such; the other metrics still count
+            value, reason = math.nan, str(error)
         metrics[item.name] = Metric(value, measure.unit_for(item.options),
-                                    item.tolerance or measure.tolerance, measure.description)
+                                    item.tolerance or measure.tolerance, measure.description,
+                                    reason)
         for relation, limit in (("<=", item.at_most), (">=", item.at_least)):
             if limit is None:
                 continue

@@ -10,6 +10,7 @@ anything runs; the file format is documented in ``docs/scenarios.md``.
 
 from __future__ import annotations
 
+import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +21,7 @@ from vdc.errors import ConfigError, TirFormatError, did_you_mean
 from vdc.maneuvers import MANEUVERS
 from vdc.params import preset
 from vdc.roads import ISO8608_CLASSES
+from vdc.run_log import MAX_PLANT_STEPS
 from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.registry import (
@@ -233,6 +235,10 @@ def _controller_options(kind: str) -> dict[str, object]:
     return settable_defaults(resolve(controller.cls), controller.wired)
 
 
+SCENARIO_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
+"""What a scenario's name may be: it becomes file names in the output folder."""
+
+
 def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) -> ScenarioSpec:
     """Check a scenario's tables and return its :class:`ScenarioSpec`.
 
@@ -247,6 +253,10 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
     """
     top = Table(data, source)
     name = top.get("name", "string")
+    if not SCENARIO_NAME.fullmatch(name):
+        raise top.error("name", f"{name!r}: a scenario name names its output files, so it is "
+                                f"letters, digits, '_', '-' and '.' only, not starting with "
+                                f"'.' (at most 100)")
     description = top.get("description", "string", "")
     plant, actuators = _plant(top)
     preset_name, vehicle_file, vehicle_settings = _vehicle(top, plant.kind, folder)
@@ -274,9 +284,29 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
     plant_step = simulation.positive("plant_step_s", 1e-3)
     integrator = simulation.choice("integrator", INTEGRATORS, "rk4")
     standstill = simulation.get("stop_at_standstill", "boolean", False)
+    if duration is not None and duration / plant_step > MAX_PLANT_STEPS:
+        raise simulation.error("duration_s", f"{duration:g} s at plant_step_s = {plant_step:g} s "
+                                             f"is {duration / plant_step:.3g} plant steps, more "
+                                             f"than the {MAX_PLANT_STEPS:.0e} a run may take")
+    if maneuver.kind in PROCEDURES:
+        for key in ("duration_s", "stop_at_standstill"):
+            if simulation.has(key):
+                raise simulation.error(key, f"the {maneuver.kind} runs each test for as long as "
+                                            f"FMVSS 126 says; remove {key}")
     simulation.finish()
 
-    road_mu, road_profile = _road(top.table("road"))
+    road_table = top.table("road")
+    road_mu, road_profile = _road(road_table)
+    given_twice = [key for key in maneuver.settings if key == "mu" or key.startswith("mu_")]
+    if road_mu is not None and given_twice:
+        raise road_table.error("mu", f"the road friction is given twice: here and as [maneuver] "
+                                     f"{given_twice[0]} = {maneuver.settings[given_twice[0]]!r}; "
+                                     f"give it in one place")
+    given_stiffness = [key for key in vehicle_settings if key.startswith("cornering_stiffness")]
+    if plant.settings.get("cornering_stiffness") == "tires" and given_stiffness:
+        raise Table(top.data["vehicle"], source, "vehicle").error(
+            given_stiffness[0], "given here, and [plant] cornering_stiffness = \"tires\" "
+                                "takes it from the tyres; give it in one place")
 
     metrics_table = top.table("metrics", required=True)
     metrics = tuple(_metric(key, metrics_table.table(key, required=True))

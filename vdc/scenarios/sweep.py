@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import logging
+import signal
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -26,9 +27,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vdc.errors import ConfigError
+from vdc import interrupts
+from vdc.errors import ConfigError, RunInterrupted
 from vdc.progress import ProgressBar
 from vdc.scenarios import ScenarioTables, scenario_tables
+from vdc.scenarios.baseline import write_atomically
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -71,11 +74,17 @@ def _run_one(source: ScenarioTables, values: Mapping[str, object]) -> dict:
     from vdc.scenarios.spec import parse_spec
 
     try:
-        spec = parse_spec(with_values(source.tables, values), source.source, source.folder)
-        result = Scenario(spec).run()
+        with interrupts.watching():
+            spec = parse_spec(with_values(source.tables, values), source.source,
+                              source.folder)
+            result = Scenario(spec).run()
     except Exception as error:  # noqa: BLE001 - a sweep records every failure of a run
+        if interrupts.interrupted(error):  # Ctrl-C that CasADi turned into an error
+            raise KeyboardInterrupt from error
         return {"status": STATUS_ERROR, "error": f"{type(error).__name__}: {error}"}
-    return {"status": STATUS_OK, "error": "", "passed": bool(result.passed),
+    unjudged = "; ".join(f"{name} could not judge: {reason}"
+                         for name, reason in result.unjudged.items())
+    return {"status": STATUS_OK, "error": unjudged, "passed": bool(result.passed),
             "metrics": {name: float(m.value) for name, m in result.metrics.items()},
             "units": {name: m.unit for name, m in result.metrics.items()}}
 
@@ -118,14 +127,13 @@ class SweepResult:
         if path.suffix not in TABLE_FORMATS:
             raise ConfigError(f"a sweep table is {' or '.join(TABLE_FORMATS)}; got {str(path)!r}")
         if path.suffix == ".csv":
-            self.table.to_csv(path, index=False)
-            return path
+            return write_atomically(path, self.table.to_csv(index=False))
         try:
-            self.table.to_parquet(path, index=False)
+            data = self.table.to_parquet(index=False)
         except ImportError:
             raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" (or "
                               "save to .csv)") from None
-        return path
+        return write_atomically(path, data)
 
 
 def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1,
@@ -149,7 +157,6 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
     -------
     SweepResult
     """
-    import pandas as pd
 
     samples = [dict(s) for s in samples]
     if not samples:
@@ -159,10 +166,33 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
     source = _source(scenario)
     _check(source, samples)
     parameters = tuple(dict.fromkeys(name for s in samples for name in s))
-    if scheduler is not None:
-        records = _execute_on_dask(source, samples, scheduler, progress)
-    else:
-        records = _execute(source, samples, workers, progress)
+    try:
+        if scheduler is not None:
+            records = _execute_on_dask(source, samples, scheduler, progress)
+        else:
+            records = _execute(source, samples, workers, progress)
+    except _Interrupted as interrupt:
+        done = [(values, record) for values, record in zip(samples, interrupt.records,
+                                                            strict=True) if record is not None]
+        partial = _table(source, parameters, [v for v, _ in done], [r for _, r in done])
+        raise RunInterrupted(f"sweep interrupted after {len(done)} of {len(samples)} runs; "
+                             f"the finished ones are in .result", partial) from None
+    return _table(source, parameters, samples, records)
+
+
+class _Interrupted(KeyboardInterrupt):
+    """Ctrl-C during the runs; ``records`` has the finished ones (None for the others)."""
+
+    def __init__(self, records: list) -> None:
+        super().__init__()
+        self.records = records
+
+
+def _table(source: ScenarioTables, parameters: tuple[str, ...], samples: list[dict],
+           records: list[dict]) -> SweepResult:
+    """The sweep's result: a row per sample and its record."""
+    import pandas as pd
+
     metrics = tuple(dict.fromkeys(n for r in records for n in r.get("metrics", {})))
     units = {n: u for r in records for n, u in r.get("units", {}).items()}
     rows = []
@@ -173,37 +203,67 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
         row.update(passed=record.get("passed"), status=record["status"],
                    error=record["error"])
         rows.append(row)
-    return SweepResult(source.name, parameters, metrics, units, pd.DataFrame(rows))
+    return SweepResult(source.name, parameters, metrics, units,
+                       pd.DataFrame(rows, columns=[*parameters, *metrics, "passed", "status",
+                                                   "error"]))
 
 
 def _execute(source: ScenarioTables, samples: list[dict], workers: int,
              progress: bool) -> list[dict]:
     bar = ProgressBar(len(samples), progress, f"sweep {source.name}", "runs")
     records: list[dict | None] = [None] * len(samples)
-    if workers == 1:
-        for index, values in enumerate(samples):
-            records[index] = _run_one(source, values)
-            bar.update(index + 1)
-    else:
-        import multiprocessing
-
-        context = multiprocessing.get_context("spawn")  # no fork of a process holding CasADi
-        lost = []
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-            futures = [pool.submit(_run_one, source, values) for values in samples]
-            for done, (index, future) in enumerate(enumerate(futures), start=1):
-                try:
-                    records[index] = future.result()
-                except BrokenProcessPool:
-                    lost.append(index)
-                bar.update(done)
-        if lost:  # a worker died, or the pool could not start: the runs are not lost
-            logger.warning("the process pool of the sweep broke; %d runs run again here, one "
-                           "by one", len(lost))
-            for index in lost:
-                records[index] = _run_one(source, samples[index])
+    try:
+        with interrupts.watching():
+            if workers == 1:
+                for index, values in enumerate(samples):
+                    records[index] = _run_one(source, values)
+                    bar.update(index + 1)
+            else:
+                _execute_in_processes(source, samples, workers, records, bar)
+    except KeyboardInterrupt:
+        bar.close()
+        raise _Interrupted(records) from None
     bar.close()
     return records
+
+
+def _ignore_interrupts() -> None:
+    """A worker's initializer: Ctrl-C is the parent's to handle (it stops the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: int,
+                          records: list, bar: ProgressBar) -> None:
+    """The runs on ``workers`` processes into ``records``; on Ctrl-C the workers are stopped
+    at once (their queued runs would go on for seconds) and the finished runs kept."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")  # no fork of a process holding CasADi
+    lost = []
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                               initializer=_ignore_interrupts)
+    try:
+        futures = [pool.submit(_run_one, source, values) for values in samples]
+        for done, (index, future) in enumerate(enumerate(futures), start=1):
+            try:
+                records[index] = future.result()
+            except BrokenProcessPool:
+                lost.append(index)
+            bar.update(done)
+    except KeyboardInterrupt:
+        for future in futures:
+            if future.done() and not future.cancelled() and future.exception() is None:
+                records[futures.index(future)] = future.result()
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)  # the stopped workers: at once
+        raise
+    pool.shutdown()
+    if lost:  # a worker died, or the pool could not start: the runs are not lost
+        logger.warning("the process pool of the sweep broke; %d runs run again here, one "
+                       "by one", len(lost))
+        for index in lost:
+            records[index] = _run_one(source, samples[index])
 
 
 DASK_RETRIES = 2

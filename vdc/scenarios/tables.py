@@ -13,6 +13,8 @@ from collections.abc import Iterable, Mapping
 from typing import Any
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.scenarios.quantities import QuantityError, setting_value
+from vdc.scenarios.setting_units import Setting, setting_for
 
 __all__ = ["REQUIRED", "Table", "check_options", "settable_defaults"]
 
@@ -89,6 +91,21 @@ class Table:
                 raise self.error(key, f"expected a finite number; found {value!r}")
             return float(value)
         return value
+
+    def quantity(self, key: str, setting: Setting | None, default: Any = REQUIRED) -> float:
+        """A number in the setting's unit, or a quantity string with its unit, inside the
+        setting's plausible range (:func:`vdc.scenarios.quantities.setting_value`)."""
+        if isinstance(self.data.get(key), str):
+            self._read.add(key)
+            value = self.data[key]
+        else:
+            value = self.get(key, "number", default)
+            if key not in self.data:
+                return value
+        try:
+            return setting_value(value, setting)
+        except QuantityError as error:
+            raise self.error(key, str(error)) from None
 
     def positive(self, key: str, default: Any = REQUIRED) -> float | None:
         """A number > 0."""
@@ -183,6 +200,9 @@ def check_options(table: Table, values: Mapping[str, Any], options: Mapping[str,
         kind = _kind_of(default)
         if kind is None:
             raise table.error(key, f"{owner}.{key} cannot be set from a scenario file")
+        if kind == "number":
+            checked[key] = table.quantity(key, setting_for(key))
+            continue
         checked[key] = table.get(key, kind)
         if kind == "list":
             checked[key] = tuple(checked[key])

@@ -14,10 +14,15 @@ scale where asked). It is judged over every **case** (a robustness set: ``road.m
 The search is scipy's differential evolution (global, derivative-free, seeded), each
 generation's candidates × cases run as one batch through :func:`vdc.scenarios.sweep.sweep`
 (processes or a Dask cluster). An infeasible candidate scores ``INFEASIBLE`` plus its
-summed relative violations, so any feasible one beats it and among infeasible ones the search
-is led towards feasibility (Deb's rule as a penalty). Every run's metrics are kept in a cache
-(a JSON-lines file with ``cache=``): a search run again with the same seed replays the same
-candidates and finds them there — resumable after an interruption, and reproducible.
+summed relative violations of the scenario's requirements and the extra bounds on every case
+(a run that raised, or a metric that is not finite, counts 1), so any feasible one beats it
+and among infeasible ones the one closer to its limits scores less (Deb's rule as a penalty);
+the history names what failed. The scenario as shipped is a candidate too: a search that
+finds nothing better says so (``TuneResult.improved``). Every run's metrics are kept in a
+cache (a JSON-lines file with ``cache=``), keyed by everything that sets the run: the
+scenario's full tables, the case, the candidate and the vdc version. A search run again with
+the same seed replays the same candidates and finds them there (resumable after an
+interruption, and reproducible); a changed scenario in the same cache makes new runs.
 
 :func:`pareto_front` samples the parameters (Latin hypercube) and keeps the runs no other
 beats in both of two objectives.
@@ -32,6 +37,7 @@ constraint handling method for genetic algorithms", Comput. Methods Appl. Mech. 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from collections.abc import Mapping, Sequence
@@ -40,7 +46,13 @@ from pathlib import Path
 
 import numpy as np
 
-from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.errors import (
+    ConfigError,
+    ParameterError,
+    RunInterrupted,
+    SimulationError,
+    did_you_mean,
+)
 from vdc.progress import ProgressBar
 from vdc.scenarios.sweep import STATUS_OK, _source, sweep, with_values
 from vdc.scenarios.sweep_samples import latin_hypercube
@@ -136,6 +148,9 @@ class TuneResult:
         while none is feasible).
     runs : int
         Scenario runs made (cache hits not counted).
+    improved : bool
+        Whether the best candidate scores better than the scenario as shipped (feasible where
+        the shipped one is not, or a better objective); when not, ``best`` is no tuning.
     """
 
     best: dict[str, float]
@@ -149,6 +164,7 @@ class TuneResult:
     scenario: str = ""
     objective_metric: str = ""
     cases: list[dict] = field(default_factory=list)
+    improved: bool = True
 
 
 class _Evaluator:
@@ -156,8 +172,10 @@ class _Evaluator:
 
     def __init__(self, scenario, parameters, objective, aggregate, maximize, constraints,
                  cases, workers, scheduler, cache: Path | None, progress: bool,
-                 requirements: bool = True) -> None:
-        self.requirements = requirements
+                 requirements: bool = True, *, fingerprint: str = "",
+                 requirement_bounds: Sequence[Bound] = ()) -> None:
+        self.requirements, self.requirement_bounds = requirements, list(requirement_bounds)
+        self.fingerprint = fingerprint
         self.scenario, self.parameters, self.objective = scenario, parameters, objective
         self.aggregate, self.sign = aggregate, -1.0 if maximize else 1.0
         self.constraints, self.cases = constraints, cases
@@ -166,15 +184,32 @@ class _Evaluator:
         self.history: list[dict] = []
         self.convergence: list[float] = []
         """The best feasible objective after each generation (0: the initial population)."""
+        self.any_ran = False
+        """Whether any run of this search gave metrics (a search whose every run raised
+        has no result)."""
         if cache is not None and cache.exists():
-            for line in cache.read_text().splitlines():
+            self._read_cache(cache)
+
+    def _read_cache(self, cache: Path) -> None:
+        """The cache's records; a last line cut by an interruption is dropped (the file
+        rewritten without it), any other unreadable line refused."""
+        lines = cache.read_text().splitlines()
+        for number, line in enumerate(lines, start=1):
+            try:
                 entry = json.loads(line)
                 self.records[entry["key"]] = entry["record"]
+            except (ValueError, KeyError, TypeError):
+                if number < len(lines):
+                    raise ConfigError(f"{cache}: line {number} is no cache record; remove "
+                                      f"the file to start afresh") from None
+                from vdc.scenarios.baseline import write_atomically
 
-    @staticmethod
-    def _key(values: Mapping[str, float], case: Mapping) -> str:
+                write_atomically(cache, "".join(f"{kept}\n" for kept in lines[:-1]))
+
+    def _key(self, values: Mapping[str, float], case: Mapping) -> str:
         rounded = {k: float(f"{v:.{CACHE_DIGITS}g}") for k, v in sorted(values.items())}
-        return json.dumps([rounded, {k: case[k] for k in sorted(case)}], sort_keys=True)
+        return json.dumps([self.fingerprint, rounded, {k: case[k] for k in sorted(case)}],
+                          sort_keys=True)
 
     def values(self, coordinates) -> dict[str, float]:
         return {p.path: p.value(c) for p, c in zip(self.parameters, coordinates, strict=True)}
@@ -189,44 +224,82 @@ class _Evaluator:
                     wanted.append(key)
                     samples.append({**case, **values})
         if samples:
-            result = sweep(self.scenario, samples, workers=self.workers,
-                           scheduler=self.scheduler, progress=self.progress)
-            rows = result.table.to_dict("records")
-            lines = []
-            for key, row in zip(wanted, rows, strict=True):
-                record = {"status": row["status"], "error": row["error"],
-                          "passed": bool(row["passed"]) if row["status"] == STATUS_OK
-                          else False,
-                          "metrics": {m: float(row[m]) for m in result.metrics}}
-                self.records[key] = record
-                lines.append(json.dumps({"key": key, "record": record}))
+            try:
+                result = sweep(self.scenario, samples, workers=self.workers,
+                               scheduler=self.scheduler, progress=self.progress)
+            except RunInterrupted as interrupt:  # Ctrl-C: the finished runs are cached
+                done = interrupt.result.table.to_dict("records")
+                self._keep([wanted[_sample_index(row, samples)] for row in done], done,
+                           interrupt.result.metrics)
+                raise
+            self._keep(wanted, result.table.to_dict("records"), result.metrics)
             self.runs += len(samples)
-            if self.cache_file is not None:
-                with self.cache_file.open("a") as handle:
-                    handle.write("".join(line + "\n" for line in lines))
-        return [[self.records[self._key(values, case)] for case in self.cases]
-                for values in candidates]
+        records = [[self.records[self._key(values, case)] for case in self.cases]
+                   for values in candidates]
+        self.any_ran = self.any_ran or any(r["status"] == STATUS_OK
+                                           for runs in records for r in runs)
+        return records
+
+    def _keep(self, keys: list[str], rows: list[dict], metrics: Sequence[str]) -> None:
+        """Record the runs of ``rows`` under ``keys`` (in order) and append them to the cache."""
+        lines = []
+        for key, row in zip(keys, rows, strict=True):
+            record = {"status": row["status"], "error": row["error"],
+                      "passed": bool(row["passed"]) if row["status"] == STATUS_OK else False,
+                      "metrics": {m: float(row[m]) for m in metrics}}
+            self.records[key] = record
+            lines.append(json.dumps({"key": key, "record": record}))
+        if self.cache_file is not None:
+            with self.cache_file.open("a") as handle:
+                handle.write("".join(line + "\n" for line in lines))
 
     def judge(self, records: list[dict], metric: str | None = None
               ) -> tuple[float, bool, float]:
         """(aggregated objective — or ``metric`` — feasible, summed relative violation) of
         one candidate."""
+        objective, feasible, violation, _ = self.judged(records, metric)
+        return objective, feasible, violation
+
+    def judged(self, records: list[dict], metric: str | None = None
+               ) -> tuple[float, bool, float, list[str]]:
+        """:meth:`judge` and what failed: ``"<metric> (case <i>)"`` for each broken
+        requirement or bound, ``"raised (case <i>)"`` for a run that raised."""
         metric = metric or self.objective
-        violation, values = 0.0, []
-        for record in records:
+        violation, values, failed = 0.0, [], []
+        for case, record in enumerate(records):
             if record["status"] != STATUS_OK:
                 violation += 1.0
+                failed.append(f"raised (case {case})")
                 continue
             metrics = record["metrics"]
             values.append(metrics[metric])
-            violation += 0.0 if record["passed"] or not self.requirements else 1.0
-            violation += sum(bound.violation(metrics[bound.metric])
-                             for bound in self.constraints)
+            bounds = [*self.constraints, *(self.requirement_bounds if self.requirements
+                                           else ())]
+            for bound in bounds:
+                value = metrics[bound.metric]
+                excess = bound.violation(value) if math.isfinite(value) else 1.0
+                if excess > 0.0:
+                    violation += excess
+                    failed.append(f"{bound.metric} (case {case})")
+            if self.requirements and not record["passed"] and not failed:
+                violation += 1.0  # failed a requirement no bound describes (a verdict)
+                failed.append(f"passed (case {case})")
         if not values:
-            return math.nan, False, violation
+            return math.nan, False, violation, failed
         objective = float(np.mean(values) if self.aggregate == "mean" else
                           (np.max(values) if self.sign > 0 else np.min(values)))
-        return objective, violation == 0.0 and len(values) == len(records), violation
+        return (objective, violation == 0.0 and len(values) == len(records), violation,
+                failed)
+
+    def record_history(self, generation: int, values: Mapping[str, float],
+                       records: list[dict]) -> float:
+        """Add one candidate to the history; its score."""
+        objective, feasible, violation, failed = self.judged(records)
+        score = self.score(objective, feasible, violation)
+        self.history.append({"generation": generation, **values, "objective": objective,
+                             "feasible": feasible, "score": score,
+                             "failed": "; ".join(failed)})
+        return score
 
     def score(self, objective: float, feasible: bool, violation: float) -> float:
         if feasible:
@@ -239,16 +312,17 @@ class _Evaluator:
         candidates = [self.values(x) for x in population]
         generation, scores = len(self.convergence), []
         for values, records in zip(candidates, self.run(candidates), strict=True):
-            objective, feasible, violation = self.judge(records)
-            score = self.score(objective, feasible, violation)
-            self.history.append({"generation": generation, **values,
-                                 "objective": objective, "feasible": feasible,
-                                 "score": score})
-            scores.append(score)
+            scores.append(self.record_history(generation, values, records))
         feasible = [row["objective"] for row in self.history if row["feasible"]]
         self.convergence.append(math.nan if not feasible else float(
             max(feasible) if self.sign < 0 else min(feasible)))
         return scores
+
+
+def _sample_index(row: Mapping, samples: Sequence[Mapping]) -> int:
+    """The sample a sweep table's row ran (its parameter columns hold the sample's values)."""
+    return next(i for i, sample in enumerate(samples)
+                if all(row.get(path) == value for path, value in sample.items()))
 
 
 def _checked(source, parameters, objectives: Sequence[str], constraints, cases) -> None:
@@ -272,6 +346,35 @@ def _checked(source, parameters, objectives: Sequence[str], constraints, cases) 
         if name not in metrics:
             raise ConfigError(f"scenario {source.name!r} has no metric {name!r}; it has "
                               f"{metrics}.{did_you_mean(name, metrics)}")
+    return [Bound(m.name, m.at_most, m.at_least) for m in spec.metrics
+            if m.at_most is not None or m.at_least is not None]
+
+
+def _fingerprint(source) -> str:
+    """What sets a run besides the case and the candidate: the scenario's full tables and
+    the vdc version (a cache key part)."""
+    from vdc._version import __version__
+
+    text = json.dumps({"tables": source.tables, "vdc": __version__}, sort_keys=True,
+                      default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _shipped_values(source, parameters: Sequence[Tunable]) -> dict[str, float]:
+    """Each tuned path's value in the scenario as shipped (NaN where the file leaves it to
+    its default)."""
+    values = {}
+    for parameter in parameters:
+        node = source.tables
+        for part in parameter.path.split("."):
+            node = node.get(part) if isinstance(node, Mapping) else None
+        number = isinstance(node, int | float) and not isinstance(node, bool)
+        values[parameter.path] = float(node) if number else math.nan
+    return values
+
+
+SHIPPED_GENERATION = -1
+"""The history's generation of the scenario as shipped (evaluated before the search)."""
 
 
 def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
@@ -330,12 +433,17 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
             raise ConfigError(f"{name} must be a whole number >= 1; got {value!r}")
     source = _source(scenario)
     cases = [dict(c) for c in cases] or [{}]
-    _checked(source, parameters, (objective,), constraints, cases)
+    requirement_bounds = _checked(source, parameters, (objective,), constraints, cases)
     evaluator = _Evaluator(scenario, list(parameters), objective, aggregate, maximize,
                            list(constraints), cases, workers, scheduler,
-                           None if cache is None else Path(cache), False, requirements)
+                           None if cache is None else Path(cache), False, requirements,
+                           fingerprint=_fingerprint(source),
+                           requirement_bounds=requirement_bounds)
     baseline_records = evaluator.run([{}])[0]
     base_objective, base_feasible, _ = evaluator.judge(baseline_records)
+    shipped_score = evaluator.record_history(SHIPPED_GENERATION,
+                                             _shipped_values(source, parameters),
+                                             baseline_records)
     bar = ProgressBar(generations, progress, f"tune {source.name}", "generations")
 
     def after_generation(*_args, **_kwargs) -> bool:
@@ -348,7 +456,11 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
         polish=False, init="latinhypercube", callback=after_generation, tol=0.0)
     bar.close()
     history = pd.DataFrame(evaluator.history)
-    best_row = history.loc[history["score"].idxmin()]
+    searched = history[history["generation"] != SHIPPED_GENERATION]
+    if not evaluator.any_ran:
+        raise SimulationError(f"every run of the tune of {source.name!r} raised; the first: "
+                              f"{baseline_records[0]['error']}")
+    best_row = searched.loc[searched["score"].idxmin()]
     best = {p.path: float(best_row[p.path]) for p in parameters}
     per_case = evaluator.run([best])[0]
     return TuneResult(
@@ -356,7 +468,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
         {"objective": base_objective, "feasible": base_feasible,
          "per_case": [r.get("metrics", {}) for r in baseline_records]},
         [r.get("metrics", {}) for r in per_case], history, evaluator.convergence, evaluator.runs,
-        source.name, objective, cases)
+        source.name, objective, cases, improved=bool(best_row["score"] < shipped_score))
 
 
 def tuned_tables(scenario, result: TuneResult) -> dict:
@@ -401,12 +513,14 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
         raise ConfigError(f"a front needs two objectives; got {tuple(objectives)}")
     source = _source(scenario)
     cases = [dict(c) for c in cases] or [{}]
-    _checked(source, parameters, objectives, constraints, cases)
+    requirement_bounds = _checked(source, parameters, objectives, constraints, cases)
     ranges = {p.path: p.search_bounds for p in parameters}
     points = latin_hypercube(ranges, samples, seed)
     evaluator = _Evaluator(scenario, list(parameters), objectives[0], aggregate, False,
                            list(constraints), cases, workers, scheduler,
-                           None if cache is None else Path(cache), progress, requirements)
+                           None if cache is None else Path(cache), progress, requirements,
+                           fingerprint=_fingerprint(source),
+                           requirement_bounds=requirement_bounds)
     candidates = [evaluator.values([point[p.path] for p in parameters]) for point in points]
     rows = []
     for values, runs in zip(candidates, evaluator.run(candidates), strict=True):

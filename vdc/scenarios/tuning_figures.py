@@ -18,7 +18,7 @@ def convergence_figure(result, unit: str) -> Figure:
     """The best feasible objective after each generation, and every candidate's."""
     figure = Figure(figsize=(8, 4.5), layout="constrained")
     axis = figure.subplots()
-    history = result.history
+    history = result.history[result.history["generation"] >= 0]  # the search, not shipped
     feasible = history[history["feasible"]]
     axis.plot(feasible["generation"], feasible["objective"], "o", color="tab:gray",
               alpha=0.4, label="feasible candidates")

@@ -45,6 +45,12 @@ class SampledSensor:
     """A sensor drives no plant input."""
 
     def _check_timing(self) -> None:
+        """The sample time, the latency (a whole number of samples) and the seed (a whole
+        number >= 0, as numpy's generators take it)."""
+        seed = self.seed
+        if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+            raise ParameterError(f"seed of {type(self).__name__} must be a whole number >= 0; "
+                                 f"got {seed!r}")
         positive_argument("dt", self.dt, "s")
         nonnegative_argument("latency", self.latency, "s")
         samples = round(self.latency / self.dt)
