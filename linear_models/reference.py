@@ -6,9 +6,10 @@ steer angle, reached with a first-order lag (lecture slide 136):
     τ ẋ_d = −x_d + G(v_x) δ_f,     G = v_x / (L + K v_x²)  for the yaw rate,
                                    G = (l_r − l_f m v_x² / (L C_r)) / (L + K v_x²)  for β.
 
-What the road can give bounds it: |r_d| <= μ g / v_x, since a_y = v_x r cannot exceed μ g in
-steady state; |β_d| <= atan(0.02 μ g) (Rajamani's rule for the side slip a driver still
-controls). A linear model cannot saturate, so the bound travels with the model in
+What the road can give bounds it: |r_d| <= k μ g / v_x, since a_y = v_x r cannot exceed μ g
+in steady state, with k = 0.85 the margin that leaves for β̇ (lecture slide 108; the one factor
+ESC's own reference uses too); |β_d| <= atan(0.02 μ g) (Rajamani's rule for the side slip a
+driver still controls). A linear model cannot saturate, so the bound travels with the model in
 :class:`ReferenceModel` and a controller applies it with :meth:`ReferenceModel.limit`.
 
 References
@@ -29,10 +30,15 @@ from numpy.typing import ArrayLike
 from linear_models.signals import named_state_space
 from vdc.conventions import GRAVITY
 from vdc.cornering import side_slip_gain, yaw_rate_gain
+from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.validation import instance_argument, positive_argument
 
-__all__ = ["SIDE_SLIP_BOUND_FACTOR", "ReferenceModel", "reference_side_slip", "reference_yaw_rate"]
+__all__ = ["SIDE_SLIP_BOUND_FACTOR", "YAW_RATE_BOUND_FACTOR", "ReferenceModel",
+           "reference_side_slip", "reference_yaw_rate"]
+
+YAW_RATE_BOUND_FACTOR = 0.85
+"""k of the yaw-rate reference bound k μ g / v_x (lecture slide 108: 15 % left to β̇)."""
 
 SIDE_SLIP_BOUND_FACTOR = 0.02
 """[s²/m] in β_max = atan(0.02 μ g) (Rajamani 2012, sec. 8.5)."""
@@ -94,9 +100,10 @@ def _friction(mu: float | None) -> float | None:
 
 def reference_yaw_rate(
     vehicle: VehicleParams, vx: float, tau: float = DEFAULT_TIME_CONSTANT,
-    mu: float | None = None,
+    mu: float | None = None, bound_factor: float = YAW_RATE_BOUND_FACTOR,
 ) -> ReferenceModel:
-    """Desired yaw rate r_d: the bicycle model's steady state, lagged by τ, bounded by μ g / v_x.
+    """Desired yaw rate r_d: the bicycle model's steady state, lagged by τ, bounded by
+    k μ g / v_x.
 
     Parameters
     ----------
@@ -107,18 +114,24 @@ def reference_yaw_rate(
         Time constant τ [s] > 0.
     mu : float, optional
         Road friction coefficient μ > 0; without it the reference is unbounded.
+    bound_factor : float
+        k in (0, 1] [-] (default 0.85, as ESC's reference).
 
     Returns
     -------
     ReferenceModel
         ``model`` has input ``steer_front`` and state/output ``yaw_rate_reference`` [rad/s];
-        ``bound`` is μ g / v_x [rad/s].
+        ``bound`` is k μ g / v_x [rad/s] (:class:`controllers.LinearFilter` applies it).
     """
     instance_argument("vehicle", vehicle, VehicleParams)
     speed = positive_argument("vx", vx, "m/s")
     time_constant = positive_argument("tau", tau, "s")
+    factor = positive_argument("bound_factor", bound_factor)
+    if factor > 1.0:
+        raise ParameterError(f"bound_factor must be in (0, 1] (the share of μ g / v_x the "
+                             f"reference may ask); got {bound_factor!r}")
     friction = _friction(mu)
-    bound = math.inf if friction is None else friction * GRAVITY / speed
+    bound = math.inf if friction is None else factor * friction * GRAVITY / speed
     return _first_order("yaw_rate", yaw_rate_gain(vehicle, speed), time_constant, bound)
 
 

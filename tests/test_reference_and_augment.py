@@ -32,7 +32,7 @@ def test_reference_yaw_rate_is_the_lagged_steady_state_with_the_friction_bound(c
                             np.array([0.0]))[0].real
     assert dc == pytest.approx(gain, rel=1e-12)
     assert np.linalg.eigvals(reference.model.A) == pytest.approx([-1 / 0.2])
-    assert reference.bound == pytest.approx(0.8 * GRAVITY / SPEED)
+    assert reference.bound == pytest.approx(0.85 * 0.8 * GRAVITY / SPEED)  # ESC's k = 0.85
     large_steer = 2 * reference.bound / gain
     assert reference.steady_state(large_steer) == pytest.approx(reference.bound)
     assert reference.steady_state(-large_steer) == pytest.approx(-reference.bound)
@@ -167,3 +167,21 @@ def test_discretize_is_the_zero_order_hold_and_keeps_names(car):
         lm.discretize(discrete, dt)
     with pytest.raises(TypeError, match="StateSpace"):
         lm.discretize(continuous.A, dt)
+
+
+def test_a_reference_filter_keeps_its_bound_on_the_plant_numeric_and_fused(car):
+    """The README's pair: ``LinearFilter(reference_yaw_rate(mu=0.3))`` published 0.46 rad/s
+    against its own bound of 0.13 before; now it stays within k μ g / v_x, k = 0.85 (ESC's)."""
+    from controllers import LinearFilter
+    from vdc import simulate
+    from vdc.plants import PlanarVehicle
+
+    reference = lm.reference_yaw_rate(car, SPEED, mu=0.3)
+    assert reference.bound == pytest.approx(0.85 * 0.3 * GRAVITY / SPEED)
+    for fused in (False, True):
+        run = simulate(PlanarVehicle(vehicle=car), {"reference": LinearFilter(reference)},
+                       {"steer_front": 0.05}, t_final=2.0, x0={"vx": SPEED}, fused=fused)
+        published = run["yaw_rate_reference"]
+        assert np.max(np.abs(published)) == pytest.approx(reference.bound, rel=1e-12)
+    with pytest.raises(ParameterError, match="bound_factor must be in"):
+        lm.reference_yaw_rate(car, SPEED, mu=0.3, bound_factor=1.2)

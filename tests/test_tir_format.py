@@ -123,7 +123,7 @@ def test_a_missing_required_coefficient_names_it_and_the_line_of_its_section(tmp
     ("[MODEL]\nFITTYP = 61\nFITTYP = 62\n", "FITTYP is given twice"),
     ("[UNITS]\nLENGTH = 'furlong'\n[MODEL]\nFITTYP = 61\n", "unknown LENGTH unit 'furlong'"),
     ("[MODEL]\nLONGVL = 16\n", "FITTYP is missing"),
-    ("[MODEL]\nFITTYP = 61\n[VERTICAL]\nFNOMIN = 0\n", "required coefficient PCX1"),
+    ("[MODEL]\nFITTYP = 61\n[VERTICAL]\nFNOMIN = 4000\n", "required coefficient PCX1"),
 ], ids=["before a section", "twice", "unknown unit", "no FITTYP", "missing"])
 def test_structural_errors_are_named(tmp_path, text, message):
     with pytest.raises(TirFormatError, match=message):
@@ -144,7 +144,7 @@ def test_a_file_that_does_not_exist_suggests_the_nearest_builtin_name():
 
 def test_a_zero_nominal_load_is_refused(tmp_path):
     text, _ = _with_line(PACEJKA_TEXT, "FNOMIN ", "FNOMIN = 0")
-    with pytest.raises(TirFormatError, match="FNOMIN must be > 0"):
+    with pytest.raises(TirFormatError, match=r"FNOMIN = 0 is 0 N .*implausible"):
         load_tir(_write(tmp_path, text))
 
 
@@ -198,3 +198,29 @@ def test_fortran_exponents_and_signs_are_numbers(tmp_path):
     text, _ = _with_line(text, "PKY2 ", "PKY2 = +2.0e0")
     values = read_tir(_write(tmp_path, text)).values()
     assert (values["PKY1"], values["PKY2"]) == (-15.0, 2.0)
+
+
+@pytest.mark.parametrize(("match", "replacement", "message", "section"), [
+    ("FNOMIN ", "FNOMIN = 4", r"FNOMIN = 4 is 4 N in the file's \[UNITS\], implausible for a "
+                              r"tyre's nominal load \(expected 100 to 100000 N\)", "VERTICAL"),
+    ("LENGTH ", "LENGTH = 'millimeter'", r"LONGVL = 16\.7 is 0\.0167 m/s in the file's "
+                                         r"\[UNITS\], implausible for a tyre's reference speed",
+     "MODEL"),
+    ("PDY1 ", "PDY1 = 1e999", r"PDY1 = inf is not a finite number", "LATERAL_COEFFICIENTS"),
+    ("PCX1 ", "PCX1 = 1.65\nPDY1 = 0.9", r"PDY1 belongs to the \[LATERAL_COEFFICIENTS\] "
+                                        r"section, not \[LONGITUDINAL_COEFFICIENTS\]",
+     "LONGITUDINAL_COEFFICIENTS"),
+    ("FNOMIN ", "FNOMIN = 4000\nUNLOADED_RADIUS = 0.3", r"UNLOADED_RADIUS is given in "
+                                                        r"\[DIMENSION\] \(line \d+\) and again "
+                                                        r"here", "VERTICAL"),
+], ids=["kN typed in a file of N", "mm declared on a file in m", "infinite coefficient",
+        "coefficient in another section", "a name in two sections"])
+def test_a_value_that_cannot_be_meant_is_refused_naming_its_line(tmp_path, match, replacement,
+                                                                 message, section):
+    """Each of these was accepted before: R0 = 0.39 mm gave F_y = 1e6 N, PDY1 = 1e999 NaN
+    forces, and a stray PDY1 replaced the lateral one without a word."""
+    text, _ = _with_line(PACEJKA_TEXT, match, replacement)
+    path = _write(tmp_path, text)
+    with pytest.raises(TirFormatError, match=message) as caught:
+        load_tir(path)
+    assert caught.value.section == section and caught.value.line is not None

@@ -99,3 +99,28 @@ def test_broadcasting_over_arrays(model_name):
     alpha = np.linspace(-0.1, 0.1, 5)[None, :]
     result = model.forces(kappa, alpha, 4000.0, mu=np.full((7, 5), 0.8))
     assert np.shape(result.Fx) == (7, 5) and np.shape(result.Fy) == (7, 5)
+
+
+PEAK_SCALING = 0.03
+"""Relative gap allowed between the peak on road μ and μ/μ_ref times the peak on the tyre's
+reference surface: exact for the similarity method; Dugoff's and the uniform brush's λ
+shapes their saturation with μ too (up to 2.2 % at 6 kN, μ = 0.5)."""
+
+
+@pytest.mark.parametrize("name", SATURATING)
+@pytest.mark.parametrize("load", [2000.0, 4000.0, 6000.0])
+def test_road_friction_means_the_same_in_every_model(name, load):
+    """μ is the road's friction relative to the tyre's reference surface: the tyre's peak on
+    μ is μ/μ_ref times its peak on μ_ref = 1, never above μ F_z."""
+    tire = ALL_MODELS[name]
+    kappa, alpha = np.linspace(-1.0, 1.0, 4001), np.radians(np.linspace(-45.0, 45.0, 3001))
+
+    def peaks(mu):
+        return (np.max(np.abs(tire.forces(kappa, 0.0, load, mu).Fx)) / load,
+                np.max(np.abs(tire.forces(0.0, alpha, load, mu).Fy)) / load)
+
+    reference = peaks(1.0)
+    for mu in (0.2, 0.5, 0.9):
+        for on_road, on_reference in zip(peaks(mu), reference, strict=True):
+            assert on_road == pytest.approx(mu * on_reference, rel=PEAK_SCALING), mu
+            assert on_road <= mu * (1 + 1e-9)

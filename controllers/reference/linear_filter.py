@@ -40,7 +40,8 @@ class LinearFilter:
     Parameters
     ----------
     model : control.StateSpace or an object with a ``model`` StateSpace
-        Named model (a :class:`linear_models.ReferenceModel` is taken by its ``model``).
+        Named model (a :class:`linear_models.ReferenceModel` is taken by its ``model``, and
+        its output and state are held within its ``bound``: k μ g / v_x for the yaw rate).
     dt : float
         Sample time [s]; a discrete model must have this sample time.
     signal_units : mapping, optional
@@ -71,6 +72,10 @@ class LinearFilter:
         clash = set(self.published_names) & set(self._inputs)
         if clash:
             raise ConfigError(f"the model's outputs {sorted(clash)} are also its inputs")
+        # a reference model (linear_models.ReferenceModel) keeps the bound the road puts on
+        # it: its one state is its output, both held within ±bound (as ESC's own reference)
+        self._bound = float(getattr(self.model, "bound", np.inf))
+        self._state_bound = self._bound if self._a.shape[0] == 1 else np.inf
         self.reset()
 
     def reset(self) -> None:
@@ -78,10 +83,12 @@ class LinearFilter:
         self._state = np.zeros(self._a.shape[0])
 
     def step(self, t, y, r) -> dict[str, float]:
-        """Publish y[k] = C x[k] + D u[k], then advance the state to k + 1."""
+        """Publish y[k] = C x[k] + D u[k], then advance the state to k + 1 (a reference
+        model's state and output within its bound)."""
         u = np.array([signal_value(name, y, r) for name in self._inputs])
-        outputs = self._c @ self._state + self._d @ u
-        self._state = self._a @ self._state + self._b @ u
+        outputs = np.clip(self._c @ self._state + self._d @ u, -self._bound, self._bound)
+        self._state = np.clip(self._a @ self._state + self._b @ u, -self._state_bound,
+                              self._state_bound)
         return dict(zip(self.published_names, map(float, outputs), strict=True))
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
@@ -90,10 +97,15 @@ class LinearFilter:
         reads = tuple(n for n in self._inputs if n in measured)
         given = {n: None for n in self._inputs if n not in measured}
 
+        def clip(value, bound):
+            return value if not np.isfinite(bound) else ca.fmin(ca.fmax(value, -bound), bound)
+
         def body(memory, y, r):
             u = ca.vertcat(*(y[n] if n in y else r[n] for n in self._inputs))
-            outputs = ca.mtimes(ca.DM(self._c), memory) + ca.mtimes(ca.DM(self._d), u)
-            state = ca.mtimes(ca.DM(self._a), memory) + ca.mtimes(ca.DM(self._b), u)
+            outputs = clip(ca.mtimes(ca.DM(self._c), memory) + ca.mtimes(ca.DM(self._d), u),
+                           self._bound)
+            state = clip(ca.mtimes(ca.DM(self._a), memory) + ca.mtimes(ca.DM(self._b), u),
+                         self._state_bound)
             return ca.vertsplit(state), {n: outputs[i] for i, n in
                                          enumerate(self.published_names)}
 

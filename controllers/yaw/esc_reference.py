@@ -21,7 +21,11 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from linear_models.reference import DEFAULT_TIME_CONSTANT, SIDE_SLIP_BOUND_FACTOR
+from linear_models.reference import (
+    DEFAULT_TIME_CONSTANT,
+    SIDE_SLIP_BOUND_FACTOR,
+    YAW_RATE_BOUND_FACTOR,
+)
 from vdc import backend as bk
 from vdc.conventions import GRAVITY, V_MIN
 from vdc.cornering import understeer_gradient, yaw_rate_gain
@@ -31,8 +35,6 @@ from vdc.validation import instance_argument, nonnegative_argument, positive_arg
 
 __all__ = ["YAW_RATE_BOUND_FACTOR", "ActivationLogic", "YawRateReference"]
 
-YAW_RATE_BOUND_FACTOR = 0.85
-"""k of the yaw-rate reference bound k μ g / v_x (lecture slide 108)."""
 
 
 @dataclass

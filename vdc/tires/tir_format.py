@@ -79,6 +79,33 @@ dimensionless). ``PRESSURE`` is the file's pressure unit, or FORCE/LENGTH² wher
 
 _FILE_SECTIONS = ("MDI_HEADER", "UNITS")
 
+PLAUSIBLE = {
+    "FNOMIN": ("nominal load", 100.0, 1e5, "N"),
+    "UNLOADED_RADIUS": ("unloaded radius", 0.1, 2.0, "m"),
+    "WIDTH": ("tyre width", 0.03, 2.0, "m"),
+    "RIM_RADIUS": ("rim radius", 0.05, 1.5, "m"),
+    "VERTICAL_STIFFNESS": ("vertical stiffness", 1e4, 1e8, "N/m"),
+    "LONGITUDINAL_STIFFNESS": ("longitudinal carcass stiffness", 1e3, 1e8, "N/m"),
+    "LATERAL_STIFFNESS": ("lateral carcass stiffness", 1e3, 1e8, "N/m"),
+    "LONGVL": ("reference speed", 0.5, 100.0, "m/s"),
+    "NOMPRES": ("nominal pressure", 1e4, 2e6, "Pa"),
+    "INFLPRES": ("inflation pressure", 1e4, 2e6, "Pa"),
+}
+"""Parameter → (meaning, low, high, SI unit): the range a road tyre's value lies in, checked
+after the [UNITS] conversion, so that a value typed in another unit than the file declares
+(FNOMIN = 4 meant as kN in a file of newtons; LENGTH = 'millimeter' on a file written in
+metres, an unloaded radius of 0.39 mm) is refused instead of giving forces off by 1000."""
+
+_HOME_SECTIONS = (
+    (re.compile(r"^(P[CDEKHVPT]X|R[BCEH]X)\d+$"), "LONGITUDINAL_COEFFICIENTS"),
+    (re.compile(r"^(P[CDEKHVPT]Y|R[BCEHV]Y)\d+$"), "LATERAL_COEFFICIENTS"),
+    (re.compile(r"^(Q[BCDEHT]Z|PPZ|SSZ)\d+$"), "ALIGNING_COEFFICIENTS"),
+    (re.compile(r"^(QSX|PPMX)\d+$"), "OVERTURNING_COEFFICIENTS"),
+    (re.compile(r"^QSY\d+$"), "ROLLING_COEFFICIENTS"),
+)
+"""Coefficient families and the section each belongs to (TNO's layout, as every shipped and
+reference file has it): a coefficient written in another section is a misplaced line."""
+
 _SECTION = re.compile(r"^\[(?P<name>[A-Za-z0-9_]+)\]\s*(?:\$.*)?$")
 _ASSIGNMENT = re.compile(r"^(?P<name>[A-Za-z][A-Za-z0-9_]*)\s*=\s*(?P<value>.*?)\s*$")
 _QUOTED = re.compile(r"^'(?P<text>[^']*)'$")
@@ -162,6 +189,7 @@ def read_tir(path) -> TirFile:
         raise TirFormatError(f"cannot read the tyre property file: {error.strerror}",
                              file=str(path)) from None
     raw_sections, tables, lines = _parse(text.splitlines(), str(path))
+    _check_sections(raw_sections, lines, str(path))
     scales = _unit_scales(raw_sections.get("UNITS", {}), lines, str(path))
     sections = {
         name: {key: _to_si(key, value, scales) for key, value in entries.items()}
@@ -169,7 +197,47 @@ def read_tir(path) -> TirFile:
     }
     tir = TirFile(str(path), sections, tables, lines)
     _check_fittyp(tir)
+    _check_plausible(tir, raw_sections)
     return tir
+
+
+def _check_sections(sections, lines, path) -> None:
+    """Every coefficient of a known family in its own section, and no name in two model
+    sections (the second would replace the first without a word)."""
+    seen = {}
+    for section, entries in sections.items():
+        if section in _FILE_SECTIONS:
+            continue
+        for name in entries:
+            home = next((home for pattern, home in _HOME_SECTIONS if pattern.match(name)), None)
+            if home is not None and section != home:
+                raise TirFormatError(f"{name} belongs to the [{home}] section, not "
+                                     f"[{section}]", file=path, line=lines[section, name],
+                                     section=section)
+            if name in seen:
+                raise TirFormatError(f"{name} is given in [{seen[name]}] (line "
+                                     f"{lines[seen[name], name]}) and again here",
+                                     file=path, line=lines[section, name], section=section)
+            seen[name] = section
+
+
+def _check_plausible(tir: TirFile, raw_sections) -> None:
+    """Every number finite, and the dimensions, loads and stiffnesses in a road tyre's range."""
+    for section, entries in tir.sections.items():
+        for name, value in entries.items():
+            if isinstance(value, float) and not math.isfinite(value):
+                raise TirFormatError(f"{name} = {value} is not a finite number", file=tir.path,
+                                     line=tir.lines.get((section, name)), section=section)
+            if name not in PLAUSIBLE or isinstance(value, str) or value is None:
+                continue
+            meaning, low, high, unit = PLAUSIBLE[name]
+            if not low <= value <= high:
+                written = raw_sections[section][name]
+                raise TirFormatError(
+                    f"{name} = {written:g} is {value:g} {unit} in the file's [UNITS], "
+                    f"implausible for a tyre's {meaning} (expected {low:g} to {high:g} {unit});"
+                    f" is it written in the units the file declares?", file=tir.path,
+                    line=tir.lines.get((section, name)), section=section)
 
 
 def _parse(lines, path):
