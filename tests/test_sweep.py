@@ -48,6 +48,8 @@ def test_monte_carlo_samples_are_uniform_in_range_and_reproducible():
     (lambda: monte_carlo({"road.mu": (0.2, 1.0)}, 0), ParameterError, "whole number >= 1"),
     (lambda: parse_values("0.2:0.9"), ConfigError, "LOW:HIGH:COUNT"),
     (lambda: parse_values(" , "), ConfigError, "no values"),
+    (lambda: parse_values("nan:0.9:3"), ConfigError, "finite LOW and HIGH"),
+    (lambda: parse_values("0.3,inf"), ConfigError, "values must be finite numbers"),
     (lambda: with_values({"road": 0.9}, {"road.mu": 0.5}), ConfigError, "not a table"),
 ])
 def test_sample_errors_name_what_is_wrong(call, error, match):

@@ -97,11 +97,16 @@ def parse_values(text: str) -> list:
                 from None
         if len(parts) != 3 or count < 1:
             raise ConfigError(f"a range is LOW:HIGH:COUNT with COUNT >= 1; got {text!r}")
+        if not (np.isfinite(low) and np.isfinite(high)):
+            raise ConfigError(f"a range needs finite LOW and HIGH; got {text!r}")
         return [float(v) for v in np.linspace(low, high, count)]
     values = [item.strip() for item in text.split(",") if item.strip()]
     if not values:
         raise ConfigError("no values given")
     try:
-        return [int(v) if v.lstrip("+-").isdigit() else float(v) for v in values]
+        numbers = [int(v) if v.lstrip("+-").isdigit() else float(v) for v in values]
     except ValueError:
         return values
+    if not all(np.isfinite(numbers)):
+        raise ConfigError(f"values must be finite numbers; got {text!r}")
+    return numbers
