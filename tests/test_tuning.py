@@ -236,6 +236,16 @@ def test_a_tune_that_cannot_beat_the_shipped_setting_says_so_and_writes_no_tuned
     assert status == 0
     assert "no candidate beats the scenario as shipped: no tuned file written" in printed
     assert not (tmp_path / "abs_dry_tuned.toml").exists()
+    # the search's own best so far: none of its candidates is feasible (the shipped one is
+    # drawn as its own line, not as the search's)
+    import pandas as pd
+
+    history = pd.read_csv(tmp_path / "tune_history.csv")
+    assert not history[history["generation"] >= 0]["feasible"].any()
+    again = tune("abs_dry", [Tunable("controllers.abs.slip_release", 0.012, 0.02)],
+                 "stopping_distance_m", generations=1, population=2,
+                 cache=tmp_path / "tune_cache.jsonl")
+    assert again.runs == 0 and not again.improved and np.isnan(again.convergence).all()
 
 
 def test_a_tune_whose_every_run_raised_exits_1(tmp_path, capsys):

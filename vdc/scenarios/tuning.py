@@ -313,7 +313,8 @@ class _Evaluator:
         generation, scores = len(self.convergence), []
         for values, records in zip(candidates, self.run(candidates), strict=True):
             scores.append(self.record_history(generation, values, records))
-        feasible = [row["objective"] for row in self.history if row["feasible"]]
+        feasible = [row["objective"] for row in self.history
+                    if row["feasible"] and row["generation"] != SHIPPED_GENERATION]
         self.convergence.append(math.nan if not feasible else float(
             max(feasible) if self.sign < 0 else min(feasible)))
         return scores

@@ -22,6 +22,9 @@ def convergence_figure(result, unit: str) -> Figure:
     feasible = history[history["feasible"]]
     axis.plot(feasible["generation"], feasible["objective"], "o", color="tab:gray",
               alpha=0.4, label="feasible candidates")
+    infeasible = history[~history["feasible"]]
+    axis.plot(infeasible["generation"], infeasible["objective"], "x", color="tab:orange",
+              alpha=0.6, label="infeasible candidates (a requirement or bound failed)")
     generations = np.arange(len(result.convergence))  # 0: the initial population
     axis.plot(generations, result.convergence, "-", color="tab:blue", linewidth=2,
               drawstyle="steps-post", label="best so far")
@@ -30,7 +33,8 @@ def convergence_figure(result, unit: str) -> Figure:
                  label="as shipped")
     axis.set_xlabel("generation (0: the initial population) [-]")
     axis.set_ylabel(f"{result.objective_metric} [{unit}]")
-    axis.set_title(f"Tuning {result.scenario}: convergence")
+    verdict = "" if result.improved else " (no candidate beats the shipped setting)"
+    axis.set_title(f"Tuning {result.scenario}: convergence{verdict}")
     axis.grid(True, alpha=0.3)
     axis.legend(fontsize="small")
     return figure
@@ -45,11 +49,13 @@ def comparison_figure(result, unit: str) -> Figure:
     original = [case.get(metric, np.nan) for case in result.baseline["per_case"]]
     tuned = [case.get(metric, np.nan) for case in result.per_case]
     axis.bar(positions - 0.2, original, 0.4, label="as shipped", color="tab:red", alpha=0.7)
-    axis.bar(positions + 0.2, tuned, 0.4, label="tuned", color="tab:blue", alpha=0.7)
+    label = "tuned" if result.improved else "best candidate (not better than shipped)"
+    axis.bar(positions + 0.2, tuned, 0.4, label=label, color="tab:blue", alpha=0.7)
     axis.set_xticks(positions, [_case_label(c) for c in result.cases], fontsize="small")
     axis.set_xlabel("case [-]")
     axis.set_ylabel(f"{metric} [{unit}]")
-    axis.set_title(f"Tuning {result.scenario}: tuned against as shipped")
+    axis.set_title(f"Tuning {result.scenario}: {'tuned' if result.improved else 'best candidate'}"
+                   f" against as shipped")
     axis.grid(True, axis="y", alpha=0.3)
     axis.legend(fontsize="small")
     return figure
