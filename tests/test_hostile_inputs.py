@@ -104,7 +104,7 @@ def test_a_metric_that_cannot_judge_fails_its_scenario_and_the_others_are_writte
     (tmp_path / "step.toml").write_text(toml_text(tables), encoding="utf-8")
     out = tmp_path / "out"
     status = main(["suite", str(tmp_path / "no_steer.toml"), str(tmp_path / "step.toml"),
-                   "--out", str(out)])
+                   "--out", str(out), "--report", str(out)])
     printed = capsys.readouterr().out
     assert status == 1
     assert "FAIL: could not judge: step_response_metrics needs a step steer" in printed
@@ -112,3 +112,5 @@ def test_a_metric_that_cannot_judge_fails_its_scenario_and_the_others_are_writte
     assert written["step_steer"]["passed"] is True
     assert written["no_steer"]["passed"] is False
     assert "step steer" in written["no_steer"]["metrics"]["yaw_rate_overshoot"]["reason"]
+    report = (out / "report.html").read_text(encoding="utf-8")
+    assert "could not judge: step_response_metrics needs a step steer" in report

@@ -55,8 +55,10 @@ def _rows(results: Mapping[str, ScenarioResult], comparison: Comparison | None) 
         for metric, value in result.metrics.items():
             check = result.check_of(metric)
             row = compared.get((name, metric))
-            failed_requirement = check is not None and not check.passed
+            failed_requirement = (check is not None and not check.passed) or bool(value.reason)
             classes = "fail" if failed_requirement else ("moved" if row and row.failed else "")
+            status = (f"could not judge: {value.reason}" if value.reason
+                      else (row.status if row else ""))
             rows.append(
                 f'<tr class="{classes}"><td>{html.escape(name)}</td>'
                 f'<td class="verdict-{verdict.lower()}">{verdict}</td>'
@@ -67,7 +69,7 @@ def _rows(results: Mapping[str, ScenarioResult], comparison: Comparison | None) 
                 f"<td class=number>{_cell(row.baseline) if row else ''}</td>"
                 f"<td class=number>{_cell(row.change) if row else ''}</td>"
                 f"<td>{html.escape(str(value.tolerance))}</td>"
-                f"<td>{html.escape(row.status) if row else ''}</td></tr>")
+                f"<td>{html.escape(status)}</td></tr>")
     for row in (comparison.rows if comparison else ()):
         if row.failed and (row.scenario not in results
                            or row.metric not in results[row.scenario].metrics):
