@@ -310,3 +310,17 @@ def test_the_road_friction_replaces_the_manoeuvres_default_and_its_info_says_so(
     assembled = load(path).assemble()
     assert assembled.maneuver.info["road_mu"] == dict.fromkeys(("fl", "fr", "rl", "rr"), 0.3)
     assert "mu" not in assembled.maneuver.info
+
+
+def test_a_tir_tyre_takes_its_own_peak_as_its_surface_unless_the_file_names_one():
+    tables = dict(BUILTIN_TABLES["esc_lqr_sine_with_dwell_mf61"])
+    own = parse_spec(tables, "own.toml")
+    from vdc.scenarios.assembly import assemble
+
+    assert assemble(own).vehicle_plant.tire.reference_friction == pytest.approx(
+        assemble(own).vehicle_plant.tire.peak_friction)
+    told = parse_spec({**tables, "tire": {**tables["tire"], "reference_friction": 1.0}},
+                      "told.toml")
+    assert told.tire.settings["reference_friction"] == 1.0
+    with pytest.raises(ConfigError, match=r"\[tire\] reference_friction: 20 is implausible"):
+        parse_spec({**tables, "tire": {**tables["tire"], "reference_friction": 20.0}}, "x.toml")

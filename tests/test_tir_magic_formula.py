@@ -95,7 +95,8 @@ def test_numpy_and_casadi_agree_on_every_output(name):
 def test_forces_are_in_vdc_axes_the_slip_angle_sign_flipped(pacejka):
     kappa, alpha = np.meshgrid(np.linspace(-0.5, 0.5, 7), np.radians(np.linspace(-12, 12, 9)))
     iso = pacejka.evaluate(kappa, -alpha, 5000.0, 0.02)
-    vdc_axes = pacejka.forces(kappa, alpha, 5000.0, 1.0, 0.02)
+    # on the file's own surface (μ = reference_friction) forces is the file's formula
+    vdc_axes = pacejka.forces(kappa, alpha, 5000.0, pacejka.reference_friction, 0.02)
     np.testing.assert_allclose(vdc_axes.Fx, iso["Fx"], rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(vdc_axes.Fy, iso["Fy"], rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(vdc_axes.Mz, iso["Mz"], rtol=1e-12, atol=1e-9)
@@ -380,3 +381,21 @@ def test_the_mf52_aligning_moment_takes_the_kappa_induced_side_force_out_whole()
         np.testing.assert_allclose(varied["Mz"], reference, rtol=0, atol=1e-9, err_msg=changed)
         assert np.max(np.abs(varied["Fy"] - steady_state(with_values(), kappa, alpha, 12000.0,
                                                          0.03)["Fy"])) > 1.0  # it does move F_y
+
+
+def test_road_friction_on_a_tir_tyre_is_its_peak_coefficient_unless_its_surface_is_given():
+    """Not told the surface, a .tir tyre takes it as grippy as itself: on road μ its peaks are
+    at most μ F_z, as every other model's (the shipped MF 6.1 file peaked at 1.15 F_z on
+    μ = 0.9 before, the lecture's Magic Formula at 0.84). Told, μ = reference_friction
+    reproduces the file."""
+    tire = load_tir("MagicFormula61_Parameters")
+    assert tire.reference_friction == pytest.approx(tire.peak_friction)
+    assert tire.peak_friction > 1.2  # the file's fit: μ_x above 1
+    kappa = np.linspace(-1.0, 1.0, 4001)
+    for load in (3000.0, 4400.0, 6752.0):
+        peak = np.max(np.abs(tire.forces(kappa, 0.0, load, 0.9).Fx)) / load
+        assert 0.8 < peak <= 0.9 * (1 + 1e-9)
+    told = load_tir("MagicFormula61_Parameters", reference_friction=1.0)
+    iso = told.evaluate(kappa, 0.0 * kappa, 4400.0)
+    np.testing.assert_allclose(told.forces(kappa, 0.0, 4400.0, 1.0).Fx, iso["Fx"], rtol=1e-12,
+                               atol=1e-9)

@@ -198,6 +198,8 @@ def check_options(table: Table, values: Mapping[str, Any], options: Mapping[str,
                 default, **check_options(sub, sub.data, fields, type(default).__name__))
             continue
         kind = _kind_of(default)
+        if default is None and setting_for(key) is not None:
+            kind = "number"  # an optional number (None: the owner's own choice)
         if kind is None:
             raise table.error(key, f"{owner}.{key} cannot be set from a scenario file")
         if kind == "number":

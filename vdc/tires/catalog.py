@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 from vdc.tires.base import TireModel
 from vdc.tires.brush import BrushTire
 from vdc.tires.carpet import CarpetTire
@@ -17,12 +15,6 @@ from vdc.tires.tmeasy import TMeasyTire
 __all__ = ["default_models"]
 
 
-def _on_its_peak_friction(tire):
-    """The tyre with μ = 1 meaning its own peak friction, so that its pure-slip peaks stay
-    within μ F_z like the other models' (its fitted combined slip may exceed it by up to 10 %)."""
-    return dataclasses.replace(tire, reference_friction=tire.peak_friction)
-
-
 def default_models() -> dict[str, TireModel]:
     """Every tyre model of the core with its default parameters, by display name."""
     magic_formula = MagicFormula()
@@ -32,8 +24,7 @@ def default_models() -> dict[str, TireModel]:
         "Dugoff": DugoffTire(),
         "Magic Formula": magic_formula,
         "Magic Formula, slide-65 lateral": MagicFormula(lateral=LectureLateralFit()),
-        "Magic Formula 6.1 (.tir), Pacejka defaults": _on_its_peak_friction(
-            load_tir("PacejkaBook_Defaults")),
+        "Magic Formula 6.1 (.tir), Pacejka defaults": load_tir("PacejkaBook_Defaults"),
         "Brush, parabolic": BrushTire(),
         "Brush, uniform": BrushTire(pressure="uniform"),
         "TMeasy": TMeasyTire(),

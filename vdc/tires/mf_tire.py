@@ -10,7 +10,11 @@ Two views of the same equations (:mod:`vdc.tires.mf_steady_state`):
   are the same in both. Road friction μ is the similarity method (Pacejka 2012 sec. 4.3.2)
   on the combined formula: with λ = μ / :attr:`~MagicFormulaTire.reference_friction` (the
   friction of the surface the tyre was measured on; μ = reference_friction reproduces the
-  file), F(κ, α; μ) = λ F_file(κ/λ, atan(tan α/λ)), which keeps the slip stiffness. The plants
+  file), F(κ, α; μ) = λ F_file(κ/λ, atan(tan α/λ)), which keeps the slip stiffness. Not
+  given, the surface is taken to be as grippy as the tyre, μ_ref = :attr:`peak_friction`: road
+  μ then means what it means for every other model, the tyre's peak friction coefficient on
+  that road (|F| <= μ F_z). A file measured on a surface of known friction says so with
+  ``reference_friction``. The plants
   regularise slip at standstill themselves, so :meth:`~MagicFormulaTire.forces` evaluates at
   the file's speed LONGVL without the low-speed model (``speed`` is not used: the
   steady-state F_x, F_y, M_z of the formula do not depend on it above VXLOW).
@@ -65,14 +69,16 @@ class MagicFormulaTire:
     apply_limits : bool
         Clip the inputs to the file's ``*_RANGE`` sections (and curvature factors to E <= 1) and
         apply the low-speed model in :meth:`evaluate`, as TNO's solver does.
-    reference_friction : float
-        Road friction of the surface the file was measured on, μ_ref [-] (> 0).
+    reference_friction : float, optional
+        Road friction of the surface the file was measured on, μ_ref [-] (> 0); default the
+        file's own :attr:`peak_friction` (road μ is then the tyre's peak friction
+        coefficient on it, as for every other model).
     """
 
     coefficients: MFCoefficients
     side: str | None = None
     apply_limits: bool = True
-    reference_friction: float = 1.0
+    reference_friction: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.coefficients, MFCoefficients):
@@ -81,6 +87,8 @@ class MagicFormulaTire:
         if self.side is not None and self.side not in SIDES:
             raise ParameterError(f"MagicFormulaTire: side must be 'left', 'right' or None; "
                                  f"got {self.side!r}")
+        if self.reference_friction is None:
+            object.__setattr__(self, "reference_friction", self.peak_friction)
         if not (isinstance(self.reference_friction, (int, float))
                 and 0 < self.reference_friction < float("inf")):
             raise ParameterError(f"MagicFormulaTire: reference_friction must be a finite "
@@ -99,14 +107,19 @@ class MagicFormulaTire:
 
     @property
     def peak_friction(self) -> float:
-        """The largest friction μ_x, μ_y of the file over loads from 0 to FZMAX at zero camber
-        and nominal pressure [-]: ``reference_friction`` for the road friction μ to bound
-        |F| <= μ F_z (μ_x, μ_y are linear in df_z, so the largest is at an end)."""
+        """The largest friction of the file, its peak |F|/F_z over loads from 0 to FZMAX at
+        zero camber and nominal pressure [-]: the peak D plus the vertical shift S_V of each
+        pure-slip curve, (|PDX1 + PDX2 df_z| + |PVX1 + PVX2 df_z| λ_Vx) λ_μx and likewise in y
+        (both terms linear in df_z, so the largest is at an end). The default
+        ``reference_friction``: road μ then bounds |F| <= μ F_z."""
         c = self.coefficients
         top = min(c["FZMAX"], 1e3 * c["FNOMIN"])
         ends = np.array([-1.0, top / (c["LFZO"] * c["FNOMIN"]) - 1.0])
-        return float(max(np.max((c["PDX1"] + c["PDX2"] * ends) * c["LMUX"]),
-                         np.max((c["PDY1"] + c["PDY2"] * ends) * c["LMUY"])))
+        x = (np.abs(c["PDX1"] + c["PDX2"] * ends)
+             + np.abs(c["PVX1"] + c["PVX2"] * ends) * c["LVX"]) * c["LMUX"]
+        y = (np.abs(c["PDY1"] + c["PDY2"] * ends)
+             + np.abs(c["PVY1"] + c["PVY2"] * ends) * c["LVY"]) * c["LMUY"]
+        return float(max(np.max(x), np.max(y)))
 
     @property
     def has_moments(self) -> bool:
@@ -265,7 +278,7 @@ def builtin_tir_files() -> dict[str, Path]:
 
 
 def load_tir(path, *, side: str | None = None, apply_limits: bool = True,
-             reference_friction: float = 1.0) -> MagicFormulaTire:
+             reference_friction: float | None = None) -> MagicFormulaTire:
     """Read a TNO ``.tir`` property file (MF 5.2, 6.1 or 6.2) into a tyre.
 
     Parameters
@@ -287,7 +300,7 @@ def load_tir(path, *, side: str | None = None, apply_limits: bool = True,
 
 
 def tir_tire(file: str = "MagicFormula61_Parameters", apply_limits: bool = True,
-             reference_friction: float = 1.0) -> MagicFormulaTire:
+             reference_friction: float | None = None) -> MagicFormulaTire:
     """The tyre of a ``.tir`` file on the side it was fitted for: the scenario files' ``[tire]
     model = "tir"`` (``file`` a path or the name of a shipped file; see :func:`load_tir`)."""
     return load_tir(file, apply_limits=apply_limits, reference_friction=reference_friction)
