@@ -54,3 +54,29 @@ def test_a_scheduler_that_does_not_answer_is_a_configuration_error(monkeypatch):
     monkeypatch.setattr("vdc.scenarios.sweep.DASK_CONNECT_TIMEOUT", 1.0)
     with pytest.raises(ConfigError, match="no Dask scheduler answers at 'tcp://127.0.0.1:9'"):
         sweep("step_steer", SAMPLES[:1], scheduler="tcp://127.0.0.1:9")
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_dask_sweep_keeps_the_finished_runs_and_cancels_the_rest():
+    from vdc.errors import RunInterrupted
+
+    samples = grid({"maneuver.speed_kph": list(range(40, 125, 5))})  # 17 runs, ~0.5 s each
+    here = sweep("step_steer", samples).table.set_index("maneuver.speed_kph")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster.scheduler_address) as client:
+        client.run(lambda: __import__("vdc.scenarios"))  # warm workers: runs finish soon
+        timer = threading.Timer(1.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        with pytest.raises(RunInterrupted, match="sweep interrupted after") as caught:
+            sweep("step_steer", samples, scheduler=cluster.scheduler_address)
+        interrupted = time.monotonic()
+        while any(client.processing().values()) and time.monotonic() - interrupted < 10.0:
+            time.sleep(0.05)
+        assert not any(client.processing().values())  # the queued runs were cancelled
+    partial = caught.value.result.table
+    assert len(partial) < len(samples)
+    for _, row in partial.iterrows():  # each kept run is the run made here
+        assert row["status"] == "ok"
+        assert row["yaw_rate_overshoot"] == here.loc[row["maneuver.speed_kph"],
+                                                      "yaw_rate_overshoot"]

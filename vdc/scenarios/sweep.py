@@ -287,17 +287,22 @@ def _execute_on_dask(source: ScenarioTables, samples: list[dict], scheduler,
         raise ConfigError(f"no Dask scheduler answers at {scheduler!r}: {error}") from None
     bar = ProgressBar(len(samples), progress, f"sweep {source.name}", "runs")
     records: list[dict | None] = [None] * len(samples)
+    futures = []
     try:
-        futures = client.map(_run_one, [source] * len(samples), samples, pure=False,
-                             retries=DASK_RETRIES)
-        index = {future.key: position for position, future in enumerate(futures)}
-        for done, future in enumerate(as_completed(futures), start=1):
-            try:
-                records[index[future.key]] = future.result()
-            except Exception as error:  # noqa: BLE001 - a lost worker, recorded as the run's
-                records[index[future.key]] = {"status": STATUS_ERROR,
-                                              "error": f"{type(error).__name__}: {error}"}
-            bar.update(done)
+        with interrupts.watching():
+            futures = client.map(_run_one, [source] * len(samples), samples, pure=False,
+                                 retries=DASK_RETRIES)
+            index = {future.key: position for position, future in enumerate(futures)}
+            for done, future in enumerate(as_completed(futures), start=1):
+                try:
+                    records[index[future.key]] = future.result()
+                except Exception as error:  # noqa: BLE001 - a lost worker, recorded as its run's
+                    records[index[future.key]] = {"status": STATUS_ERROR,
+                                                  "error": f"{type(error).__name__}: {error}"}
+                bar.update(done)
+    except KeyboardInterrupt:  # Ctrl-C: the cluster's queued runs cancelled, the done kept
+        client.cancel([future for future in futures if not future.done()])
+        raise _Interrupted(records) from None
     finally:
         bar.close()
         if own:
