@@ -64,10 +64,12 @@ def _relative_gap(found: np.ndarray, expected: np.ndarray) -> float:
 def test_every_preset_linearises_to_its_own_bicycle(name, plant_type):
     vehicle = preset(name)
     plant = plant_type(vehicle=vehicle)
-    assert plant.bicycle_parameters().cornering_stiffness_front == pytest.approx(
+    front, rear = plant.axle_tires  # the tyres as the plant runs them have the preset's C
+    assert 2 * front.slip_stiffness(vehicle.static_load_front / 2)[1] == pytest.approx(
         vehicle.cornering_stiffness_front, rel=1e-12)
-    assert plant.bicycle_parameters().cornering_stiffness_rear == pytest.approx(
+    assert 2 * rear.slip_stiffness(vehicle.static_load_rear / 2)[1] == pytest.approx(
         vehicle.cornering_stiffness_rear, rel=1e-12)
+    assert plant.bicycle_parameters() == vehicle
     for speed in SPEEDS:
         a, b = _lateral_dynamics(plant, speed)
         bicycle = lm.bicycle(vehicle, speed)  # the preset itself, not the plant's reading of it

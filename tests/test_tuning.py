@@ -197,6 +197,12 @@ def test_the_penalty_grows_with_the_requirement_violation_and_names_it():
     nan = {"status": "ok", "passed": False,
            "metrics": {"stopping_distance_m": 60.0, "distance_over_ideal": float("nan")}}
     assert evaluator.judged([nan])[2] == 1.0
+    # a verdict no bound describes counts on its own case, whatever another case broke
+    verdict_only = {"status": "ok", "passed": False,
+                    "metrics": {"stopping_distance_m": 60.0, "distance_over_ideal": 1.0}}
+    _, _, violation, failed = evaluator.judged([failing(1.15 * 1.1), verdict_only])
+    assert violation == pytest.approx(1.1) and failed == ["distance_over_ideal (case 0)",
+                                                          "passed (case 1)"]
 
 
 @pytest.mark.slow

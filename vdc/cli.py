@@ -502,15 +502,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (SimulationError, SolverError, MetricError) as error:
         sys.stderr.write(f"vdc {arguments.command}: run failed: {_one_line(error)}\n")
         return FAILED
-    except OSError as error:
-        place = f" {error.filename}" if error.filename else ""
-        sys.stderr.write(f"vdc {arguments.command}: error:{place}: "
-                         f"{error.strerror or error}\n")
-        return FAILED
     except KeyboardInterrupt:
         unwritten = "; no metrics written" if arguments.command in METRICS_COMMANDS else ""
         sys.stderr.write(f"vdc {arguments.command}: interrupted{unwritten}\n")
         return INTERRUPTED
     except BrokenPipeError:  # pragma: no cover - output piped into a closed reader
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return FAILED
+    except OSError as error:  # a full disk, a folder gone: the run failed, on one line
+        place = f"{error.filename}: " if error.filename else ""
+        sys.stderr.write(f"vdc {arguments.command}: error: {place}"
+                         f"{error.strerror or error}\n")
         return FAILED

@@ -56,6 +56,8 @@ class RunLog:
         self.substeps = np.ones(rows, dtype=int)
         self.steps = 0
         """Plant steps logged so far (what a run cut short keeps)."""
+        self._last: tuple | None = None
+        """(state after, inputs, published values) of the last step logged (:meth:`finish`)."""
         self._everything = self.every == 1 and all(
             len(cols) == len(names[table]) for table, cols in self.columns.items())
 

@@ -16,7 +16,6 @@ model for lateral control design and nonlinear MPC, whose small-slip linearisati
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from dataclasses import dataclass, field
 
@@ -111,13 +110,9 @@ class NonlinearBicycle(Plant):
         return state
 
     def bicycle_parameters(self) -> VehicleParams:
-        """The vehicle with C_f = 2 C_α(F_zf / 2), C_r = 2 C_α(F_zr / 2) of these tyres."""
-        v = self.vehicle
-        front_tire, rear_tire = self.axle_tires
-        front = 2 * float(front_tire.slip_stiffness(v.static_load_front / 2)[1])
-        rear = 2 * float(rear_tire.slip_stiffness(v.static_load_rear / 2)[1])
-        return dataclasses.replace(v, cornering_stiffness_front=front,
-                                   cornering_stiffness_rear=rear)
+        """The vehicle: C_f = 2 C_α(F_zf / 2), C_r = 2 C_α(F_zr / 2) of the tyres as the plant
+        runs them (:attr:`axle_tires` are fitted to them)."""
+        return self.vehicle
 
     def equations(self, x, u):
         v = self.vehicle

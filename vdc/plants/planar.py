@@ -23,7 +23,6 @@ roll-centre share m_i a_y h_rc.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from dataclasses import dataclass, field
 
@@ -291,18 +290,11 @@ class PlanarVehicle(Plant):
             for i, wheel in enumerate(WHEELS)}
 
     def bicycle_parameters(self) -> VehicleParams:
-        """The vehicle, whose axle cornering stiffnesses are this plant's.
-
-        C_f = 2 C_α(F_zf / 2) and C_r = 2 C_α(F_zr / 2) of the tyres as the plant runs them, at
-        the static wheel loads (:attr:`axle_tires`): the bicycle model (and
-        :mod:`vdc.cornering`) of these parameters is the plant's small-slip limit.
-        """
-        front, rear = self.axle_tires
-        v = self.vehicle
-        per_tire = (float(front.slip_stiffness(v.static_load_front / 2)[1]),
-                    float(rear.slip_stiffness(v.static_load_rear / 2)[1]))
-        return dataclasses.replace(v, cornering_stiffness_front=2 * per_tire[0],
-                                   cornering_stiffness_rear=2 * per_tire[1])
+        """The vehicle: its axle cornering stiffnesses are the plant's, C_f = 2 C_α(F_zf / 2)
+        and C_r = 2 C_α(F_zr / 2) of the tyres as the plant runs them (:attr:`axle_tires` are
+        fitted to them), so the bicycle model (and :mod:`vdc.cornering`) of these parameters
+        is the plant's small-slip limit."""
+        return self.vehicle
 
     @functools.cached_property
     def axle_tires(self) -> tuple[TireModel, TireModel]:

@@ -30,7 +30,7 @@ from vdc.scenarios.registry import (
     PROCEDURES,
     resolve,
 )
-from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
+from vdc.scenarios.spec import ComponentSpec, ScenarioSpec, is_friction_name
 from vdc.tires import MODELS as TIRES
 
 __all__ = ["Assembled", "ScenarioRoad", "assemble", "road_profiles"]
@@ -110,7 +110,7 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
             raise _fail(spec, "road", f"the plant has no friction inputs {missing}")
         signals.update({f"mu_{w}": spec.road_mu[w] for w in WHEELS})
         # the road's friction replaces the manoeuvre's default one: its info says so
-        info = {key: value for key, value in info.items() if not _is_friction_key(key)}
+        info = {key: value for key, value in info.items() if not is_friction_name(key)}
         info["road_mu"] = dict(spec.road_mu)
     if spec.road_profile is not None:
         left, right = road_profiles(spec)
@@ -126,11 +126,6 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
         if "iso8608_class" in spec.road_profile:
             info["iso8608_class"] = str(spec.road_profile["iso8608_class"]).upper()
     return dataclasses.replace(test, signals=signals, info=info)
-
-
-def _is_friction_key(name: str) -> bool:
-    """Whether a manoeuvre setting or info entry is a road friction (``mu``, ``mu_left``)."""
-    return name == "mu" or name.startswith("mu_")
 
 
 def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:

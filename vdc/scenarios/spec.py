@@ -235,6 +235,11 @@ def _controller_options(kind: str) -> dict[str, object]:
     return settable_defaults(resolve(controller.cls), controller.wired)
 
 
+def is_friction_name(name: str) -> bool:
+    """Whether a manoeuvre setting or info entry is a road friction (``mu``, ``mu_left``)."""
+    return name == "mu" or name.startswith("mu_")
+
+
 SCENARIO_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
 """What a scenario's name may be: it becomes file names in the output folder."""
 
@@ -297,7 +302,7 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
 
     road_table = top.table("road")
     road_mu, road_profile = _road(road_table)
-    given_twice = [key for key in maneuver.settings if key == "mu" or key.startswith("mu_")]
+    given_twice = [key for key in maneuver.settings if is_friction_name(key)]
     if road_mu is not None and given_twice:
         raise road_table.error("mu", f"the road friction is given twice: here and as [maneuver] "
                                      f"{given_twice[0]} = {maneuver.settings[given_twice[0]]!r}; "

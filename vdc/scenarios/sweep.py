@@ -29,9 +29,9 @@ from typing import TYPE_CHECKING
 
 from vdc import interrupts
 from vdc.errors import ConfigError, RunInterrupted
+from vdc.files import write_atomically
 from vdc.progress import ProgressBar
 from vdc.scenarios import ScenarioTables, scenario_tables
-from vdc.scenarios.baseline import write_atomically
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -239,7 +239,7 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
     import multiprocessing
 
     context = multiprocessing.get_context("spawn")  # no fork of a process holding CasADi
-    lost = []
+    lost, futures = [], []
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                initializer=_ignore_interrupts)
     try:
@@ -251,9 +251,9 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
                 lost.append(index)
             bar.update(done)
     except KeyboardInterrupt:
-        for future in futures:
+        for index, future in enumerate(futures):
             if future.done() and not future.cancelled() and future.exception() is None:
-                records[futures.index(future)] = future.result()
+                records[index] = future.result()
         for process in list((getattr(pool, "_processes", None) or {}).values()):
             process.terminate()
         pool.shutdown(wait=True, cancel_futures=True)  # the stopped workers: at once

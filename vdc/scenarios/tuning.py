@@ -53,6 +53,7 @@ from vdc.errors import (
     SimulationError,
     did_you_mean,
 )
+from vdc.files import write_atomically
 from vdc.progress import ProgressBar
 from vdc.scenarios.sweep import STATUS_OK, _source, sweep, with_values
 from vdc.scenarios.sweep_samples import latin_hypercube
@@ -202,8 +203,6 @@ class _Evaluator:
                 if number < len(lines):
                     raise ConfigError(f"{cache}: line {number} is no cache record; remove "
                                       f"the file to start afresh") from None
-                from vdc.scenarios.baseline import write_atomically
-
                 write_atomically(cache, "".join(f"{kept}\n" for kept in lines[:-1]))
 
     def _key(self, values: Mapping[str, float], case: Mapping) -> str:
@@ -266,6 +265,7 @@ class _Evaluator:
         requirement or bound, ``"raised (case <i>)"`` for a run that raised."""
         metric = metric or self.objective
         violation, values, failed = 0.0, [], []
+        bounds = [*self.constraints, *(self.requirement_bounds if self.requirements else ())]
         for case, record in enumerate(records):
             if record["status"] != STATUS_OK:
                 violation += 1.0
@@ -273,15 +273,14 @@ class _Evaluator:
                 continue
             metrics = record["metrics"]
             values.append(metrics[metric])
-            bounds = [*self.constraints, *(self.requirement_bounds if self.requirements
-                                           else ())]
+            broken = False
             for bound in bounds:
                 value = metrics[bound.metric]
                 excess = bound.violation(value) if math.isfinite(value) else 1.0
                 if excess > 0.0:
-                    violation += excess
+                    violation, broken = violation + excess, True
                     failed.append(f"{bound.metric} (case {case})")
-            if self.requirements and not record["passed"] and not failed:
+            if self.requirements and not record["passed"] and not broken:
                 violation += 1.0  # failed a requirement no bound describes (a verdict)
                 failed.append(f"passed (case {case})")
         if not values:
@@ -441,10 +440,10 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
                            fingerprint=_fingerprint(source),
                            requirement_bounds=requirement_bounds)
     baseline_records = evaluator.run([{}])[0]
-    base_objective, base_feasible, _ = evaluator.judge(baseline_records)
     shipped_score = evaluator.record_history(SHIPPED_GENERATION,
                                              _shipped_values(source, parameters),
                                              baseline_records)
+    shipped = evaluator.history[-1]
     bar = ProgressBar(generations, progress, f"tune {source.name}", "generations")
 
     def after_generation(*_args, **_kwargs) -> bool:
@@ -466,7 +465,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
     per_case = evaluator.run([best])[0]
     return TuneResult(
         best, float(best_row["objective"]), bool(best_row["feasible"]),
-        {"objective": base_objective, "feasible": base_feasible,
+        {"objective": shipped["objective"], "feasible": shipped["feasible"],
          "per_case": [r.get("metrics", {}) for r in baseline_records]},
         [r.get("metrics", {}) for r in per_case], history, evaluator.convergence, evaluator.runs,
         source.name, objective, cases, improved=bool(best_row["score"] < shipped_score))
