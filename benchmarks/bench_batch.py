@@ -4,7 +4,7 @@ Rule-based ABS at 1 kHz on ``series(HydraulicBrake(), PlanarVehicle())`` (Magic 
 RK4), braking from 60 to 120 km/h on μ from 0.2 to 1.0 (a 25 × 40 grid), each run 3 s or
 until 15 km/h. Timed in the same run:
 
-- **batch** (:func:`vdc.batch.simulate_batch`): the fused loop in one forked process per
+- **batch** (:func:`vdc.simulation.batch.simulate_batch`): the fused loop in one forked process per
   core, all runs sharing one compiled function;
 - **one by one**: the same fused, compiled runs in a plain loop;
 - **plain-Python RK4** (the naive baseline): a Python loop of RK4 steps over the plant's
@@ -27,12 +27,12 @@ from report import Row, print_rows
 
 from controllers.slip.abs_rule import RuleBasedABS
 from vdc import simulate
-from vdc.batch import simulate_batch
-from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS
 from vdc.maneuvers import Maneuver
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
+from vdc.simulation import Standstill
+from vdc.simulation.batch import simulate_batch
 
 PLANT_DT = 1e-3
 DURATION = 3.0

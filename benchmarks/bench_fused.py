@@ -4,7 +4,7 @@ Two closed loops on ``series(HydraulicBrake(), PlanarVehicle())`` (Magic Formula
 each run compiled three ways, medians of repeated runs taken in turn:
 
 - **fused** (``simulate(..., fused=True)``): plant and controller in one generated function
-  per 0.5 s segment (:mod:`vdc.fused_loop`);
+  per 0.5 s segment (:mod:`vdc.simulation.fused_loop`);
 - **numeric** (``fused=False``): the controller's Python ``step`` once per period;
 - **C-loop limit** (:class:`c_loop.CLoop`): a C loop around the plant's RK4 step alone, fed
   the inputs the fused run applied, so it computes the same trajectory (checked) without any
@@ -28,13 +28,13 @@ from timing import interleaved_medians
 from controllers.slip.abs_rule import RuleBasedABS
 from controllers.yaw.esc import ESC
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.compiled import compiler
 from vdc.conventions import WHEELS
-from vdc.fmvss126 import sine_with_dwell_test
 from vdc.maneuvers import Maneuver
+from vdc.maneuvers.fmvss126 import sine_with_dwell_test
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
+from vdc.simulation import Standstill
 
 PLANT_DT = 1e-3
 CAR = PlanarVehicle()
@@ -52,7 +52,7 @@ def _abs_case():
 
 
 def _esc_case():
-    test = sine_with_dwell_test(PLANT, CAR.vehicle, 270.0, 80.0, None)
+    test = sine_with_dwell_test(CAR.vehicle, 270.0, 80.0, None)
     return ("LQR ESC 100 Hz, 270 deg sine with dwell",
             lambda: {"esc": ESC(CAR.bicycle_parameters(), upper="lqr")}, test, {})
 

@@ -18,9 +18,9 @@ from controllers.ride.h2_suspension import h2_suspension
 from controllers.ride.road_preview import RoadPreview
 from controllers.ride.suspension_mpc import suspension_mpc
 from vdc import simulate
+from vdc.maneuvers.roads import RoadProfile, bump, wheel_road_inputs
 from vdc.params import QuarterCarParams
 from vdc.plants import QuarterCar
-from vdc.roads import RoadProfile, bump, wheel_road_inputs
 
 SPEED, DT, HORIZON, DURATION = 10.0, 0.005, 30, 1.5
 

@@ -1,7 +1,7 @@
 """The C-loop limit: a C main loop around the plant's generated RK4 step, called once per run.
 
 This is what no Python loop can beat for a given model and integrator: the step function of
-:meth:`vdc.system.Plant.step_function` generated as C, called ``steps`` times from a C loop
+:meth:`vdc.plants.base.Plant.step_function` generated as C, called ``steps`` times from a C loop
 that keeps every state and output (as a run's log does), the inputs read from an array. Only
 the loop's one ctypes call is Python. The benchmarks quote the closed and open loops of
 :func:`vdc.simulate` as ratios to it.

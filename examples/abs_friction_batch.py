@@ -18,13 +18,13 @@ from matplotlib.figure import Figure
 
 from controllers.slip.abs_rule import RuleBasedABS
 from vdc import simulate_batch
-from vdc.closed_loop import Standstill
 from vdc.conventions import GRAVITY, WHEELS
-from vdc.figures import save_figures
 from vdc.maneuvers import Maneuver
 from vdc.metrics import ideal_stopping_distance, stopping_distance
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
+from vdc.plots.figures import save_figures
+from vdc.simulation import Standstill
 from vdc.tires.peak_slip import peak_slip
 
 BRAKE_START = 0.2

@@ -15,18 +15,18 @@ from matplotlib.figure import Figure
 from controllers.slip.abs_rule import RuleBasedABS
 from controllers.slip.slip_control import SlipPI, SlipSlidingMode
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS
-from vdc.driver import PreviewDriver
 from vdc.errors import MetricError
-from vdc.figures import label_time_axes, save_figures
 from vdc.maneuvers import Maneuver, maneuver
+from vdc.maneuvers.driver import PreviewDriver
+from vdc.maneuvers.paths import Path
 from vdc.metrics import stopping_distance
-from vdc.paths import Path
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
 from vdc.plots import braking_figure
 from vdc.plots.axes import for_drawing
+from vdc.plots.figures import label_time_axes, save_figures
+from vdc.simulation import Standstill
 from vdc.tires.peak_slip import peak_slip
 
 SURFACES = {"dry": 0.9, "wet": 0.6, "snow": 0.35, "ice": 0.2}

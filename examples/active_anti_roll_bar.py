@@ -14,9 +14,8 @@ from matplotlib.figure import Figure
 
 from controllers.ride.active_anti_roll_bar import ActiveAntiRollBar
 from vdc import simulate
-from vdc.figures import label_time_axes, save_figures
-from vdc.fishhook import nhtsa_fishhook
 from vdc.maneuvers import maneuver
+from vdc.maneuvers.nhtsa_fishhook import nhtsa_fishhook
 from vdc.metrics import (
     peak_load_transfer_ratio,
     rollover_index,
@@ -25,6 +24,7 @@ from vdc.metrics import (
 )
 from vdc.params import preset
 from vdc.plants import PlanarVehicle
+from vdc.plots.figures import label_time_axes, save_figures
 
 WHEELS = ("fl", "fr", "rl", "rr")
 FRONT_SHARES = (0.3, 0.6, 0.8)

@@ -24,11 +24,11 @@ from linear_models.road_noise import (
     wk_weighting,
 )
 from vdc import simulate
-from vdc.figures import save_figures
+from vdc.maneuvers.roads import iso8608_profile, wheel_road_inputs
 from vdc.metrics import rms, weighted_rms_acceleration
 from vdc.params import QuarterCarParams
 from vdc.plants import QuarterCar
-from vdc.roads import iso8608_profile, wheel_road_inputs
+from vdc.plots.figures import save_figures
 
 SPEED = 20.0  # [m/s]
 ROAD_CLASS = "C"

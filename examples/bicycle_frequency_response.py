@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 
 import linear_models as lm
 from vdc import cornering
-from vdc.figures import save_figures
 from vdc.params import VehicleParams, preset
+from vdc.plots.figures import save_figures
 
 SPEEDS_KPH = (40.0, 80.0, 120.0)
 KPH = 1 / 3.6  # [m/s per km/h]

@@ -14,11 +14,11 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from vdc import simulate
-from vdc.driver import PreviewDriver, SpeedDriver
-from vdc.figures import save_figures
 from vdc.maneuvers import double_lane_change, obstacle_avoidance, slalom
+from vdc.maneuvers.driver import PreviewDriver, SpeedDriver
 from vdc.metrics import cone_hits, path_deviation
 from vdc.plants import PlanarVehicle
+from vdc.plots.figures import save_figures
 
 TESTS = {
     "ISO 3888-1 double lane change, 80 km/h": lambda: double_lane_change(80.0),

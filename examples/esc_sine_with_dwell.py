@@ -17,11 +17,11 @@ from matplotlib.figure import Figure
 
 from controllers import ESC
 from vdc.conventions import WHEELS
-from vdc.figures import save_figures
-from vdc.fmvss126 import base_amplitude, sine_with_dwell_run, sine_with_dwell_series
+from vdc.maneuvers.fmvss126 import base_amplitude, sine_with_dwell_run, sine_with_dwell_series
 from vdc.metrics import FMVSS126_RATIO_LIMITS
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plots import sine_with_dwell_figure
+from vdc.plots.figures import save_figures
 
 VARIANTS = {"no ESC": None, "LQR": ("lqr", "single_wheel"), "MPC": ("mpc", "qp"),
             "sliding mode": ("sliding_mode", "single_wheel")}

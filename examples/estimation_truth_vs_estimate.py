@@ -23,15 +23,15 @@ from controllers.estimation.measured_esc import esc_on_measurements
 from controllers.estimation.road_friction import RoadFrictionEstimator
 from controllers.estimation.wheel_loads import WheelLoadEstimator
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS
-from vdc.driver import PreviewDriver
-from vdc.figures import save_figures
-from vdc.fmvss126 import sine_with_dwell_run
 from vdc.maneuvers import Maneuver
-from vdc.paths import Path
+from vdc.maneuvers.driver import PreviewDriver
+from vdc.maneuvers.fmvss126 import sine_with_dwell_run
+from vdc.maneuvers.paths import Path
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
+from vdc.plots.figures import save_figures
+from vdc.simulation import Standstill
 
 KPH = 1 / 3.6
 SPLIT = {"fl": 0.9, "rl": 0.9, "fr": 0.2, "rr": 0.2}

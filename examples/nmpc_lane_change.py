@@ -17,9 +17,9 @@ from matplotlib.figure import Figure
 
 from controllers import NonlinearMPC
 from vdc import simulate
-from vdc.figures import save_figures
 from vdc.maneuvers import Maneuver
 from vdc.plants import NonlinearBicycle
+from vdc.plots.figures import save_figures
 
 SPEED = 25.0
 LANE = 3.5

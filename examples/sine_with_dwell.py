@@ -14,11 +14,11 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from vdc import simulate
-from vdc.figures import save_figures
-from vdc.fmvss126 import base_amplitude
 from vdc.maneuvers import fmvss126_amplitudes, maneuver
+from vdc.maneuvers.fmvss126 import base_amplitude
 from vdc.metrics import FMVSS126_RATIO_LIMITS, sine_with_dwell_metrics
 from vdc.plants import PlanarVehicle
+from vdc.plots.figures import save_figures
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -18,8 +18,8 @@ from matplotlib.figure import Figure
 
 import linear_models as lm
 from vdc.conventions import WHEELS
-from vdc.figures import save_figures
 from vdc.params import FullCarParams, QuarterCarParams, preset
+from vdc.plots.figures import save_figures
 
 DAMPING_FACTORS = (0.5, 1.0, 2.0)
 QUARTER_CHANNELS = (

@@ -13,9 +13,9 @@ from matplotlib.figure import Figure
 from controllers.slip.tcs import TractionControl
 from vdc import simulate
 from vdc.conventions import traction_slip
-from vdc.figures import label_time_axes, save_figures
 from vdc.maneuvers import maneuver
 from vdc.plants import PlanarVehicle
+from vdc.plots.figures import label_time_axes, save_figures
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -17,7 +17,7 @@ from vdc.maneuvers import maneuver
 from vdc.metrics import step_response_metrics
 from vdc.params import preset
 from vdc.plants import PlanarVehicle
-from vdc.tir_plots import write_tir_figures
+from vdc.plots.tir_file import write_tir_figures
 from vdc.tires import MagicFormula, load_tir
 
 LOAD_FACTORS = (0.5, 0.75, 1.0, 1.25, 1.5)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from vdc.tire_plots import write_tire_figures
+from vdc.plots.tires import write_tire_figures
 
 
 def main() -> None:

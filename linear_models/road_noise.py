@@ -35,9 +35,10 @@ import scipy.linalg
 from linear_models.signals import named_state_space
 from linear_models.suspension import quarter_car
 from vdc.errors import ConfigError, ParameterError, did_you_mean
+from vdc.maneuvers.roads import ISO8608_CLASSES, ISO8608_REFERENCE_FREQUENCY
 from vdc.metrics.ride import iso2631_wk_sections
 from vdc.params import QuarterCarParams
-from vdc.roads import ISO8608_CLASSES, ISO8608_REFERENCE_FREQUENCY
+from vdc.signals import corner_of
 from vdc.validation import choice_argument, positive_argument
 
 __all__ = [
@@ -94,8 +95,9 @@ def road_velocity_form(model: control.StateSpace) -> control.StateSpace:
         A model without road-displacement inputs or the travel and tyre-deflection outputs.
     """
     inputs, outputs = list(model.input_labels), list(model.output_labels)
-    roads = [name for name in inputs if name.startswith("road_displacement")]
-    suffixes = [name[len("road_displacement"):] for name in roads]
+    corners = {name: corner_of(name, "road_displacement") for name in inputs}
+    roads = [name for name, corner in corners.items() if corner is not None]
+    suffixes = [f"_{corners[name]}" if corners[name] else "" for name in roads]
     travels = [f"suspension_travel{s}" for s in suffixes]
     deflections = [f"tire_deflection{s}" for s in suffixes]
     missing = [n for n in (*travels, *deflections) if n not in outputs]

@@ -10,9 +10,9 @@ from controllers.ride.active_anti_roll_bar import ActiveAntiRollBar, roll_feedba
 from vdc import simulate
 from vdc.conventions import GRAVITY
 from vdc.errors import ChoiceError, ParameterError
-from vdc.fishhook import FISHHOOK_SCALE, nhtsa_fishhook
-from vdc.fmvss126 import base_amplitude
 from vdc.maneuvers import maneuver
+from vdc.maneuvers.fmvss126 import base_amplitude
+from vdc.maneuvers.nhtsa_fishhook import FISHHOOK_SCALE, nhtsa_fishhook
 from vdc.metrics import (
     peak_load_transfer_ratio,
     rollover_index,
@@ -22,7 +22,7 @@ from vdc.metrics import (
 )
 from vdc.params import preset
 from vdc.plants import PlanarVehicle
-from vdc.results import SimResult
+from vdc.simulation.results import SimResult
 
 SUV = preset("high_cg_suv")
 WHEELS = ("fl", "fr", "rl", "rr")

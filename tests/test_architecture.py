@@ -4,6 +4,7 @@ declared where a model is built and used by the designs, every plant declaring i
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import numpy as np
@@ -16,13 +17,31 @@ from vdc.params import VehicleParams
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("vdc", "controllers", "linear_models")
-APPLICATION = ("vdc.scenarios", "vdc.cli", "vdc.__main__")
+VDC_LAYERS = (
+    ("foundations", ("vdc._version", "vdc.errors", "vdc.validation", "vdc.backend",
+                     "vdc.conventions", "vdc.signals", "vdc.validity", "vdc.compiled",
+                     "vdc.files", "vdc.cornering", "vdc.params")),
+    ("physics core", ("vdc.tires", "vdc.plants", "vdc.sensors")),
+    ("engine", ("vdc.simulation",)),
+    ("metrics", ("vdc.metrics",)),
+    ("test world", ("vdc.maneuvers",)),
+    ("figures", ("vdc.plots",)),
+    ("application", ("vdc.scenarios", "vdc.cli", "vdc.__main__")),
+)
+"""vdc's layers, bottom up: a module imports only its own layer and those below."""
+APPLICATION = VDC_LAYERS[-1][1]
 """The application layer of vdc: the one part that may import controllers."""
+DRAWING_A_RESULT = ("vdc.simulation.results", "vdc.plots.axes")
+"""The one import upwards: ``SimResult.plot`` draws through the figures' axis helpers (inside
+the method, so that a run never loads matplotlib)."""
 LINEAR_MODELS_MAY_USE = ("vdc.params", "vdc.conventions", "vdc.errors", "vdc.cornering",
-                         "vdc.validation", "vdc.backend", "vdc.roads", "vdc.metrics.ride",
-                         "linear_models")
+                         "vdc.validation", "vdc.backend", "vdc.signals", "vdc.maneuvers.roads",
+                         "vdc.metrics.ride", "linear_models")
 """What the hand-written linear models build on (vdc.conventions brings vdc.backend; the road
 classes of ISO 8608 and the W_k filter of ISO 2631 are the standards a ride design uses)."""
+TOP_LEVEL_MODULES = 12
+"""At most this many modules beside the subpackages at vdc's top (``__init__`` and
+``__main__`` not counted): the folder listing shows the architecture."""
 
 
 def _module_name(path: Path) -> str:
@@ -54,15 +73,55 @@ def _imports(path: Path) -> set[str]:
     return {name for name in found if name.split(".")[0] in PACKAGES}
 
 
+def _sources() -> dict[str, Path]:
+    return {_module_name(p): p for package in PACKAGES for p in (ROOT / package).rglob("*.py")}
+
+
 @pytest.fixture(scope="module")
 def graph() -> dict[str, set[str]]:
-    modules = {_module_name(p): p for package in PACKAGES for p in (ROOT / package).rglob("*.py")}
+    modules = _sources()
     return {name: {m for m in _imports(path) if m in modules and m != name}
             for name, path in modules.items()}
 
 
 def _in(module: str, prefixes) -> bool:
     return any(module == p or module.startswith(p + ".") for p in prefixes)
+
+
+def _layer(module: str) -> int | None:
+    return next((i for i, (_, members) in enumerate(VDC_LAYERS) if _in(module, members)), None)
+
+
+def test_every_vdc_module_belongs_to_one_layer():
+    unplaced = [m for m in _sources() if _in(m, ("vdc",)) and m != "vdc" and _layer(m) is None]
+    assert not unplaced
+
+
+def test_each_vdc_layer_imports_only_itself_and_the_layers_below(graph):
+    offenders = {}
+    for module, deps in graph.items():
+        if not _in(module, ("vdc",)) or module == "vdc":
+            continue
+        upward = sorted(d for d in deps if _in(d, ("vdc",)) and d != "vdc"
+                        and _layer(d) > _layer(module) and (module, d) != DRAWING_A_RESULT)
+        if upward:
+            offenders[module] = upward
+    assert not offenders
+
+
+def test_the_top_of_vdc_shows_the_architecture():
+    """A handful of foundation modules; everything else in a subpackage that says what it
+    holds and what it may import."""
+    modules = [p.stem for p in (ROOT / "vdc").glob("*.py")
+               if p.stem not in ("__init__", "__main__")]
+    assert len(modules) <= TOP_LEVEL_MODULES, sorted(modules)
+    for package in sorted(p.parent for p in (ROOT / "vdc").glob("*/__init__.py")):
+        text = ast.get_docstring(ast.parse((package / "__init__.py").read_text("utf-8")))
+        assert text and len(text) > 60, f"vdc.{package.name} says not what it holds"
+    for package in ("simulation", "maneuvers"):  # the layers of their own: what they import
+        text = ast.get_docstring(ast.parse((ROOT / "vdc" / package / "__init__.py").read_text(
+            "utf-8")))
+        assert "May import" in text and "never" in text
 
 
 def test_the_physics_core_imports_neither_controllers_nor_linear_models(graph):
@@ -82,6 +141,86 @@ def test_controllers_never_import_the_application_layer(graph):
     offenders = {m: sorted(d for d in deps if _in(d, APPLICATION))
                  for m, deps in graph.items() if _in(m, ("controllers",))}
     assert not {m: d for m, d in offenders.items() if d}
+
+
+def _private_names_taken_from_other_modules(path: Path, modules: set[str],
+                                            own: str) -> list[str]:
+    """``from m import _x`` and ``m._x`` for a module ``m`` of ours other than ``own`` (the
+    module at ``path``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    aliases, found = {}, []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name in modules:
+                    aliases[alias.asname or alias.name] = alias.name
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module != own:
+            for alias in node.names:
+                if alias.name.startswith("_") and not alias.name.startswith("__"):
+                    found.append(f"from {node.module} import {alias.name}")
+                if f"{node.module}.{alias.name}" in modules:
+                    aliases[alias.asname or alias.name] = f"{node.module}.{alias.name}"
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and node.attr.startswith("_")
+                and not node.attr.startswith("__") and isinstance(node.value, ast.Name)
+                and node.value.id in aliases):
+            found.append(f"{aliases[node.value.id]}.{node.attr}")
+    return found
+
+
+def test_no_module_takes_a_private_name_of_another():
+    modules = _sources()
+    offenders = {name: found for name, path in modules.items()
+                 if (found := _private_names_taken_from_other_modules(path, set(modules),
+                                                                      own=name))}
+    assert not offenders
+
+
+def test_the_private_name_rule_can_fail(tmp_path):
+    source = tmp_path / "borrower.py"
+    source.write_text("from vdc.simulation.wiring import _steps\n"
+                      "import vdc.signals as signals\nsignals._private\n", encoding="utf-8")
+    found = _private_names_taken_from_other_modules(source, {"vdc.signals"}, own="borrower")
+    assert found == ["from vdc.simulation.wiring import _steps", "vdc.signals._private"]
+
+
+def test_controllers_export_every_public_name_of_their_subpackages():
+    import importlib
+
+    import controllers
+
+    union: dict[str, str] = {}
+    for package in controllers.SUBPACKAGES:
+        sub = importlib.import_module(f"controllers.{package}")
+        modules = {p.stem for p in (ROOT / "controllers" / package).glob("*.py")
+                   if p.stem != "__init__"}
+        names = set()
+        for module in modules:
+            names |= set(importlib.import_module(f"controllers.{package}.{module}").__all__)
+        assert set(sub.__all__) == names, package
+        union.update(dict.fromkeys(sub.__all__, package))
+    subpackages = {p.parent.name for p in (ROOT / "controllers").glob("*/__init__.py")}
+    assert set(controllers.SUBPACKAGES) == subpackages
+    assert set(controllers.__all__) == set(union)
+    for name in controllers.__all__:
+        assert getattr(controllers, name) is not None
+
+
+NAME_RULES = re.compile(r"""\.startswith\(\s*f?["'](mu|road|brake|steer|drive|wheel)""")
+"""A rule that decides what a signal is from how its name begins (``name.startswith("mu")``)."""
+
+
+def test_no_rule_decides_a_role_from_a_signal_name():
+    offenders = []
+    for package in PACKAGES:
+        for path in (ROOT / package).rglob("*.py"):
+            if path == ROOT / "vdc" / "signals.py":
+                continue  # the signal table itself: names → units, its one job
+            for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+                if NAME_RULES.search(line):
+                    offenders.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
+    assert not offenders
+    assert NAME_RULES.search('if name.startswith("mu_")')  # the rule finds what it looks for
 
 
 def test_there_is_no_import_circle(graph):

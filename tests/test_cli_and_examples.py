@@ -102,7 +102,7 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
         calls.append((out, load))
         return [Path(out) / name for name in FIGURES]
 
-    monkeypatch.setattr("vdc.tire_plots.write_tire_figures", record)
+    monkeypatch.setattr("vdc.plots.tires.write_tire_figures", record)
     printed = _run_example("tire_curves.py", ["--out", str(tmp_path), "--load", "3000"], capsys)
     assert calls == [(str(tmp_path), 3000.0)]
     assert printed.split()[-1].endswith(FIGURES[-1])
@@ -205,7 +205,7 @@ def test_the_users_own_pytest_example_passes_on_its_baseline():
 def test_the_abs_example_prints_no_distance_for_a_stop_that_did_not_stop():
     """The locked car on ice still sliding at 8 km/h when the run ends has no stopping
     distance: the example says so instead of printing the distance to the end of the run."""
-    from vdc.results import SimResult
+    from vdc.simulation.results import SimResult
 
     example = runpy.run_path(str(EXAMPLES / "abs_straight_braking.py"), run_name="abs_example")
     time = np.arange(0.0, 25.0, 1e-2)

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.compiled import compiler
 from vdc.errors import ConfigError, ParameterError, SimulationError
 from vdc.plants import (
@@ -25,7 +24,8 @@ from vdc.plants import (
     SuspensionActuator,
     series,
 )
-from vdc.system import Plant
+from vdc.plants.base import Plant
+from vdc.simulation import Standstill
 
 matplotlib.use("Agg")
 

@@ -11,11 +11,10 @@ import pytest
 
 from vdc import simulate
 from vdc.conventions import GRAVITY
-from vdc.driver import PREVIEW_DISTANCE, PreviewDriver, SpeedDriver
 from vdc.errors import ParameterError
 from vdc.maneuvers import double_lane_change, obstacle_avoidance, slalom
-from vdc.metrics import cone_hits, path_deviation
-from vdc.paths import (
+from vdc.maneuvers.driver import PREVIEW_DISTANCE, PreviewDriver, SpeedDriver
+from vdc.maneuvers.paths import (
     Passage,
     circle,
     double_lane_change_path,
@@ -23,6 +22,7 @@ from vdc.paths import (
     slalom_path,
     smoothest_line,
 )
+from vdc.metrics import cone_hits, path_deviation
 from vdc.plants import PlanarVehicle
 
 KPH = 1 / 3.6

@@ -11,11 +11,11 @@ import pytest
 from controllers import RuleBasedABS, SlipPI, SlipSlidingMode, TractionControl
 from controllers.predictive.nmpc import NonlinearMPC
 from controllers.yaw.esc import ESC
-from vdc.closed_loop import Controller
-from vdc.driver import PreviewDriver, SpeedDriver
-from vdc.paths import double_lane_change_path
+from vdc.maneuvers.driver import PreviewDriver, SpeedDriver
+from vdc.maneuvers.paths import double_lane_change_path
 from vdc.plants import HydraulicBrake, NonlinearBicycle, PlanarVehicle, series
 from vdc.signals import signal_unit
+from vdc.simulation import Controller
 
 PLANT = PlanarVehicle()
 HYDRAULIC = series(HydraulicBrake(), PLANT)

@@ -15,8 +15,8 @@ from vdc import simulate
 from vdc.conventions import GRAVITY, WHEELS
 from vdc.cornering import yaw_rate_gain
 from vdc.errors import ConfigError, ParameterError
-from vdc.fmvss126 import SeriesResult, sine_with_dwell_run, sine_with_dwell_series
 from vdc.maneuvers import maneuver
+from vdc.maneuvers.fmvss126 import SeriesResult, sine_with_dwell_run, sine_with_dwell_series
 from vdc.metrics import FMVSS126_RATIO_LIMITS
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
@@ -277,8 +277,8 @@ def test_esc_weights_reach_a_named_law_and_are_refused_elsewhere():
 
 
 def test_brake_effort_is_the_integral_of_the_pressures():
-    from vdc.fmvss126 import brake_effort
-    from vdc.results import SimResult
+    from vdc.maneuvers.fmvss126 import brake_effort
+    from vdc.simulation.results import SimResult
 
     time = np.arange(0.0, 2.0, 0.001)
     pressures = {f"brake_pressure_{w}": np.full(time.size, 10e5 * (i + 1))

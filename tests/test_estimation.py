@@ -18,16 +18,16 @@ from controllers.estimation.wheel_loads import WheelLoadEstimator
 from controllers.slip.abs_rule import RuleBasedABS
 from controllers.yaw.esc import ESC
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS, traction_slip
 from vdc.errors import ConfigError, ParameterError
-from vdc.fmvss126 import sine_with_dwell_run, sine_with_dwell_series, sine_with_dwell_test
 from vdc.maneuvers import STEER_START, SWD_DWELL, SWD_FREQUENCY, Maneuver, maneuver
-from vdc.measured import Measured
+from vdc.maneuvers.fmvss126 import sine_with_dwell_run, sine_with_dwell_series, sine_with_dwell_test
 from vdc.metrics import ideal_stopping_distance, longest_lock, stopping_distance
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
 from vdc.sensors import WheelSpeedSensor
+from vdc.simulation import Standstill
+from vdc.simulation.measured import Measured
 from vdc.tires.peak_slip import peak_slip
 
 KPH = 1 / 3.6
@@ -237,7 +237,7 @@ class _Published:
 def test_esc_on_a_friction_signal_runs_as_if_told_that_friction():
     """ESC reading μ = 0.5 from a published signal gives the run of ESC told μ = 0.5 (the
     same bound, the same wheel limits), a second code path for friction_signal."""
-    test = sine_with_dwell_test(HYDRAULIC, CAR.vehicle, 134.0, 80.0, WET)
+    test = sine_with_dwell_test(CAR.vehicle, 134.0, 80.0, WET)
     told = simulate(HYDRAULIC, {"esc": ESC(CAR.bicycle_parameters(), assumed_mu=WET)}, test,
                     fused=False)
     read = simulate(HYDRAULIC, {"mu": _Published("mu_estimate", WET), "esc": ESC(

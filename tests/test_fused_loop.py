@@ -18,14 +18,14 @@ from controllers.slip.slip_control import SlipPI, SlipSlidingMode
 from controllers.yaw.esc import ESC
 from linear_models import augment_with_reference, bicycle, reference_yaw_rate
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, ParameterError, SimulationError, ValidityError
-from vdc.fmvss126 import sine_with_dwell_test
 from vdc.maneuvers import Maneuver, maneuver, step_steer
+from vdc.maneuvers.fmvss126 import sine_with_dwell_test
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
-from vdc.symbolic_law import build_law
+from vdc.simulation import Standstill
+from vdc.simulation.symbolic_law import build_law
 
 AGREEMENT = 1e-9
 """Largest |numeric − fused| / (1 + |numeric|) on any logged signal."""
@@ -71,7 +71,7 @@ def _pressure_braking(mu_left: float, mu_right: float, speed_kph: float) -> Mane
 # ----------------------------------------------------------------- the acceptance runs
 @pytest.mark.parametrize("upper", ["lqr", "sliding_mode"])
 def test_esc_through_the_270_degree_sine_with_dwell(upper):
-    test = sine_with_dwell_test(HYDRAULIC, CAR.vehicle, 270.0, 80.0, None)
+    test = sine_with_dwell_test(CAR.vehicle, 270.0, 80.0, None)
     numeric, fused = both_loops(HYDRAULIC, lambda: {
         "esc": ESC(CAR.bicycle_parameters(), upper=upper)}, test)
     assert_same_run(numeric, fused)
@@ -270,7 +270,7 @@ def test_a_batch_on_threads_equals_the_runs_one_by_one():
 
 
 def test_a_failing_run_of_a_batch_is_named_or_kept_in_its_place():
-    from vdc.batch import simulate_batch
+    from vdc.simulation.batch import simulate_batch
 
     good = step_steer(30.0)
     bad = {"steer_front": lambda t: np.where(t > 0.05, np.nan, 0.0)}

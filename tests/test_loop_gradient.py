@@ -13,9 +13,9 @@ from controllers.optimal.state_feedback import StateFeedback
 from controllers.predictive.mpc import LinearMPC
 from vdc import simulate
 from vdc.errors import ConfigError
-from vdc.loop_gradient import loop_gradient
 from vdc.maneuvers import maneuver
 from vdc.plants import PlanarVehicle
+from vdc.simulation.gradient import loop_gradient
 
 PLANT = PlanarVehicle()
 SPEED = 80 / 3.6
@@ -91,6 +91,9 @@ def test_bad_gradient_input_is_named():
     with pytest.raises(ConfigError, match="Did you mean 'yaw_rate'"):
         loop_gradient(PLANT, {"lqr": feedback}, test, feedback.gain_names(),
                       signal="yawrate", t_final=0.1)
+    with pytest.raises(TypeError, match="test must be a Maneuver"):
+        loop_gradient(PLANT, {"lqr": feedback}, {"steer_front": 0.05}, feedback.gain_names(),
+                      signal="yaw_rate", t_final=0.1)
     mpc = LinearMPC(lm.discretize(lm.bicycle(PLANT.bicycle_parameters(), SPEED), 0.01), 5,
                     inputs=("yaw_moment",))
     with pytest.raises(ConfigError, match="has no symbolic_law"):

@@ -7,6 +7,7 @@ import pytest
 
 from vdc.errors import MetricError, ParameterError
 from vdc.maneuvers import sine_with_dwell_shape
+from vdc.maneuvers.paths import double_lane_change_path
 from vdc.metrics import (
     circle_understeer_gradient,
     cone_hits,
@@ -24,8 +25,7 @@ from vdc.metrics import (
     weighted_rms_acceleration,
     wheel_lift_time,
 )
-from vdc.paths import double_lane_change_path
-from vdc.results import SimResult
+from vdc.simulation.results import SimResult
 
 DT = 1e-3
 ISO2631_WK_TABLE = {1.0: 0.482, 2.0: 0.531, 4.0: 0.967, 6.3: 1.054, 8.0: 1.036, 16.0: 0.768,

@@ -18,6 +18,7 @@ from vdc.cornering import understeer_gradient
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams, preset
 from vdc.plants import NonlinearBicycle, PlanarVehicle
+from vdc.plants.trim import cornering_trim
 from vdc.tires import (
     CorneringScaled,
     LateralCoefficients,
@@ -26,7 +27,6 @@ from vdc.tires import (
     load_tir,
     vehicle_on_tires,
 )
-from vdc.trim import cornering_trim
 
 VEHICLE_PRESETS = ("midsize_sedan", "oversteer_sedan", "high_cg_suv")
 SPEEDS = (20.0, 30.0)  # [m/s]

@@ -23,10 +23,10 @@ from linear_models.road_noise import (
 )
 from vdc import simulate
 from vdc.errors import ChoiceError, ConfigError, ParameterError
+from vdc.maneuvers.roads import iso8608_profile, wheel_road_inputs
 from vdc.metrics.ride import iso2631_wk_response, rms, weighted_rms_acceleration
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
 from vdc.plants import FullCar, QuarterCar
-from vdc.roads import iso8608_profile, wheel_road_inputs
 
 PARAMS = QuarterCarParams()
 SPEED = 20.0  # [m/s]

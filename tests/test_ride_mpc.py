@@ -15,10 +15,10 @@ from linear_models import discretize
 from linear_models.road_noise import quarter_car_road_velocity
 from vdc import simulate
 from vdc.errors import ConfigError, ParameterError
+from vdc.maneuvers.roads import RoadProfile, bump, wheel_road_inputs
 from vdc.metrics.ride import rms
 from vdc.params import QuarterCarParams
 from vdc.plants import QuarterCar
-from vdc.roads import RoadProfile, bump, wheel_road_inputs
 
 PARAMS = QuarterCarParams()
 DT = 0.005

@@ -11,11 +11,10 @@ import scipy.signal
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from vdc.cycles import CYCLES, cycle_speed, drive_cycle
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import MANEUVERS, fmvss126_amplitudes, maneuver, sine_with_dwell_shape
-from vdc.plants import HydraulicBrake, PlanarVehicle, series
-from vdc.roads import (
+from vdc.maneuvers.cycles import CYCLES, cycle_speed, drive_cycle
+from vdc.maneuvers.roads import (
     ISO8608_BAND,
     bump,
     iso8608_band_rms,
@@ -24,6 +23,7 @@ from vdc.roads import (
     pothole,
     wheel_road_inputs,
 )
+from vdc.plants import HydraulicBrake, PlanarVehicle, series
 
 DATA = Path(__file__).resolve().parent / "data"  # public reference data, sources in SOURCES.md
 RMS_TOLERANCE = 0.03    # acceptance: class RMS within 3 % over the band

@@ -8,10 +8,10 @@ import pytest
 
 from controllers import ESC
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import Maneuver, maneuver
 from vdc.plants import HydraulicBrake, LongitudinalVehicle, PlanarVehicle, series
+from vdc.simulation import Standstill
 
 
 def _memory(run) -> int:

@@ -9,14 +9,15 @@ import math
 import numpy as np
 import pytest
 
+from vdc.maneuvers.registry import MANEUVER_TYPES
+from vdc.maneuvers.roads import RoadProfile
 from vdc.params import QuarterCarParams, VehicleParams
 from vdc.plants import PlanarVehicle
-from vdc.roads import RoadProfile
 from vdc.scenarios import Scenario
 from vdc.scenarios.assembly import ScenarioRoad
 from vdc.scenarios.builtin_suite import BUILTIN_TABLES
 from vdc.scenarios.figures import scenario_figures
-from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANT_MANEUVERS, PLANTS, resolve
+from vdc.scenarios.registry import ACTUATORS, CONTROLLERS, PLANTS, resolve
 from vdc.scenarios.spec import parse_spec
 from vdc.signals import axis_label, signal_unit
 
@@ -75,5 +76,5 @@ def test_every_registry_entry_resolves():
             targets = [target]
         for each in targets:
             assert callable(getattr(each, "step", None)), controller.cls
-    for path in PLANT_MANEUVERS.values():
-        assert callable(resolve(path))
+    for kind in MANEUVER_TYPES.values():
+        assert callable(kind.function())

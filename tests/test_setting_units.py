@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from vdc.errors import ConfigError
-from vdc.maneuvers import MANEUVERS
-from vdc.scenarios.registry import CONTROLLERS, PLANT_MANEUVERS, PLANTS, resolve
+from vdc.maneuvers.registry import MANEUVER_TYPES, PROCEDURE
+from vdc.scenarios.registry import CONTROLLERS, PLANTS, resolve
 from vdc.scenarios.setting_units import SETTINGS, settings_markdown
 from vdc.scenarios.spec import _controller_options, _maneuver_options, parse_spec, read_toml
 from vdc.scenarios.tables import settable_defaults
@@ -40,7 +40,7 @@ def _settable_numbers() -> dict[str, set[str]]:
         _numbers(plant.parameters, settable_defaults(resolve(plant.parameters)), found)
     for kind in CONTROLLERS:
         _numbers(kind, _controller_options(kind), found)
-    for kind in (*MANEUVERS, *PLANT_MANEUVERS):
+    for kind in (k for k, kind_type in MANEUVER_TYPES.items() if kind_type.form != PROCEDURE):
         _numbers(kind, _maneuver_options(kind), found)
     for kind, tire in TIRES.items():
         _numbers(f"tire {kind}", settable_defaults(tire), found)
@@ -61,6 +61,15 @@ def test_every_shipped_scenario_is_inside_the_plausible_ranges():
 
 def test_the_settings_page_is_generated_from_the_table():
     assert DOCS.read_text(encoding="utf-8") == settings_markdown()
+
+
+def test_the_catalogue_page_lists_every_registered_name_and_nothing_else():
+    from vdc.scenarios.catalogue import catalogue_markdown
+
+    page = catalogue_markdown()
+    assert (DOCS.parent / "catalogue.md").read_text(encoding="utf-8") == page
+    for name in (*MANEUVER_TYPES, *CONTROLLERS, *PLANTS, *TIRES):
+        assert f"| `{name}` |" in page
 
 
 def _abs_dry_with(build_rate) -> dict:

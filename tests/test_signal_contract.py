@@ -14,8 +14,8 @@ import linear_models as lm
 from controllers import ESC, LinearFilter, StateFeedback, lqr
 from vdc import simulate
 from vdc.errors import ConfigError, ParameterError, SimulationError, SolverError
-from vdc.fmvss126 import sine_with_dwell_run
 from vdc.maneuvers import Maneuver
+from vdc.maneuvers.fmvss126 import sine_with_dwell_run
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams, VehicleParams
 from vdc.plants import (
     EngineTorque,
@@ -30,11 +30,11 @@ from vdc.plants import (
     SuspensionActuator,
     series,
 )
-from vdc.results import SimResult
+from vdc.plants.base import Plant
+from vdc.plants.trim import cornering_trim
 from vdc.signals import QUANTITIES, axis_label, display_unit, signal_unit
-from vdc.system import Plant
+from vdc.simulation.results import SimResult
 from vdc.tires import LinearTire
-from vdc.trim import cornering_trim
 
 ROOT = Path(__file__).resolve().parents[1]
 VEHICLE = VehicleParams()

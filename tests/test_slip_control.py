@@ -12,15 +12,15 @@ from controllers.slip.friction_estimation import FrictionEstimator
 from controllers.slip.slip_control import SlipPI, SlipSlidingMode, SlipTarget
 from controllers.slip.tcs import TractionControl
 from vdc import simulate
-from vdc.closed_loop import Standstill
 from vdc.conventions import GRAVITY, WHEELS, traction_slip
-from vdc.driver import PreviewDriver
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import Maneuver, maneuver
+from vdc.maneuvers.driver import PreviewDriver
+from vdc.maneuvers.paths import Path
 from vdc.metrics import ideal_stopping_distance, longest_lock, stopping_distance
-from vdc.paths import Path
 from vdc.plants import HydraulicBrake, PlanarVehicle, SingleWheel, series
 from vdc.plants.actuators import BAR
+from vdc.simulation import Standstill
 from vdc.tires import default_models
 from vdc.tires.peak_slip import PLATEAU_TOLERANCE, peak_slip
 

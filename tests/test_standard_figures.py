@@ -11,6 +11,7 @@ import pytest
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError
 from vdc.maneuvers import Maneuver, sine_with_dwell_shape
+from vdc.maneuvers.roads import iso8608_profile
 from vdc.plots import (
     braking_figure,
     manoeuvre_family,
@@ -19,8 +20,7 @@ from vdc.plots import (
     sine_with_dwell_figure,
     standard_figures,
 )
-from vdc.results import SimResult
-from vdc.roads import iso8608_profile
+from vdc.simulation.results import SimResult
 
 DT = 1e-3
 RADIUS = 0.3

@@ -16,9 +16,9 @@ from vdc.errors import SimulationError
 from vdc.maneuvers import sine_with_dwell
 from vdc.params import VehicleParams
 from vdc.plants import PlanarVehicle, SingleWheel
-from vdc.step_guard import largest_stable_step, rk4_amplification
-from vdc.system import Plant
-from vdc.wheel import BRAKE_SPEED_SCALE, brake_torque_on_wheel, standstill_spin_rate
+from vdc.plants.base import Plant
+from vdc.plants.wheel import BRAKE_SPEED_SCALE, brake_torque_on_wheel, standstill_spin_rate
+from vdc.simulation.step_guard import largest_stable_step, rk4_amplification
 
 BRAKE = 2500.0
 """[N m] The braked-wheel case of the issue: a wheel locked at 2500 N m."""

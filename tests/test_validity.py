@@ -14,7 +14,7 @@ from vdc.errors import ConfigError, ParameterError, ValidityError
 from vdc.maneuvers import fishhook, step_steer
 from vdc.params import VehicleParams
 from vdc.plants import NonlinearBicycle, PlanarVehicle
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.tires import LinearTire
 from vdc.validity import ValidityLimit
 

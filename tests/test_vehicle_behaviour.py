@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 
 from vdc import cornering, simulate
-from vdc.closed_loop import Standstill
-from vdc.driver import PreviewDriver, SpeedDriver
 from vdc.maneuvers import maneuver
+from vdc.maneuvers.driver import PreviewDriver, SpeedDriver
 from vdc.metrics import (
     circle_understeer_gradient,
     ideal_stopping_distance,
     stopping_distance,
 )
 from vdc.plants import LongitudinalVehicle, PlanarVehicle, SingleWheel
+from vdc.simulation import Standstill
 from vdc.tires import LinearTire, MagicFormula
 from vdc.tires.magic_formula import LateralCoefficients
 
@@ -43,9 +43,9 @@ def test_locked_wheels_stop_at_the_friction_limit_without_chatter(bench):
     if bench == "longitudinal":
         plant = LongitudinalVehicle(vehicle=car, tire=tire)
         test = maneuver("straight_braking", speed_kph=100, mu=MU, rise_time=1e-3, wheels=())
-        test = dataclasses.replace(test, signals={
-            "brake_torque_front": 5000.0, "brake_torque_rear": 5000.0,
-            "mu_front": MU, "mu_rear": MU}, info={**test.info, "brake_start": 0.0})
+        test = dataclasses.replace(test, signals={  # the road's μ reaches mu_front, mu_rear
+            "brake_torque_front": 5000.0, "brake_torque_rear": 5000.0},
+            info={**test.info, "brake_start": 0.0})
         start = 0.0
     else:
         plant, wheels = plants[bench]

@@ -8,13 +8,13 @@ import pytest
 
 from vdc.conventions import GRAVITY, longitudinal_slip
 from vdc.params import VehicleParams
-from vdc.tires import MagicFormula
-from vdc.wheel import (
+from vdc.plants.wheel import (
     brake_torque_on_wheel,
     rolling_resistance_torque,
     wheel_loads,
     wheel_spin_acceleration,
 )
+from vdc.tires import MagicFormula
 
 VEHICLE = VehicleParams()
 STEP = 1e-3  # [s] plant step of the simulation core

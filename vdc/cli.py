@@ -189,7 +189,7 @@ def _list(arguments: argparse.Namespace) -> int:
 
 
 def _sweep(arguments: argparse.Namespace) -> int:
-    from vdc.figures import save_figures
+    from vdc.plots.figures import save_figures
     from vdc.scenarios.sweep import sweep
     from vdc.scenarios.sweep_figures import metric_figure, pass_fail_figure
     from vdc.scenarios.sweep_samples import grid, latin_hypercube, monte_carlo, parse_values
@@ -290,8 +290,8 @@ def _cases(items: list[str] | None) -> list[dict]:
 
 
 def _tune(arguments: argparse.Namespace) -> int:
-    from vdc.figures import save_figures
     from vdc.params.toml_io import toml_text
+    from vdc.plots.figures import save_figures
     from vdc.scenarios.baseline import write_atomically
     from vdc.scenarios.tuning import pareto_front, tune, tuned_tables
     from vdc.scenarios.tuning_figures import comparison_figure, convergence_figure, front_figure
@@ -355,12 +355,12 @@ def _metric_unit(scenario: str, metric: str) -> str:
 def _tires(arguments: argparse.Namespace) -> int:
     _writable_folder(arguments.out, "--out")
     if arguments.tir is not None:
-        from vdc.tir_plots import write_tir_figures
+        from vdc.plots.tir_file import write_tir_figures
         from vdc.tires import load_tir
 
         paths = write_tir_figures(load_tir(arguments.tir), arguments.out)
     else:
-        from vdc.tire_plots import write_tire_figures
+        from vdc.plots.tires import write_tire_figures
 
         paths = write_tire_figures(arguments.out, load=arguments.load)
     for path in paths:

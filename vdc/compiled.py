@@ -53,7 +53,7 @@ class NativeFunction:
     Calling it with numpy arrays returns numpy arrays shaped like the CasADi outputs. Each
     thread has its own buffers and work arrays, so threads may call one function at once;
     ctypes releases the GIL during the call, so they run in parallel
-    (:func:`vdc.batch.simulate_batch`).
+    (:func:`vdc.simulation.batch.simulate_batch`).
     """
 
     def __init__(self, library: Path, function: ca.Function) -> None:

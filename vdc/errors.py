@@ -85,15 +85,16 @@ class SolverError(RuntimeError):
 class SimulationError(RuntimeError):
     """A simulation produced a non-finite state or cannot continue (names the state and time).
 
-    ``result``: where the loop raised it, the :class:`~vdc.results.SimResult` of the run up to
-    there (``None`` otherwise).
+    ``result``: where the loop raised it, the :class:`~vdc.simulation.results.SimResult` of the run
+    up to there (``None`` otherwise).
     """
 
     result = None
 
 
 class RunInterrupted(KeyboardInterrupt):
-    """Ctrl-C during a run: ``result`` holds the :class:`~vdc.results.SimResult` so far."""
+    """Ctrl-C during a run: ``result`` holds the :class:`~vdc.simulation.results.SimResult` so
+    far."""
 
     def __init__(self, message: str, result=None) -> None:
         super().__init__(message)

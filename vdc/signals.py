@@ -19,6 +19,7 @@ that publishes such a signal must declare its unit itself (``signal_units``).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from vdc.conventions import WHEELS
@@ -27,12 +28,14 @@ __all__ = [
     "QUANTITIES",
     "Quantity",
     "axis_label",
+    "corner_of",
     "display_unit",
+    "read_signals",
     "signal_unit",
 ]
 
-CORNER_SUFFIXES = (*WHEELS, "front", "rear")
-"""Suffixes of per-corner and per-axle signals."""
+CORNER_SUFFIXES = (*WHEELS, "front", "rear", "left", "right")
+"""Suffixes of per-corner, per-axle and per-side signals (a half car's roll plane: left, right)."""
 SAME_UNIT_SUFFIXES = ("_reference", "_command", "_error", "_measured", "_estimate")
 """Suffixes that keep the unit of the base quantity."""
 INTEGRAL_SUFFIX = "_error_integral"
@@ -217,3 +220,21 @@ def axis_label(name: str, unit: str | None = None, display: bool = True) -> str:
     shown = display_unit(name, unit)[0] if display else (unit or signal_unit(name))
     words = name.replace("_", " ")
     return f"{words} [{shown}]" if shown else words
+
+
+def corner_of(name: str, base: str) -> str | None:
+    """The corner ``name`` is ``base``'s signal at: "" for ``base`` itself, the corner for
+    ``<base>_<corner>`` (a wheel of :data:`vdc.conventions.WHEELS`, ``front``, ``rear``, ``left`` or
+    ``right``), and
+    ``None`` for any other name. The signal table's naming rule, the one place it is read."""
+    if name == base:
+        return ""
+    stem, _, corner = name.rpartition("_")
+    return corner if stem == base and corner in CORNER_SUFFIXES else None
+
+
+def read_signals(names, y: Mapping[str, float], r: Mapping[str, float]) -> dict[str, float]:
+    """``names`` from ``r`` (a sensor's or estimator's published signal, a schedule) where it
+    has them, else from the plant's outputs ``y``: how a sensor, an estimator or ESC's
+    friction estimate reads by name."""
+    return {name: r[name] if name in r else y[name] for name in names}

@@ -1,6 +1,6 @@
 """Validity limits: the range of a signal inside which a plant's model holds.
 
-A plant declares its limits (:meth:`vdc.system.Plant.validity_limits`); :func:`vdc.simulate`
+A plant declares its limits (:meth:`vdc.plants.base.Plant.validity_limits`); :func:`vdc.simulate`
 checks every logged output against them and stops with :class:`~vdc.errors.ValidityError` at
 the first sample outside, naming the plant, the signal, its value, the time and why the model
 ends there. What a model can follow physically it follows instead (a wheel that lifts off has
@@ -54,7 +54,7 @@ class ValidityCheck:
     Parameters
     ----------
     plant : Plant
-        For its name, its output names and its :meth:`~vdc.system.Plant.validity_limits`.
+        For its name, its output names and its :meth:`~vdc.plants.base.Plant.validity_limits`.
     """
 
     def __init__(self, plant) -> None:

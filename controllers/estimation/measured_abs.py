@@ -18,9 +18,9 @@ from __future__ import annotations
 from controllers.estimation.vehicle_speed import VehicleSpeedEstimator
 from controllers.slip.abs_rule import RuleBasedABS
 from vdc.conventions import WHEELS
-from vdc.measured import Measured
 from vdc.params import VehicleParams
 from vdc.sensors import IMU, BrakePressureSensor, WheelSpeedSensor
+from vdc.simulation.measured import Measured
 
 __all__ = ["MEASURED_ABS_SETTINGS", "abs_on_measurements"]
 

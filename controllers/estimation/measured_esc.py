@@ -4,8 +4,8 @@
 them: wheel-speed sensors, IMU, steering-angle and pressure sensors; the speed estimate, the
 side-slip filter (:class:`~controllers.estimation.side_slip_ekf.SideSlipEKF` on the plant's
 own bicycle model), the wheel loads and the road friction fused from the wheels and the
-filter; then ESC, which reads all of it through :class:`~vdc.measured.Measured` (nothing of
-the plant's truth, and no μ told: ``friction_signal="mu_estimate"``).
+filter; then ESC, which reads all of it through :class:`~vdc.simulation.measured.Measured` (nothing
+of the plant's truth, and no μ told: ``friction_signal="mu_estimate"``).
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from controllers.estimation.wheel_loads import WheelLoadEstimator
 from controllers.yaw.esc import ESC
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError
-from vdc.measured import Measured
 from vdc.plants import NonlinearBicycle, PlanarVehicle
 from vdc.sensors import IMU, BrakePressureSensor, SteeringAngleSensor, WheelSpeedSensor
+from vdc.simulation.measured import Measured
 from vdc.validation import instance_argument
 
 __all__ = ["esc_on_measurements"]

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 from controllers.estimation.vehicle_speed import VehicleSpeedEstimator
 from controllers.slip.tcs import TractionControl
-from vdc.measured import Measured
 from vdc.params import VehicleParams
 from vdc.sensors import IMU, WheelSpeedSensor
+from vdc.simulation.measured import Measured
 
 __all__ = ["MEASURED_TCS_SETTINGS", "tcs_on_measurements"]
 

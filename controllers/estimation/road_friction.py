@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 from controllers.slip.friction_estimation import FrictionEstimator
 from vdc.conventions import GRAVITY, WHEELS, braking_slip, corner_signal_names
 from vdc.errors import ParameterError
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
+from vdc.signals import read_signals
 from vdc.tires import MagicFormula, TireModel
 from vdc.validation import instance_argument, positive_argument
 

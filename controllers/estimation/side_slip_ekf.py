@@ -29,8 +29,8 @@ import casadi as ca
 import numpy as np
 
 from controllers.slip.friction_estimation import FRICTION_RANGE
-from vdc.measured import read_signals
 from vdc.plants import NonlinearBicycle
+from vdc.signals import read_signals
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["SideSlipEKF"]

@@ -22,8 +22,8 @@ import math
 from dataclasses import dataclass, field
 
 from vdc.cornering import side_slip_gain
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
+from vdc.signals import read_signals
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["KinematicSideSlipObserver"]

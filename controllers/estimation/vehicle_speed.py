@@ -39,8 +39,8 @@ import numpy as np
 
 from vdc.conventions import WHEELS, corner_positions, corner_signal_names
 from vdc.errors import ParameterError
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
+from vdc.signals import read_signals
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["VehicleSpeedEstimator"]

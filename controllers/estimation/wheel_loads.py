@@ -1,7 +1,7 @@
 """Wheel loads from the measured accelerations and the static loads.
 
-Quasi-static load transfer (:func:`vdc.wheel.wheel_loads`: ΔF_x = m a_x h / L between the axles,
-ΔF_y per axle from the roll stiffness shares and the roll-centre heights) from the
+Quasi-static load transfer (:func:`vdc.plants.wheel.wheel_loads`: ΔF_x = m a_x h / L between the
+axles, ΔF_y per axle from the roll stiffness shares and the roll-centre heights) from the
 accelerometer's a_x, a_y, each low-pass filtered with τ, the body's pitch and roll lag (the
 lag the planar plant gives its load transfer). The estimate is only as good as the
 accelerometer: its bias and lever arm pass straight into the loads.
@@ -13,11 +13,11 @@ import math
 from dataclasses import dataclass, field
 
 from vdc.conventions import WHEELS, corner_signal_names
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
 from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
+from vdc.plants.wheel import wheel_loads
+from vdc.signals import read_signals
 from vdc.validation import instance_argument, positive_argument
-from vdc.wheel import wheel_loads
 
 __all__ = ["WheelLoadEstimator"]
 

@@ -24,7 +24,7 @@ from controllers.optimal.gain_schedule import GainSchedule
 from controllers.optimal.lqr import LQRDesign
 from vdc import backend as bk
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.simulation.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import positive_argument
 
 __all__ = ["INTEGRAL_SUFFIX", "StateFeedback", "signal_value"]
@@ -61,7 +61,7 @@ class StateFeedback:
         Measured signal the schedule is interpolated at (default ``vx``).
     gains_given : bool
         The symbolic law reads each gain entry from ``r`` under :meth:`gain_names` (default
-        the design's value): what :func:`vdc.loop_gradient.loop_gradient` differentiates a
+        the design's value): what :func:`vdc.simulation.gradient.loop_gradient` differentiates a
         metric by. The numeric ``step`` always uses the design's gains. Not with a schedule.
     """
 
@@ -120,32 +120,9 @@ class StateFeedback:
             return self.design.gain(float(y[self.schedule_signal]))
         return self.design.gain
 
-    def _measure(self, y, r) -> np.ndarray:
-        x = self._state.copy()
-        for index, name in enumerate(self.design.state_names):
-            if index not in self._integrals:
-                x[index] = signal_value(name, y, r)
-        return x
-
-    def step(self, t, y, r) -> dict[str, float]:
-        x = self._measure(y, r)
-        gain = self.gain(y)
-        wanted = self._u0 - gain @ (x - self._x0)
-        command = np.clip(wanted, self._lower, self._upper)
-        saturated = wanted != command
-        names = self.design.state_names
-        for index in self._integrals:
-            base = names[index][: -len(INTEGRAL_SUFFIX)]
-            error = signal_value(base, y, r) - signal_value(base + REFERENCE_SUFFIX, y, r)
-            # conditional integration: skip if this error would push a saturated input further
-            push = -gain[:, index] * error
-            if not np.any(saturated & (np.sign(push) == np.sign(wanted - command))):
-                self._state[index] += self.dt * error
-        return dict(zip(self.output_names, map(float, command), strict=True))
-
-    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the error
-        integrals; a name the plant measures is read from ``y``, any other from ``r``)."""
+    def _signals_read(self) -> list[str]:
+        """Every signal a sample reads: the measured states, each integrated error's signal and
+        its reference, and the scheduling signal of a gain schedule."""
         names, integrals = self.design.state_names, set(self._integrals)
         wanted = [n for i, n in enumerate(names) if i not in integrals]
         for index in self._integrals:
@@ -153,16 +130,31 @@ class StateFeedback:
             wanted += [base, base + REFERENCE_SUFFIX]
         if isinstance(self.design, GainSchedule):
             wanted.append(self.schedule_signal)
-        wanted = list(dict.fromkeys(wanted))
+        return list(dict.fromkeys(wanted))
+
+    def step(self, t, y, r) -> dict[str, float]:
+        """One sample: :meth:`sample` on numbers (the body the fused loop runs on symbols)."""
+        signals = {name: signal_value(name, y, r) for name in self._signals_read()}
+        memory, command = self.sample(self._state.tolist(), signals, signals)
+        self._state = np.array(memory, dtype=float)
+        return {name: float(value) for name, value in command.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the error
+        integrals; a name the plant measures is read from ``y``, any other from ``r``)."""
+        wanted = self._signals_read()
         reads = tuple(n for n in wanted if n in measured)
         given = {n: None for n in wanted if n not in measured}
         if self.gains_given:
             given.update(self.gain_names())
-        return build_law(self, measured, reads, given, np.zeros(len(names)), self.sample)
+        return build_law(self, measured, reads, given,
+                         np.zeros(len(self.design.state_names)), self.sample)
 
     def sample(self, memory, y, r):
-        """One sample on symbols (or numbers): (the next memory's entries, the commands by
-        name); memory holds the error integrals at their states' places."""
+        """One sample on numbers or symbols: (the next memory's entries, the commands by name);
+        memory holds the error integrals at their states' places. The conditional integration:
+        an error is not integrated where it would push an input already at its bound further
+        (u = clip(u_0 − K (x − x_0)))."""
         names, integrals = self.design.state_names, set(self._integrals)
 
         def value(name):

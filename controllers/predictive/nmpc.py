@@ -1,6 +1,6 @@
 """Nonlinear MPC on CasADi: multiple shooting on a vdc plant's own equations.
 
-The prediction model is the plant's CasADi expression (:class:`vdc.system.Plant`), so the
+The prediction model is the plant's CasADi expression (:class:`vdc.plants.base.Plant`), so the
 controller predicts with exactly the physics it controls. Over z = (X, U, S),
 
     min  Σ_{k=0}^{N−1} [ ‖x_k − x̄_k‖²_Q + ‖u_k − ū_k‖²_R ] + ‖x_N − x̄_N‖²_P
@@ -59,7 +59,7 @@ from controllers.predictive.runtime import (
 )
 from vdc.compiled import build_library
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.validation import choice_argument, positive_argument
 
 __all__ = ["NMPC_SOLVERS", "NMPCSolution", "NonlinearMPC"]

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc.errors import ParameterError
-from vdc.roads import RoadProfile
+from vdc.maneuvers.roads import RoadProfile
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["RoadPreview"]

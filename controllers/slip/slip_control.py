@@ -32,9 +32,9 @@ from controllers.slip.friction_estimation import PeakSlipTable
 from vdc import backend as bk
 from vdc.conventions import WHEELS, braking_slip, corner_signal_names
 from vdc.errors import ConfigError, ParameterError
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.signals import read_signals
+from vdc.simulation.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["ABS_MIN_SPEED", "SlipPI", "SlipSlidingMode", "SlipTarget", "require_slip_target"]
@@ -76,13 +76,15 @@ class SlipTarget:
 
 @dataclass
 class _SlipControllerBase:
-    """Shared sampling, hand-over and slip computation of the continuous controllers."""
+    """Shared settings, sampling, hand-over and slip computation of the continuous slip
+    controllers (:class:`SlipPI`, :class:`SlipSlidingMode`; their parameters are written there).
+    """
 
-    vehicle: VehicleParams
-    target: SlipTarget | float
-    wheels: tuple[str, ...]
-    dt: float
-    min_speed: float
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    target: SlipTarget | float = 0.1
+    wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
+    dt: float = 0.002
+    min_speed: float = ABS_MIN_SPEED
     estimators: dict | None = field(default=None, kw_only=True)
     """Wheel → FrictionEstimator: follow each wheel's peak slip instead of a fixed target."""
     friction_signal: str | None = field(default=None, kw_only=True)
@@ -178,7 +180,7 @@ class _SlipControllerBase:
         return command
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (``None`` with friction
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (``None`` with friction
         estimators or a friction signal, which run in Python). Memory: whether a sample was
         taken, the last v_x and wheel speeds, each wheel's controller state."""
         if self.estimators or self._friction_names:
@@ -238,13 +240,8 @@ class SlipPI(_SlipControllerBase):
     ``brake_torque_<w>`` demand from ``r``.
     """
 
-    vehicle: VehicleParams = field(default_factory=VehicleParams)
-    target: SlipTarget | float = 0.1
-    kp: float = 60.0
-    ki: float = 4000.0
-    wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
-    dt: float = 0.002
-    min_speed: float = ABS_MIN_SPEED
+    kp: float = field(default=60.0, kw_only=True)
+    ki: float = field(default=4000.0, kw_only=True)
 
     def __post_init__(self) -> None:
         nonnegative_argument("kp", self.kp)
@@ -277,13 +274,8 @@ class SlipSlidingMode(_SlipControllerBase):
         Φ [-], the slip error over which the switching is smoothed.
     """
 
-    vehicle: VehicleParams = field(default_factory=VehicleParams)
-    target: SlipTarget | float = 0.1
-    gain: float = 20.0
-    boundary_layer: float = 0.05
-    wheels: tuple[str, ...] = ("fl", "fr", "rl", "rr")
-    dt: float = 0.002
-    min_speed: float = ABS_MIN_SPEED
+    gain: float = field(default=20.0, kw_only=True)
+    boundary_layer: float = field(default=0.05, kw_only=True)
 
     def __post_init__(self) -> None:
         positive_argument("gain", self.gain, "1/s")

@@ -16,7 +16,8 @@ Per sample (``dt``):
 The plant is ``series(HydraulicBrake(), PlanarVehicle(...))``. ESC reads (``reads``) ``vx``,
 ``vy``, ``yaw_rate``, ``side_slip``, the wheel loads (and the lateral forces for the QP
 allocation), and the driver's ``steer_front`` from the manoeuvre schedule. By default these are
-the plant's true signals; :class:`vdc.measured.Measured` closes ESC on sensors and estimators
+the plant's true signals; :class:`vdc.simulation.measured.Measured` closes ESC on sensors and
+estimators
 instead (:mod:`controllers.estimation`), and ``friction_signal`` names a friction estimate
 that sets μ of the reference bound and of the wheel limits each sample.
 
@@ -53,10 +54,10 @@ from vdc import backend as bk
 from vdc.conventions import WHEELS
 from vdc.cornering import understeer_gradient
 from vdc.errors import ConfigError
-from vdc.measured import read_signals
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.signals import read_signals
+from vdc.simulation.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import choice_argument, instance_argument, positive_argument
 
 __all__ = ["ALLOCATIONS", "ESC", "UPPER_LEVELS"]
@@ -231,8 +232,8 @@ class ESC:
             self.allocator.set_friction(mu)
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`, where its upper level offers
-        ``symbolic_moment`` (LQR, sliding mode), its allocation ``symbolic_torques`` (single
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`, where its upper level
+        offers ``symbolic_moment`` (LQR, sliding mode), its allocation ``symbolic_torques`` (single
         wheel), the vehicle understeers, μ is not read from an estimate and the plant does not
         measure the steer (which :meth:`step` would read where no schedule gives it); else
         ``None`` (the numeric loop).

@@ -5,7 +5,7 @@ built-in ones (``ESC(upper=my_law, allocation=my_allocation)``). Optionally, a l
 ``symbolic_memory`` (its memory at ``start()``) and ``symbolic_moment(memory, signals) ->
 (next memory, M_z)`` and an allocation with ``symbolic_torques(yaw_moment, signals) -> {wheel:
 T}``, both on CasADi symbols, let ESC offer a symbolic law, so that :func:`vdc.simulate` runs
-it fused with the plant (:mod:`vdc.fused_loop`).
+it fused with the plant (:mod:`vdc.simulation.fused_loop`).
 """
 
 from __future__ import annotations

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from vdc.paths import Path
+if TYPE_CHECKING:
+    from vdc.maneuvers.paths import Path
 
 __all__ = ["cone_hits", "path_deviation"]
 

@@ -1,6 +1,6 @@
 """What every metric of a run shares: reading the run and its test, and records of results.
 
-A metric takes ``(run, test)``: the :class:`~vdc.results.SimResult` and the
+A metric takes ``(run, test)``: the :class:`~vdc.simulation.results.SimResult` and the
 :class:`~vdc.maneuvers.Maneuver` it ran (optional where the run's ``info``, which
 :func:`vdc.simulate` copies from the manoeuvre, holds what the metric needs). A metric that
 gives several numbers returns a frozen dataclass with :class:`MetricRecord`: ``to_dict()`` and

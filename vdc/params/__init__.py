@@ -1,4 +1,6 @@
-"""Parameter dataclasses (SI units), TOML io and named presets."""
+"""The car's numbers: parameter dataclasses in SI units (vehicle, suspension), their TOML
+files and the named presets. A foundation: imports only the errors, the validation and the
+conventions."""
 
 from vdc.params.presets import PRESETS, preset, preset_names
 from vdc.params.suspension import FullCarParams, HalfCarParams, QuarterCarParams, SuspensionCorner

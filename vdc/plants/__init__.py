@@ -1,4 +1,4 @@
-"""Nonlinear plants: the physics written once in CasADi (see :class:`vdc.system.Plant`)."""
+"""Nonlinear plants: the physics written once in CasADi (see :class:`vdc.plants.base.Plant`)."""
 
 from vdc.plants.actuators import EngineTorque, HydraulicBrake, SuspensionActuator
 from vdc.plants.bicycle import NonlinearBicycle

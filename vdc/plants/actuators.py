@@ -26,7 +26,7 @@ from vdc.conventions import (
     corner_signal_names,
 )
 from vdc.errors import ParameterError
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.validation import positive_argument
 
 __all__ = ["EngineTorque", "HydraulicBrake", "SuspensionActuator"]

@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdc import backend as bk
-from vdc.conventions import CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER, V_MIN
+from vdc.conventions import CONTROL_INPUT, MEASURED_DISTURBANCE, PARAMETER, V_MIN, WHEELS
 from vdc.params import VehicleParams
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.tires import TireModel
 from vdc.tires.axle_tires import axle_tires, plant_tires
 from vdc.tires.base import axle_lateral_force, tire_slip_limits
@@ -98,6 +98,10 @@ class NonlinearBicycle(Plant):
                               "spin and takes its slip angles from forward travel"),
                 *tire_slip_limits(self.axle_tires[0], (), ("slip_angle_front",)),
                 *tire_slip_limits(self.axle_tires[1], (), ("slip_angle_rear",)))
+
+    def declared_road_friction(self) -> dict[str, tuple[str, ...]]:
+        """``mu``: one road under every wheel (an axle each, the track folded)."""
+        return {"mu": WHEELS}
 
     def declared_input_roles(self) -> dict[str, str]:
         """Steer and longitudinal force are the driver's, μ a parameter, M_z the control."""

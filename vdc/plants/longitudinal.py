@@ -27,12 +27,12 @@ from vdc.conventions import (
 )
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
+from vdc.plants.base import Plant
 from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
-from vdc.system import Plant
+from vdc.plants.wheel import standstill_spin_rate, wheel_spin_acceleration
 from vdc.tires import MagicFormula, TireModel
 from vdc.tires.base import tire_slip_limits
 from vdc.validation import instance_argument, positive_argument
-from vdc.wheel import standstill_spin_rate, wheel_spin_acceleration
 
 __all__ = ["LongitudinalVehicle"]
 
@@ -90,6 +90,10 @@ class LongitudinalVehicle(Plant):
         values.update(mu_front=1.0, mu_rear=1.0)
         return values
 
+    def declared_road_friction(self) -> dict[str, tuple[str, ...]]:
+        """``mu_front``, ``mu_rear``: the road under each axle's two wheels."""
+        return {"mu_front": ("fl", "fr"), "mu_rear": ("rl", "rr")}
+
     def declared_input_roles(self) -> dict[str, str]:
         """Drive and brake torques are commanded; wind and grade act; μ is a parameter."""
         return {"drive_torque": CONTROL_INPUT, "brake_torque_front": CONTROL_INPUT,
@@ -113,7 +117,7 @@ class LongitudinalVehicle(Plant):
         return tire_slip_limits(self.tire, [f"longitudinal_slip_{a}" for a in AXLES], ())
 
     def stiff_modes(self, x, u):
-        """Each axle's spin mode at rest (:func:`vdc.wheel.standstill_spin_rate`)."""
+        """Each axle's spin mode at rest (:func:`vdc.plants.wheel.standstill_spin_rate`)."""
         v, loads = self.vehicle, self._axle_loads(x, u)
         return {f"wheel_speed_{axle}": standstill_spin_rate(
             getattr(u, f"brake_torque_{axle}") / 2, loads[axle] / 2,

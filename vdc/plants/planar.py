@@ -12,7 +12,7 @@ F^w are the tyre forces in wheel axes, from the tyre model at the wheel's slip �
 wheel-centre speed along the wheel heading) and slip angle α_i, at load F_z,i and friction μ_i;
 (F_x,i, F_y,i) are the same forces in body axes, rotated by the road-wheel steer angle.
 
-Normal loads are quasi-static (:func:`vdc.wheel.wheel_loads`) from the accelerations a_x, a_y
+Normal loads are quasi-static (:func:`vdc.plants.wheel.wheel_loads`) from the accelerations a_x, a_y
 lagged by τ (states ``load_transfer_ax``, ``load_transfer_ay``): the lag breaks the algebraic
 loop a → F_z → F → a and stands in for the pitch and roll response of the body; τ → 0 is the
 quasi-static limit. With ``roll=True`` the sprung mass rolls (I_x φ̈ − m_s h a_y =
@@ -43,13 +43,13 @@ from vdc.conventions import (
 )
 from vdc.conventions import slip_angles as corner_slip_angles
 from vdc.params import VehicleParams
-from vdc.system import Plant
+from vdc.plants.base import Plant
+from vdc.plants.wheel import standstill_spin_rate, wheel_loads, wheel_spin_acceleration
 from vdc.tires import TireModel
 from vdc.tires.axle_tires import axle_tires, plant_tires
 from vdc.tires.base import mounted, tire_slip_limits
 from vdc.validation import instance_argument, positive_argument
 from vdc.validity import ValidityLimit
-from vdc.wheel import standstill_spin_rate, wheel_loads, wheel_spin_acceleration
 
 __all__ = ["PlanarVehicle"]
 
@@ -189,6 +189,11 @@ class PlanarVehicle(Plant):
                                        [f"slip_angle_{w}" for w in wheels])
         return limits
 
+    def declared_road_friction(self) -> dict[str, tuple[str, ...]]:
+        """``mu_<wheel>``: the road under each wheel."""
+        return {name: (wheel,) for name, wheel in zip(corner_signal_names("mu"), WHEELS,
+                                                       strict=True)}
+
     def declared_input_roles(self) -> dict[str, str]:
         """The driver's steer is a measured disturbance, μ a parameter; torques, the yaw and
         roll moments and the rear steer are control inputs."""
@@ -282,7 +287,7 @@ class PlanarVehicle(Plant):
         return x_dot, out
 
     def stiff_modes(self, x, u):
-        """Each wheel's spin mode at rest (:func:`vdc.wheel.standstill_spin_rate`)."""
+        """Each wheel's spin mode at rest (:func:`vdc.plants.wheel.standstill_spin_rate`)."""
         v, loads = self.vehicle, self._normal_loads(x, u)
         return {f"wheel_speed_{wheel}": standstill_spin_rate(
             getattr(u, f"brake_torque_{wheel}"), loads[i], wheel_radius=v.wheel_radius,

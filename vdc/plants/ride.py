@@ -10,8 +10,8 @@ as in ``docs/linear_models.md``), with what makes a real suspension nonlinear:
 
 With ``rebound_ratio = 1`` and the stops out of reach the plants linearise exactly to the
 ``linear_models`` builders (tested). Body angles are small (z_s = Gᵀ p). Road inputs are per
-corner; :func:`vdc.roads.wheel_road_inputs` gives the rear wheels the front road delayed by
-the wheelbase over the speed.
+corner; :func:`vdc.maneuvers.roads.wheel_road_inputs` gives the rear wheels the front road delayed
+by the wheelbase over the speed.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ from vdc.conventions import (
 )
 from vdc.errors import ParameterError
 from vdc.params import FullCarParams, HalfCarParams, QuarterCarParams
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["CORNER_OUTPUTS", "FullCar", "HalfCar", "QuarterCar", "SuspensionNonlinearity"]

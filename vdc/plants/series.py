@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from vdc.errors import ConfigError
-from vdc.system import Plant
+from vdc.plants.base import Plant
 
 __all__ = ["Series", "series"]
 
@@ -51,6 +51,11 @@ class Series(Plant):
         free = tuple(n for n in self.downstream.input_names if n not in self.connections)
         upstream = self.upstream.input_names
         return (*upstream, *(n for n in free if n not in upstream))
+
+    def declared_road_friction(self) -> dict[str, tuple[str, ...]]:
+        """Both plants' road friction inputs that remain inputs of the series."""
+        declared = {**self.downstream.road_friction_inputs, **self.upstream.road_friction_inputs}
+        return {name: wheels for name, wheels in declared.items() if name in self.input_names}
 
     def declared_input_roles(self) -> dict[str, str]:
         """The upstream plant's roles for its inputs, the downstream plant's for the rest."""

@@ -20,14 +20,15 @@ from vdc.conventions import (
     GRAVITY,
     PARAMETER,
     V_MIN,
+    WHEELS,
     longitudinal_slip,
 )
 from vdc.params import VehicleParams
-from vdc.system import Plant
+from vdc.plants.base import Plant
+from vdc.plants.wheel import standstill_spin_rate, wheel_spin_acceleration
 from vdc.tires import MagicFormula, TireModel
 from vdc.tires.base import tire_slip_limits
 from vdc.validation import instance_argument, positive_argument
-from vdc.wheel import standstill_spin_rate, wheel_spin_acceleration
 
 __all__ = ["SingleWheel"]
 
@@ -70,6 +71,10 @@ class SingleWheel(Plant):
             positive_argument("corner_mass", self.corner_mass, "kg")
         positive_argument("v_min", self.v_min, "m/s")
 
+    def declared_road_friction(self) -> dict[str, tuple[str, ...]]:
+        """``mu``: the road under the wheel, which stands for any corner."""
+        return {"mu": WHEELS}
+
     def declared_input_roles(self) -> dict[str, str]:
         """Drive and brake torque are commanded, μ is a parameter."""
         return {"drive_torque": CONTROL_INPUT, "brake_torque": CONTROL_INPUT, "mu": PARAMETER}
@@ -110,7 +115,7 @@ class SingleWheel(Plant):
         return tire_slip_limits(self.tire, ("longitudinal_slip",), ())
 
     def stiff_modes(self, x, u):
-        """The spin mode at rest (:func:`vdc.wheel.standstill_spin_rate`)."""
+        """The spin mode at rest (:func:`vdc.plants.wheel.standstill_spin_rate`)."""
         v = self.vehicle
         return {"wheel_speed": standstill_spin_rate(
             u.brake_torque, self.mass * GRAVITY, wheel_radius=v.wheel_radius,

@@ -15,6 +15,7 @@ from vdc.plots.braking import braking_figure
 from vdc.plots.path import path_figure
 from vdc.plots.ride import ride_figure
 from vdc.plots.sine_with_dwell import sine_with_dwell_figure
+from vdc.signals import corner_of
 
 __all__ = [
     "FAMILIES",
@@ -35,11 +36,12 @@ def manoeuvre_family(run, test=None) -> str | None:
     info = {**run.info, **(getattr(test, "info", None) or {})}
     if "beginning_of_steer" in info and "completion_of_steer" in info:
         return "sine_with_dwell"
-    if "brake_start" in info and any(name.startswith("braking_slip_") for name in run.signal_names):
+    if "brake_start" in info and any(corner_of(name, "braking_slip")
+                                     for name in run.signal_names):
         return "braking"
     if "cones" in info and "yaw_angle" in run:
         return "path"
-    if any(name.startswith("road_displacement") for name in run.signal_names):
+    if any(corner_of(name, "road_displacement") is not None for name in run.signal_names):
         return "ride"
     return None
 

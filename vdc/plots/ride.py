@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from vdc.maneuvers.roads import ISO8608_BAND, iso8608_psd
 from vdc.metrics.ride import iso2631_wk_response, weighted_rms_acceleration
 from vdc.plots.axes import draw_signal, draw_wheels, for_drawing, quantity_label
-from vdc.roads import ISO8608_BAND, iso8608_psd
 
 __all__ = ["ride_figure"]
 

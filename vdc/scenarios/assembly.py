@@ -17,20 +17,19 @@ from functools import partial
 
 import numpy as np
 
-from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, did_you_mean
-from vdc.maneuvers import MANEUVERS, Maneuver
+from vdc.maneuvers import Maneuver
+from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
+from vdc.maneuvers.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
 from vdc.params import load_toml, preset
-from vdc.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
 from vdc.scenarios.registry import (
     ACTUATORS,
     CONTROLLERS,
-    PLANT_MANEUVERS,
     PLANTS,
-    PROCEDURES,
     resolve,
 )
-from vdc.scenarios.spec import ComponentSpec, ScenarioSpec, is_friction_name
+from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
+from vdc.simulation.road_inputs import road_friction_schedules
 from vdc.tires import MODELS as TIRES
 
 __all__ = ["Assembled", "ScenarioRoad", "assemble", "road_profiles"]
@@ -103,14 +102,13 @@ def _plant(spec: ScenarioSpec, parameters):
 
 def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
     """The manoeuvre with the road's friction per wheel and its profile under the wheels."""
-    signals, info = dict(test.signals), dict(test.info)
-    if spec.road_mu is not None:
-        missing = [f"mu_{w}" for w in WHEELS if f"mu_{w}" not in plant.input_names]
-        if missing:
-            raise _fail(spec, "road", f"the plant has no friction inputs {missing}")
-        signals.update({f"mu_{w}": spec.road_mu[w] for w in WHEELS})
-        # the road's friction replaces the manoeuvre's default one: its info says so
-        info = {key: value for key, value in info.items() if not is_friction_name(key)}
+    signals, info, friction = dict(test.signals), dict(test.info), test.road_friction
+    if spec.road_mu is not None:  # the road's friction replaces the manoeuvre's
+        friction = dict(spec.road_mu)
+        try:
+            road_friction_schedules(plant, friction)
+        except ConfigError as error:
+            raise _fail(spec, "road", error) from None
         info["road_mu"] = dict(spec.road_mu)
     if spec.road_profile is not None:
         left, right = road_profiles(spec)
@@ -125,7 +123,7 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
         signals.update(roads)
         if "iso8608_class" in spec.road_profile:
             info["iso8608_class"] = str(spec.road_profile["iso8608_class"]).upper()
-    return dataclasses.replace(test, signals=signals, info=info)
+    return dataclasses.replace(test, signals=signals, info=info, road_friction=friction)
 
 
 def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
@@ -155,15 +153,15 @@ class ScenarioRoad:
 
 def _maneuver(spec: ScenarioSpec, plant, parameters) -> Maneuver | None:
     component = spec.maneuver
-    if component.kind in PROCEDURES:
+    kind_type = MANEUVER_TYPES[component.kind]
+    if kind_type.form == PROCEDURE:
         if spec.road_mu is not None and len(set(spec.road_mu.values())) != 1:
             raise _fail(spec, "road", "the FMVSS 126 series runs on one friction under all "
                                       "wheels")
         return None
-    if component.kind in PLANT_MANEUVERS:  # measured on the plant (the fishhook's amplitude)
-        function = partial(resolve(PLANT_MANEUVERS[component.kind]), plant)
-    else:
-        function = MANEUVERS[component.kind]
+    function = kind_type.function()
+    if kind_type.form == ON_PLANT:  # measured on the plant (the fishhook's amplitude)
+        function = partial(function, plant)
     takes_vehicle = "vehicle" in inspect.signature(function).parameters
     try:
         test = function(**component.settings,

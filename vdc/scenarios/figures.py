@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from vdc.figures import save_figures
 from vdc.metrics import FMVSS126_DISPLACEMENT_LIMIT, FMVSS126_RATIO_LIMITS
 from vdc.plots import standard_figures
+from vdc.plots.figures import save_figures
 from vdc.scenarios.result import ScenarioResult
 
 __all__ = ["save_scenario_figures", "scenario_figures", "series_figure"]

@@ -18,9 +18,8 @@ import numpy as np
 from vdc import cornering
 from vdc.conventions import GRAVITY, WHEELS, traction_slip
 from vdc.errors import ConfigError, did_you_mean
-from vdc.fmvss126 import judge
 from vdc.maneuvers import KPH, Maneuver
-from vdc.measured import Measured
+from vdc.maneuvers.fmvss126 import judge
 from vdc.metrics import (
     cone_hits,
     dynamic_tire_load_ratio,
@@ -36,9 +35,10 @@ from vdc.metrics import (
     wheel_lift_time,
 )
 from vdc.metrics import stopping_distance as distance_after
-from vdc.results import SimResult
 from vdc.scenarios.metric import EXACT, Tolerance
 from vdc.signals import signal_unit
+from vdc.simulation.measured import Measured
+from vdc.simulation.results import SimResult
 from vdc.tires.peak_slip import peak_slip
 from vdc.validation import choice_argument
 
@@ -92,7 +92,7 @@ class RunContext:
 
     def controller_of_type(self, cls: type) -> object:
         """The scenario's controller of class ``cls``, or the one a
-        :class:`~vdc.measured.Measured` wraps (ConfigError when there is none)."""
+        :class:`~vdc.simulation.measured.Measured` wraps (ConfigError when there is none)."""
         for controller in self.controllers.values():
             inner = controller.controller if isinstance(controller, Measured) else controller
             if isinstance(inner, cls):
@@ -101,8 +101,11 @@ class RunContext:
                           f"{[type(c).__name__ for c in self.controllers.values()]}")
 
     def friction(self, wheel: str) -> float:
-        """Road friction μ under ``wheel`` (a constant schedule of the manoeuvre)."""
-        value = self.maneuver.signals.get(f"mu_{wheel}", 1.0)
+        """Road friction μ under ``wheel`` (the manoeuvre's road friction, a constant; the
+        plant's default μ = 1 where it gives none)."""
+        friction = self.maneuver.road_friction
+        value = friction.get(wheel, 1.0) if isinstance(friction, Mapping) else friction
+        value = 1.0 if value is None else value
         if callable(value):
             raise ConfigError(f"this measure needs a constant road friction under {wheel}; "
                               "the manoeuvre varies it")

@@ -1,4 +1,5 @@
-"""What a scenario file may name: plants, actuators, controller types, test procedures.
+"""What a scenario file may name: plants, actuators, controller types (its manoeuvres are
+:data:`vdc.maneuvers.registry.MANEUVER_TYPES`, its tyres :data:`vdc.tires.MODELS`).
 
 Each entry points at its class by import path and is imported only when a scenario uses it,
 so that checking a scenario file stays fast (python-control alone takes seconds to import).
@@ -9,8 +10,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 
-__all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "PLANT_MANEUVERS", "PROCEDURES",
-           "ControllerType", "PlantType", "resolve"]
+__all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "ControllerType", "PlantType", "resolve"]
 
 
 def resolve(path: str) -> type:
@@ -58,8 +58,8 @@ CONTROLLERS: dict[str, ControllerType] = {
     "esc": ControllerType("controllers.yaw.esc:ESC", ("vehicle",), design_vehicle=True),
     "lqr_state_feedback": ControllerType("vdc.scenarios.designs:lqr_state_feedback",
                                          ("vehicle",), design_vehicle=True),
-    "preview_driver": ControllerType("vdc.driver:PreviewDriver", ("path", "vehicle")),
-    "speed_driver": ControllerType("vdc.driver:SpeedDriver"),
+    "preview_driver": ControllerType("vdc.maneuvers.driver:PreviewDriver", ("path", "vehicle")),
+    "speed_driver": ControllerType("vdc.maneuvers.driver:SpeedDriver"),
     "hook_damping": ControllerType("vdc.scenarios.designs:hook_damping", ("params",)),
     "h2_suspension": ControllerType("vdc.scenarios.designs:h2_state_feedback", ("params",)),
     "suspension_mpc": ControllerType("vdc.scenarios.designs:preview_suspension_mpc",
@@ -78,11 +78,4 @@ own bicycle parameters; a preview driver follows the manoeuvre's path; ride cont
 designed on the scenario's ride parameters (``params``) and the MPC previews its road. The
 ``*_on_sensors`` / ``*_on_estimates`` types build a chain (sensors, estimators, the controller
 reading them), run as ``<name>.<block>``; ESC's chain takes the vehicle plant (``plant``)."""
-PLANT_MANEUVERS: dict[str, str] = {"nhtsa_fishhook": "vdc.fishhook:nhtsa_fishhook"}
-"""Manoeuvres measured on the plant itself (the fishhook's amplitude is 6.5 times the
-plant's 0.3 g handwheel angle)."""
-PROCEDURES: dict[str, dict[str, object]] = {
-    "fmvss126_series": {"amplitudes_deg": (), "direction": 1},
-}
-"""Test procedures of several runs → their options (FMVSS 126: the amplitudes [deg], empty
-for the standard's series; +1 left first, −1 right first)."""
+

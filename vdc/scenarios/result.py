@@ -17,13 +17,13 @@ class ScenarioResult:
     metrics: dict[str, Metric]
     checks: list[Check] = field(default_factory=list)
     runs: dict = field(default_factory=dict)
-    """Label → :class:`~vdc.results.SimResult`."""
+    """Label → :class:`~vdc.simulation.results.SimResult`."""
     plot_signals: tuple[str, ...] = ()
     description: str = ""
     source: str = ""
     """The scenario file (or "built-in")."""
     series: object | None = None
-    """The FMVSS 126 :class:`~vdc.fmvss126.SeriesResult` of a series scenario."""
+    """The FMVSS 126 :class:`~vdc.maneuvers.fmvss126.SeriesResult` of a series scenario."""
     signal_limits: dict = field(default_factory=dict)
     """Signal → ``(label, value)`` requirement lines for its plot."""
     maneuver: object = None

@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
-from vdc.closed_loop import Standstill, simulate
 from vdc.errors import MetricError
-from vdc.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
+from vdc.maneuvers.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
 from vdc.scenarios.assembly import Assembled
 from vdc.scenarios.measures import RunContext, get_measure
 from vdc.scenarios.metric import Check, Metric
 from vdc.scenarios.result import ScenarioResult
+from vdc.simulation.loop import Standstill, simulate
 from vdc.tires.peak_slip import peak_slip
 
 __all__ = ["run_assembled"]
@@ -25,7 +26,7 @@ def _series(scenario: Assembled, progress: bool):
         scenario.plant, scenario.parameters, scenario.make_controllers, direction=direction,
         amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu,
         plant_dt=spec.plant_step, integrator=spec.integrator)
-    test = sine_with_dwell_test(scenario.plant, scenario.parameters,
+    test = sine_with_dwell_test(scenario.parameters,
                                 direction * result.amplitudes[-1], mu=mu)
     controllers = scenario.make_controllers()
     run = simulate(scenario.plant, controllers, test, plant_dt=spec.plant_step,
@@ -86,7 +87,9 @@ def _figure_options(scenario: Assembled, test) -> dict:
     tire = getattr(scenario.vehicle_plant, "tire", None)
     if vehicle is None or tire is None:
         return {}
-    mu = min((float(value) for name, value in test.signals.items()
-              if name.startswith("mu") and not callable(value)), default=1.0)
+    friction = test.road_friction
+    values = friction.values() if isinstance(friction, Mapping) else (friction,)
+    mu = min((float(value) for value in values if value is not None and not callable(value)),
+             default=1.0)
     slip = peak_slip(tire, vehicle.static_load_front / 2, mu).braking_slip
     return {"wheel_radius": vehicle.wheel_radius, "peak_slip": float(slip), "road_mu": mu}

@@ -18,22 +18,21 @@ from typing import Any
 
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, TirFormatError, did_you_mean
-from vdc.maneuvers import MANEUVERS
+from vdc.maneuvers import road_friction_settings
+from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
+from vdc.maneuvers.roads import ISO8608_CLASSES
 from vdc.params import preset
-from vdc.roads import ISO8608_CLASSES
-from vdc.run_log import MAX_PLANT_STEPS
+from vdc.plants.base import INTEGRATORS
 from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
 from vdc.scenarios.registry import (
     ACTUATORS,
     CONTROLLERS,
-    PLANT_MANEUVERS,
     PLANTS,
-    PROCEDURES,
     resolve,
 )
 from vdc.scenarios.tables import Table, check_options, settable_defaults
-from vdc.system import INTEGRATORS
+from vdc.simulation.run_log import MAX_PLANT_STEPS
 from vdc.tires import MODELS as TIRES
 from vdc.tires.mf_tire import tir_path
 
@@ -223,21 +222,21 @@ def _plant(top: Table) -> tuple[ComponentSpec, tuple[str, ...]]:
 
 
 def _maneuver_options(kind: str) -> dict[str, object]:
-    if kind in PROCEDURES:
-        return PROCEDURES[kind]
-    if kind in PLANT_MANEUVERS:
-        return settable_defaults(resolve(PLANT_MANEUVERS[kind]), ("plant", "vehicle"))
-    return settable_defaults(MANEUVERS[kind], ("vehicle",))
+    kind_type = MANEUVER_TYPES[kind]
+    if kind_type.form == PROCEDURE:
+        return dict(kind_type.options)
+    wired = ("plant", "vehicle") if kind_type.form == ON_PLANT else ("vehicle",)
+    return settable_defaults(kind_type.function(), wired)
+
+
+def is_procedure(kind: str) -> bool:
+    """Whether the manoeuvre ``kind`` is a test procedure of several runs (FMVSS 126)."""
+    return MANEUVER_TYPES[kind].form == PROCEDURE
 
 
 def _controller_options(kind: str) -> dict[str, object]:
     controller = CONTROLLERS[kind]
     return settable_defaults(resolve(controller.cls), controller.wired)
-
-
-def is_friction_name(name: str) -> bool:
-    """Whether a manoeuvre setting or info entry is a road friction (``mu``, ``mu_left``)."""
-    return name == "mu" or name.startswith("mu_")
 
 
 SCENARIO_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
@@ -271,9 +270,9 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
         raise top.error("tire", f"plant {plant.kind!r} has no tyre model; remove [tire] "
                                 "and [tire_rear]")
     maneuver = _component(top.table("maneuver", required=True), "name",
-                          (*MANEUVERS, *PLANT_MANEUVERS, *PROCEDURES), _maneuver_options,
+                          MANEUVER_TYPES, _maneuver_options,
                           "manoeuvre")
-    if maneuver.kind in PROCEDURES and maneuver.settings.get("direction", 1) not in (1, -1):
+    if is_procedure(maneuver.kind) and maneuver.settings.get("direction", 1) not in (1, -1):
         raise top.error("maneuver", "direction must be 1 (left first) or -1 (right first)")
 
     controllers = {}
@@ -293,7 +292,7 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
         raise simulation.error("duration_s", f"{duration:g} s at plant_step_s = {plant_step:g} s "
                                              f"is {duration / plant_step:.3g} plant steps, more "
                                              f"than the {MAX_PLANT_STEPS:.0e} a run may take")
-    if maneuver.kind in PROCEDURES:
+    if is_procedure(maneuver.kind):
         for key in ("duration_s", "stop_at_standstill"):
             if simulation.has(key):
                 raise simulation.error(key, f"the {maneuver.kind} runs each test for as long as "
@@ -302,7 +301,8 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
 
     road_table = top.table("road")
     road_mu, road_profile = _road(road_table)
-    given_twice = [key for key in maneuver.settings if is_friction_name(key)]
+    friction = road_friction_settings(MANEUVER_TYPES[maneuver.kind].function())
+    given_twice = [key for key in maneuver.settings if key in friction]
     if road_mu is not None and given_twice:
         raise road_table.error("mu", f"the road friction is given twice: here and as [maneuver] "
                                      f"{given_twice[0]} = {maneuver.settings[given_twice[0]]!r}; "
@@ -319,8 +319,8 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
     if not metrics:
         raise metrics_table.error(None, "a scenario needs at least one metric")
     for item in metrics:
-        if get_measure(item.compute).needs_series != (maneuver.kind in PROCEDURES):
-            applies = "an FMVSS 126 series" if maneuver.kind in PROCEDURES else "one run"
+        if get_measure(item.compute).needs_series != is_procedure(maneuver.kind):
+            applies = "an FMVSS 126 series" if is_procedure(maneuver.kind) else "one run"
             raise metrics_table.error(item.name, f"measure {item.compute!r} does not apply "
                                                  f"to {applies}")
     metrics_table.finish()

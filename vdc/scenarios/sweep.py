@@ -20,6 +20,7 @@ from __future__ import annotations
 import copy
 import logging
 import signal
+import threading
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -27,11 +28,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vdc import interrupts
 from vdc.errors import ConfigError, RunInterrupted
 from vdc.files import write_atomically
-from vdc.progress import ProgressBar
 from vdc.scenarios import ScenarioTables, scenario_tables
+from vdc.simulation import interrupts
+from vdc.simulation.progress import ProgressBar
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -45,7 +46,9 @@ STATUS_OK, STATUS_ERROR = "ok", "error"
 TABLE_FORMATS = (".parquet", ".csv")
 
 
-def _source(scenario) -> ScenarioTables:
+def scenario_source(scenario) -> ScenarioTables:
+    """The tables of ``scenario``: a mapping as given (named by its ``name``), else the file or
+    built-in scenario it names, read."""
     if isinstance(scenario, Mapping):
         return ScenarioTables(str(scenario.get("name", "scenario")), dict(scenario), "a table",
                               None)
@@ -163,7 +166,7 @@ def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1
         raise ConfigError("a sweep needs at least one sample")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ConfigError(f"workers must be a whole number >= 1; got {workers!r}")
-    source = _source(scenario)
+    source = scenario_source(scenario)
     _check(source, samples)
     parameters = tuple(dict.fromkeys(name for s in samples for name in s))
     try:
@@ -232,6 +235,22 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _submitted_deaf(pool: ProcessPoolExecutor, source: ScenarioTables,
+                    samples: list[dict]) -> list:
+    """Every run submitted to ``pool``, its workers started with Ctrl-C ignored: a process
+    inherits an ignored SIGINT, so a Ctrl-C while a worker still imports (before its
+    initializer runs) cannot print that worker's traceback. The parent ignores it only while
+    the submits start the workers (a few milliseconds; a Ctrl-C in them is lost), and only in
+    the main thread, the one that handles signals."""
+    if threading.current_thread() is not threading.main_thread():
+        return [pool.submit(_run_one, source, values) for values in samples]
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return [pool.submit(_run_one, source, values) for values in samples]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: int,
                           records: list, bar: ProgressBar) -> None:
     """The runs on ``workers`` processes into ``records``; on Ctrl-C the workers are stopped
@@ -243,7 +262,7 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                initializer=_ignore_interrupts)
     try:
-        futures = [pool.submit(_run_one, source, values) for values in samples]
+        futures = _submitted_deaf(pool, source, samples)
         for done, (index, future) in enumerate(enumerate(futures), start=1):
             try:
                 records[index] = future.result()

@@ -54,9 +54,9 @@ from vdc.errors import (
     did_you_mean,
 )
 from vdc.files import write_atomically
-from vdc.progress import ProgressBar
-from vdc.scenarios.sweep import STATUS_OK, _source, sweep, with_values
+from vdc.scenarios.sweep import STATUS_OK, scenario_source, sweep, with_values
 from vdc.scenarios.sweep_samples import latin_hypercube
+from vdc.simulation.progress import ProgressBar
 from vdc.validation import choice_argument
 
 __all__ = ["AGGREGATES", "Bound", "ParetoFront", "Tunable", "TuneResult", "pareto_front",
@@ -431,7 +431,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
     for name, value in (("generations", generations), ("population", population)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             raise ConfigError(f"{name} must be a whole number >= 1; got {value!r}")
-    source = _source(scenario)
+    source = scenario_source(scenario)
     cases = [dict(c) for c in cases] or [{}]
     requirement_bounds = _checked(source, parameters, (objective,), constraints, cases)
     evaluator = _Evaluator(scenario, list(parameters), objective, aggregate, maximize,
@@ -473,7 +473,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
 
 def tuned_tables(scenario, result: TuneResult) -> dict:
     """The scenario's tables with the tuned values set (what ``vdc tune`` writes as a file)."""
-    source = _source(scenario)
+    source = scenario_source(scenario)
     tables = with_values(source.tables, result.best)
     tables["name"] = f"{source.name}_tuned"
     tables["description"] = (f"{source.name} tuned on {result.objective_metric} over "
@@ -511,7 +511,7 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
     choice_argument("aggregate", aggregate, AGGREGATES)
     if len(objectives) != 2:
         raise ConfigError(f"a front needs two objectives; got {tuple(objectives)}")
-    source = _source(scenario)
+    source = scenario_source(scenario)
     cases = [dict(c) for c in cases] or [{}]
     requirement_bounds = _checked(source, parameters, objectives, constraints, cases)
     ranges = {p.path: p.search_bounds for p in parameters}

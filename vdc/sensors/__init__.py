@@ -1,7 +1,8 @@
 """Sensors of the sampled loop: what a real car measures, read from the plant's true signals.
 
 They drive no plant input; each publishes ``<signal>_measured`` for the estimators
-(:mod:`controllers.estimation`) and the controllers after it (:class:`vdc.measured.Measured`).
+(:mod:`controllers.estimation`) and the controllers after it
+(:class:`vdc.simulation.measured.Measured`).
 """
 
 from vdc.sensors.channels import BrakePressureSensor, SteeringAngleSensor

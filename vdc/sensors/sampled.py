@@ -17,8 +17,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from vdc.errors import ParameterError
-from vdc.measured import read_signals
-from vdc.signals import signal_unit
+from vdc.signals import read_signals, signal_unit
 from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = ["SampledSensor", "noise_per_sample"]

@@ -8,7 +8,7 @@ from collections.abc import Callable
 import numpy as np
 
 from vdc.errors import ConfigError, SimulationError
-from vdc.system import Plant
+from vdc.plants.base import Plant
 
 __all__ = ["Schedule", "evaluate_schedule", "first_stop", "raise_non_finite",
            "require_positive_parameter"]

@@ -12,7 +12,7 @@ the plant too.
 
 The guard (:class:`StepGuard`) reads two things, both generated from the plant's one CasADi
 expression: the decay rates of the modes the plant declares stiff (a wheel's spin mode:
-:meth:`vdc.system.Plant.stiff_modes`) at states every :data:`GUARD_INTERVAL`, and the
+:meth:`vdc.plants.base.Plant.stiff_modes`) at states every :data:`GUARD_INTERVAL`, and the
 eigenvalues of the full Jacobian ∂f/∂x at the start and every :data:`JACOBIAN_INTERVAL`.
 Where the plant step exceeds :data:`SAFETY` times the largest stable step h* of a decaying
 mode, the period is integrated again with ``n`` RK4 substeps per plant step (a power of two
@@ -35,6 +35,7 @@ import numpy as np
 
 from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import SimulationError
+from vdc.simulation.object_cache import ObjectCache
 
 __all__ = ["GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS", "SAFETY", "StabilityLimit",
            "StepGuard", "largest_stable_step", "rk4_amplification", "stable_steps"]
@@ -56,12 +57,16 @@ REAL_AXIS_LIMIT = 2.785293563405282
 1 + z/2 + z²/6 + z³/24."""
 
 
+JACOBIANS = ObjectCache()
+"""Per plant: its ∂f/∂x compiled once."""
+
+
 def _compiled_jacobian(plant):
-    """The plant's ∂f/∂x compiled once and cached on the plant."""
-    cache = plant.__dict__
-    if "_compiled_jacobian" not in cache:
-        cache["_compiled_jacobian"] = compile_function(plant.state_jacobian)
-    return cache["_compiled_jacobian"]
+    """The plant's ∂f/∂x compiled once and kept beside the plant (:data:`JACOBIANS`)."""
+    kept = JACOBIANS.of(plant)
+    if "jacobian" not in kept:
+        kept["jacobian"] = compile_function(plant.state_jacobian)
+    return kept["jacobian"]
 
 
 def rk4_amplification(z):
@@ -133,7 +138,7 @@ class StepGuard:
 
     Two readings, both from the plant's one CasADi expression:
 
-    - the declared stiff modes (:attr:`vdc.system.Plant.stiff_mode_rates`: a wheel's spin
+    - the declared stiff modes (:attr:`vdc.plants.base.Plant.stiff_mode_rates`: a wheel's spin
       mode), at states every :data:`GUARD_INTERVAL` of each period; the period function
       computes them with the states, so they cost no extra call;
     - the eigenvalues of the full Jacobian ∂f/∂x at the start of the run and every

@@ -21,7 +21,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
-from vdc.figures import save_figures
+from vdc.plots.figures import save_figures
 from vdc.tires.mf_tire import MagicFormulaTire
 
 __all__ = ["LOAD_FACTORS", "plot_combined_slip", "plot_moments", "plot_pure_slip",

@@ -53,9 +53,9 @@ class SimResult:
     """What the manoeuvre recorded (amplitudes, beginning of steer, cones, ...)."""
     substeps: np.ndarray | None = None
     """RK4 substeps taken in each plant step (1 where the plant step was stable; see
-    :mod:`vdc.step_guard`), ``None`` where no guard ran."""
+    :mod:`vdc.simulation.step_guard`), ``None`` where no guard ran."""
     stability_limit: object = None
-    """The stiffest point that needed substeps (a :class:`vdc.step_guard.StabilityLimit`:
+    """The stiffest point that needed substeps (a :class:`vdc.simulation.step_guard.StabilityLimit`:
     time, state, eigenvalue, largest stable step), ``None`` if none did."""
     published: np.ndarray | None = None
     """The controllers' published signals, one column per name of ``published_names``."""

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from vdc.figures import save_figures
+from vdc.plots.figures import save_figures
 from vdc.tires import TireModel, default_models
 
 __all__ = [

@@ -7,7 +7,7 @@ from importlib import resources
 import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
-from vdc.maneuvers import KPH, Maneuver
+from vdc.maneuvers.library import KPH, Maneuver
 
 __all__ = ["CYCLES", "cycle_speed", "drive_cycle"]
 
@@ -20,7 +20,8 @@ def cycle_speed(name: str) -> tuple[np.ndarray, np.ndarray]:
     if name not in CYCLES:
         hint = did_you_mean(name, CYCLES)
         raise ConfigError(f"unknown drive cycle {name!r}; known: {CYCLES}.{hint}")
-    text = resources.files("vdc.cycles").joinpath(f"{name}.csv").read_text(encoding="utf-8")
+    text = resources.files("vdc.maneuvers.cycles").joinpath(f"{name}.csv").read_text(
+        encoding="utf-8")
     table = np.loadtxt(text.splitlines()[1:], delimiter=",")
     return table[:, 0], table[:, 1] * KPH
 

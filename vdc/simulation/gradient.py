@@ -1,8 +1,8 @@
 """The gradient of a closed-loop metric with respect to controller parameters, by automatic
 differentiation through the fused loop.
 
-The fused loop (:mod:`vdc.fused_loop`) writes one controller period of plant and controllers
-as a CasADi function — the tick. Chained over the whole run with ``mapaccum``, with the
+The fused loop (:mod:`vdc.simulation.fused_loop`) writes one controller period of plant and
+controllers as a CasADi function — the tick. Chained over the whole run with ``mapaccum``, with the
 controllers' tunable parameters as symbols (a controller's law reads them from ``r``, as
 :class:`controllers.optimal.state_feedback.StateFeedback` does with ``gains_given``), it gives
 a smooth metric of the run as a function of those parameters, and CasADi's reverse mode its
@@ -33,11 +33,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from vdc.closed_loop import _wire
 from vdc.errors import ConfigError, did_you_mean
-from vdc.fused_loop import FusedLoop, laws_of
-from vdc.maneuvers import Maneuver
-from vdc.validation import instance_argument
+from vdc.simulation.fused_loop import FusedLoop, SegmentResults, laws_of
+from vdc.simulation.wiring import wire
 
 __all__ = ["LoopGradient", "loop_gradient"]
 
@@ -87,7 +85,7 @@ class LoopGradient:
         return best, float(outcome.fun)
 
 
-def loop_gradient(plant, controllers, test: Maneuver, parameters: Mapping[str, float], *,
+def loop_gradient(plant, controllers, test, parameters: Mapping[str, float], *,
                   signal: str, reference: float = 0.0, t_final: float | None = None,
                   plant_dt: float = 1e-3) -> LoopGradient:
     """J = Σ (y − y_ref)² Δt of ``signal`` over a fused run, and its gradient by the
@@ -97,7 +95,7 @@ def loop_gradient(plant, controllers, test: Maneuver, parameters: Mapping[str, f
     ----------
     plant, controllers, t_final, plant_dt :
         As :func:`vdc.simulate`; every controller must offer a symbolic law.
-    test : Maneuver
+    test : vdc.maneuvers.Maneuver
         The manoeuvre (the parameters join its references).
     parameters : mapping
         Parameter name → value; each must be a signal some controller's law reads from ``r``
@@ -117,10 +115,13 @@ def loop_gradient(plant, controllers, test: Maneuver, parameters: Mapping[str, f
     if signal not in plant.output_names:
         raise ConfigError(f"the plant has no output {signal!r}."
                           f"{did_you_mean(signal, plant.output_names)}")
-    instance_argument("test", test, Maneuver)
+    if not (dataclasses.is_dataclass(test) and isinstance(getattr(test, "references", None),
+                                                          Mapping)):
+        raise TypeError(f"test must be a Maneuver (a manoeuvre of vdc.maneuvers); got "
+                        f"{type(test).__name__}")
     given = {name: float(value) for name, value in parameters.items()}
     run = dataclasses.replace(test, references={**test.references, **given})
-    wiring = _wire(plant, controllers, run, t_final, None, plant_dt, "rk4", False, False)
+    wiring = wire(plant, controllers, run, t_final, None, plant_dt, "rk4", False, False)
     laws = laws_of(wiring.controllers, tuple(plant.output_names), required=True)
     read = {n for law in laws.values() for n in law.given}
     for name in names:
@@ -130,7 +131,7 @@ def loop_gradient(plant, controllers, test: Maneuver, parameters: Mapping[str, f
     loop = FusedLoop(wiring, laws, None)
     period, total = wiring.period, wiring.total
     ticks = total // period
-    tick = loop._tick(period, 1, ())
+    tick = loop.tick_function(period, 1, ())
     chain = tick.mapaccum("run", ticks, 6)
     time = np.arange(ticks * period) * plant_dt
     schedule, samples = wiring.sample_schedules(time)
@@ -145,7 +146,7 @@ def loop_gradient(plant, controllers, test: Maneuver, parameters: Mapping[str, f
     measured = loop.initial_measurement(wiring.x0, wiring.defaults)
     results = chain(wiring.x0, loop.memory0, loop.held0, np.zeros(len(loop.published_names)),
                     measured, 0.0, schedule, read_rows)
-    outputs = results[7]
+    outputs = SegmentResults(*results, sound=None).outputs
     row = plant.output_names.index(signal)
     error = outputs[row, :] - reference
     cost = ca.sumsqr(error) * plant_dt

@@ -125,8 +125,8 @@ def standstill_spin_rate(
 
     from the slope of T tanh(ω/ω_s) at ω = 0. The Jacobian at a sampled state misses it unless
     the wheel is sampled at rest, which an unstable integrator never does (the wheel chatters
-    about ω = 0): :class:`vdc.step_guard.StepGuard` reads it as a declared stiff mode. The
-    tyre's share, R² (∂F_x/∂κ) / (I max(|v|, v_min)), varies smoothly and is in the Jacobian.
+    about ω = 0): :class:`vdc.simulation.step_guard.StepGuard` reads it as a declared stiff mode.
+    The tyre's share, R² (∂F_x/∂κ) / (I max(|v|, v_min)), varies smoothly and is in the Jacobian.
 
     Parameters
     ----------

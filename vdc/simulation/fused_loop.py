@@ -1,12 +1,13 @@
-"""The fused closed loop: plant and symbolic controllers in one generated function per segment.
+"""The fused closed loop's functions: plant and symbolic controllers in one generated function.
 
-When every controller of a run offers a :class:`~vdc.symbolic_law.SymbolicLaw`,
+When every controller of a run offers a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`,
 :func:`vdc.simulate` builds one CasADi function for a **tick** (one controller period of P
 plant steps: the controllers due at the tick sample, then P RK4 steps with their commands held)
 and maps it over a **segment** of ticks with ``mapaccum``: no Python runs per control period.
-A segment ends with the tick that crosses the next :data:`~vdc.step_guard.JACOBIAN_INTERVAL`
-boundary, so the regular segments are all alike (compiled once) and the stability guard reads
-the Jacobian at the same instants as in the numeric loop.
+A segment ends with the tick that crosses the next boundary of
+:data:`~vdc.simulation.step_guard.JACOBIAN_INTERVAL`, so the regular segments are all alike
+(compiled once) and the stability guard reads the Jacobian at the same instants as in the
+numeric loop.
 
 The run is the numeric loop's, to rounding: the same signals reach the controllers (the outputs
 measured at the end of the last period, the schedules sampled at the tick), the same
@@ -15,7 +16,12 @@ the segment did — a value is not finite, an output leaves its validity limits,
 fails, the guard asks for more substeps — the segment is kept up to the tick before and that
 tick runs alone, one tick per call, through exactly the numeric loop's checks. Where the guard
 keeps substeps (a locked wheel at low speed), short segments run with them and the guard
-judges each of their ticks in turn, as the numeric loop would.
+judges each of their ticks in turn, as the numeric loop would (the run:
+:mod:`vdc.simulation.fused_run`).
+
+What a segment returns is named (:class:`SegmentResults`); the functions are kept per plant and
+the laws per controller in object caches (:class:`~vdc.simulation.object_cache.ObjectCache`),
+beside the objects, never in them.
 """
 
 from __future__ import annotations
@@ -23,27 +29,53 @@ from __future__ import annotations
 import math
 import pickle
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
 
-from vdc import interrupts
 from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import ConfigError, SimulationError
-from vdc.loop_checks import (
-    first_stop,
-    raise_non_finite,
-)
-from vdc.progress import ProgressBar
-from vdc.step_guard import JACOBIAN_INTERVAL, StepGuard
-from vdc.symbolic_law import SymbolicLaw
-from vdc.validity import ValidityCheck
+from vdc.simulation.object_cache import ObjectCache
+from vdc.simulation.step_guard import JACOBIAN_INTERVAL, StepGuard
+from vdc.simulation.symbolic_law import SymbolicLaw
 
-__all__ = ["FusedLoop", "laws_of"]
+__all__ = ["FusedLoop", "SegmentResults", "laws_of"]
 
 
-LAW_CACHE = "_symbolic_law_cache"
-"""Attribute under which a controller keeps its last law with a snapshot of its settings."""
+LAWS = ObjectCache()
+"""Per controller: its last law, with a snapshot of the settings it was built from."""
+FUNCTIONS = ObjectCache()
+"""Per plant: the segment functions built for it, by the laws and wiring they run."""
+
+
+class SegmentResults(NamedTuple):
+    """What a call of :meth:`FusedLoop.function` returns, for ``ticks`` ticks of ``steps`` plant
+    steps: the six carried values after each tick (one column per tick), then the plant's
+    columns (one per plant step) and the checks."""
+
+    final_state: np.ndarray
+    """Plant state at the end of each tick."""
+    memory: np.ndarray
+    """The controllers' memories after each tick."""
+    held: np.ndarray
+    """The held commands after each tick (rows in controller order)."""
+    published: np.ndarray
+    """The published values after each tick."""
+    measured: np.ndarray
+    """The plant outputs the controllers read next, after each tick."""
+    tick: np.ndarray
+    """The tick counter after each tick."""
+    states: np.ndarray
+    """X: the state after each plant step."""
+    outputs: np.ndarray
+    """Y: the outputs at each plant step."""
+    applied: np.ndarray
+    """The plant inputs applied at each plant step."""
+    stiff_rates: np.ndarray
+    """The declared stiff modes' rates at the guard's columns (empty without a guard)."""
+    sound: np.ndarray
+    """1 per tick whose values are all finite and inside the validity limits, else 0."""
 
 
 def laws_of(controllers: dict, measured: tuple[str, ...],
@@ -74,19 +106,15 @@ def _law(controller, offer, measured: tuple[str, ...]) -> SymbolicLaw | None:
     symbolic construction, a run of a batch ~30 ms. "Unchanged" is judged by the pickled
     state of the controller (every setting, nested objects too), so any change of any
     setting builds the law anew; a controller that cannot be pickled builds it every run."""
-    state = getattr(controller, "__dict__", None)
     try:
-        snapshot = pickle.dumps((measured, {k: v for k, v in (state or {}).items()
-                                            if k != LAW_CACHE}))
+        snapshot = pickle.dumps((measured, controller))
     except Exception:  # noqa: BLE001 - whatever cannot be pickled is simply not reused
-        snapshot = None
-    if state is None or snapshot is None:
         return offer(measured)
-    cached = state.get(LAW_CACHE)
-    if cached is not None and cached[0] == snapshot:
-        return cached[1]
+    kept = LAWS.of(controller)
+    if kept.get("snapshot") == snapshot:
+        return kept["law"]
     law = offer(measured)
-    state[LAW_CACHE] = (snapshot, law)
+    kept.update(snapshot=snapshot, law=law)
     return law
 
 
@@ -124,7 +152,7 @@ class FusedLoop:
 
     Parameters
     ----------
-    wiring : vdc.closed_loop._Wiring
+    wiring : vdc.simulation.wiring.Wiring
         The checked run set-up.
     laws : dict
         Controller name → its symbolic law, in the wiring's controller order.
@@ -187,7 +215,7 @@ class FusedLoop:
         """What the generated functions depend on: equal for runs of equal controllers."""
 
     # ------------------------------------------------------------------ the functions
-    def _tick(self, steps: int, substeps: int, columns: tuple[int, ...]) -> ca.Function:
+    def tick_function(self, steps: int, substeps: int, columns: tuple[int, ...]) -> ca.Function:
         """One controller period: the due controllers, then ``steps`` plant steps."""
         plant, wiring = self.wiring.plant, self.wiring
         n_x, n_u = len(plant.state_names), len(plant.input_names)
@@ -245,20 +273,28 @@ class FusedLoop:
         """What the controllers measure at the start: the outputs at ``x0`` with ``inputs``."""
         return self.wiring.plant.output(0.0, x0, inputs)[self.measured_rows]
 
+    def run(self, steps: int, ticks: int, substeps: int, compiled: bool | str, carry,
+            schedule: np.ndarray, given: np.ndarray, *, views: bool = True) -> SegmentResults:
+        """``ticks`` ticks of ``steps`` plant steps each from the carried values ``carry``
+        (:meth:`function` with the inputs ``schedule`` (U) and ``given`` (R)). With ``views``
+        the arrays are the function's buffers, valid until its next call; else copies."""
+        function = self.function(steps, ticks, substeps, compiled)
+        call = function.views if views else function
+        return SegmentResults._make(call(*carry, schedule, given))
+
     def function(self, steps: int, ticks: int, substeps: int, compiled: bool | str):
         """``ticks`` ticks of ``steps`` plant steps each, as one callable: (x, memory, held,
-        published, measured, tick, U, R) → (the six carried values after every tick, X, Y, the
-        applied inputs, the stiff-mode rates, 1 per sound tick).
+        published, measured, tick, U, R) → the values of :class:`SegmentResults`.
 
         ``compiled``: True, False, or "cached" (compiled where its library is already built).
-        Cached on the plant by the laws and their wiring, so runs of the same controllers
-        share it (a sweep over road friction or speed builds it once).
+        Kept per plant (:data:`FUNCTIONS`) by the laws and their wiring, so runs of the same
+        controllers share it (a sweep over road friction or speed builds it once).
         """
         columns = () if self.guard is None else self.guard.rate_columns(steps)
         key = (self.signature, steps, ticks, substeps, compiled, columns)
-        cache = self.wiring.plant.__dict__.setdefault("_fused_functions", {})
+        cache = FUNCTIONS.of(self.wiring.plant)
         if key not in cache:
-            tick = self._tick(steps, substeps, columns)
+            tick = self.tick_function(steps, substeps, columns)
             segment = tick.mapaccum("fused_segment", ticks, 6)
             arguments = [ca.MX.sym(tick.name_in(i), *self._shape_in(tick, i, ticks))
                          for i in range(tick.n_in())]
@@ -275,7 +311,9 @@ class FusedLoop:
         """1 per tick whose states, outputs, commands and published values are all finite and
         whose outputs stay inside the validity limits (1 × ticks), from whole-segment column
         checks."""
-        held, published, states, outputs = results[2], results[3], results[6], results[7]
+        named = SegmentResults(*results, sound=None)
+        held, published, states, outputs = (named.held, named.published, named.states,
+                                             named.outputs)
         columns = self.wiring.plant.sound_columns(states, outputs, limits=self.wiring.checked)
         per_tick = ca.sum1(ca.reshape(columns, steps, ticks)) == steps
         for values in (held, published):
@@ -311,211 +349,3 @@ class FusedLoop:
                 if not math.isfinite(published[row]):
                     raise SimulationError(f"controller {route.name!r} published {signal} = "
                                           f"{published[row]} at t = {t:.4f} s")
-
-
-SUBSTEPPED_TICKS = 32
-"""Ticks of a segment run with RK4 substeps (a locked wheel at low speed): short, since the
-guard may change the substeps at any tick and the rest of the segment is then run again."""
-
-
-def _substepped_ticks(guard: StepGuard, k: int, period: int, ticks: int, substeps: int,
-                      x: np.ndarray, results) -> tuple[int, int, bool]:
-    """(ticks of a segment run with ``substeps`` that the numeric loop would keep, the
-    substeps it takes next, whether the tick after the kept ones was refused: it needs those
-    substeps and runs again).
-
-    The guard judges each tick in turn exactly as in the numeric loop; the kept ticks end at
-    the first tick that is not sound (it runs alone), that needs more substeps (refused), or
-    after which the guard changes the count.
-    """
-    sound = results[10].ravel()
-    columns = len(guard.rate_columns(period))
-    for n in range(ticks):
-        if sound[n] != 1.0:
-            return n, substeps, False
-        first, end = n * period, (n + 1) * period
-        start = results[6][:, first - 1] if first else x
-        needed, following = guard.after_period(
-            k + first, start, results[8][:, first:end], results[6][:, first:end],
-            results[9][:, n * columns:(n + 1) * columns] if columns else None, finite=True)
-        if needed > substeps:
-            return n, needed, True
-        if following != substeps:
-            return n + 1, following, False
-    return ticks, substeps, False
-
-
-@dataclass
-class _Carry:
-    """What one tick hands the next: plant state, controller memories, holds, tick count."""
-
-    x: np.ndarray
-    memory: np.ndarray
-    held: np.ndarray
-    published: np.ndarray
-    measured: np.ndarray
-    tick: float
-
-    def arguments(self) -> tuple:
-        return (self.x, self.memory, self.held, self.published, self.measured, self.tick)
-
-    def after(self, results, tick: int, step: int) -> _Carry:
-        """The carried values after ``tick`` (0-based) of a call, whose last plant step is
-        ``step``."""
-        memories, held, published, measured = results[1:5]
-        return _Carry(results[6][:, step].copy(), memories[:, tick].copy(),
-                      held[:, tick].copy(), published[:, tick].copy(),
-                      measured[:, tick].copy(), self.tick + tick + 1)
-
-
-def run_fused(wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
-              guard: StepGuard | None, log, compiled: bool | str):
-    """Run ``wiring`` with its controllers' symbolic laws into ``log``; returns (the plant
-    steps run, the stop reason). Same checks as the numeric loop (module text).
-
-    ``compiled``: True, False or "cached" (compiled where the library is already built).
-    """
-    loop = FusedLoop(wiring, laws, guard)
-    plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
-    log_time = np.arange(total) * plant_dt
-    check = ValidityCheck(plant) if wiring.checked else None
-    bar = ProgressBar(total * plant_dt, enabled=progress)
-    carry = _Carry(wiring.x0, loop.memory0.copy(), loop.held0.copy(),
-                   np.zeros(len(loop.published_names)),
-                   loop.initial_measurement(wiring.x0, wiring.defaults), 0.0)
-
-    def inputs(k: int, steps: int, ticks: int) -> tuple[np.ndarray, np.ndarray]:
-        """(U, R) of ``ticks`` ticks from plant step ``k``: as the numeric loop samples them."""
-        schedule, samples = wiring.sample_schedules(log_time[k:k + steps])
-        given = np.array([samples[name] for name in loop.given_schedules]).reshape(-1, ticks)
-        return schedule, given
-
-    def finish(k: int, kept: int, results, published, substeps, sound) -> None:
-        """Log ``kept`` steps from ``k``; check the validity limits of a period not sound."""
-        time = log_time[k:k + kept]
-        states, outputs, applied = (results[i][:, :kept] for i in (6, 7, 8))
-        log.record(k, time, carry.x, states, applied, outputs, published[:, :kept], substeps)
-        if check is not None and not sound:
-            check(time, outputs)
-
-    def segment(k: int, ticks: int, length: int, substeps: int, compiled):
-        """The padded inputs of ``ticks`` ticks from ``k`` through the ``length``-tick
-        function; None where a schedule fails (the tick alone raises as the numeric loop)."""
-        try:
-            schedule, given = inputs(k, ticks * period, ticks)
-        except SimulationError:
-            return None
-        if ticks < length:  # the last column repeated: computed, never kept
-            schedule = np.concatenate([schedule, np.repeat(
-                schedule[:, -1:], (length - ticks) * period, axis=1)], axis=1)
-            given = np.concatenate([given, np.repeat(given[:, -1:], length - ticks, axis=1)],
-                                   axis=1)
-        return loop.function(period, length, substeps, compiled).views(
-            *carry.arguments(), schedule, given)
-
-    def keep(k: int, results, accepted: int, substeps: int) -> tuple[int, bool]:
-        """Log the first ``accepted`` ticks of a segment; (the next step, whether a stop
-        condition ended the run)."""
-        nonlocal carry, stop_reason
-        kept = accepted * period
-        hit = first_stop(stop, log_time[k:k + kept], plant.output_names, results[7][:, :kept])
-        if hit is not None:
-            kept = hit[0] + 1
-            stop_reason = str(hit[1])
-        published = np.repeat(results[3][:, :accepted], period, axis=1)
-        finish(k, kept, results, published, substeps, True)
-        carry = carry.after(results, accepted - 1, accepted * period - 1)
-        bar.update((k + kept) * plant_dt)
-        return k + kept, hit is not None
-
-    k, substeps, start_substeps, stop_reason = 0, None, None, "time"
-    length = loop.length
-    while k < total:
-        interrupts.raise_if_requested()
-        ticks = loop.ticks_to_boundary(k, total) if not start_substeps else 0
-        one_step = substeps in (None, 1) and (guard is None or guard.jacobian_substeps == 1)
-        results = None
-        if ticks and one_step:
-            results = segment(k, ticks, length, 1, compiled)
-        if results is not None:
-            good = results[10].ravel()[:ticks] == 1.0
-            if guard is not None and results[9].size:
-                fastest = results[9].max(axis=0).reshape(length, -1).max(axis=1)[:ticks]
-                good &= fastest <= guard.rate_limit
-            if substeps is None and good[0]:  # the run's start: the guard's first reading
-                substeps = 1 if guard is None else guard.at_start(carry.x, results[8][:, 0])
-                good[0] = substeps == 1
-            accepted = ticks if good.all() else int(np.argmin(good))
-            last = (ticks - 1) * period
-            if accepted == ticks and guard is not None and loop.crosses(k + last):
-                columns = len(guard.rate_columns(period))
-                needed, _ = guard.after_period(
-                    k + last, results[6][:, last - 1] if last else carry.x,
-                    results[8][:, last:ticks * period], results[6][:, last:ticks * period],
-                    results[9][:, (ticks - 1) * columns:ticks * columns] if columns else None,
-                    finite=True)
-                if needed > 1:
-                    accepted, start_substeps = ticks - 1, needed
-            if accepted:
-                k, stopped = keep(k, results, accepted, 1)
-                if stopped:
-                    break
-            if accepted == ticks:
-                continue
-        elif ticks and guard is not None and substeps is not None:
-            ticks = min(ticks, SUBSTEPPED_TICKS)
-            results = segment(k, ticks, SUBSTEPPED_TICKS, substeps, compiled is True)
-            if results is not None:
-                accepted, following, refused = _substepped_ticks(
-                    guard, k, period, ticks, substeps, carry.x, results)
-                if accepted:
-                    k, stopped = keep(k, results, accepted, substeps)
-                    if stopped:
-                        break
-                if refused:  # that tick again, alone, with the substeps it needs
-                    start_substeps = following
-                    continue
-                if accepted:
-                    substeps = following
-                    continue
-        # one tick alone, through the numeric loop's checks
-        steps = min(period, total - k)
-        schedule, given = inputs(k, steps, 1)
-        attempt = start_substeps or substeps or 1
-        start_substeps = None
-        while True:
-            results = loop.function(steps, 1, attempt, False)(*carry.arguments(), schedule,
-                                                              given)
-            held, published = results[2][:, 0], results[3][:, 0]
-            if not (np.isfinite(held).all() and np.isfinite(published).all()):
-                loop.non_finite_command(held, published, log_time[k])
-            if substeps is None:
-                substeps = 1 if guard is None else guard.at_start(carry.x, results[8][:, 0])
-                if substeps != attempt:
-                    attempt = substeps
-                    continue
-            if guard is None:
-                following = attempt
-                break
-            columns = guard.rate_columns(steps)
-            needed, following = guard.after_period(k, carry.x, results[8], results[6],
-                                                   results[9] if columns else None)
-            if needed <= attempt:
-                break
-            attempt = needed
-        substeps = following
-        sound = wiring.checked and bool(results[10].item() == 1.0)
-        if not sound and not np.isfinite(results[6]).all():
-            raise_non_finite(plant, results[6], log_time[k:k + steps] + plant_dt)
-        hit = first_stop(stop, log_time[k:k + steps], plant.output_names, results[7])
-        kept = steps if hit is None else hit[0] + 1
-        if hit is not None:
-            stop_reason = str(hit[1])
-        finish(k, kept, results, np.repeat(results[3], steps, axis=1), attempt, sound)
-        carry = carry.after(results, 0, steps - 1)
-        k += kept
-        bar.update(k * plant_dt)
-        if hit is not None:
-            break
-    bar.close()
-    return k, stop_reason

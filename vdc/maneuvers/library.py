@@ -24,8 +24,7 @@ import numpy as np
 
 from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.params import VehicleParams
-from vdc.paths import (
+from vdc.maneuvers.paths import (
     SLALOM_CONES,
     SLALOM_SPACING,
     Path,
@@ -34,13 +33,42 @@ from vdc.paths import (
     obstacle_avoidance_path,
     slalom_path,
 )
+from vdc.params import VehicleParams
 from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = [
+    "BRAKE_RISE_TIME",
+    "KPH",
     "MANEUVERS",
     "Maneuver",
+    "PASCAL_PER_BAR",
+    "STEER_START",
+    "SWD_BOS_THRESHOLD_DEG",
+    "SWD_DWELL",
+    "SWD_FREQUENCY",
+    "SWD_LARGEST_AMPLITUDE_DEG",
+    "brake_in_turn",
+    "constant_radius",
+    "double_lane_change",
+    "fishhook",
     "fmvss126_amplitudes",
     "maneuver",
+    "mu_jump",
+    "obstacle_avoidance",
+    "pedal_braking",
+    "ramp_steer",
+    "road_friction_settings",
+    "road_ride",
+    "sine_steer",
+    "sine_with_dwell",
+    "sets_road_friction",
+    "sine_with_dwell_shape",
+    "slalom",
+    "split_mu_braking",
+    "split_mu_launch",
+    "step_steer",
+    "straight_braking",
+    "swept_sine",
 ]
 
 KPH = 1 / 3.6
@@ -65,7 +93,14 @@ Schedule = Callable[[np.ndarray], np.ndarray]
 
 @dataclass(frozen=True)
 class Maneuver:
-    """Input schedules and what a test needs to judge the run."""
+    """Input schedules and what a test needs to judge the run.
+
+    ``road_friction`` is the road's friction coefficient μ [-] under the wheels: one value or
+    schedule for every wheel, or a mapping wheel (``fl``, ``fr``, ``rl``, ``rr``) → value or
+    schedule; ``None`` leaves the plant's default. :func:`vdc.simulate` writes it onto the
+    inputs the plant declares as its road friction (:attr:`vdc.plants.base.Plant.
+    road_friction_inputs`), whatever they are named.
+    """
 
     name: str
     signals: Mapping[str, Schedule | float]
@@ -74,6 +109,22 @@ class Maneuver:
     references: Mapping[str, Schedule | float] = field(default_factory=dict)
     path: Path | None = None
     info: dict = field(default_factory=dict)
+    road_friction: float | Schedule | Mapping[str, Schedule | float] | None = None
+
+
+def sets_road_friction(*settings: str):
+    """Declare the settings of a manoeuvre factory that are its road's friction μ (read by
+    :func:`road_friction_settings`: a scenario that gives its own road must not set them)."""
+    def declare(factory):
+        factory.road_friction_settings = settings
+        return factory
+    return declare
+
+
+def road_friction_settings(factory) -> tuple[str, ...]:
+    """The settings of the manoeuvre ``factory`` that are its road's friction (none unless
+    declared with :func:`sets_road_friction`)."""
+    return tuple(getattr(factory, "road_friction_settings", ()))
 
 
 def _ramp(t, start: float, rise: float) -> np.ndarray:
@@ -222,8 +273,9 @@ def _path_following(name, path: Path, speed_kph: float, extra: float) -> Maneuve
 
 def double_lane_change(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> Maneuver:
     """ISO 3888-1 double lane change at its nominal 80 km/h, held by a speed driver; steer with
-    a path-following driver (:class:`~vdc.driver.PreviewDriver`) along the smoothest line
-    through the lanes (:func:`~vdc.paths.double_lane_change_path`, 4.0 m/s² at 80 km/h)."""
+    a path-following driver (:class:`~vdc.maneuvers.driver.PreviewDriver`) along the smoothest
+    line through the lanes (:func:`~vdc.maneuvers.paths.double_lane_change_path`, 4.0 m/s² at
+    80 km/h)."""
     return _path_following("double_lane_change", double_lane_change_path(vehicle_width),
                            speed_kph, 0.0)
 
@@ -233,8 +285,8 @@ def obstacle_avoidance(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> M
     held; steer with a path-following driver.
 
     No line through its gates needs less than 10.5 m/s² at 80 km/h (the smoothest line with
-    no clearance, :func:`~vdc.paths.smoothest_line`): a car of less grip cannot pass at the
-    standard's speed; the default sedan (grip at most 9.0 m/s²) passes up to about 55 km/h.
+    no clearance, :func:`~vdc.maneuvers.paths.smoothest_line`): a car of less grip cannot pass at
+    the standard's speed; the default sedan (grip at most 9.0 m/s²) passes up to about 55 km/h.
     """
     return _path_following("obstacle_avoidance", obstacle_avoidance_path(vehicle_width),
                            speed_kph, 0.0)
@@ -244,7 +296,7 @@ def slalom(speed_kph: float = 60.0, cones: int = SLALOM_CONES, spacing: float = 
            vehicle_width: float = 1.8) -> Maneuver:
     """The 18 m pylon slalom (9 cones 18 m apart) at its 60 km/h entry speed, held; steer with
     a path-following driver along the smoothest line that passes each cone on alternate sides
-    (:func:`~vdc.paths.slalom_path`)."""
+    (:func:`~vdc.maneuvers.paths.slalom_path`)."""
     return _path_following("slalom", slalom_path(cones, spacing, vehicle_width), speed_kph, 0.0)
 
 
@@ -264,18 +316,16 @@ def _wheel_signal(base: str, wheel: str) -> str:
     return corner_signal_names(base, (wheel,))[0]
 
 
-def _braking_signals(brake_torque: float, mu: Mapping[str, float], wheels, start: float,
-                     rise_time: float = BRAKE_RISE_TIME):
+def _brake_torques(brake_torque: float, wheels, start: float,
+                   rise_time: float = BRAKE_RISE_TIME) -> dict[str, Schedule]:
+    """The driver's brake torque of each wheel, ramped up from ``start`` in ``rise_time``."""
     torque = nonnegative_argument("brake_torque", brake_torque, "N m")
     rise = positive_argument("rise_time", rise_time, "s")
-    signals: dict[str, Schedule | float] = {
-        _wheel_signal("brake_torque", w): (lambda t: torque * _ramp(t, start, rise))
-        for w in wheels
-    }
-    signals.update({_wheel_signal("mu", w): mu[w] for w in wheels})
-    return signals
+    return {_wheel_signal("brake_torque", w): (lambda t: torque * _ramp(t, start, rise))
+            for w in wheels}
 
 
+@sets_road_friction("mu")
 def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: float = 3000.0,
                      start: float = 0.2, duration: float = 10.0,
                      wheels: tuple[str, ...] = WHEELS,
@@ -286,47 +336,44 @@ def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: fl
     ABS overrides it and reads it as its reference); enough torque locks the wheels.
     """
     friction = positive_argument("mu", mu)
-    signals = _braking_signals(brake_torque, dict.fromkeys(wheels, friction), wheels, start,
-                               rise_time)
-    return Maneuver("straight_braking", signals,
-                    duration, _speed(speed_kph), info={"brake_start": start, "mu": friction})
+    return Maneuver("straight_braking", _brake_torques(brake_torque, wheels, start, rise_time),
+                    duration, _speed(speed_kph), info={"brake_start": start},
+                    road_friction=friction)
 
 
+@sets_road_friction("mu_left", "mu_right")
 def split_mu_braking(speed_kph: float = 100.0, mu_left: float = 0.9, mu_right: float = 0.2,
                      brake_torque: float = 3000.0, start: float = 0.2,
                      duration: float = 10.0) -> Maneuver:
     """Full braking with different friction under the left and the right wheels."""
     mu = {"fl": positive_argument("mu_left", mu_left), "rl": mu_left,
           "fr": positive_argument("mu_right", mu_right), "rr": mu_right}
-    return Maneuver("split_mu_braking", _braking_signals(brake_torque, mu, WHEELS, start),
-                    duration, _speed(speed_kph),
-                    info={"brake_start": start, "mu_left": mu_left, "mu_right": mu_right})
+    return Maneuver("split_mu_braking", _brake_torques(brake_torque, WHEELS, start),
+                    duration, _speed(speed_kph), info={"brake_start": start},
+                    road_friction=mu)
 
 
+@sets_road_friction("mu_before", "mu_after")
 def mu_jump(speed_kph: float = 100.0, mu_before: float = 0.9, mu_after: float = 0.2,
             jump_time: float = 1.0, brake_torque: float = 3000.0, start: float = 0.2,
             duration: float = 10.0, wheels: tuple[str, ...] = WHEELS) -> Maneuver:
     """Braking while the friction jumps from ``mu_before`` to ``mu_after`` at ``jump_time``."""
     before = positive_argument("mu_before", mu_before)
     after = positive_argument("mu_after", mu_after)
-    signals = _braking_signals(brake_torque, dict.fromkeys(wheels, 1.0), wheels, start)
-    for w in wheels:
-        signals[_wheel_signal("mu", w)] = lambda t: np.where(t < jump_time, before, after)
-    return Maneuver("mu_jump", signals, duration, _speed(speed_kph),
-                    info={"brake_start": start, "jump_time": jump_time})
+    return Maneuver("mu_jump", _brake_torques(brake_torque, wheels, start), duration,
+                    _speed(speed_kph), info={"brake_start": start, "jump_time": jump_time},
+                    road_friction=lambda t: np.where(t < jump_time, before, after))
 
 
 def brake_in_turn(radius: float = 100.0, speed_kph: float = 80.0, brake_torque: float = 800.0,
                   start: float = 3.0, duration: float = 8.0) -> Maneuver:
     """Braking in a steady left turn; steer with a path-following driver on the circle."""
-    signals = _braking_signals(brake_torque, dict.fromkeys(WHEELS, 1.0), WHEELS, start)
-    for w in WHEELS:
-        del signals[_wheel_signal("mu", w)]
     speed = _speed(speed_kph)
-    return Maneuver("brake_in_turn", signals, duration, speed,
+    return Maneuver("brake_in_turn", _brake_torques(brake_torque, WHEELS, start), duration, speed,
                     path=circle(radius), info={"brake_start": start, "radius": radius})
 
 
+@sets_road_friction("mu_left", "mu_right")
 def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right: float = 0.9,
                     driven: tuple[str, ...] = ("fl", "fr"), start: float = 0.2,
                     duration: float = 5.0, rise_time: float = 0.05) -> Maneuver:
@@ -337,9 +384,8 @@ def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right
     signals: dict[str, Schedule | float] = {
         f"drive_torque_{w}": (lambda t: torque * _ramp(t, start, rise)) for w in driven
     }
-    signals.update({"mu_fl": mu_left, "mu_rl": mu_left, "mu_fr": mu_right, "mu_rr": mu_right})
-    return Maneuver("split_mu_launch", signals, duration, 0.0,
-                    info={"mu_left": mu_left, "mu_right": mu_right, "launch_start": start})
+    return Maneuver("split_mu_launch", signals, duration, 0.0, info={"launch_start": start},
+                    road_friction={"fl": mu_left, "rl": mu_left, "fr": mu_right, "rr": mu_right})
 
 
 def pedal_braking(speed_kph: float = 100.0, pressure_bar: float = 150.0, start: float = 0.2,
@@ -367,7 +413,8 @@ def road_ride(speed_kph: float = 72.0, duration: float = 10.0) -> Maneuver:
     """Driving at constant speed over the scenario's road profile (ride plants).
 
     The road displacement under each wheel is added from the road profile, the rear wheels
-    lagging the front ones by the wheelbase over the speed (:func:`vdc.roads.wheel_road_inputs`).
+    lagging the front ones by the wheelbase over the speed
+    (:func:`vdc.maneuvers.roads.wheel_road_inputs`).
     """
     return Maneuver("road_ride", {}, positive_argument("duration", duration, "s"),
                     _speed(speed_kph))

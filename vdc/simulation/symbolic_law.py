@@ -11,7 +11,7 @@ m the controller's memory (integrals, phases, last measurements), y the plant ou
 r the signals it is given (the driver's demands, the manoeuvre's references, what controllers
 before it publish), u its commands (``output_names`` order) and p what it publishes
 (``published_names`` order). :func:`vdc.simulate` then generates one function for plant and
-controllers over a whole segment of the run (:mod:`vdc.fused_loop`). The numeric ``step``
+controllers over a whole segment of the run (:mod:`vdc.simulation.fused_loop`). The numeric ``step``
 remains the controller's reference implementation; the two agree to rounding (tests).
 
 Branches are written with ``casadi.if_else`` and ``fmin``/``fmax``: both sides of a branch are

@@ -23,18 +23,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.closed_loop import simulate
 from vdc.conventions import corner_signal_names
-from vdc.maneuvers import Maneuver, fmvss126_amplitudes, maneuver
+from vdc.maneuvers.library import Maneuver, fmvss126_amplitudes, maneuver
 from vdc.metrics import (
     SineWithDwellMetrics,
     handwheel_angle_at,
     sine_with_dwell_metrics,
 )
 from vdc.params import VehicleParams
-from vdc.progress import ProgressBar
-from vdc.results import SimResult
-from vdc.system import Plant
+from vdc.plants.base import Plant
+from vdc.signals import corner_of
+from vdc.simulation.loop import simulate
+from vdc.simulation.progress import ProgressBar
+from vdc.simulation.results import SimResult
 from vdc.validation import positive_argument
 
 __all__ = [
@@ -58,26 +59,24 @@ def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0
     return handwheel_angle_at(run["lateral_acceleration"], handwheel)
 
 
-def on_road(test: Maneuver, plant: Plant, mu: float | None) -> Maneuver:
-    """The manoeuvre with every friction input of the plant (``mu``, ``mu_<wheel>``) at ``mu``.
+def on_road(test: Maneuver, mu: float | None) -> Maneuver:
+    """The manoeuvre on a road of friction ``mu`` under every wheel (written onto the plant's
+    road friction inputs by :func:`vdc.simulate`).
 
     FMVSS 126 is run on a dry surface (peak μ ≈ 0.9 by ASTM E1337); a lower ``mu`` shows how
     a controller copes with a wet or snowy road. ``None`` leaves the plant's default (μ = 1).
     """
     if mu is None:
         return test
-    positive_argument("mu", mu)
-    friction = {name: float(mu) for name in plant.input_names
-                if name == "mu" or name.startswith("mu_")}
-    return dataclasses.replace(test, signals={**test.signals, **friction})
+    return dataclasses.replace(test, road_friction=positive_argument("mu", mu))
 
 
-def sine_with_dwell_test(plant: Plant, vehicle: VehicleParams, amplitude_deg: float,
+def sine_with_dwell_test(vehicle: VehicleParams, amplitude_deg: float,
                          speed_kph: float = 80.0, mu: float | None = None) -> Maneuver:
     """The sine with dwell at ``amplitude_deg`` (handwheel; negative: right first) on a road of
     friction ``mu`` (default: the plant's)."""
     return on_road(maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
-                            speed_kph=speed_kph), plant, mu)
+                            speed_kph=speed_kph), mu)
 
 
 def judge(run: SimResult, test: Maneuver) -> SineWithDwellMetrics:
@@ -92,7 +91,7 @@ def sine_with_dwell_run(
 ) -> tuple[SineWithDwellMetrics, SimResult]:
     """One sine with dwell (:func:`sine_with_dwell_test`), simulated at the plant step
     ``plant_dt`` [s] with ``integrator`` and judged."""
-    test = sine_with_dwell_test(plant, vehicle, amplitude_deg, speed_kph, mu)
+    test = sine_with_dwell_test(vehicle, amplitude_deg, speed_kph, mu)
     run = simulate(plant, controllers, test, plant_dt=plant_dt, integrator=integrator)
     return judge(run, test), run
 
@@ -177,7 +176,7 @@ def sine_with_dwell_series(
         efforts.append(brake_effort(run))
         bar.update(done)
     bar.close()
-    has_brakes = any(name.startswith("brake_pressure_") for name in plant.output_names)
+    has_brakes = any(corner_of(name, "brake_pressure") for name in plant.output_names)
     return SeriesResult(a, series, tuple(results), tuple(efforts) if has_brakes else ())
 
 

@@ -138,6 +138,25 @@ class Plant:
                               "them in signal_units = {name: unit}")
         return units
 
+    def declared_road_friction(self) -> Mapping[str, tuple[str, ...]]:
+        """The inputs that are the road's friction coefficient μ [-]: input name → the wheels
+        (of :data:`vdc.conventions.WHEELS`) it is the road under. Each is a parameter input.
+        Default: none."""
+        return {}
+
+    @functools.cached_property
+    def road_friction_inputs(self) -> dict[str, tuple[str, ...]]:
+        """Road friction input → the wheels it is the road under, as declared and checked:
+        each a parameter input (:meth:`declared_road_friction`)."""
+        declared = {name: tuple(wheels) for name, wheels in
+                    self.declared_road_friction().items()}
+        roles = self.input_roles or {}
+        wrong = [name for name in declared if roles.get(name) != PARAMETER]
+        if wrong:
+            raise ConfigError(f"{type(self).__name__} declares {wrong} as road friction; each "
+                              "must be one of its inputs with the role 'parameter'")
+        return declared
+
     def inputs_with_role(self, role: str) -> tuple[str, ...]:
         """The inputs of one role, in input order."""
         choice_argument("role", role, SIGNAL_ROLES)
@@ -149,8 +168,8 @@ class Plant:
     def stiff_modes(self, x: SimpleNamespace, u: SimpleNamespace) -> dict[str, object]:
         """Bounds of the decay rates σ [1/s] of modes the Jacobian at a sampled state can miss,
         by the state each lives on, as SX expressions of (x, u) like :meth:`equations`
-        (a wheel's spin mode at rest: :func:`vdc.wheel.standstill_spin_rate`). The RK4 guard
-        (:mod:`vdc.step_guard`) keeps every step below 2.785 / σ. Default: none."""
+        (a wheel's spin mode at rest: :func:`vdc.plants.wheel.standstill_spin_rate`). The RK4 guard
+        (:mod:`vdc.simulation.step_guard`) keeps every step below 2.785 / σ. Default: none."""
         return {}
 
     def validity_limits(self) -> tuple[ValidityLimit, ...]:
@@ -280,8 +299,8 @@ class Plant:
         mapping's ``vx``): ``linearize(speed=25)`` is straight running at 25 m/s with the wheels
         rolling, not locked. Inputs left out are :meth:`default_input`. The point need not be
         an equilibrium (drag decelerates the car); the model is then the first-order expansion
-        of the deviations. For steady cornering use :func:`vdc.trim.cornering_trim`. The model
-        carries the plant's ``input_roles``, so a design on it commands the plant's control
+        of the deviations. For steady cornering use :func:`vdc.plants.trim.cornering_trim`. The
+        model carries the plant's ``input_roles``, so a design on it commands the plant's control
         inputs by default.
         """
         x = self.state_vector({} if x0 is None else x0, speed)
@@ -338,8 +357,8 @@ class Plant:
         """One plant step (x_k, u_k) → (x_{k+1}, y_k) with the input held over the step.
 
         With ``substeps`` = n > 1, RK4 takes n steps of dt / n inside the plant step (what
-        :class:`vdc.step_guard.StepGuard` asks for where the plant is too stiff for dt). Built
-        once per (dt, integrator, substeps) and cached on the plant.
+        :class:`vdc.simulation.step_guard.StepGuard` asks for where the plant is too stiff for dt).
+        Built once per (dt, integrator, substeps) and cached on the plant.
         """
         choice_argument("integrator", integrator, INTEGRATORS)
         key = (float(dt), integrator, int(substeps))

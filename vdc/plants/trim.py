@@ -29,7 +29,7 @@ import numpy as np
 import scipy.optimize
 
 from vdc.errors import ConfigError, ParameterError, SolverError
-from vdc.system import Plant, index_map
+from vdc.plants.base import Plant, index_map
 from vdc.validation import positive_argument
 
 __all__ = ["OperatingPoint", "cornering_trim"]

@@ -1,7 +1,7 @@
 """The NHTSA fishhook (dynamic rollover test) on a vdc plant, its amplitude from the plant.
 
 1. Slowly increasing steer at 80 km/h (50 mph), 13.5 °/s: the handwheel angle A at 0.3 g
-   (:func:`vdc.fmvss126.base_amplitude`, the same procedure as FMVSS 126's).
+   (:func:`vdc.maneuvers.fmvss126.base_amplitude`, the same procedure as FMVSS 126's).
 2. Fishhook at the entry speed (35–50 mph, throttle released): steer at 720 °/s to 6.5 A,
    dwell 250 ms, counter-steer at 720 °/s to −6.5 A, hold 3 s, return to zero
    (:func:`vdc.maneuvers.fishhook`, the fixed-timing version).
@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import dataclasses
 
-from vdc.fmvss126 import base_amplitude
-from vdc.maneuvers import Maneuver, fishhook
+from vdc.maneuvers.fmvss126 import base_amplitude
+from vdc.maneuvers.library import Maneuver, fishhook
 from vdc.params import VehicleParams
-from vdc.system import Plant
+from vdc.plants.base import Plant
 from vdc.validation import positive_argument
 
 __all__ = ["FISHHOOK_SCALE", "nhtsa_fishhook"]

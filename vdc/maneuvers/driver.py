@@ -14,8 +14,8 @@ import numpy as np
 
 from vdc.conventions import WHEELS
 from vdc.cornering import curvature_gain
+from vdc.maneuvers.paths import Path
 from vdc.params import VehicleParams
-from vdc.paths import Path
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["PreviewDriver", "SpeedDriver"]

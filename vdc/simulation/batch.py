@@ -1,7 +1,7 @@
 """Many runs of one plant and one set of controllers, on every core.
 
-A fused run (:mod:`vdc.fused_loop`) spends most of its time in one compiled call per 0.5 s
-segment. What differs between the runs of a batch is what that generated function takes as
+A fused run (:mod:`vdc.simulation.fused_loop`) spends most of its time in one compiled call per 0.5
+s segment. What differs between the runs of a batch is what that generated function takes as
 inputs: the manoeuvre's schedules (road friction, the driver's demands), the initial state,
 the stop conditions; so every run shares the one function, built and compiled by the first
 run. Two ways to spread the runs over the cores:
@@ -27,10 +27,10 @@ import pickle
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
-from vdc.closed_loop import simulate
 from vdc.errors import ConfigError, ParameterError, SimulationError
-from vdc.progress import ProgressBar
-from vdc.results import SimResult
+from vdc.simulation.loop import simulate
+from vdc.simulation.progress import ProgressBar
+from vdc.simulation.results import SimResult
 from vdc.validation import choice_argument
 
 __all__ = ["BACKENDS", "simulate_batch"]
@@ -97,7 +97,7 @@ def simulate_batch(plant, controllers, inputs: Sequence, *, x0: Sequence | None 
     Returns
     -------
     list
-        One :class:`~vdc.results.SimResult` per run, in the order of ``inputs``.
+        One :class:`~vdc.simulation.results.SimResult` per run, in the order of ``inputs``.
     """
     global _BATCH
     runs = list(inputs)

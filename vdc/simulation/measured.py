@@ -15,15 +15,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.signals import read_signals
 
-__all__ = ["Measured", "read_signals"]
-
-
-def read_signals(names, y: Mapping[str, float], r: Mapping[str, float]) -> dict[str, float]:
-    """``names`` from ``r`` (a sensor's or estimator's published signal, a schedule) where it
-    has them, else from the plant's outputs ``y``: how a sensor, an estimator or ESC's
-    friction estimate reads by name."""
-    return {name: r[name] if name in r else y[name] for name in names}
+__all__ = ["Measured"]
 
 
 @dataclass
