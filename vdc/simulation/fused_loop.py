@@ -39,6 +39,7 @@ from vdc.errors import ConfigError, SimulationError
 from vdc.simulation.object_cache import ObjectCache
 from vdc.simulation.step_guard import JACOBIAN_INTERVAL, StepGuard
 from vdc.simulation.symbolic_law import SymbolicLaw
+from vdc.simulation.wiring import Wiring
 
 __all__ = ["FusedLoop", "SegmentResults", "laws_of"]
 
@@ -159,7 +160,8 @@ class FusedLoop:
     guard : StepGuard or None
     """
 
-    def __init__(self, wiring, laws: dict[str, SymbolicLaw], guard: StepGuard | None) -> None:
+    def __init__(self, wiring: Wiring, laws: dict[str, SymbolicLaw],
+                 guard: StepGuard | None) -> None:
         self.wiring, self.guard = wiring, guard
         self.period = wiring.period
         self.boundary = max(1, round(JACOBIAN_INTERVAL / wiring.plant_dt))

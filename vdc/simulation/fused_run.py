@@ -25,8 +25,10 @@ from vdc.simulation import interrupts
 from vdc.simulation.fused_loop import FusedLoop, SegmentResults
 from vdc.simulation.loop_checks import first_stop, raise_non_finite
 from vdc.simulation.progress import ProgressBar
+from vdc.simulation.run_log import RunLog
 from vdc.simulation.step_guard import StepGuard
 from vdc.simulation.symbolic_law import SymbolicLaw
+from vdc.simulation.wiring import Wiring
 from vdc.validity import ValidityCheck
 
 __all__ = ["FusedRun", "SUBSTEPPED_TICKS"]
@@ -104,8 +106,8 @@ class FusedRun:
         built ("cached").
     """
 
-    def __init__(self, wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
-                 guard: StepGuard | None, log, compiled: bool | str) -> None:
+    def __init__(self, wiring: Wiring, laws: dict[str, SymbolicLaw], stop, progress: bool,
+                 guard: StepGuard | None, log: RunLog, compiled: bool | str) -> None:
         self.loop = loop = FusedLoop(wiring, laws, guard)
         self.wiring, self.stop, self.guard, self.log, self.compiled = (wiring, stop, guard,
                                                                        log, compiled)
