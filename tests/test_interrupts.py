@@ -21,9 +21,10 @@ from vdc.scenarios.sweep import sweep
 
 SWEEP = ["abs_ice", "--param", "road.mu=0.1:0.3:12"]
 """12 stops on ice, about 1 s each on one core."""
-INTERRUPT_AFTER = 3.0  # [s]
+INTERRUPT_AFTER = 1.5  # [s] after the sweep started (its output folder made, its imports done)
+STARTS_WITHIN = 60.0  # [s] for the command to import and make its output folder
 EXIT_WITHIN = 2.0  # [s] from the signal to the exit
-TRIES = 10
+TRIES = 6  # per worker count: each try waits for the imports (2 s) and 1.5 s of sweep
 
 
 def _interrupt_soon(delay: float) -> threading.Timer:
@@ -101,6 +102,9 @@ def _interrupted_sweep(tmp_path, workers: int) -> tuple[int, float, pd.DataFrame
                "--out", str(out)]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                start_new_session=True)
+    started = time.monotonic()
+    while not out.exists() and time.monotonic() - started < STARTS_WITHIN:
+        time.sleep(0.05)  # a loaded machine may take seconds just to import
     time.sleep(INTERRUPT_AFTER)
     signalled = time.monotonic()
     os.killpg(process.pid, signal.SIGINT)  # Ctrl-C in a terminal: the whole process group
@@ -112,7 +116,7 @@ def _interrupted_sweep(tmp_path, workers: int) -> tuple[int, float, pd.DataFrame
 
 @pytest.mark.slow
 @pytest.mark.parametrize("workers", [1, 2])
-def test_ctrl_c_three_seconds_into_a_sweep_exits_130_at_once_with_the_finished_runs(
+def test_ctrl_c_during_a_sweep_exits_130_at_once_with_the_finished_runs(
         tmp_path, reference, workers):
     for attempt in range(TRIES):
         status, elapsed, table, error = _interrupted_sweep(tmp_path / str(attempt), workers)
