@@ -35,9 +35,8 @@ def braking(mu: float, speed_kph: float) -> Maneuver:
     """Full braking from ``speed_kph`` on a road of friction ``mu``."""
     signals = {f"brake_pressure_command_{w}": (
         lambda t: 150 * BAR * np.clip((t - BRAKE_START) / 0.15, 0, 1)) for w in WHEELS}
-    signals.update({f"mu_{w}": mu for w in WHEELS})
     return Maneuver("braking", signals, 30.0, speed_kph / 3.6,
-                    info={"brake_start": BRAKE_START})
+                    info={"brake_start": BRAKE_START}, road_friction=mu)
 
 
 def peak_friction(car: PlanarVehicle, mu: float) -> float:

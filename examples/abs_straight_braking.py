@@ -37,18 +37,17 @@ BRAKE_START, PLANT_DT, SPEED = 0.2, 5e-4, 100 / 3.6
 def pressure_test(mu: dict) -> Maneuver:
     signals = {f"brake_pressure_command_{w}": (
         lambda t: 150 * BAR * np.clip((t - BRAKE_START) / 0.15, 0, 1)) for w in WHEELS}
-    signals.update({f"mu_{w}": mu[w] for w in WHEELS})
-    return Maneuver("braking", signals, 25.0, SPEED, info={"brake_start": BRAKE_START})
+    return Maneuver("braking", signals, 25.0, SPEED, info={"brake_start": BRAKE_START},
+                    road_friction=dict(mu))
 
 
 def runs(car: PlanarVehicle, surface: dict) -> dict:
     """Every variant on one surface (μ per wheel)."""
     straight = Path(np.arange(-10.0, 400.0, 0.1), np.zeros(4100), np.zeros((0, 2)), "lane")
     driver = {"driver": PreviewDriver(straight)}
-    torque_test = maneuver("straight_braking", speed_kph=100, mu=1.0, duration=25.0)
-    torque_test = Maneuver("braking", {**torque_test.signals, **{f"mu_{w}": surface[w]
-                                                               for w in WHEELS}}, 25.0, SPEED,
-                           info={"brake_start": BRAKE_START})
+    torque_test = maneuver("straight_braking", speed_kph=100, duration=25.0)
+    torque_test = Maneuver("braking", torque_test.signals, 25.0, SPEED,
+                           info={"brake_start": BRAKE_START}, road_friction=dict(surface))
     low = min(surface.values())
     target = peak_slip(car.tire, car.vehicle.static_load_front / 2, low).braking_slip
     stop = [Standstill("speed")]  # a spinning car's v_x is not its speed

@@ -44,8 +44,7 @@ def split_mu_stop(car: PlanarVehicle, duration: float):
     plant = series(HydraulicBrake(), car)
     signals = {f"brake_pressure_command_{w}": (
         lambda t: 150 * BAR * np.clip((t - 0.2) / 0.15, 0, 1)) for w in WHEELS}
-    signals.update({f"mu_{w}": SPLIT[w] for w in WHEELS})
-    test = Maneuver("split_mu_braking", signals, duration, 100 * KPH)
+    test = Maneuver("split_mu_braking", signals, duration, 100 * KPH, road_friction=SPLIT)
     controllers = abs_on_measurements(car.vehicle, select_low_rear=True,
                                       yaw_moment_delay=True)
     abs_controller = controllers.pop("abs")
