@@ -102,6 +102,7 @@ class StateFeedback:
         self._u0 = np.array([point.get(n, 0.0) for n in self.output_names])
         self._integrals = [i for i, n in enumerate(self.design.state_names)
                            if n.endswith(INTEGRAL_SUFFIX)]
+        self._reads = self._signals_read()
         self.reset()
 
     def reset(self) -> None:
@@ -134,7 +135,7 @@ class StateFeedback:
 
     def step(self, t, y, r) -> dict[str, float]:
         """One sample: :meth:`sample` on numbers (the body the fused loop runs on symbols)."""
-        signals = {name: signal_value(name, y, r) for name in self._signals_read()}
+        signals = {name: signal_value(name, y, r) for name in self._reads}
         memory, command = self.sample(self._state.tolist(), signals, signals)
         self._state = np.array(memory, dtype=float)
         return {name: float(value) for name, value in command.items()}
@@ -142,7 +143,7 @@ class StateFeedback:
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the error
         integrals; a name the plant measures is read from ``y``, any other from ``r``)."""
-        wanted = self._signals_read()
+        wanted = self._reads
         reads = tuple(n for n in wanted if n in measured)
         given = {n: None for n in wanted if n not in measured}
         if self.gains_given:

@@ -242,13 +242,13 @@ def _submitted_deaf(pool: ProcessPoolExecutor, source: ScenarioTables,
     initializer runs) cannot print that worker's traceback. The parent ignores it only while
     the submits start the workers (a few milliseconds; a Ctrl-C in them is lost), and only in
     the main thread, the one that handles signals."""
-    if threading.current_thread() is not threading.main_thread():
-        return [pool.submit(_run_one, source, values) for values in samples]
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    deaf = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if deaf else None
     try:
         return [pool.submit(_run_one, source, values) for values in samples]
     finally:
-        signal.signal(signal.SIGINT, previous)
+        if deaf:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: int,

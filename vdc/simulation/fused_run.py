@@ -60,6 +60,20 @@ class Carry:
                      results.measured[:, tick].copy(), self.tick + tick + 1)
 
 
+def guard_after_tick(guard: StepGuard, k: int, x: np.ndarray, results: SegmentResults,
+                     period: int, tick: int) -> tuple[int, int]:
+    """The guard's (substeps needed, substeps next) after ``tick`` (0-based) of a segment that
+    started at plant step ``k`` from the state ``x``: its reading of that tick's columns, as
+    the numeric loop's after that period."""
+    columns = len(guard.rate_columns(period))
+    first, end = tick * period, (tick + 1) * period
+    return guard.after_period(
+        k + first, results.states[:, first - 1] if first else x,
+        results.applied[:, first:end], results.states[:, first:end],
+        results.stiff_rates[:, tick * columns:(tick + 1) * columns] if columns else None,
+        finite=True)
+
+
 def substepped_ticks(guard: StepGuard, k: int, period: int, ticks: int, substeps: int,
                      x: np.ndarray, results: SegmentResults) -> tuple[int, int, bool]:
     """(ticks of a segment run with ``substeps`` that the numeric loop would keep, the
@@ -71,16 +85,10 @@ def substepped_ticks(guard: StepGuard, k: int, period: int, ticks: int, substeps
     after which the guard changes the count.
     """
     sound = results.sound.ravel()
-    columns = len(guard.rate_columns(period))
     for n in range(ticks):
         if sound[n] != 1.0:
             return n, substeps, False
-        first, end = n * period, (n + 1) * period
-        start = results.states[:, first - 1] if first else x
-        needed, following = guard.after_period(
-            k + first, start, results.applied[:, first:end], results.states[:, first:end],
-            results.stiff_rates[:, n * columns:(n + 1) * columns] if columns else None,
-            finite=True)
+        needed, following = guard_after_tick(guard, k, x, results, period, n)
         if needed > substeps:
             return n, needed, True
         if following != substeps:
@@ -163,7 +171,8 @@ class FusedRun:
         accepted = ticks if good.all() else int(np.argmin(good))
         last = (ticks - 1) * period
         if accepted == ticks and guard is not None and loop.crosses(self.k + last):
-            needed = self.guard_reading(results, ticks - 1)
+            needed, _ = guard_after_tick(guard, self.k, self.carry.x, results, period,
+                                         ticks - 1)
             if needed > 1:
                 accepted, self.start_substeps = ticks - 1, needed
         if accepted:
@@ -258,18 +267,6 @@ class FusedRun:
                                    axis=1)
         return self.loop.run(period, length, substeps, compiled, self.carry.arguments(),
                              schedule, given)
-
-    def guard_reading(self, results: SegmentResults, tick: int) -> int:
-        """The substeps the guard asks for after ``tick`` of a segment (its Jacobian read at
-        the boundary the tick crosses)."""
-        period, columns = self.loop.period, len(self.guard.rate_columns(self.loop.period))
-        first, end = tick * period, (tick + 1) * period
-        needed, _ = self.guard.after_period(
-            self.k + first, results.states[:, first - 1] if first else self.carry.x,
-            results.applied[:, first:end], results.states[:, first:end],
-            results.stiff_rates[:, tick * columns:(tick + 1) * columns] if columns else None,
-            finite=True)
-        return needed
 
     def keep(self, results: SegmentResults, accepted: int, substeps: int) -> None:
         """Log the first ``accepted`` ticks of a segment (up to a stop condition's step)."""
