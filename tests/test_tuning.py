@@ -9,6 +9,7 @@ import re
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 import vdc.scenarios.tuning as tuning
 from vdc.cli import main
@@ -46,6 +47,8 @@ def test_tuned_abs_thresholds_stop_shorter_over_four_frictions_without_locking(a
         assert tunable.low <= result.best[tunable.path] <= tunable.high
     assert result.convergence[-1] == pytest.approx(result.objective)
     assert np.all(np.diff(result.convergence) <= 0)  # the best so far never gets worse
+    check_quoted("abs_tuning.shipped_mean_distance", result.baseline["objective"])
+    check_quoted("abs_tuning.tuned_mean_distance", result.objective)
 
 
 @pytest.mark.slow
@@ -76,6 +79,13 @@ def test_tuned_esc_weights_lower_the_largest_ratio_at_no_more_brake_effort():
     assert tuned["max_ratio_at_1_00"] < 0.8 * shipped["max_ratio_at_1_00"]
     assert tuned["max_ratio_at_1_75"] <= 0.2 and tuned["min_lateral_displacement_m"] >= 1.83
     assert tuned["brake_effort_bar_s"] <= shipped["brake_effort_bar_s"]
+    check_quoted("esc_tuning.shipped_max_ratio", shipped["max_ratio_at_1_00"])
+    check_quoted("esc_tuning.tuned_max_ratio", tuned["max_ratio_at_1_00"])
+    check_quoted("esc_tuning.shipped_brake_effort", shipped["brake_effort_bar_s"])
+    check_quoted("esc_tuning.tuned_brake_effort", tuned["brake_effort_bar_s"])
+    check_quoted("esc_tuning.tuned_moment_weight", result.best["controllers.esc.moment_weight"])
+    check_quoted("esc_tuning.tuned_integral_weight",
+                 result.best["controllers.esc.state_weights.yaw_rate_error_integral"])
 
 
 def test_the_ride_front_is_monotone_and_beats_passive_and_skyhook():

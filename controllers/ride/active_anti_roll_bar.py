@@ -89,6 +89,8 @@ class ActiveAntiRollBar:
     dt : float
         Sample time [s].
 
+    Notes
+    -----
     Measures ``vx``, ``yaw_rate`` and the design's states; commands
     ``roll_moment_front`` and ``roll_moment_rear`` [N m].
     """

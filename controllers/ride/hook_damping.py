@@ -82,6 +82,8 @@ class HookDamping:
     dt : float
         Sample time [s].
 
+    Notes
+    -----
     Measures ``body_velocity_<c>``, ``wheel_velocity_<c>`` and ``suspension_velocity_<c>``;
     commands ``actuator_force_<c>`` [N]; publishes ``damper_coefficient_<c>`` [N s/m], the
     semi-active damper's applied c (the plant's passive c_s in the active mode).

@@ -80,6 +80,8 @@ class RuleBasedABS:
         times: a tooth-pitch error of 0.2 % at 100 km/h differenced over 2 ms reads as
         ±25 m/s², beyond the deceleration threshold.
 
+    Notes
+    -----
     Reads ``vx``, ``wheel_speed_<w>``, ``brake_pressure_<w>`` and the driver's
     ``brake_pressure_command_<w>`` from ``r``.
     """

@@ -65,7 +65,8 @@ class SlipTarget:
 
     @classmethod
     def from_tire(cls, tire, normal_load: float, mu: float = 1.0) -> SlipTarget:
-        """The tyre's peak braking slip at this load and friction (:func:`peak_slip`)."""
+        """The tyre's peak braking slip at this load and friction
+        (:func:`vdc.tires.peak_slip.peak_slip`)."""
         from vdc.tires.peak_slip import peak_slip
 
         return cls(peak_slip(tire, normal_load, mu).braking_slip)
@@ -236,6 +237,8 @@ class SlipPI(_SlipControllerBase):
         Or: read each wheel's estimate ``<friction_signal>_<w>`` (``"mu_estimate"``: a
         RoadFrictionEstimator's on sensors) and target ``tire``'s peak slip at it.
 
+    Notes
+    -----
     Reads ``vx``, ``wheel_speed_<w>``; drives ``brake_torque_<w>``; reads the driver's
     ``brake_torque_<w>`` demand from ``r``.
     """

@@ -59,6 +59,8 @@ class TractionControl:
         ω R − v_x to s* v_s instead of the slip, since a pulse wheel cannot resolve 10 % slip at
         a crawl (a 48-tooth wheel gives an edge every 40 ms at 1 m/s).
 
+    Notes
+    -----
     Reads ``vx``, ``wheel_speed_<w>`` and the driver's ``drive_torque_<w>`` demands (``r``);
     drives ``drive_torque_<w>`` and ``brake_torque_<w>`` of the driven wheels.
     """

@@ -158,6 +158,8 @@ class QPAllocation:
     utilisation_weight : float
         ε [N² m²] on each wheel's friction use (f_i / μ F_z,i)².
 
+    Notes
+    -----
     ``statuses`` records the OSQP status of every solve.
     """
 

@@ -28,7 +28,13 @@ class YawMomentLaw(Protocol):
 
     def moment(self, signals: Mapping[str, float]) -> float:
         """M_z [N m] from ``vx``, ``vy``, ``yaw_rate``, ``side_slip``,
-        ``steer_front``, ``yaw_rate_reference`` and ``yaw_rate_error``."""
+        ``steer_front``, ``yaw_rate_reference`` and ``yaw_rate_error``.
+
+        Parameters
+        ----------
+        signals : mapping of str to float
+            The ESC signals by name, as listed above.
+        """
 
 
 @runtime_checkable
@@ -40,4 +46,13 @@ class BrakeAllocation(Protocol):
 
     def torques(self, yaw_moment: float, signals: Mapping[str, float]) -> dict[str, float]:
         """Brake torque ≥ 0 of every wheel (``fl``, ``fr``, ``rl``, ``rr``) for ``yaw_moment``,
-        with the measured loads and lateral forces in ``signals``."""
+        with the measured loads and lateral forces in ``signals``.
+
+        Parameters
+        ----------
+        yaw_moment : float
+            The corrective yaw moment M_z [N m] wanted, positive to the left.
+        signals : mapping of str to float
+            The measured signals by name (``vx``, ``steer_front``, ``normal_load_<w>``,
+            ``tire_force_y_<w>``, ...).
+        """

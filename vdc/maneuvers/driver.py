@@ -80,6 +80,8 @@ class PreviewDriver:
     max_handwheel_deg : float
         Handwheel range [deg].
 
+    Notes
+    -----
     Reads ``x_position``, ``y_position``, ``yaw_angle``, ``side_slip``, ``vx``, ``yaw_rate``;
     drives ``steer_front``.
     """
@@ -164,6 +166,8 @@ class SpeedDriver:
     reference : str
         Name of the speed reference in ``r`` [m/s].
 
+    Notes
+    -----
     Reads ``vx`` and ``r[reference]``; drives ``drive_torque_<w>`` and ``brake_torque_<w>``.
     """
 

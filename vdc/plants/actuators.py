@@ -1,4 +1,5 @@
-"""Actuators as small plants, to be put in series with a vehicle plant (:func:`series`).
+"""Actuators as small plants, to be put in series with a vehicle plant
+(:func:`vdc.plants.series.series`).
 
 - :class:`HydraulicBrake`: per wheel, pressure follows the command with a first-order lag,
   limited to the build and dump rates of the modulator; brake torque = gain × pressure.
@@ -52,6 +53,8 @@ class HydraulicBrake(Plant):
     wheels : tuple of str
         Wheel names (default ``fl, fr, rl, rr``; ``("",)`` for a single wheel).
 
+    Notes
+    -----
     Signals: states ``brake_pressure_<w>`` [Pa]; inputs ``brake_pressure_command_<w>`` [Pa];
     outputs ``brake_pressure_<w>`` [Pa] and ``brake_torque_<w>`` [N m].
     """
@@ -112,6 +115,8 @@ class EngineTorque(Plant):
     split_front : float
         Front share of the torque, 0 (rear drive) to 1 (front drive).
 
+    Notes
+    -----
     Signals: state ``engine_torque`` [N m] (total at the wheels); input
     ``drive_torque_command`` [N m]; outputs ``engine_torque`` and ``drive_torque_<w>`` [N m].
     """
@@ -159,6 +164,8 @@ class SuspensionActuator(Plant):
     corners : tuple of str
         Corner names, matching the ride plant (``("",)`` for the quarter car).
 
+    Notes
+    -----
     Signals: states ``actuator_state_<c>`` [N]; inputs ``actuator_force_command_<c>`` [N];
     outputs ``actuator_force_<c>`` [N] (the saturated force).
     """

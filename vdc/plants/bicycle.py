@@ -7,11 +7,11 @@ Equations (ISO 8855; lecture slides 101–104; Rajamani 2012 sec. 2.3):
     I_z ṙ = l_f F_y,f cos δ − l_r F_y,r + M_z
     Ẋ = v_x cos ψ − v_y sin ψ,  Ẏ = v_x sin ψ + v_y cos ψ,  ψ̇ = r
 
-with the axle slip angles α_f = δ − atan2(v_y + l_f r, v̂_x), α_r = −atan2(v_y − l_r r, v̂_x)
-(v̂_x = max(v_x, v_min)) and each axle force twice the tyre's lateral force at half the
-static axle load, F_y,f = 2 F_y(0, α_f, F_zf / 2, μ). No wheel spin, no load transfer: the
-model for lateral control design and nonlinear MPC, whose small-slip linearisation is
-:func:`linear_models.bicycle` with C_f = 2 C_α(F_zf / 2) (:meth:`bicycle_parameters`).
+with the axle slip angles α_f = δ − atan2(v_y + l_f r, v̂_x), α_r = −atan2(v_y − l_r r, v̂_x) (v̂_x
+= max(v_x, v_min)) and each axle force twice the tyre's lateral force at half the static axle load,
+F_y,f = 2 F_y(0, α_f, F_zf / 2, μ). No wheel spin, no load transfer: the model for lateral control
+design and nonlinear MPC, whose small-slip linearisation is :func:`linear_models.bicycle` with C_f =
+2 C_α(F_zf / 2) (:meth:`NonlinearBicycle.bicycle_parameters`).
 """
 
 from __future__ import annotations
@@ -50,10 +50,10 @@ class NonlinearBicycle(Plant):
         Where the axle cornering stiffness comes from, as for
         :class:`~vdc.plants.PlanarVehicle` (:mod:`vdc.tires.axle_tires`).
 
-    Signals
-    -------
-    States ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy`` [m/s],
-    ``yaw_rate`` [rad/s]. Inputs ``steer_front`` δ [rad], ``yaw_moment`` M_z [N m],
+    Notes
+    -----
+    **Signals.** States ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy``
+    [m/s], ``yaw_rate`` [rad/s]. Inputs ``steer_front`` δ [rad], ``yaw_moment`` M_z [N m],
     ``longitudinal_force`` F_x [N], ``mu``. Outputs: the states, ``side_slip`` β [rad],
     ``lateral_acceleration`` [m/s²], ``slip_angle_front``/``_rear`` [rad],
     ``lateral_force_front``/``_rear`` [N].

@@ -52,9 +52,9 @@ class LongitudinalVehicle(Plant):
     load_transfer_time_constant : float
         τ [s] of the acceleration that sets the load transfer.
 
-    Signals
-    -------
-    States ``vx`` [m/s], ``wheel_speed_front``, ``wheel_speed_rear`` [rad/s],
+    Notes
+    -----
+    **Signals.** States ``vx`` [m/s], ``wheel_speed_front``, ``wheel_speed_rear`` [rad/s],
     ``load_transfer_ax`` [m/s²]. Inputs ``drive_torque`` (total) [N m],
     ``brake_torque_front``, ``brake_torque_rear`` (per axle) [N m], ``mu_front``, ``mu_rear``,
     ``wind_speed`` v_wind [m/s] (the air's velocity along x: a tailwind is positive),

@@ -100,19 +100,18 @@ class PlanarVehicle(Plant):
         understeer" of about (m/L)(t/C_f + t/C_r) (t: pneumatic trail), some 30 % of a
         passenger car's gradient, which the steady-state analysis does not contain.
 
-    Signals
-    -------
-    States: ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy`` [m/s],
-    ``yaw_rate`` [rad/s], ``wheel_speed_<w>`` [rad/s], ``load_transfer_ax``,
-    ``load_transfer_ay`` [m/s²] (+ ``roll_angle`` [rad], ``roll_rate`` [rad/s]).
-    Inputs: ``steer_front`` [rad] (+ ``steer_rear``), ``drive_torque_<w>``,
-    ``brake_torque_<w>`` [N m] (brake: magnitude >= 0), ``mu_<w>`` [-], ``yaw_moment`` [N m]
-    (an external yaw moment, e.g. an ideal actuator) (+ ``roll_moment_front/rear``).
-    Outputs: ``vx``, ``vy``, ``yaw_rate``, ``speed``, ``side_slip`` β = atan(v_y/v_x),
-    ``lateral_acceleration``, ``longitudinal_acceleration`` [m/s²], pose, per wheel
-    ``longitudinal_slip``, ``braking_slip``, ``slip_angle``, ``tire_force_x``,
-    ``tire_force_y`` (wheel axes) [N], ``normal_load`` [N], ``wheel_speed``
-    (+ ``roll_angle``, ``roll_rate``, ``load_transfer_ratio``).
+    Notes
+    -----
+    **Signals.** States: ``x_position``, ``y_position`` [m], ``yaw_angle`` ψ [rad], ``vx``, ``vy``
+    [m/s], ``yaw_rate`` [rad/s], ``wheel_speed_<w>`` [rad/s], ``load_transfer_ax``,
+    ``load_transfer_ay`` [m/s²] (+ ``roll_angle`` [rad], ``roll_rate`` [rad/s]). Inputs:
+    ``steer_front`` [rad] (+ ``steer_rear``), ``drive_torque_<w>``, ``brake_torque_<w>`` [N m]
+    (brake: magnitude >= 0), ``mu_<w>`` [-], ``yaw_moment`` [N m] (an external yaw moment, e.g. an
+    ideal actuator) (+ ``roll_moment_front/rear``). Outputs: ``vx``, ``vy``, ``yaw_rate``,
+    ``speed``, ``side_slip`` β = atan(v_y/v_x), ``lateral_acceleration``,
+    ``longitudinal_acceleration`` [m/s²], pose, per wheel ``longitudinal_slip``, ``braking_slip``,
+    ``slip_angle``, ``tire_force_x``, ``tire_force_y`` (wheel axes) [N], ``normal_load`` [N],
+    ``wheel_speed`` (+ ``roll_angle``, ``roll_rate``, ``load_transfer_ratio``).
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

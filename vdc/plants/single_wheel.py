@@ -47,11 +47,11 @@ class SingleWheel(Plant):
     v_min : float
         Slip regularisation speed [m/s].
 
-    Signals
-    -------
-    States ``vx`` [m/s], ``wheel_speed`` ω [rad/s]. Inputs ``drive_torque``, ``brake_torque``
-    [N m] (magnitude >= 0), ``mu`` [-]. Outputs ``vx``, ``wheel_speed``, ``longitudinal_slip``
-    κ, ``braking_slip`` λ = −κ, ``tire_force_x`` [N], ``normal_load`` [N],
+    Notes
+    -----
+    **Signals.** States ``vx`` [m/s], ``wheel_speed`` ω [rad/s]. Inputs ``drive_torque``,
+    ``brake_torque`` [N m] (magnitude >= 0), ``mu`` [-]. Outputs ``vx``, ``wheel_speed``,
+    ``longitudinal_slip`` κ, ``braking_slip`` λ = −κ, ``tire_force_x`` [N], ``normal_load`` [N],
     ``longitudinal_acceleration`` [m/s²], ``wheel_acceleration`` ω̇ R [m/s²].
     """
 

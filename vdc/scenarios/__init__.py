@@ -160,6 +160,8 @@ def collect(sources: Iterable[str | Path] | None = None,
         Keep these scenarios, in this order (an unknown name is an error, found before any
         scenario is checked in full).
 
+    Notes
+    -----
     Two scenarios of the same name are an error.
     """
     found = _unparsed(list(sources or []))

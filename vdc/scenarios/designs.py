@@ -98,8 +98,8 @@ def h2_state_feedback(*, params, weights: Mapping[str, float] = NO_WEIGHTS,
 def preview_suspension_mpc(*, params: QuarterCarParams, road, preview: bool = True,
                            dt: float = 0.005, horizon: int = 30, max_force: float = 2000.0,
                            stroke: float = 0.07) -> LinearMPC:
-    """The predictive active suspension (:func:`controllers.ride.suspension_mpc.
-    suspension_mpc`) of the scenario's quarter car, previewing the scenario's road when
+    """The predictive active suspension (:func:`controllers.ride.suspension_mpc.suspension_mpc`) of
+    the scenario's quarter car, previewing the scenario's road when
     ``preview``; settings as there [s, -, N, m]."""
     look_ahead = (RoadPreview(road.profile, road.speed, dt, horizon * dt) if preview
                   else None)

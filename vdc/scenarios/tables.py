@@ -29,6 +29,7 @@ KINDS = {
     "table": (Mapping,),
     "list": (list, tuple),
 }
+"""The kinds of value a key of a scenario table may hold, with the Python types each accepts."""
 
 
 def _describe(value: object) -> str:

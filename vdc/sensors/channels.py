@@ -50,6 +50,8 @@ class SteeringAngleSensor(SampledSensor):
         Sample period and latency [s] (a whole number of samples).
     seed : int
 
+    Notes
+    -----
     Reads ``steer_front`` (the driver's schedule or a driver model's command).
     """
 
@@ -90,6 +92,8 @@ class BrakePressureSensor(SampledSensor):
     seed : int
     wheels : tuple of str
 
+    Notes
+    -----
     Reads ``brake_pressure_<w>`` of a :class:`~vdc.plants.HydraulicBrake`.
     """
 

@@ -63,6 +63,8 @@ class WheelSpeedSensor(SampledSensor):
         Seed of the pitch errors (one wheel set per seed) and the noise.
     wheels : tuple of str
 
+    Notes
+    -----
     Reads ``wheel_speed_<w>``; the sensor gives a speed's magnitude (no direction).
     """
 

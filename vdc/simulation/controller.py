@@ -34,9 +34,24 @@ class Controller(Protocol):
     dt: float
     output_names: tuple[str, ...]
 
-    def reset(self) -> None: ...
+    def reset(self) -> None:
+        """Everything to rest before a run: no memory of an earlier one."""
 
-    def step(self, t: float, y: Mapping[str, float], r: Mapping[str, float]) -> Mapping: ...
+    def step(self, t: float, y: Mapping[str, float], r: Mapping[str, float]) -> Mapping:
+        """One sample: the commands for the plant inputs in ``output_names`` (and the published
+        signals).
+
+        Parameters
+        ----------
+        t : float
+            Time of the sample [s].
+        y : mapping of str to float
+            The plant's outputs (or a sensor's or estimator's readings) by name, with what
+            the controllers before this one published.
+        r : mapping of str to float
+            The references by name: the manoeuvre's schedules at ``t`` (the driver's
+            demands).
+        """
 
 
 def named_controllers(controllers) -> dict[str, Controller]:
@@ -71,17 +86,17 @@ def check_first_command(controller, command, name: str) -> None:
         unset = [signal for signal in controller.output_names if signal not in command]
         if unset:
             raise ConfigError(f"controller {name!r} returned no value for {unset} at its first "
-                              f"sample; step() must command each of its output_names "
-                              f"{tuple(controller.output_names)} then (later samples may leave "
-                              f"one out to hold it)")
+        f"sample; step() must command each of its output_names "
+        f"{tuple(controller.output_names)} then (later samples may leave "
+        f"one out to hold it)")
 
 
 def apply_command(held, index, controller, command, name, t,
                    published: dict[str, float]) -> None:
     if type(command) is not dict and not isinstance(command, Mapping):
         raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
-                          f"t = {t:.4f} s; step() must return a mapping of its output names "
-                          f"{tuple(controller.output_names)} to numbers")
+        f"t = {t:.4f} s; step() must return a mapping of its output names "
+        f"{tuple(controller.output_names)} to numbers")
     own = published_names(controller)
     for signal, value in command.items():
         if signal not in controller.output_names and signal not in own:
@@ -96,7 +111,7 @@ def apply_command(held, index, controller, command, name, t,
                 value = value.item()
             if isinstance(value, bool) or not isinstance(value, Real):
                 raise ConfigError(f"controller {name!r} commanded {signal} = {value!r:.60} at "
-                                  f"t = {t:.4f} s; expected a number")
+        f"t = {t:.4f} s; expected a number")
             value = float(value)
         if not math.isfinite(value):
             raise SimulationError(

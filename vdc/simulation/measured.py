@@ -36,6 +36,8 @@ class Measured:
     truth : tuple of str
         Reads left to the plant's true outputs (none by default).
 
+    Notes
+    -----
     The wrapper has the controller's ``dt``, ``output_names``, ``published_names`` and
     ``signal_units``; its ``reads`` are the sources and the truths, checked by the loop.
     """

@@ -59,12 +59,34 @@ class TireModel(Protocol):
         self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0
     ) -> TireForces:  # pragma: no cover - protocol
         """Tyre forces for slip κ [-], slip angle α [rad], load F_z [N], road friction μ [-],
-        camber γ [rad] and wheel travel speed [m/s] (used only by speed-dependent models)."""
+        camber γ [rad] and wheel travel speed [m/s] (used only by speed-dependent models).
+
+        Parameters
+        ----------
+        kappa : float, numpy.ndarray or casadi.SX
+            Longitudinal slip κ [-] (``docs/conventions.md``).
+        alpha : float, numpy.ndarray or casadi.SX
+            Slip angle α [rad], positive for a force to the left.
+        Fz : float, numpy.ndarray or casadi.SX
+            Normal load F_z [N] (≤ 0: lifted off, no force).
+        mu : float, numpy.ndarray or casadi.SX
+            Road friction μ [-] (> 0).
+        gamma : float, numpy.ndarray or casadi.SX
+            Camber γ [rad].
+        speed : float, numpy.ndarray or casadi.SX
+            Wheel travel speed [m/s] (used only by speed-dependent models).
+        """
         ...
 
     def slip_stiffness(self, Fz):  # pragma: no cover - protocol
         """(C_κ [N], C_α [N/rad]): the slopes of F_x(κ) and F_y(α) at zero slip, at load F_z [N]
-        (the planar plant's low-speed regularisation and the bicycle parameters use them)."""
+        (the planar plant's low-speed regularisation and the bicycle parameters use them).
+
+        Parameters
+        ----------
+        Fz : float or numpy.ndarray
+            Normal load F_z [N].
+        """
         ...
 
 

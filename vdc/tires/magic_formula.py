@@ -6,7 +6,7 @@ load in kN, slip in percent (longitudinal) or degrees (lateral, aligning). The l
 slide-65 lateral fit (:class:`LectureLateralFit`) takes the load in N and the angle in degrees.
 
 Road friction: the channel's D(F_z) is the peak on the surface it was fitted on, whose
-friction is the channel's :attr:`reference_friction` (the largest D/F_z over all loads). At
+friction is the channel's ``reference_friction`` (the largest D/F_z over all loads). At
 road friction μ the peak is D μ / μ_ref and B grows by μ_ref / μ, so the slip stiffness
 B C D stays what it was (the similarity method, Pacejka 2012 sec. 4.3.2). Hence
 |F| <= μ F_z at every load, and D/F_z falls with load as the fit says.

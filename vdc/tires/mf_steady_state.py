@@ -24,10 +24,11 @@ TNO's default use mode (MFeval use mode 111). Singular points are protected with
 
 References
 ----------
-H. B. Pacejka, Tire and Vehicle Dynamics, 3rd ed., 2012, sec. 4.3.2 (eqs. 4.E1–4.E78);
-I. J. M. Besselink, A. J. C. Schmeitz, H. B. Pacejka, "An improved Magic Formula/Swift tyre
-model that can handle inflation pressure changes", Vehicle System Dynamics 48 (S1), 2010;
-MF-Tyre/MF-Swift 6.2 Equation Manual, TNO, 2013; M. Furlan, MFeval 4 (MATLAB), 2020.
+- H. B. Pacejka, Tire and Vehicle Dynamics, 3rd ed., 2012, sec. 4.3.2 (eqs. 4.E1–4.E78);
+- I. J. M. Besselink, A. J. C. Schmeitz, H. B. Pacejka, "An improved Magic Formula/Swift
+  tyre model that can handle inflation pressure changes", Vehicle System Dynamics 48 (S1),
+  2010;
+- MF-Tyre/MF-Swift 6.2 Equation Manual, TNO, 2013; M. Furlan, MFeval 4 (MATLAB), 2020.
 """
 
 from __future__ import annotations

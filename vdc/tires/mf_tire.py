@@ -6,18 +6,17 @@ Two views of the same equations (:mod:`vdc.tires.mf_steady_state`):
   negative F_y), with every output of the formula, so numbers compare one to one with other
   Magic Formula tools (MFeval use mode 111: combined slip, limits applied, no turn slip);
 - :meth:`MagicFormulaTire.forces` in vdc's tyre axes (``docs/conventions.md``): vdc's slip angle
-  is α_vdc = −α_ISO-W (positive α gives positive F_y); κ, F_x, F_y, M_z and the inclination γ
-  are the same in both. Road friction μ is the similarity method (Pacejka 2012 sec. 4.3.2)
-  on the combined formula: with λ = μ / :attr:`~MagicFormulaTire.reference_friction` (the
-  friction of the surface the tyre was measured on; μ = reference_friction reproduces the
-  file), F(κ, α; μ) = λ F_file(κ/λ, atan(tan α/λ)), which keeps the slip stiffness. Not
-  given, the surface is taken to be as grippy as the tyre, μ_ref = :attr:`peak_friction`: road
-  μ then means what it means for every other model, the tyre's peak friction coefficient on
-  that road (|F| <= μ F_z). A file measured on a surface of known friction says so with
-  ``reference_friction``. The plants
-  regularise slip at standstill themselves, so :meth:`~MagicFormulaTire.forces` evaluates at
-  the file's speed LONGVL without the low-speed model (``speed`` is not used: the
-  steady-state F_x, F_y, M_z of the formula do not depend on it above VXLOW).
+  is α_vdc = −α_ISO-W (positive α gives positive F_y); κ, F_x, F_y, M_z and the inclination γ are
+  the same in both. Road friction μ is the similarity method (Pacejka 2012 sec. 4.3.2) on the
+  combined formula: with λ = μ / :attr:`~MagicFormulaTire.reference_friction` (the friction of the
+  surface the tyre was measured on; μ = reference_friction reproduces the file), F(κ, α; μ) = λ
+  F_file(κ/λ, atan(tan α/λ)), which keeps the slip stiffness. Not given, the surface is taken to be
+  as grippy as the tyre, μ_ref = :attr:`~MagicFormulaTire.peak_friction`: road μ then means what it
+  means for every other model, the tyre's peak friction coefficient on that road (|F| <= μ F_z). A
+  file measured on a surface of known friction says so with ``reference_friction``. The plants
+  regularise slip at standstill themselves, so :meth:`~MagicFormulaTire.forces` evaluates at the
+  file's speed LONGVL without the low-speed model (``speed`` is not used: the steady-state F_x, F_y,
+  M_z of the formula do not depend on it above VXLOW).
 
 TYRESIDE: a file is fitted for a left or a right tyre. A tyre mounted on the other side is its
 mirror image: ``MagicFormulaTire(coefficients, side="right")`` for a file fitted on the left
