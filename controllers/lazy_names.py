@@ -15,7 +15,15 @@ __all__ = ["lazy_exports"]
 
 def lazy_exports(package: str, homes: Mapping[str, str]) -> tuple[Callable, Callable]:
     """(``__getattr__``, ``__dir__``) of ``package`` (its ``__name__``), which loads each name
-    of ``homes`` (name → module, relative to the package) on first use and keeps it."""
+    of ``homes`` (name → module, relative to the package) on first use and keeps it.
+
+    Parameters
+    ----------
+    package : str
+        The package's ``__name__``.
+    homes : mapping of str to str
+        Name → its module, relative to the package.
+    """
     namespace = importlib.import_module(package).__dict__
 
     def __getattr__(name: str):

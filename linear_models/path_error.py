@@ -31,10 +31,18 @@ STATES = ("lateral_error", "heading_error", "vy", "yaw_rate")
 def path_error_bicycle(vehicle: VehicleParams, vx: float) -> control.StateSpace:
     """The bicycle model at ``vx`` [m/s] augmented with the path errors (e_y, e_ψ).
 
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    vx : float
+        Speed [m/s].
+
     Returns
     -------
     control.StateSpace
         States (e_y, e_ψ, v_y, r); inputs ``steer_front``, ``path_curvature``.
+
     """
     lateral = bicycle(vehicle, vx)
     steer = list(lateral.input_labels).index("steer_front")

@@ -77,11 +77,23 @@ class ReferenceModel:
         return f"{self.tracked_output}_reference"
 
     def limit(self, value: ArrayLike) -> np.ndarray:
-        """The reference clipped to ±``bound``."""
+        """The reference clipped to ±``bound``.
+
+        Parameters
+        ----------
+        value : array_like
+            The reference.
+        """
         return np.clip(np.asarray(value, dtype=float), -self.bound, self.bound)
 
     def steady_state(self, steer_front: ArrayLike) -> np.ndarray:
-        """Bounded steady-state reference for a constant front steer angle δ_f [rad]."""
+        """Bounded steady-state reference for a constant front steer angle δ_f [rad].
+
+        Parameters
+        ----------
+        steer_front : array_like
+            δ_f [rad].
+        """
         return self.limit(self.gain * np.asarray(steer_front, dtype=float))
 
 
@@ -145,10 +157,22 @@ def reference_side_slip(
     atan(0.02 μ g) [rad]. Many ESC designs use β_d = 0 and keep |β| below the bound; this model
     gives the steady-state value a linear car would have.
 
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    vx : float
+        Speed [m/s].
+    tau : float
+        Time constant τ [s].
+    mu : float, optional
+        Road friction [-] for the bound.
+
     Returns
     -------
     ReferenceModel
         ``model`` has input ``steer_front`` and state/output ``side_slip_reference`` [rad].
+
     """
     instance_argument("vehicle", vehicle, VehicleParams)
     speed = positive_argument("vx", vx, "m/s")

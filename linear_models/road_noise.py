@@ -53,7 +53,15 @@ __all__ = [
 
 def iso8608_velocity_intensity(road_class: str, speed: float) -> float:
     """Intensity W [m²/s] of the white road velocity of ISO 8608 ``road_class`` at ``speed``
-    [m/s]: W = 2π² G_d(n₀) n₀² v (module docstring)."""
+    [m/s]: W = 2π² G_d(n₀) n₀² v (module docstring).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class ``"A"`` to ``"H"``.
+    speed : float
+        Speed [m/s].
+    """
     choice_argument("road_class", road_class, tuple(ISO8608_CLASSES))
     speed = positive_argument("speed", speed, "m/s")
     return 2 * math.pi**2 * ISO8608_CLASSES[road_class] * ISO8608_REFERENCE_FREQUENCY**2 * speed
@@ -154,6 +162,11 @@ def quarter_car_road_velocity(params: QuarterCarParams) -> control.StateSpace:
     ``wheel_velocity`` [m/s]; inputs ``road_velocity`` [m/s] (disturbance) and
     ``actuator_force`` [N] (control); outputs ``body_acceleration``, ``suspension_travel``,
     ``tire_deflection``, ``dynamic_tire_force``, ``suspension_velocity`` and the velocities.
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        The quarter car.
     """
     return road_velocity_form(quarter_car(params))
 
@@ -161,7 +174,13 @@ def quarter_car_road_velocity(params: QuarterCarParams) -> control.StateSpace:
 def wk_filter(input_name: str = "body_acceleration") -> control.StateSpace:
     """The ISO 2631-1 W_k filter alone: input ``input_name``, outputs its eight states
     ``wk_filter_1`` … ``wk_filter_8`` and ``<input_name>_wk`` (the weighted signal); the
-    realisation of :func:`wk_weighting`."""
+    realisation of :func:`wk_weighting`.
+
+    Parameters
+    ----------
+    input_name : str
+        The filtered signal's name.
+    """
     import scipy.signal  # imported here: scipy.signal takes a second to import
 
     f_a, f_b, f_c, f_d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
@@ -188,6 +207,15 @@ def wk_weighting(model: control.StateSpace, output: str = "body_acceleration",
     8th-order companion form would be badly conditioned: its coefficients span 10¹⁵). The new
     output is named ``weighted`` (default ``<output>_wk``); the filter's states
     ``wk_filter_1`` … ``wk_filter_8`` follow the model's.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    output : str
+        The output to weight.
+    weighted : str, optional
+        The weighted output's name (default ``<output>_wk``).
     """
     labels = tuple(model.output_labels)
     if output not in labels:

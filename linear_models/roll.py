@@ -24,7 +24,13 @@ __all__ = ["require_roll_stable", "roll_1d"]
 
 
 def require_roll_stable(vehicle: VehicleParams) -> None:
-    """The roll stiffness must exceed the gravity destabilisation m_s g h (static stability)."""
+    """The roll stiffness must exceed the gravity destabilisation m_s g h (static stability).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    """
     stiffness = vehicle.roll_stiffness_front + vehicle.roll_stiffness_rear
     gravity_term = vehicle.sprung_mass * GRAVITY * vehicle.roll_arm
     if stiffness <= gravity_term:

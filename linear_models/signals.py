@@ -43,14 +43,28 @@ sets the same attribute)."""
 
 
 def input_roles(model: control.StateSpace) -> dict[str, str] | None:
-    """Input name → role as the model declares it; ``None`` for a model that declares none."""
+    """Input name → role as the model declares it; ``None`` for a model that declares none.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    """
     roles = getattr(model, ROLES_ATTRIBUTE, None)
     return None if roles is None else dict(roles)
 
 
 def with_input_roles(model: control.StateSpace,
                      roles: Mapping[str, str] | None) -> control.StateSpace:
-    """``model`` with ``roles`` declared (checked: one known role for every input)."""
+    """``model`` with ``roles`` declared (checked: one known role for every input).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    roles : mapping of str to str or None
+        Input name → role (:data:`vdc.conventions.SIGNAL_ROLES`).
+    """
     if roles is None:
         return model
     labels = tuple(model.input_labels)
@@ -69,6 +83,11 @@ def control_inputs(model: control.StateSpace) -> tuple[str, ...]:
     """Names of the model's control inputs (what a controller commands), in model order.
 
     Every input when the model declares no roles.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
     """
     roles = input_roles(model)
     if roles is None:
@@ -77,7 +96,13 @@ def control_inputs(model: control.StateSpace) -> tuple[str, ...]:
 
 
 def disturbance_inputs(model: control.StateSpace) -> tuple[str, ...]:
-    """Names of the model's inputs that are not commanded (disturbances and parameters)."""
+    """Names of the model's inputs that are not commanded (disturbances and parameters).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    """
     controls = control_inputs(model)
     return tuple(name for name in model.input_labels if name not in controls)
 
@@ -91,6 +116,19 @@ def named_state_space(
 
     ``controls``: the inputs a controller commands; every other input is a measured
     disturbance. Shapes are checked against the names.
+
+    Parameters
+    ----------
+    a, b, c, d : numpy.ndarray
+        The matrices.
+    states, inputs, outputs : sequence of str
+        The signals' names.
+    name : str
+        The model's name.
+    controls : sequence of str
+        The inputs a controller commands.
+    dt : float
+        Sample time [s] (0: continuous time).
     """
     a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (a, b, c, d))
     expected = {

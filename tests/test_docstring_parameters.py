@@ -1,7 +1,7 @@
 """Every public parameter documented and every documented parameter real (issue 34).
 
-The rule and the list of objects written before it live in ``docs/_ext/vdc_parameter_docs.py``
-and ``docs/parameter_docs_backlog.txt``; the documentation build applies the same rule.
+The rule lives in ``docs/_ext/vdc_parameter_docs.py``; the documentation build applies the same
+rule.
 """
 
 from __future__ import annotations
@@ -35,15 +35,8 @@ def found():
 
 
 def test_every_public_parameter_is_documented_and_every_documented_one_exists(found):
-    new = {name: problems for name, problems in found.items() if name not in rule.backlog()}
-    assert not new, "\n".join(f"{name}: {'; '.join(problems)}" for name, problems in
-                              sorted(new.items()))
-
-
-def test_the_backlog_only_shrinks(found):
-    """A backlog entry that is now documented (or gone) must leave the list."""
-    fixed = sorted(rule.backlog() - set(found))
-    assert not fixed, f"documented now, remove from {rule.BACKLOG.name}: {fixed}"
+    assert not found, "\n".join(f"{name}: {'; '.join(problems)}" for name, problems in
+                                sorted(found.items()))
 
 
 def test_the_check_covers_the_packages_public_names():

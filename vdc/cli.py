@@ -484,7 +484,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``vdc`` command; returns the exit status."""
+    """Run the ``vdc`` command; returns the exit status.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: the command line's).
+    """
     parser = build_parser()
     arguments = parser.parse_args(argv)
     if threading.current_thread() is threading.main_thread():

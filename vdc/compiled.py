@@ -54,6 +54,13 @@ class NativeFunction:
     thread has its own buffers and work arrays, so threads may call one function at once;
     ctypes releases the GIL during the call, so they run in parallel
     (:func:`vdc.simulation.batch.simulate_batch`).
+
+    Parameters
+    ----------
+    library : pathlib.Path
+        The shared library built from the function's generated C (:func:`build_library`).
+    function : casadi.Function
+        The function it was generated from (names, shapes and sparsity of its arguments).
     """
 
     def __init__(self, library: Path, function: ca.Function) -> None:
@@ -80,7 +87,13 @@ class NativeFunction:
 
     def views(self, *arguments) -> tuple[np.ndarray, ...]:
         """Evaluate; the results are views of this thread's buffers, valid until its next
-        call."""
+        call.
+
+        Parameters
+        ----------
+        arguments : numpy.ndarray or float
+            One dense value per input of the function, in its order.
+        """
         buffers = self._buffers()
         for view, flat, value, shape in zip(buffers.input_views, buffers.inputs, arguments,
                                             self._in_shapes, strict=True):
@@ -126,6 +139,17 @@ def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLA
     Returns the library's path, or ``None`` (with a warning logged) when there is no compiler
     or the build fails. A library already in the cache is not rebuilt; with ``only_cached``,
     one that is not in the cache is not built either (``None``, no warning).
+
+    Parameters
+    ----------
+    source : pathlib.Path
+        The C file to compile.
+    stem : str
+        The library's file name without hash or suffix.
+    flags : tuple of str
+        The compiler's flags (part of the cache key).
+    only_cached : bool
+        Return a library only when it is already in the cache (never compile).
     """
     cc = compiler()
     if cc is None:
@@ -149,12 +173,25 @@ def build_library(source: Path, stem: str, flags: tuple[str, ...] = COMPILER_FLA
 
 
 class NumericFunction:
-    """A CasADi function called on numpy arrays, returning numpy arrays."""
+    """A CasADi function called on numpy arrays, returning numpy arrays.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        The function, evaluated on CasADi's virtual machine.
+    """
 
     def __init__(self, function: ca.Function) -> None:
         self.function = function
 
     def __call__(self, *arguments) -> tuple[np.ndarray, ...]:
+        """Evaluate: one numpy array per output.
+
+        Parameters
+        ----------
+        arguments : numpy.ndarray or float
+            One dense value per input of the function, in its order.
+        """
         return tuple(np.array(value) for value in self.function.call(list(arguments)))
 
     views = __call__
@@ -165,7 +202,15 @@ class NumericFunction:
 def compile_function(function: ca.Function, only_cached: bool = False):
     """The function compiled to C and wrapped by :class:`NativeFunction`, or, when that cannot
     be done, a :class:`NumericFunction` on the CasADi virtual machine. With ``only_cached``,
-    compiled only when its library is already in the cache."""
+    compiled only when its library is already in the cache.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        The function to compile.
+    only_cached : bool
+        Compile only when its library is already in the cache (a VM function otherwise).
+    """
     with tempfile.TemporaryDirectory() as work:
         source_name = f"{function.name()}.c"
         generator = ca.CodeGenerator(source_name, {"with_header": False})

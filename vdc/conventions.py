@@ -78,6 +78,13 @@ def corner_signal_names(base: str, corners: Sequence[str] = WHEELS) -> tuple[str
 
     A corner named ``""`` (a single-wheel or quarter-car model) and an empty ``corners`` both
     give the plain ``base``.
+
+    Parameters
+    ----------
+    base : str
+        The signal's name without its corner (``brake_torque``).
+    corners : sequence of str
+        The corners (``fl``, ``fr``, ``rl``, ``rr``; ``""`` for a single corner).
     """
     if not corners:
         return (base,)
@@ -85,7 +92,13 @@ def corner_signal_names(base: str, corners: Sequence[str] = WHEELS) -> tuple[str
 
 
 class Corners(NamedTuple):
-    """One value per wheel, in the order of :data:`WHEELS`."""
+    """One value per wheel, in the order of :data:`WHEELS`.
+
+    Parameters
+    ----------
+    fl, fr, rl, rr : object
+        The values of the front-left, front-right, rear-left and rear-right wheels.
+    """
 
     fl: object
     fr: object
@@ -127,6 +140,17 @@ def braking_slip(wheel_speed, wheel_radius, vx, v_min: float = V_MIN):
     """Braking slip λ = −κ = (v_x − ω R) / max(|v_x|, v_min) [-], 1 for a locked wheel.
 
     The lecture's deceleration form (slide 12); same parameters as :func:`longitudinal_slip`.
+
+    Parameters
+    ----------
+    wheel_speed : float, numpy.ndarray or casadi.SX
+        Wheel spin rate ω [rad/s].
+    wheel_radius : float
+        Effective rolling radius R [m].
+    vx : float, numpy.ndarray or casadi.SX
+        Longitudinal speed of the wheel centre in wheel axes v_x [m/s].
+    v_min : float
+        Low-speed regularisation of the denominator [m/s].
     """
     return -longitudinal_slip(wheel_speed, wheel_radius, vx, v_min)
 
@@ -135,6 +159,17 @@ def traction_slip(wheel_speed, wheel_radius, vx, v_min: float = V_MIN):
     """Traction slip (ω R − v_x) / max(|ω R|, v_min) [-], 1 for a wheel spinning at standstill.
 
     The lecture's acceleration form (slide 12); same parameters as :func:`longitudinal_slip`.
+
+    Parameters
+    ----------
+    wheel_speed : float, numpy.ndarray or casadi.SX
+        Wheel spin rate ω [rad/s].
+    wheel_radius : float
+        Effective rolling radius R [m].
+    vx : float, numpy.ndarray or casadi.SX
+        Longitudinal speed of the wheel centre in wheel axes v_x [m/s].
+    v_min : float
+        Low-speed regularisation of the denominator [m/s].
     """
     circumferential = wheel_speed * wheel_radius
     return (circumferential - vx) / bk.safe_positive(bk.abs_(circumferential), v_min)
@@ -145,6 +180,11 @@ def corner_positions(vehicle: CornerGeometry) -> tuple[Corners, Corners]:
 
     x_fl = x_fr = l_f, x_rl = x_rr = −l_r; y_fl = t_f/2, y_fr = −t_f/2, y_rl = t_r/2,
     y_rr = −t_r/2 (ISO 8855, y to the left).
+
+    Parameters
+    ----------
+    vehicle : CornerGeometry
+        The vehicle: l_f, l_r [m] and the track widths t_f, t_r [m].
     """
     x = Corners(vehicle.lf, vehicle.lf, -vehicle.lr, -vehicle.lr)
     y = Corners(

@@ -57,6 +57,11 @@ def understeer_gradient(vehicle: VehicleParams) -> float:
     """Understeer gradient K = (m / L)(l_r / C_f − l_f / C_r) [rad/(m/s²)].
 
     Positive: understeer; zero: neutral steer; negative: oversteer.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     """
     instance_argument("vehicle", vehicle, VehicleParams)
     v = vehicle
@@ -70,6 +75,11 @@ def understeer_gradient_deg_per_g(vehicle: VehicleParams) -> float:
 
     Equal to the lecture's K = W_f/C_f − W_r/C_r (slide 78) with the static axle loads W [N]
     and the axle cornering stiffnesses C [N/rad], converted from rad to degrees.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     """
     return math.degrees(understeer_gradient(vehicle) * GRAVITY)
 
@@ -99,12 +109,28 @@ def yaw_rate_gain(vehicle: VehicleParams, vx: float) -> float:
 
 
 def lateral_acceleration_gain(vehicle: VehicleParams, vx: float) -> float:
-    """Steady-state lateral-acceleration gain a_y/δ = v_x² / (L + K v_x²) [m/s² per rad]."""
+    """Steady-state lateral-acceleration gain a_y/δ = v_x² / (L + K v_x²) [m/s² per rad].
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
+    vx : float
+        Forward speed v_x [m/s].
+    """
     return float(vx) ** 2 / _gain_denominator(vehicle, vx)
 
 
 def curvature_gain(vehicle: VehicleParams, vx: float) -> float:
-    """Steady-state path-curvature gain (1/R)/δ = 1 / (L + K v_x²) [1/m per rad]."""
+    """Steady-state path-curvature gain (1/R)/δ = 1 / (L + K v_x²) [1/m per rad].
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
+    vx : float
+        Forward speed v_x [m/s].
+    """
     return 1.0 / _gain_denominator(vehicle, vx)
 
 
@@ -112,6 +138,13 @@ def side_slip_gain(vehicle: VehicleParams, vx: float) -> float:
     """Steady-state side-slip gain β/δ = (l_r − l_f m v_x² / (L C_r)) / (L + K v_x²) [-].
 
     β at the centre of gravity changes sign at v_x = √(l_r L C_r / (l_f m)).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
+    vx : float
+        Forward speed v_x [m/s].
     """
     denominator = _gain_denominator(vehicle, vx)
     v = vehicle
@@ -125,6 +158,11 @@ def characteristic_speed(vehicle: VehicleParams) -> float:
     At this speed the steady-state steer angle is twice the Ackermann angle and the yaw-rate
     gain r/δ is largest. For neutral or oversteering vehicles (K <= 0) the steer angle never
     reaches twice the Ackermann angle: the result is ``inf``.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     """
     gradient = understeer_gradient(vehicle)
     return math.sqrt(vehicle.wheelbase / gradient) if gradient > 0 else math.inf
@@ -137,6 +175,11 @@ def critical_speed(vehicle: VehicleParams) -> float:
     the steady-state steer angle for any circle is zero or negative. Understeering and
     neutral-steer vehicles (K >= 0) are stable at every speed in the linear model: the result
     is ``inf``.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     """
     gradient = understeer_gradient(vehicle)
     return math.sqrt(-vehicle.wheelbase / gradient) if gradient < 0 else math.inf
@@ -147,8 +190,11 @@ def ackermann_angle(vehicle: VehicleParams, radius: float) -> float:
 
     Parameters
     ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase L).
     radius : float
         Turn radius R [m] > 0; the small-angle form requires R ≫ L.
+
     """
     instance_argument("vehicle", vehicle, VehicleParams)
     return vehicle.wheelbase / positive_argument("radius", radius, "m")
@@ -159,10 +205,13 @@ def steer_angle_for_radius(vehicle: VehicleParams, radius: float, vx: float) -> 
 
     Parameters
     ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     radius : float
         Turn radius R [m] > 0.
     vx : float
         Forward speed v_x [m/s] >= 0.
+
     """
     speed = nonnegative_argument("vx", vx, "m/s")
     return ackermann_angle(vehicle, radius) + understeer_gradient(vehicle) * speed**2 / radius
@@ -188,10 +237,13 @@ def constant_radius_curve(
 
     Parameters
     ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     radius : float
         Circle radius R [m] > 0.
     lateral_acceleration : array_like
         Steady-state lateral accelerations a_y [m/s²] >= 0.
+
     """
     accelerations = _accelerations(lateral_acceleration)
     return ackermann_angle(vehicle, radius) + understeer_gradient(vehicle) * accelerations
@@ -206,10 +258,13 @@ def constant_speed_curve(
 
     Parameters
     ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
     vx : float
         Forward speed v_x [m/s] > 0.
     lateral_acceleration : array_like
         Steady-state lateral accelerations a_y [m/s²] >= 0.
+
     """
     gradient = understeer_gradient(vehicle)
     speed = positive_argument("vx", vx, "m/s")

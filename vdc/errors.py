@@ -75,7 +75,15 @@ class TirFormatError(ValueError):
 
 
 class SolverError(RuntimeError):
-    """A numerical solver did not succeed; ``status`` holds the solver's own status."""
+    """A numerical solver did not succeed; ``status`` holds the solver's own status.
+
+    Parameters
+    ----------
+    message : str
+        What failed, in words.
+    status : object
+        The solver's own status (an OSQP status string, IPOPT's return status).
+    """
 
     def __init__(self, message: str, *, status: object = None) -> None:
         super().__init__(f"{message} (solver status: {status})" if status is not None else message)
@@ -94,7 +102,15 @@ class SimulationError(RuntimeError):
 
 class RunInterrupted(KeyboardInterrupt):
     """Ctrl-C during a run: ``result`` holds the :class:`~vdc.simulation.results.SimResult` so
-    far."""
+    far.
+
+    Parameters
+    ----------
+    message : str
+        What was interrupted.
+    result : SimResult, optional
+        The run up to the interrupt.
+    """
 
     def __init__(self, message: str, result=None) -> None:
         super().__init__(message)
@@ -104,7 +120,21 @@ class RunInterrupted(KeyboardInterrupt):
 class ValidityError(SimulationError):
     """A run left the range where its plant's model holds (a rollover in a planar model, a
     roll angle beyond a linear roll model). ``plant``, ``signal``, ``value`` and ``time`` [s]
-    say where."""
+    say where.
+
+    Parameters
+    ----------
+    message : str
+        What happened, in words.
+    plant : str
+        The plant's class name.
+    signal : str
+        The output that left its range.
+    value : float
+        Its value there.
+    time : float
+        When [s].
+    """
 
     def __init__(self, message: str, *, plant: str, signal: str, value: float,
                  time: float) -> None:

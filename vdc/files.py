@@ -18,7 +18,13 @@ __all__ = ["replacing", "write_atomically"]
 @contextmanager
 def replacing(path: str | Path) -> Iterator[Path]:
     """A temporary path beside ``path`` (same suffix) to write to; renamed to ``path`` when
-    the block ends without an error, removed when it raises."""
+    the block ends without an error, removed when it raises.
+
+    Parameters
+    ----------
+    path : str or path
+        The file to write.
+    """
     target = Path(path)
     handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.stem}.",
                                          suffix=target.suffix)
@@ -33,7 +39,15 @@ def replacing(path: str | Path) -> Iterator[Path]:
 
 
 def write_atomically(path: str | Path, text: str | bytes) -> Path:
-    """Write ``text`` (or bytes) to ``path`` whole or not at all (:func:`replacing`)."""
+    """Write ``text`` (or bytes) to ``path`` whole or not at all (:func:`replacing`).
+
+    Parameters
+    ----------
+    path : str or path
+        The file.
+    text : str or bytes
+        Its content.
+    """
     with replacing(path) as temporary:
         if isinstance(text, bytes):
             temporary.write_bytes(text)

@@ -174,7 +174,13 @@ def _base(name: str) -> tuple[str, str]:
 
 
 def signal_unit(name: str) -> str | None:
-    """The SI unit of signal ``name``, or ``None`` when vdc does not know it (never guessed)."""
+    """The SI unit of signal ``name``, or ``None`` when vdc does not know it (never guessed).
+
+    Parameters
+    ----------
+    name : str
+        The signal.
+    """
     base, rule = _base(name)
     if not base:
         return None
@@ -198,6 +204,13 @@ def display_unit(name: str, unit: str | None = None) -> tuple[str | None, float]
     deg for rad, deg/s for rad/s (not a wheel's spin), km/h for ``vx`` and ``speed``, bar for
     Pa, kN for tyre forces, mm for the vertical lengths of ride; every other unit is shown as
     it is, factor 1.
+
+    Parameters
+    ----------
+    name : str
+        The signal.
+    unit : str, optional
+        Its SI unit, instead of the signal table's.
     """
     unit = unit if unit is not None else signal_unit(name)
     base, rule = _base(name)
@@ -216,7 +229,17 @@ def display_unit(name: str, unit: str | None = None) -> tuple[str | None, float]
 
 def axis_label(name: str, unit: str | None = None, display: bool = True) -> str:
     """``"yaw rate [deg/s]"``: the name in words and its (display) unit; ``"[-]"`` for a
-    dimensionless signal; the bare words when the unit is unknown."""
+    dimensionless signal; the bare words when the unit is unknown.
+
+    Parameters
+    ----------
+    name : str
+        The signal.
+    unit : str, optional
+        Its unit, instead of the signal table's.
+    display : bool
+        In the display unit (deg, km/h, bar) instead of SI.
+    """
     shown = display_unit(name, unit)[0] if display else (unit or signal_unit(name))
     words = name.replace("_", " ")
     return f"{words} [{shown}]" if shown else words
@@ -226,7 +249,15 @@ def corner_of(name: str, base: str) -> str | None:
     """The corner ``name`` is ``base``'s signal at: "" for ``base`` itself, the corner for
     ``<base>_<corner>`` (a wheel of :data:`vdc.conventions.WHEELS`, ``front``, ``rear``, ``left`` or
     ``right``), and
-    ``None`` for any other name. The signal table's naming rule, the one place it is read."""
+    ``None`` for any other name. The signal table's naming rule, the one place it is read.
+
+    Parameters
+    ----------
+    name : str
+        A signal name.
+    base : str
+        The signal's name without its corner.
+    """
     if name == base:
         return ""
     stem, _, corner = name.rpartition("_")
@@ -236,5 +267,15 @@ def corner_of(name: str, base: str) -> str | None:
 def read_signals(names, y: Mapping[str, float], r: Mapping[str, float]) -> dict[str, float]:
     """``names`` from ``r`` (a sensor's or estimator's published signal, a schedule) where it
     has them, else from the plant's outputs ``y``: how a sensor, an estimator or ESC's
-    friction estimate reads by name."""
+    friction estimate reads by name.
+
+    Parameters
+    ----------
+    names : iterable of str
+        The signals to read.
+    y : mapping of str to float
+        The plant's outputs.
+    r : mapping of str to float
+        The published signals and schedules.
+    """
     return {name: r[name] if name in r else y[name] for name in names}

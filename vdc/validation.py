@@ -42,6 +42,11 @@ def require_finite_fields(obj: object) -> None:
     """Every ``float`` field of the dataclass ``obj`` holds a finite real number.
 
     A string, ``None`` or other non-number in a float field, NaN and ±inf all raise.
+
+    Parameters
+    ----------
+    obj : object
+        The dataclass instance.
     """
     for field in dataclasses.fields(obj):
         if field.type not in ("float", float):
@@ -54,14 +59,30 @@ def require_finite_fields(obj: object) -> None:
 
 
 def require_positive(obj: object, *names: str) -> None:
-    """Each named field is > 0."""
+    """Each named field is > 0.
+
+    Parameters
+    ----------
+    obj : object
+        The dataclass instance.
+    names : str
+        The fields.
+    """
     for name in names:
         if not _value(obj, name) > 0:
             raise _fail(obj, name, "> 0")
 
 
 def require_nonnegative(obj: object, *names: str) -> None:
-    """Each named field is >= 0."""
+    """Each named field is >= 0.
+
+    Parameters
+    ----------
+    obj : object
+        The dataclass instance.
+    names : str
+        The fields.
+    """
     for name in names:
         if not _value(obj, name) >= 0:
             raise _fail(obj, name, ">= 0")
@@ -71,7 +92,19 @@ def require_in_range(
     obj: object, name: str, lower: float, upper: float, *, open_lower: bool = False,
     open_upper: bool = False,
 ) -> None:
-    """The named field lies in the interval from ``lower`` to ``upper`` (closed unless said)."""
+    """The named field lies in the interval from ``lower`` to ``upper`` (closed unless said).
+
+    Parameters
+    ----------
+    obj : object
+        The dataclass instance.
+    name : str
+        The field.
+    lower, upper : float
+        The interval's ends.
+    open_lower, open_upper : bool
+        Whether each end is excluded.
+    """
     value = _value(obj, name)
     above = value > lower if open_lower else value >= lower
     below = value < upper if open_upper else value <= upper
@@ -94,7 +127,17 @@ def _real_argument(name: str, value: object) -> float:
 
 
 def positive_argument(name: str, value: object, unit: str = "") -> float:
-    """Return ``value`` as a float if it is a finite number > 0, else raise naming ``name``."""
+    """Return ``value`` as a float if it is a finite number > 0, else raise naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        Its value.
+    unit : str
+        Its unit, for the message.
+    """
     number = _real_argument(name, value)
     if not number > 0:
         raise ParameterError(f"{_label(name, unit)} must be > 0; got {value!r}")
@@ -102,7 +145,17 @@ def positive_argument(name: str, value: object, unit: str = "") -> float:
 
 
 def nonnegative_argument(name: str, value: object, unit: str = "") -> float:
-    """Return ``value`` as a float if it is a finite number >= 0, else raise naming ``name``."""
+    """Return ``value`` as a float if it is a finite number >= 0, else raise naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        Its value.
+    unit : str
+        Its unit, for the message.
+    """
     number = _real_argument(name, value)
     if not number >= 0:
         raise ParameterError(f"{_label(name, unit)} must be >= 0; got {value!r}")
@@ -110,7 +163,17 @@ def nonnegative_argument(name: str, value: object, unit: str = "") -> float:
 
 
 def instance_argument(name: str, value: object, expected: type) -> None:
-    """Raise ``TypeError`` naming ``name`` unless ``value`` is an ``expected`` instance."""
+    """Raise ``TypeError`` naming ``name`` unless ``value`` is an ``expected`` instance.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        Its value.
+    expected : type
+        The class it must be an instance of.
+    """
     if not isinstance(value, expected):
         raise TypeError(
             f"{name} must be a {expected.__name__}; got {type(value).__name__} {value!r:.60}"
@@ -121,6 +184,15 @@ def choice_argument(name: str, value: object, valid: Iterable[str]) -> str:
     """Return ``value`` if it is one of ``valid``, else raise ChoiceError naming ``name``.
 
     The message: ``"{name} must be one of (...); got 'x'. Did you mean 'y'?"``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        Its value.
+    valid : iterable of str
+        The valid values.
     """
     valid = tuple(valid)
     if not isinstance(value, str) or value not in valid:
@@ -132,7 +204,13 @@ def choice_argument(name: str, value: object, valid: Iterable[str]) -> str:
 def known_fields(cls: type) -> type:
     """Class decorator for a parameter dataclass: an unknown keyword is a TypeError that names
     the class, the keyword, the nearest field and the valid ones (``VehicleParams(mas=1500)``:
-    "Did you mean 'mass'?"), instead of Python's bare "unexpected keyword argument"."""
+    "Did you mean 'mass'?"), instead of Python's bare "unexpected keyword argument".
+
+    Parameters
+    ----------
+    cls : type
+        The dataclass.
+    """
     init = cls.__init__
     names = tuple(f.name for f in dataclasses.fields(cls) if f.init)
 

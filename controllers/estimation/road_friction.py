@@ -77,6 +77,11 @@ class RoadFrictionEstimator:
         Invert the tyre at ``normal_load_estimate_<w>`` (else at the static loads).
     dt : float
         Sample time [s].
+    output_names : tuple of str
+        The plant inputs it drives (none).
+    published_names : tuple of str
+        The signals it publishes.
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

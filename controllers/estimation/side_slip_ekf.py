@@ -63,6 +63,11 @@ class SideSlipEKF:
         ESC's requested yaw moment [N m] (read at its previous sample), None for none.
     dt : float
         Sample time [s].
+    output_names : tuple of str
+        The plant inputs it drives (none).
+    published_names : tuple of str
+        The signals it publishes.
+
     """
 
     model: NonlinearBicycle = field(default_factory=NonlinearBicycle)

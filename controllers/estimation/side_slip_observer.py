@@ -45,8 +45,13 @@ class KinematicSideSlipObserver:
         [m/s] below which v̂_y is held at 0.
     lateral_acceleration_signal, yaw_rate_signal, steer_signal, speed_signal : str
         The signals read.
+    side_slip_name, vy_name : str
+        The names it publishes β and v_y under.
     dt : float
         Sample time [s].
+    output_names : tuple of str
+        The plant inputs it drives (none).
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

@@ -69,6 +69,11 @@ class VehicleSpeedEstimator:
         None: no cornering correction).
     dt : float
         Sample time [s].
+    output_names : tuple of str
+        The plant inputs it drives (none).
+    published_names : tuple of str
+        The signals it publishes.
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

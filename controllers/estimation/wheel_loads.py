@@ -36,6 +36,11 @@ class WheelLoadEstimator:
         The accelerometer readings [m/s²].
     dt : float
         Sample time [s].
+    output_names : tuple of str
+        The plant inputs it drives (none).
+    published_names : tuple of str
+        The signals it publishes.
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

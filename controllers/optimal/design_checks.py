@@ -44,7 +44,17 @@ STABILITY_MARGIN = 1e-9
 
 
 def require_finite_matrix(name: str, matrix: object, shape: tuple[int, int]) -> np.ndarray:
-    """``matrix`` as a float array of ``shape``, or a ParameterError naming ``name``."""
+    """``matrix`` as a float array of ``shape``, or a ParameterError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The matrix's name, for the message.
+    matrix : array_like
+        The matrix.
+    shape : tuple of int
+        Its shape.
+    """
     try:
         array = np.atleast_2d(np.asarray(matrix, dtype=float))
     except (TypeError, ValueError) as error:
@@ -116,7 +126,15 @@ def weight_matrix(
 
 
 def unstable_modes(a: np.ndarray, dt: float) -> list[tuple[complex, np.ndarray]]:
-    """Eigenvalues of A that are not asymptotically stable, with their left eigenvectors."""
+    """Eigenvalues of A that are not asymptotically stable, with their left eigenvectors.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        A.
+    dt : float
+        Sample time [s] (0: continuous time).
+    """
     eigenvalues, left = np.linalg.eig(a.T)
     modes = []
     for value, vector in zip(eigenvalues, left.T, strict=True):
@@ -149,7 +167,17 @@ def _describe(value: complex) -> str:
 def require_stabilizable(
     a: np.ndarray, b: np.ndarray, dt: float, states: Sequence[str], inputs: Sequence[str],
 ) -> None:
-    """ParameterError unless every not-asymptotically-stable mode of A is controllable by B."""
+    """ParameterError unless every not-asymptotically-stable mode of A is controllable by B.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        A and B.
+    dt : float
+        Sample time [s] (0: continuous time).
+    states, inputs : sequence of str
+        The names, for the message.
+    """
     fixed = _fixed_modes(a, b, dt)
     if fixed:
         value = fixed[0]
@@ -167,6 +195,17 @@ def require_detectable(
 
     A mode that Q does not see costs nothing to leave alone, so the optimal gain would not
     stabilise it (and on the imaginary axis the Riccati equation has no stabilising solution).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        A.
+    q : numpy.ndarray
+        Q.
+    dt : float
+        Sample time [s] (0: continuous time).
+    states : sequence of str
+        The state names, for the message.
     """
     fixed = _fixed_modes(a.T, q, dt)  # PBH on the dual pair (Aᵀ, Q)
     if fixed:

@@ -60,7 +60,13 @@ class GainSchedule:
         return self.designs[0].input_names
 
     def gain(self, speed: float) -> np.ndarray:
-        """K(v_x) by linear interpolation in the table, held constant beyond its ends."""
+        """K(v_x) by linear interpolation in the table, held constant beyond its ends.
+
+        Parameters
+        ----------
+        speed : float
+            v_x [m/s].
+        """
         if len(self.speeds) == 1:
             return self._table[0]
         weight = np.interp(speed, self.speeds, np.arange(len(self.speeds)))
@@ -71,7 +77,13 @@ class GainSchedule:
 
     def gain_entries(self, speed) -> list[list]:
         """K(v_x) entry by entry, on numbers or CasADi symbols: the same interpolation as
-        :meth:`gain`, written as K_0 + Σ_i (K_i+1 − K_i) clip((v − v_i) / (v_i+1 − v_i), 0, 1)."""
+        :meth:`gain`, written as K_0 + Σ_i (K_i+1 − K_i) clip((v − v_i) / (v_i+1 − v_i), 0, 1).
+
+        Parameters
+        ----------
+        speed : float or casadi.SX
+            v_x [m/s].
+        """
         table = self._table
         entries = [[float(value) for value in row] for row in table[0]]
         for i in range(len(self.speeds) - 1):
@@ -88,7 +100,19 @@ def scheduled_lqr(
     model_at: Callable[[float], control.StateSpace], speeds: Sequence[float],
     state_weights=None, input_weights=None, *, inputs: Sequence[str] | None = None,
 ) -> GainSchedule:
-    """LQR designs of ``model_at(v)`` for each grid speed ``v`` [m/s], as a GainSchedule."""
+    """LQR designs of ``model_at(v)`` for each grid speed ``v`` [m/s], as a GainSchedule.
+
+    Parameters
+    ----------
+    model_at : callable
+        Speed [m/s] → the model to design on.
+    speeds : sequence of float
+        The grid [m/s].
+    state_weights, input_weights : optional
+        As :func:`controllers.optimal.lqr.lqr`.
+    inputs : sequence of str, optional
+        The inputs designed for.
+    """
     grid = np.asarray(speeds, dtype=float)
     if grid.ndim != 1 or len(grid) == 0:
         raise ParameterError(f"speeds must be a non-empty 1-D sequence; got {speeds!r}")

@@ -115,7 +115,13 @@ class LQRDesign:
         return float(np.linalg.norm(sum(terms)) / max(scale, np.finfo(float).tiny))
 
     def gain_for(self, input_name: str) -> dict[str, float]:
-        """One row of K by state name: the gains of input ``input_name``."""
+        """One row of K by state name: the gains of input ``input_name``.
+
+        Parameters
+        ----------
+        input_name : str
+            The input.
+        """
         if input_name not in self.input_names:
             raise ConfigError(f"{input_name!r} is not a designed input; they are "
                               f"{self.input_names}.{did_you_mean(input_name, self.input_names)}")
@@ -125,7 +131,15 @@ class LQRDesign:
 
 def select_inputs(model: control.StateSpace, inputs: Sequence[str] | None) -> tuple[str, ...]:
     """The inputs a design may use: ``inputs`` checked by name, or the control inputs the
-    model declares (every input of a model that declares no roles)."""
+    model declares (every input of a model that declares no roles).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    inputs : sequence of str or None
+        The inputs asked for.
+    """
     labels = tuple(model.input_labels)
     if inputs is None:
         chosen = control_inputs(model)
@@ -158,7 +172,17 @@ def output_weight_terms(model: control.StateSpace, output_weights: Mapping[str, 
                         inputs: Sequence[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C_zᵀWC_z, C_zᵀWD_z, D_zᵀWD_z) of ``{output name: weight}`` over the designed
     ``inputs`` (module docstring). A weight on an output that does not exist is a ConfigError
-    naming the nearest one; a negative weight is a ParameterError."""
+    naming the nearest one; a negative weight is a ParameterError.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The model.
+    output_weights : mapping of str to float
+        Output → weight.
+    inputs : sequence of str
+        The designed inputs.
+    """
     labels = tuple(model.output_labels)
     if not isinstance(output_weights, Mapping) or not output_weights:
         raise ConfigError("output_weights must map output names to weights, e.g. "

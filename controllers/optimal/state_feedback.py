@@ -34,7 +34,15 @@ REFERENCE_SUFFIX = "_reference"
 
 
 def signal_value(name: str, *sources: Mapping[str, float]) -> float:
-    """``name`` from the first of ``sources`` that has it, else a ConfigError listing them."""
+    """``name`` from the first of ``sources`` that has it, else a ConfigError listing them.
+
+    Parameters
+    ----------
+    name : str
+        The signal.
+    sources : mapping of str to float
+        Where to look, in order.
+    """
     for source in sources:
         if name in source:
             return float(source[name])
@@ -116,7 +124,13 @@ class StateFeedback:
                 for j, x in enumerate(self.design.state_names)}
 
     def gain(self, y: Mapping[str, float]) -> np.ndarray:
-        """K for this sample (interpolated in a schedule)."""
+        """K for this sample (interpolated in a schedule).
+
+        Parameters
+        ----------
+        y : mapping of str to float
+            The sample's measurements (the schedule's speed).
+        """
         if isinstance(self.design, GainSchedule):
             return self.design.gain(float(y[self.schedule_signal]))
         return self.design.gain
@@ -142,7 +156,13 @@ class StateFeedback:
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the error
-        integrals; a name the plant measures is read from ``y``, any other from ``r``)."""
+        integrals; a name the plant measures is read from ``y``, any other from ``r``).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
+        """
         wanted = self._reads
         reads = tuple(n for n in wanted if n in measured)
         given = {n: None for n in wanted if n not in measured}
@@ -155,7 +175,15 @@ class StateFeedback:
         """One sample on numbers or symbols: (the next memory's entries, the commands by name);
         memory holds the error integrals at their states' places. The conditional integration:
         an error is not integrated where it would push an input already at its bound further
-        (u = clip(u_0 − K (x − x_0)))."""
+        (u = clip(u_0 − K (x − x_0))).
+
+        Parameters
+        ----------
+        memory : numpy.ndarray or casadi.SX
+            The error integrals at their states' places.
+        y, r : mapping
+            The measurements and the references.
+        """
         names, integrals = self.design.state_names, set(self._integrals)
 
         def value(name):

@@ -19,7 +19,17 @@ __all__ = ["bounds_by_name", "horizon_references", "trajectory", "vector"]
 
 
 def bounds_by_name(name, spec, names) -> tuple[np.ndarray, np.ndarray]:
-    """Lower/upper vectors (default ∓inf) from {name: (low, high)}; lower > upper is an error."""
+    """Lower/upper vectors (default ∓inf) from {name: (low, high)}; lower > upper is an error.
+
+    Parameters
+    ----------
+    name : str
+        What the bounds are of, for the message.
+    spec : mapping of str to (float, float) or None
+        Name → (low, high).
+    names : sequence of str
+        The names in vector order.
+    """
     lower = np.full(len(names), -np.inf)
     upper = np.full(len(names), np.inf)
     for signal, pair in (spec or {}).items():
@@ -43,6 +53,17 @@ def trajectory(name, value, names, length) -> np.ndarray:
     """(length, len(names)) array from None, {name: scalar or sequence}, or an array.
 
     Every entry must be finite: a NaN reference is an error before any solver runs.
+
+    Parameters
+    ----------
+    name : str
+        What it is, for the message.
+    value : None, mapping or array_like
+        The trajectory.
+    names : sequence of str
+        The columns.
+    length : int
+        The rows.
     """
     if value is None:
         return np.zeros((length, len(names)))
@@ -74,7 +95,17 @@ def trajectory(name, value, names, length) -> np.ndarray:
 
 
 def vector(name: str, value, names: Sequence[str]) -> np.ndarray:
-    """One finite value per name, from a vector of that length or a mapping by name."""
+    """One finite value per name, from a vector of that length or a mapping by name.
+
+    Parameters
+    ----------
+    name : str
+        What it is, for the message.
+    value : array_like or mapping
+        The values.
+    names : sequence of str
+        The names in vector order.
+    """
     if isinstance(value, np.ndarray) and value.shape == (len(names),):
         candidate = value.astype(float, copy=False)
     elif isinstance(value, Mapping) and len(value) == len(names) and all(
@@ -97,6 +128,21 @@ def horizon_references(
     t + k dt, k = 0..N, the inputs at k = 0..N−1; without it the constants
     ``<name>_reference`` of ``r`` are used. A name that is neither a state nor a commanded
     input is an error.
+
+    Parameters
+    ----------
+    reference_trajectory : callable or None
+        ``times → {name: values}``.
+    t : float
+        The sample's time [s].
+    dt : float
+        The controller's sample time [s].
+    horizon : int
+        N.
+    state_names, input_names : sequence of str
+        The model's names.
+    r : mapping of str to float
+        The sample's references.
     """
     if reference_trajectory is None:
         return ({k: float(r[f"{k}_reference"]) for k in state_names if f"{k}_reference" in r},

@@ -232,7 +232,13 @@ class LinearMPC(PredictiveController):
     # -- per step -----------------------------------------------------------------------
     def reset(self, previous_input: Mapping[str, float] | None = None) -> None:
         """Forget the plan, the log and OSQP's warm start; u_{−1} from ``previous_input``
-        (default 0)."""
+        (default 0).
+
+        Parameters
+        ----------
+        previous_input : mapping of str to float, optional
+            u_{−1} by name.
+        """
         self._forget(previous_input)
         self._solver.restart()
 
@@ -273,6 +279,21 @@ class LinearMPC(PredictiveController):
         :attr:`disturbance_names`;
         ``previous_input``: u_{−1} for the rate bounds (default: the last applied input).
         Every call appends a :class:`StepRecord` (at ``time``) to :attr:`log`.
+
+        Parameters
+        ----------
+        state : mapping or array_like
+            x̂, by name or as a vector.
+        state_reference : array_like or mapping, optional
+            x̄_k for k = 0..N.
+        input_reference : array_like or mapping, optional
+            ū_k for k = 0..N−1.
+        disturbance : mapping, optional
+            d_k by name over the horizon.
+        previous_input : mapping or array_like, optional
+            u_{−1} for the rate bounds (default: the last applied).
+        time : float
+            The sample's time [s], for the log.
         """
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
         x0 = vector("state", state, self.state_names)

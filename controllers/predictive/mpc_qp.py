@@ -32,7 +32,29 @@ __all__ = ["CondensedQP", "MPCProblem", "SparseQP"]
 
 @dataclass(frozen=True)
 class MPCProblem:
-    """Matrices of one linear MPC problem, inputs already scaled (B̃ = B σ, R̃ = σ R σ)."""
+    """Matrices of one linear MPC problem, inputs already scaled (B̃ = B σ, R̃ = σ R σ).
+
+    Parameters
+    ----------
+    a, b, e : numpy.ndarray
+        The discrete model x_{k+1} = A x_k + B̃ ũ_k + E d_k (B̃ scaled).
+    q, r : numpy.ndarray
+        The stage weights on the states and the scaled inputs.
+    terminal : numpy.ndarray
+        The terminal weight.
+    horizon : int
+        N.
+    input_low, input_high : numpy.ndarray
+        Bounds of the scaled inputs.
+    rate_low, rate_high : numpy.ndarray
+        Bounds of their change per sample (∓inf where none).
+    soft : tuple of int
+        The states with soft bounds.
+    state_low, state_high : numpy.ndarray
+        Their bounds.
+    slack_weights : tuple of float
+        (linear, quadratic) weight of the slacks.
+    """
 
     a: np.ndarray
     b: np.ndarray
@@ -92,7 +114,13 @@ def _slack_rows(selected: sparse.spmatrix, count: int):
 
 
 class SparseQP:
-    """States as variables: block-sparse P and A, x̂ and d in the bounds."""
+    """States as variables: block-sparse P and A, x̂ and d in the bounds.
+
+    Parameters
+    ----------
+    problem : MPCProblem
+        The problem's matrices and bounds.
+    """
 
     def __init__(self, problem: MPCProblem) -> None:
         self.problem = p = problem
@@ -139,7 +167,19 @@ class SparseQP:
         self.variables = self.hessian.shape[0]
 
     def vectors(self, x0, d, previous, x_ref, u_ref):
-        """(q, l, u) for this step; q is None when the references are zero."""
+        """(q, l, u) for this step; q is None when the references are zero.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The measured state x̂.
+        d : numpy.ndarray
+            The measured disturbances over the horizon.
+        previous : numpy.ndarray
+            The input applied last (for the rate bounds), scaled.
+        x_ref, u_ref : numpy.ndarray or None
+            The state and input references over the horizon (``None``: zero).
+        """
         p, n = self.problem, self.problem.a.shape[0]
         m, horizon = p.b.shape[1], p.horizon
         lower, upper = self._lower, self._upper
@@ -160,13 +200,30 @@ class SparseQP:
         return linear, lower, upper
 
     def unpack(self, z, x0, d):
+        """(inputs (N, m), predicted states (N + 1, n)) of a QP solution.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            The QP's solution vector.
+        x0 : numpy.ndarray
+            The measured state x̂.
+        d : numpy.ndarray
+            The measured disturbances over the horizon.
+        """
         n, m = self.problem.a.shape[0], self.problem.b.shape[1]
         states = z[:self._n_x].reshape(-1, n)
         return states, z[self._n_x:self._n_x + self._n_u].reshape(-1, m)
 
 
 class CondensedQP:
-    """States eliminated: dense P over the inputs, x̂ and d in q."""
+    """States eliminated: dense P over the inputs, x̂ and d in q.
+
+    Parameters
+    ----------
+    problem : MPCProblem
+        The problem's matrices and bounds.
+    """
 
     def __init__(self, problem: MPCProblem) -> None:
         self.problem = p = problem
@@ -229,6 +286,19 @@ class CondensedQP:
             [self._phi, self._gamma, self._psi]])
 
     def vectors(self, x0, d, previous, x_ref, u_ref):
+        """(q, l, u) of the QP for this step (q is None when the references are zero).
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The measured state x̂.
+        d : numpy.ndarray
+            The measured disturbances over the horizon.
+        previous : numpy.ndarray
+            The input applied last (for the rate bounds), scaled.
+        x_ref, u_ref : numpy.ndarray or None
+            The state and input references over the horizon (``None``: zero).
+        """
         p, m = self.problem, self.problem.b.shape[1]
         linear_u = self._from_state @ x0 + self._from_disturbance @ d.ravel()
         if x_ref is not None:
@@ -247,6 +317,17 @@ class CondensedQP:
         return np.concatenate([linear_u, self._slack_linear]), lower, upper
 
     def unpack(self, z, x0, d):
+        """(inputs (N, m), predicted states (N + 1, n)) of a QP solution.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            The QP's solution vector.
+        x0 : numpy.ndarray
+            The measured state x̂.
+        d : numpy.ndarray
+            The measured disturbances over the horizon.
+        """
         n, m = self.problem.a.shape[0], self.problem.b.shape[1]
         inputs = z[:self._n_u]
         states = self._prediction @ np.concatenate([x0, inputs, d.ravel()])

@@ -96,11 +96,15 @@ class NonlinearMPC(PredictiveController):
         Q, R and P by name or as matrices (P defaults to Q).
     input_bounds, soft_state_bounds : mapping, optional
         ``{name: (lower, upper)}``.
+    slack_weights : tuple of float
+        (linear, quadratic) weights of the soft bounds' slacks.
     solver : {"ipopt", "sqp", "rti"}
     qp_solver : {"qrqp", "osqp"}
         QP solver of ``sqp``/``rti``.
     substeps : int
         RK4 steps per shooting interval.
+    max_iterations : int
+        The solver's iterations per solve.
     reference_trajectory : callable, optional
         ``f(times) -> {state or input name: values}`` sampled at t + k dt over the horizon;
         without it, constant references ``<name>_reference`` are read from ``r``.
@@ -109,6 +113,7 @@ class NonlinearMPC(PredictiveController):
         hash under ``$VDC_CACHE_DIR``; the first build takes seconds). Falls back to the CasADi
         virtual machine, with a warning, when there is no compiler. :attr:`compiled` tells
         which one runs.
+
     """
 
     plant: Plant
@@ -295,7 +300,19 @@ class NonlinearMPC(PredictiveController):
         """Solve from ``state`` (by name or vector); references as in
         :meth:`controllers.predictive.mpc.LinearMPC.solve`; ``held``: the uncommanded plant
         inputs by
-        name (default the plant's defaults)."""
+        name (default the plant's defaults).
+
+        Parameters
+        ----------
+        state : mapping or array_like
+            The state, by name or as a vector.
+        state_reference, input_reference : optional
+            As :meth:`controllers.predictive.mpc.LinearMPC.solve`.
+        held : mapping of str to float, optional
+            The uncommanded plant inputs.
+        time : float
+            The sample's time [s], for the log.
+        """
         n, m, horizon = len(self.state_names), len(self.output_names), self.horizon
         x0 = trajectory("state", state, self.state_names, 1)[0]
         x_ref = trajectory("state_reference", state_reference, self.state_names, horizon + 1)
@@ -342,7 +359,15 @@ class NonlinearMPC(PredictiveController):
         return PredictiveSolution(inputs, states, status, applied, source)
 
     def dynamics_residual(self, solution: NMPCSolution, held=None) -> float:
-        """max |x_{k+1} − Φ(x_k, u_k, d)| over the horizon of a solution."""
+        """max |x_{k+1} − Φ(x_k, u_k, d)| over the horizon of a solution.
+
+        Parameters
+        ----------
+        solution : NMPCSolution
+            A solution.
+        held : mapping of str to float, optional
+            The uncommanded plant inputs it was solved with.
+        """
         defaults = {**self.plant.default_input(), **dict(held or {})}
         d = np.array([defaults[name] for name in self.held_names])
         mapped = self.interval.map(self.horizon)

@@ -29,7 +29,17 @@ INFINITY = 1e30
 
 
 class QPResult(NamedTuple):
-    """Primal solution, OSQP status (``"solved"``, ``"primal infeasible"``, ...), iterations."""
+    """Primal solution, OSQP status (``"solved"``, ``"primal infeasible"``, ...), iterations.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The primal solution.
+    status : str
+        OSQP's status.
+    iterations : int
+        OSQP's iterations.
+    """
 
     x: np.ndarray
     status: str
@@ -37,7 +47,21 @@ class QPResult(NamedTuple):
 
 
 class OSQPSession:
-    """``setup`` once (P, A fixed), then ``update(q, l, u)`` and ``solve()`` per sample."""
+    """``setup`` once (P, A fixed), then ``update(q, l, u)`` and ``solve()`` per sample.
+
+    Parameters
+    ----------
+    P : scipy.sparse matrix
+        The cost's Hessian (upper triangle used).
+    q : numpy.ndarray
+        The linear cost.
+    A : scipy.sparse matrix
+        The constraints' matrix.
+    l, u : numpy.ndarray
+        The constraints' bounds.
+    settings : dict
+        OSQP settings.
+    """
 
     def __init__(self, P, q, A, l, u, **settings) -> None:  # noqa: E741 (OSQP's names)
         self._problem = (P, q, A, np.maximum(l, -INFINITY), np.minimum(u, INFINITY))
@@ -46,7 +70,15 @@ class OSQPSession:
         self.restart()
 
     def update(self, q=None, l=None, u=None) -> None:  # noqa: E741
-        """New linear cost and/or bounds (infinite bounds clipped to OSQP's infinity)."""
+        """New linear cost and/or bounds (infinite bounds clipped to OSQP's infinity).
+
+        Parameters
+        ----------
+        q : numpy.ndarray, optional
+            The linear cost.
+        l, u : numpy.ndarray, optional
+            The constraints' bounds.
+        """
         l = None if l is None else np.maximum(l, -INFINITY)  # noqa: E741
         u = None if u is None else np.minimum(u, INFINITY)
         if self._direct is not None:
@@ -56,7 +88,13 @@ class OSQPSession:
                                   if v is not None})
 
     def update_hessian(self, values: np.ndarray) -> None:
-        """New values of P's stored upper-triangle entries (same sparsity)."""
+        """New values of P's stored upper-triangle entries (same sparsity).
+
+        Parameters
+        ----------
+        values : numpy.ndarray
+            The new entries.
+        """
         self.solver.update(Px=values)
 
     def solve(self) -> QPResult:

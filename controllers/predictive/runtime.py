@@ -72,7 +72,21 @@ class PredictiveSolution:
 @dataclass(frozen=True)
 class StepRecord:
     """Log entry of a controller step: time [s], solver status, source, iterations, solve
-    time [s]."""
+    time [s].
+
+    Parameters
+    ----------
+    time : float
+        Time of the step [s].
+    status : str
+        The solver's status.
+    source : str
+        Where the applied input came from (:data:`SOLVED`, :data:`FROM_PLAN`, :data:`LAST_RESORT`).
+    iterations : int
+        The solver's iterations.
+    solve_time : float
+        Its time [s].
+    """
 
     time: float
     status: str
@@ -83,7 +97,15 @@ class StepRecord:
 
 @dataclass(frozen=True)
 class HorizonBounds:
-    """Checked bounds over the horizon: hard on the inputs, soft (with slack) on states."""
+    """Checked bounds over the horizon: hard on the inputs, soft (with slack) on states.
+
+    Parameters
+    ----------
+    input_low, input_high : numpy.ndarray
+        Hard bounds of each input (∓inf where none).
+    state_low, state_high : numpy.ndarray
+        Soft bounds of each state (∓inf where none).
+    """
 
     input_low: np.ndarray
     input_high: np.ndarray
@@ -93,13 +115,31 @@ class HorizonBounds:
     """Indices of the states with a finite soft bound."""
 
     def clip(self, move: np.ndarray) -> np.ndarray:
-        """``move`` inside the input bounds."""
+        """``move`` inside the input bounds.
+
+        Parameters
+        ----------
+        move : numpy.ndarray
+            An input vector.
+        """
         return np.clip(move, self.input_low, self.input_high)
 
 
 def horizon_bounds(input_bounds, soft_state_bounds, input_names: Sequence[str],
                    state_names: Sequence[str], slack_weights) -> HorizonBounds:
-    """Bounds by name checked and as vectors (∓inf where none is given); slack weights > 0."""
+    """Bounds by name checked and as vectors (∓inf where none is given); slack weights > 0.
+
+    Parameters
+    ----------
+    input_bounds : mapping of str to (float, float)
+        Input name → (low, high).
+    soft_state_bounds : mapping of str to (float, float)
+        State name → (low, high), kept with slack.
+    input_names, state_names : sequence of str
+        The model's inputs and states, in order.
+    slack_weights : float or mapping of str to float
+        Weight of each soft bound's slack (> 0).
+    """
     input_low, input_high = bounds_by_name("input_bounds", input_bounds, input_names)
     state_low, state_high = bounds_by_name("soft_state_bounds", soft_state_bounds, state_names)
     soft = tuple(i for i in range(len(state_names))
@@ -110,7 +150,13 @@ def horizon_bounds(input_bounds, soft_state_bounds, input_names: Sequence[str],
 
 
 class PlanMemory:
-    """The last solved plan and the samples since: the shifted-plan fallback."""
+    """The last solved plan and the samples since: the shifted-plan fallback.
+
+    Parameters
+    ----------
+    horizon : int
+        N: the plan's length in samples.
+    """
 
     def __init__(self, horizon: int) -> None:
         self.horizon = horizon
@@ -122,7 +168,13 @@ class PlanMemory:
         self.age = 0
 
     def remember(self, plan: np.ndarray) -> None:
-        """A new solved (N, m) plan, age 0."""
+        """A new solved (N, m) plan, age 0.
+
+        Parameters
+        ----------
+        plan : numpy.ndarray
+            The (N, m) inputs of the new plan.
+        """
         self.plan, self.age = plan, 0
 
     def next_move(self) -> np.ndarray | None:
@@ -149,18 +201,40 @@ class PredictiveController:
 
     def uncommanded_inputs(self, y: Mapping[str, float], r: Mapping[str, float],
                            t: float) -> Mapping[str, object] | None:
-        """The model inputs the controller does not command, at the sample at ``t`` [s]."""
+        """The model inputs the controller does not command, at the sample at ``t`` [s].
+
+        Parameters
+        ----------
+        y : mapping of str to float
+            The sample's measurements.
+        r : mapping of str to float
+            The sample's references.
+        t : float
+            Its time [s].
+        """
         raise NotImplementedError
 
     def admissible(self, move: np.ndarray) -> np.ndarray:
         """``move`` inside what the controller may apply now (here: the input bounds; a
-        controller with rate bounds narrows it to the rate window as well)."""
+        controller with rate bounds narrows it to the rate window as well).
+
+        Parameters
+        ----------
+        move : numpy.ndarray
+            An input vector.
+        """
         return self.bounds.clip(move)
 
     def fallback(self, last_resort: Callable[[], tuple[np.ndarray, str]]
                  ) -> tuple[np.ndarray, str]:
         """(applied input, source) of a step whose solve failed: the shifted plan, made
-        admissible, while it lasts; else ``last_resort()``."""
+        admissible, while it lasts; else ``last_resort()``.
+
+        Parameters
+        ----------
+        last_resort : callable
+            Returns (input, source) when no plan is left.
+        """
         move = self.plans.next_move()
         if move is not None:
             return self.admissible(move), SHIFTED_PLAN

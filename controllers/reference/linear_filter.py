@@ -93,7 +93,13 @@ class LinearFilter:
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the model's
-        state; an input the plant measures is read from ``y``, any other from ``r``)."""
+        state; an input the plant measures is read from ``y``, any other from ``r``).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
+        """
         reads = tuple(n for n in self._inputs if n in measured)
         given = {n: None for n in self._inputs if n not in measured}
 

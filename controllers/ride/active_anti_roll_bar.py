@@ -61,7 +61,23 @@ def roll_feedback_design(vehicle: VehicleParams, roll_angle_weight: float = 1.0 
                          speed: float = 80.0 / 3.6) -> LQRDesign:
     """LQR on φ [1/rad²], φ̇ [s²/rad²] and M_φ [1/(N m)²] (Bryson's rule: 1.1°, 11°/s and
     10 kN m by default) of :func:`linear_models.roll_1d` or of :func:`linear_models.yaw_roll`
-    at ``speed`` [m/s] (``model``), the roll moment its only control."""
+    at ``speed`` [m/s] (``model``), the roll moment its only control.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    roll_angle_weight : float
+        Weight on φ [1/rad²].
+    roll_rate_weight : float
+        Weight on φ̇ [s²/rad²].
+    moment_weight : float
+        Weight on M_φ [1/(N m)²].
+    model : str
+        ``"roll_1d"`` or ``"yaw_roll"``.
+    speed : float
+        Speed of the yaw-roll model [m/s].
+    """
     choice_argument("model", model, ROLL_MODELS)
     linear = roll_1d(vehicle) if model == "roll_1d" else yaw_roll(
         vehicle, positive_argument("speed", speed, "m/s"))
@@ -126,11 +142,25 @@ class ActiveAntiRollBar:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (no memory)."""
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (no memory).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
+        """
         return build_law(self, measured, self._reads, {}, np.zeros(0), self.sample)
 
     def sample(self, memory, y, r):
-        """One sample on numbers or symbols: (no memory, the two bars' moments)."""
+        """One sample on numbers or symbols: (no memory, the two bars' moments).
+
+        Parameters
+        ----------
+        memory : numpy.ndarray or casadi.SX
+            Empty.
+        y, r : mapping
+            The measurements and the references.
+        """
         v = self.vehicle
         lateral = y["vx"] * y["yaw_rate"]  # kinematic a_y (module text)
         moment = -self.feedforward * v.sprung_mass * v.roll_arm * lateral

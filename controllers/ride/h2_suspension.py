@@ -87,7 +87,13 @@ KRYLOV_TOLERANCE = 1e-9
 
 
 def default_weights(model: control.StateSpace) -> dict[str, float]:
-    """:data:`DEFAULT_WEIGHTS` on every corner of ``model`` (by its output names)."""
+    """:data:`DEFAULT_WEIGHTS` on every corner of ``model`` (by its output names).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        A ride model.
+    """
     weights = {}
     for base, weight in DEFAULT_WEIGHTS.items():
         for name in model.output_labels:
@@ -137,6 +143,13 @@ class H2Suspension:
 
         Quarter car only: on several wheels the rear wheel's road is the front's delayed,
         which a white-noise covariance does not describe.
+
+        Parameters
+        ----------
+        road_class : str
+            ISO 8608 class ``"A"`` to ``"H"``.
+        speed : float
+            Speed [m/s].
         """
         loop = self.closed_loop()
         if list(loop.input_labels) != ["road_velocity"]:
@@ -148,7 +161,15 @@ class H2Suspension:
 
     def controller(self, dt: float = 0.001, max_force: float = 3000.0) -> StateFeedback:
         """The run-time state feedback, each command clipped to ±``max_force`` [N] (a
-        ``comfort="wk"`` design needs its filter too: :meth:`controllers`)."""
+        ``comfort="wk"`` design needs its filter too: :meth:`controllers`).
+
+        Parameters
+        ----------
+        dt : float
+            Sample time [s].
+        max_force : float
+            Force limit [N].
+        """
         if self.comfort == "wk":
             raise ConfigError("a comfort='wk' design feeds back the W_k filter's states: use "
                               "controllers(), which runs the filter before the feedback")
@@ -156,7 +177,15 @@ class H2Suspension:
 
     def controllers(self, dt: float = 0.001, max_force: float = 3000.0) -> dict[str, object]:
         """The run-time controllers in order: the W_k filter (``comfort="wk"``), then the
-        state feedback (:meth:`controller`)."""
+        state feedback (:meth:`controller`).
+
+        Parameters
+        ----------
+        dt : float
+            Sample time [s].
+        max_force : float
+            Force limit [N].
+        """
         feedback = {"h2": self._feedback(dt, max_force)}
         if self.comfort != "wk":
             return feedback

@@ -157,12 +157,26 @@ class HookDamping:
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the dampers'
-        coefficients)."""
+        coefficients).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
+        """
         return build_law(self, measured, self._reads, {}, self.initial_memory(), self.sample)
 
     def sample(self, memory, y, r):
         """One sample on numbers or symbols: (the next coefficients, commands and published
-        coefficients by name)."""
+        coefficients by name).
+
+        Parameters
+        ----------
+        memory : numpy.ndarray or casadi.SX
+            The dampers' coefficients.
+        y, r : mapping
+            The measurements and the references.
+        """
         low, high = self.damper_range
         values, next_memory = {}, []
         for i, names in enumerate(self._corner_reads):
@@ -191,13 +205,33 @@ class HookDamping:
 
 def skyhook(sky_damping: float = 2500.0, relative_damping: float = 300.0,
             **options) -> HookDamping:
-    """Skyhook damping [N s/m]: :class:`HookDamping` with no groundhook."""
+    """Skyhook damping [N s/m]: :class:`HookDamping` with no groundhook.
+
+    Parameters
+    ----------
+    sky_damping : float
+        Skyhook coefficient [N s/m].
+    relative_damping : float
+        Passive coefficient [N s/m].
+    options : dict
+        The other settings of :class:`HookDamping`.
+    """
     return HookDamping(sky_damping=sky_damping, ground_damping=0.0,
                        relative_damping=relative_damping, **options)
 
 
 def groundhook(ground_damping: float = 500.0, relative_damping: float = 2000.0,
                **options) -> HookDamping:
-    """Groundhook damping [N s/m]: :class:`HookDamping` with no skyhook."""
+    """Groundhook damping [N s/m]: :class:`HookDamping` with no skyhook.
+
+    Parameters
+    ----------
+    ground_damping : float
+        Groundhook coefficient [N s/m].
+    relative_damping : float
+        Passive coefficient [N s/m].
+    options : dict
+        The other settings of :class:`HookDamping`.
+    """
     return HookDamping(sky_damping=0.0, ground_damping=ground_damping,
                        relative_damping=relative_damping, **options)

@@ -79,11 +79,14 @@ class RuleBasedABS:
         (0: none, for ideal wheel speeds). On a wheel-speed sensor's readings a few sample
         times: a tooth-pitch error of 0.2 % at 100 km/h differenced over 2 ms reads as
         ±25 m/s², beyond the deceleration threshold.
+    wheels : tuple of str
+        The wheels it controls.
 
     Notes
     -----
     Reads ``vx``, ``wheel_speed_<w>``, ``brake_pressure_<w>`` and the driver's
     ``brake_pressure_command_<w>`` from ``r``.
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)
@@ -145,7 +148,13 @@ class RuleBasedABS:
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
-        :meth:`step`, on symbols."""
+        :meth:`step`, on symbols.
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
+        """
         return build_law(self, measured, self.reads, dict.fromkeys(self.output_names, 0.0),
                          np.zeros(self._memory_size), self._sample)
 

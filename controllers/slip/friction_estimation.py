@@ -40,7 +40,17 @@ SOLUTION_GRID = np.linspace(*FRICTION_RANGE, 126)
 
 @dataclass
 class PeakSlipTable:
-    """Peak braking slip of a tyre against μ at one load, tabulated once, interpolated."""
+    """Peak braking slip of a tyre against μ at one load, tabulated once, interpolated.
+
+    Parameters
+    ----------
+    tire : TireModel
+        The tyre.
+    normal_load : float
+        F_z [N].
+    points : int
+        Table points over μ.
+    """
 
     tire: object
     normal_load: float
@@ -107,7 +117,19 @@ class FrictionEstimator:
 
     def update(self, slip: float, force: float, dt: float, load: float | None = None) -> float:
         """New estimate from braking slip λ and braking-force magnitude F̂ [N], the tyre at
-        ``load`` [N] (default ``normal_load``)."""
+        ``load`` [N] (default ``normal_load``).
+
+        Parameters
+        ----------
+        slip : float
+            Braking slip λ [-].
+        force : float
+            Braking-force magnitude F̂ [N].
+        dt : float
+            Time since the last update [s].
+        load : float, optional
+            The tyre's load [N].
+        """
         peak = self.peak(self.estimate)
         if slip <= self.excitation * peak or (self.deepest is not None
                                               and slip >= self.deepest * peak):

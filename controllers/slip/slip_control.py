@@ -44,7 +44,15 @@ ABS_MIN_SPEED = 12 / 3.6
 
 
 def require_slip_target(value: float, name: str = "target") -> float:
-    """A braking-slip target must lie in (0, 1)."""
+    """A braking-slip target must lie in (0, 1).
+
+    Parameters
+    ----------
+    value : float
+        The target.
+    name : str
+        Its name, for the message.
+    """
     number = float(value)
     if not (0.0 < number < 1.0) or math.isnan(number):
         raise ParameterError(f"{name} must be a braking slip in (0, 1); got {value!r}")
@@ -56,6 +64,11 @@ class SlipTarget:
     """A constant braking-slip target λ*: ``SlipTarget(0.1)`` or ``SlipTarget.from_tire(tire,
     Fz, mu)`` (the tyre's peak slip). With friction estimators a controller follows the peak slip
     at each wheel's estimate instead (:meth:`_SlipControllerBase.wheel_target`).
+
+    Parameters
+    ----------
+    value : float
+        λ* in (0, 1).
     """
 
     value: float
@@ -66,7 +79,17 @@ class SlipTarget:
     @classmethod
     def from_tire(cls, tire, normal_load: float, mu: float = 1.0) -> SlipTarget:
         """The tyre's peak braking slip at this load and friction
-        (:func:`vdc.tires.peak_slip.peak_slip`)."""
+        (:func:`vdc.tires.peak_slip.peak_slip`).
+
+        Parameters
+        ----------
+        tire : TireModel or str
+            The tyre (or its catalogue name).
+        normal_load : float
+            F_z [N].
+        mu : float
+            Road friction [-].
+        """
         from vdc.tires.peak_slip import peak_slip
 
         return cls(peak_slip(tire, normal_load, mu).braking_slip)
@@ -222,8 +245,6 @@ class SlipPI(_SlipControllerBase):
         Wheel radius R and inertia I.
     target : SlipTarget or float
         Braking-slip target λ* in (0, 1).
-    kp, ki : float
-        Gains [1/s] and [1/s²] on the slip error, scaled by I v / R into torque.
     wheels : tuple of str
         ``("fl", "fr", "rl", "rr")``, or ``("",)`` for the single-wheel bench.
     dt : float
@@ -236,6 +257,8 @@ class SlipPI(_SlipControllerBase):
     friction_signal : str, optional
         Or: read each wheel's estimate ``<friction_signal>_<w>`` (``"mu_estimate"``: a
         RoadFrictionEstimator's on sensors) and target ``tire``'s peak slip at it.
+    kp, ki : float
+        Gains [1/s] and [1/s²] on the slip error, scaled by I v / R into torque.
 
     Notes
     -----
@@ -252,7 +275,25 @@ class SlipPI(_SlipControllerBase):
         super().__post_init__()
 
     def wheel_law(self, state, slip, target, vx, wheel_acceleration, acceleration, demand):
-        """(brake torque [N m], next integral [N m]) of one wheel, on numbers or symbols."""
+        """(brake torque [N m], next integral [N m]) of one wheel, on numbers or symbols.
+
+        Parameters
+        ----------
+        state : float or casadi.SX
+            The wheel's integral [N m].
+        slip : float or casadi.SX
+            Its braking slip λ [-].
+        target : float or casadi.SX
+            Its slip target λ* [-].
+        vx : float or casadi.SX
+            Speed [m/s].
+        wheel_acceleration : float or casadi.SX
+            Its circumferential acceleration ω̇ R [m/s²].
+        acceleration : float or casadi.SX
+            The car's longitudinal acceleration [m/s²].
+        demand : float or casadi.SX
+            The driver's brake torque [N m].
+        """
         scale = self.vehicle.wheel_inertia * vx / self.vehicle.wheel_radius
         error = target - slip
         integral = state + scale * self.ki * error * self.dt
@@ -286,7 +327,25 @@ class SlipSlidingMode(_SlipControllerBase):
         super().__post_init__()
 
     def wheel_law(self, state, slip, target, vx, wheel_acceleration, acceleration, demand):
-        """(brake torque [N m], the same as the next state) of one wheel, numbers or symbols."""
+        """(brake torque [N m], the same as the next state) of one wheel, numbers or symbols.
+
+        Parameters
+        ----------
+        state : float or casadi.SX
+            The wheel's last torque [N m].
+        slip : float or casadi.SX
+            Its braking slip λ [-].
+        target : float or casadi.SX
+            Its slip target λ* [-].
+        vx : float or casadi.SX
+            Speed [m/s].
+        wheel_acceleration : float or casadi.SX
+            Its circumferential acceleration ω̇ R [m/s²].
+        acceleration : float or casadi.SX
+            The car's longitudinal acceleration [m/s²].
+        demand : float or casadi.SX
+            The driver's brake torque [N m].
+        """
         v = self.vehicle
         surface = slip - target
         switching = bk.clip(surface / self.boundary_layer, -1.0, 1.0)

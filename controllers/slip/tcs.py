@@ -44,9 +44,9 @@ class TractionControl:
         Traction-slip target s* in (0, 1).
     driven : tuple of str
         The driven wheels (left, right).
-    engine_gain : float
-        Integral gain of the engine-torque limit [N m/s per unit slip] on the gripping
-        wheel's slip error; ``engine_kp`` [N m per unit slip] its proportional part.
+    engine_gain, engine_kp : float
+        Integral [N m/s per unit slip] and proportional [N m per unit slip] gains of the
+        engine-torque limit on the gripping wheel's slip error.
     brake_gain, brake_kp : float
         The same for the brake intervention on a spinning wheel.
     torque_rate_limit : float
@@ -63,6 +63,7 @@ class TractionControl:
     -----
     Reads ``vx``, ``wheel_speed_<w>`` and the driver's ``drive_torque_<w>`` demands (``r``);
     drives ``drive_torque_<w>`` and ``brake_torque_<w>`` of the driven wheels.
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)
@@ -99,7 +100,13 @@ class TractionControl:
         self._brake = dict.fromkeys(self.driven, 0.0)
 
     def slips(self, y) -> dict[str, float]:
-        """Traction slip of each driven wheel."""
+        """Traction slip of each driven wheel.
+
+        Parameters
+        ----------
+        y : mapping of str to float
+            The sample's measurements.
+        """
         radius = self.vehicle.wheel_radius
         return {w: float(traction_slip(y[f"wheel_speed_{w}"], radius, y["vx"],
                                        self.slip_floor_speed)) for w in self.driven}

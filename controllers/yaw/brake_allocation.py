@@ -60,7 +60,15 @@ LIGHTEST_LOAD = 1.0
 
 
 def yaw_moment_arms(vehicle: VehicleParams, steer_front: float) -> np.ndarray:
-    """m_i = y_i cos δ_i − x_i sin δ_i [m] for the wheels fl, fr, rl, rr."""
+    """m_i = y_i cos δ_i − x_i sin δ_i [m] for the wheels fl, fr, rl, rr.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    steer_front : float
+        Road-wheel steer δ [rad].
+    """
     x, y = (np.array(c, dtype=float) for c in corner_positions(vehicle))
     steer = np.array([steer_front, steer_front, 0.0, 0.0])
     return y * np.cos(steer) - x * np.sin(steer)
@@ -104,11 +112,25 @@ class SingleWheelAllocation:
         """Nothing to forget."""
 
     def set_friction(self, mu: float) -> None:
-        """Use ``mu`` for the wheel limits from now on (a friction estimate)."""
+        """Use ``mu`` for the wheel limits from now on (a friction estimate).
+
+        Parameters
+        ----------
+        mu : float
+            Road friction [-].
+        """
         self.mu = mu
 
     def wheel(self, yaw_moment: float, yaw_rate: float) -> str:
-        """The wheel to brake: front for a moment against the yaw rate, rear otherwise."""
+        """The wheel to brake: front for a moment against the yaw rate, rear otherwise.
+
+        Parameters
+        ----------
+        yaw_moment : float
+            The request M_z [N m].
+        yaw_rate : float
+            r [rad/s].
+        """
         left = yaw_moment > 0  # braking a left wheel yaws the car left
         oversteer = yaw_moment * yaw_rate < 0
         return ("f" if oversteer else "r") + ("l" if left else "r")
@@ -128,7 +150,15 @@ class SingleWheelAllocation:
 
     def symbolic_torques(self, yaw_moment, signals: Mapping) -> dict:
         """:meth:`torques` on CasADi symbols: every wheel's torque, zero but at the chosen
-        one."""
+        one.
+
+        Parameters
+        ----------
+        yaw_moment : casadi.SX
+            The request M_z [N m].
+        signals : mapping
+            The signals on symbols, by name.
+        """
         x, y = corner_positions(self.vehicle)
         steer = signals["steer_front"]
         left = yaw_moment > 0
@@ -190,12 +220,26 @@ class QPAllocation:
         self._solver.restart()
 
     def set_friction(self, mu: float) -> None:
-        """Use ``mu`` for the friction circles from now on (a friction estimate)."""
+        """Use ``mu`` for the friction circles from now on (a friction estimate).
+
+        Parameters
+        ----------
+        mu : float
+            Road friction [-].
+        """
         self.mu = mu
         self._fallback.set_friction(mu)
 
     def forces(self, yaw_moment: float, signals: Mapping[str, float]) -> np.ndarray:
-        """Braking forces f_i [N] for the request ``yaw_moment`` [N m]."""
+        """Braking forces f_i [N] for the request ``yaw_moment`` [N m].
+
+        Parameters
+        ----------
+        yaw_moment : float
+            The request M_z [N m].
+        signals : mapping of str to float
+            ``steer_front``, ``normal_load_<w>`` and ``tire_force_y_<w>``.
+        """
         arms = yaw_moment_arms(self.vehicle, signals["steer_front"])
         limits = _wheel_limits(self.vehicle, signals, self.mu, self.max_torque) / FORCE_SCALE
         loads = np.array([max(signals[f"normal_load_{w}"], LIGHTEST_LOAD) for w in WHEELS])

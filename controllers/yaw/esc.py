@@ -240,6 +240,11 @@ class ESC:
 
         Memory: [r_d [rad/s], active, calm time [s], the upper level's memory...]. The driver's
         ``steer_front`` comes from ``r`` (0 where no schedule gives it).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; any other from ``r``).
         """
         law, allocator = self.law, self.allocator
         if not (hasattr(law, "symbolic_moment") and hasattr(allocator, "symbolic_torques")

@@ -80,14 +80,35 @@ class YawRateReference:
         return math.atan(SIDE_SLIP_BOUND_FACTOR * self.mu * GRAVITY)
 
     def bound(self, vx: float) -> float:
-        """k μ g / v_x [rad/s] (with v_x floored at the slip regularisation speed)."""
+        """k μ g / v_x [rad/s] (with v_x floored at the slip regularisation speed).
+
+        Parameters
+        ----------
+        vx : float
+            Forward speed [m/s].
+        """
         return self.bound_factor * self.mu * GRAVITY / bk.safe_positive(bk.abs_(vx), V_MIN)
 
     def reset(self, value: float = 0.0) -> None:
+        """Start a run with r_d = ``value``.
+
+        Parameters
+        ----------
+        value : float
+            The initial reference [rad/s].
+        """
         self.value = value
 
     def update(self, vx: float, steer_front: float) -> float:
-        """Advance one sample with the current speed and steer; the new bounded r_d [rad/s]."""
+        """Advance one sample with the current speed and steer; the new bounded r_d [rad/s].
+
+        Parameters
+        ----------
+        vx : float
+            Forward speed [m/s].
+        steer_front : float
+            Road-wheel steer δ [rad].
+        """
         if not (math.isfinite(vx) and math.isfinite(steer_front)):
             raise ParameterError(f"yaw-rate reference needs finite vx and steer_front; got "
                                  f"vx={vx!r}, steer_front={steer_front!r}")
@@ -97,7 +118,17 @@ class YawRateReference:
 
     def advance(self, value, vx, target):
         """r_d one sample on from ``value`` toward ``target`` = G δ [rad/s], bounded by
-        ±k μ g / v_x; on numbers or CasADi symbols."""
+        ±k μ g / v_x; on numbers or CasADi symbols.
+
+        Parameters
+        ----------
+        value : float or casadi.SX
+            r_d at the last sample [rad/s].
+        vx : float or casadi.SX
+            Forward speed [m/s].
+        target : float or casadi.SX
+            G δ [rad/s].
+        """
         value = self._decay * value + (1 - self._decay) * target
         limit = self.bound(vx)
         return bk.clip(value, -limit, limit)
@@ -105,7 +136,15 @@ class YawRateReference:
     def symbolic_target(self, vx, steer_front):
         """G(v_x) δ = v δ / (L + K v²), v = max(v_x, 0), on symbols: for an understeering
         vehicle only, whose L + K v² stays positive at every speed (the numeric
-        :func:`~vdc.cornering.yaw_rate_gain` checks the critical speed instead)."""
+        :func:`~vdc.cornering.yaw_rate_gain` checks the critical speed instead).
+
+        Parameters
+        ----------
+        vx : casadi.SX
+            Forward speed [m/s].
+        steer_front : casadi.SX
+            Road-wheel steer δ [rad].
+        """
         if understeer_gradient(self.vehicle) < 0:
             raise ConfigError("the symbolic yaw-rate reference needs an understeering vehicle "
                               "(K >= 0): an oversteering one has a critical speed")
@@ -151,7 +190,17 @@ class ActivationLogic:
         self._calm_for = 0.0
 
     def update(self, signals: Mapping[str, float], side_slip_limit: float, dt: float) -> bool:
-        """Whether ESC acts this sample, from ``vx``, ``yaw_rate_error`` and ``side_slip``."""
+        """Whether ESC acts this sample, from ``vx``, ``yaw_rate_error`` and ``side_slip``.
+
+        Parameters
+        ----------
+        signals : mapping of str to float
+            The sample's ``vx``, ``yaw_rate_error`` and ``side_slip``.
+        side_slip_limit : float
+            β_max [rad] at this sample.
+        dt : float
+            The sample time [s].
+        """
         active, calm_for = self.next_state(self.active, self._calm_for, signals,
                                            side_slip_limit, dt)
         self.active, self._calm_for = bool(active), float(calm_for)
@@ -161,7 +210,21 @@ class ActivationLogic:
                    dt: float):
         """(active, calm time [s]) after one sample, on numbers or CasADi symbols: below
         ``min_speed`` off; off → on when |r − r_d| > dead band or |β| > β_max; on → off once
-        |r − r_d| < exit band and |β| < β_max have held for ``exit_time``."""
+        |r − r_d| < exit band and |β| < β_max have held for ``exit_time``.
+
+        Parameters
+        ----------
+        active : bool or casadi.SX
+            Whether ESC acted at the last sample.
+        calm_for : float or casadi.SX
+            How long the exit condition has held [s].
+        signals : mapping
+            The sample's ``vx``, ``yaw_rate_error`` and ``side_slip``.
+        side_slip_limit : float
+            β_max [rad].
+        dt : float
+            The sample time [s].
+        """
         error, slip = bk.abs_(signals["yaw_rate_error"]), bk.abs_(signals["side_slip"])
         slow = signals["vx"] < self.min_speed
         enters = bk.either(error > self.dead_band, slip > side_slip_limit)

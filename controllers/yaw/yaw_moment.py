@@ -65,7 +65,17 @@ DEFAULT_MOMENT_WEIGHT = 1e-8
 
 
 def yaw_tracking_model(vehicle: VehicleParams, vx: float, tau: float = DEFAULT_TIME_CONSTANT):
-    """Bicycle model + yaw-rate reference + error integral at speed ``vx`` [m/s]."""
+    """Bicycle model + yaw-rate reference + error integral at speed ``vx`` [m/s].
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The design vehicle.
+    vx : float
+        Speed [m/s].
+    tau : float
+        Time constant of the reference filter [s].
+    """
     return augment_with_reference(bicycle(vehicle, vx), reference_yaw_rate(vehicle, vx, tau))
 
 
@@ -133,7 +143,15 @@ class LQRYawMoment(TrackingLawSettings):
         return np.zeros(len(self.schedule.state_names))
 
     def symbolic_moment(self, memory, signals: Mapping):
-        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`."""
+        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`.
+
+        Parameters
+        ----------
+        memory : casadi.SX
+            The law's memory (:attr:`symbolic_memory` at the start).
+        signals : mapping
+            The ESC signals on symbols, by name.
+        """
         next_memory, command = self._feedback.sample(memory, signals, {})
         return next_memory, command["yaw_moment"]
 
@@ -142,6 +160,11 @@ def tracking_weights(weights: Mapping[str, float]) -> np.ndarray:
     """Q on the states of :func:`yaw_tracking_model` from weights by name.
 
     Names are the model's states, plus ``yaw_rate_error``, which weights (r − r_d)².
+
+    Parameters
+    ----------
+    weights : mapping of str to float
+        Weight by state name.
     """
     weights = dict(weights)
     error = float(weights.pop("yaw_rate_error", 0.0))
@@ -212,7 +235,15 @@ class SlidingModeYawMoment:
         return np.zeros(2)
 
     def symbolic_moment(self, memory, signals: Mapping):
-        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`."""
+        """(next memory, M_z [N m]) of one sample on CasADi symbols, as :meth:`moment`.
+
+        Parameters
+        ----------
+        memory : casadi.SX
+            The law's memory (:attr:`symbolic_memory` at the start).
+        signals : mapping
+            The ESC signals on symbols, by name.
+        """
         reference = signals["yaw_rate_reference"]
         previous = bk.where(memory[0], memory[1], reference)
         return [1.0, reference], self._moment(signals, previous)

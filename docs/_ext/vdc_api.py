@@ -16,6 +16,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import pkgutil
+import re
 import shutil
 from collections import defaultdict
 from functools import cache
@@ -148,6 +149,36 @@ def role_of(module_name: str, name: str) -> str:
     return "data"
 
 
+def summary_of(module_name: str, name: str) -> str:
+    """The first line of an exported name's docstring, ready for reStructuredText (``|``
+    escaped, as in the docstrings).
+
+    Parameters
+    ----------
+    module_name : str
+        The dotted name of a module that exports the name.
+    name : str
+        The exported name.
+    """
+    value = exported_value(module_name, name)
+    if not (inspect.isclass(value) or inspect.isfunction(value)):
+        return "a constant"
+    lines = (inspect.getdoc(value) or "").strip().split("\n\n")[0].split("\n")
+    text = " ".join(line.strip() for line in lines)
+    home = home_of(module_name, name)
+
+    def qualified(role) -> str:  # a reference as the home module would resolve it
+        kind, tilde, target = role.groups()
+        if target.startswith(PACKAGES):
+            return role.group(0)
+        return f":{kind}:`~{home}.{target}`"
+
+    text = re.sub(r":(\w+):`(~?)([^`<>]+)`", qualified, text)
+    parts = text.split("``")
+    return "``".join(part if literal % 2 else part.replace("|", r"\|")
+                     for literal, part in enumerate(parts))
+
+
 def _title(text: str, underline: str) -> list[str]:
     return [text, underline * len(text), ""]
 
@@ -170,8 +201,8 @@ def page_text(module_name: str, children: list[str]) -> str:
         lines += [".. rubric:: Exported here, defined in a module below", ""]
         for name in elsewhere:
             home = home_of(module_name, name)
-            lines.append(f"- :py:{role_of(module_name, name)}:`~{home}.{name}` "
-                         f"(``{home}``)")
+            lines.append(f"- :py:{role_of(module_name, name)}:`~{home}.{name}` — "
+                         f"{summary_of(module_name, name)} (``{home}``)")
         lines.append("")
     if children:
         lines += [".. rubric:: Modules", "", ".. toctree::", "   :maxdepth: 1", ""]
@@ -217,7 +248,7 @@ def write_pages(source_folder: Path) -> list[str]:
         "Every public name of the three packages, documented once in the module that defines "
         "it and listed on each package that exports it. ``controllers`` exports every "
         "controller flat (``from controllers import ESC``), and ``linear_models`` every "
-        "builder (``import linear_models as lm``).",
+        "builder (``import linear_models as lm``). Every name from A to Z: :ref:`genindex`.",
         "",
         ".. toctree::",
         "   :maxdepth: 2",
@@ -327,6 +358,32 @@ def _generate(app) -> None:
     write_pages(Path(app.srcdir))
 
 
+def missing_names(documented: set[str]) -> list[str]:
+    """The public names (``module.name`` of every public module's ``__all__``) whose home entry
+    is not among ``documented``, the dotted names the reference describes.
+
+    Parameters
+    ----------
+    documented : set of str
+        The dotted names of the objects the built reference describes.
+    """
+    missing = []
+    for module_name in sorted(_all_public_modules()):
+        for name in exported_names(module_name):
+            if f"{home_of(module_name, name)}.{name}" not in documented:
+                missing.append(f"{module_name}.{name}")
+    return missing
+
+
+def _check_every_name_is_documented(app, env) -> None:
+    from sphinx.util import logging
+
+    documented = set(env.get_domain("py").objects)
+    for name in missing_names(documented):
+        logging.getLogger(__name__).warning(f"{name} is public but not in the API reference",
+                                            type="vdc", subtype="api")
+
+
 def setup(app):
     """Register the page generator with Sphinx.
 
@@ -337,4 +394,5 @@ def setup(app):
     """
     app.connect("builder-inited", _generate)
     app.connect("missing-reference", _resolve_exported)
+    app.connect("env-check-consistency", _check_every_name_is_documented)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -36,6 +36,9 @@ PACKAGES = ("vdc", "controllers", "linear_models")
 TIMEOUT = 600.0
 """[s] Longest run of one example before the build gives up on it."""
 
+THUMBNAIL_WIDTH = 420
+"""[px] Width of an example's first figure on the gallery's index page."""
+
 PRINTED_LINES = 60
 """Lines of an example's printed output shown on its page (the rest is cut)."""
 
@@ -191,7 +194,8 @@ def index_text(entries: list[tuple[Path, list[str]]]) -> str:
         title, _ = summary(script)
         lines += [f"## [{script.stem}]({script.stem}.md)", "", title, ""]
         if figures:
-            lines += [f"[![{script.stem}]({script.stem}/{figures[0]})]({script.stem}.md)", ""]
+            lines += [f"```{{image}} {script.stem}/{figures[0]}", f":alt: {script.stem}",
+                      f":width: {THUMBNAIL_WIDTH}px", f":target: {script.stem}.html", "```", ""]
     return "\n".join(lines)
 
 

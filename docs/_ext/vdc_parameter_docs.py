@@ -13,10 +13,7 @@ them, and the methods their classes define):
 - each entry of ``Parameters`` and ``Other Parameters`` names a parameter of the signature.
 
 The same function, :func:`problems`, serves the test (``tests/test_docstring_parameters.py``)
-and the documentation build, where each problem is a warning (an error under ``-W``). Objects
-listed in ``docs/parameter_docs_backlog.txt`` are the ones written before the rule; the test
-fails for any object not on that list, and for an entry that no longer has a problem (so the
-list only shrinks).
+and the documentation build, where each problem is a warning (an error under ``-W``).
 """
 
 from __future__ import annotations
@@ -26,7 +23,6 @@ import importlib
 import inspect
 import warnings
 from functools import cache
-from pathlib import Path
 
 from numpydoc.docscrape import NumpyDocString
 
@@ -37,9 +33,6 @@ PROTOCOLS = ("vdc.tires.base.TireModel", "vdc.simulation.controller.Controller",
              "controllers.yaw.interfaces.YawMomentLaw",
              "controllers.yaw.interfaces.BrakeAllocation")
 """Protocols whose methods document the methods that implement them."""
-
-BACKLOG = Path(__file__).resolve().parents[1] / "parameter_docs_backlog.txt"
-"""Objects documented before the rule, one dotted name per line; the list only shrinks."""
 
 PARAMETER_SECTIONS = ("Parameters", "Other Parameters")
 """The numpydoc sections whose entries are parameters."""
@@ -72,6 +65,8 @@ def _ours(value) -> bool:
 
 
 def _constructor_owner(klass: type) -> type | None:
+    if getattr(klass, "_is_protocol", False):
+        return None  # a protocol is not constructed
     for base in klass.__mro__:
         if base is object:
             return None
@@ -142,8 +137,11 @@ def problems(value, klass: type | None = None, name: str | None = None) -> list[
         parameters = _signature_names(value)
         documented = _section_names(value.__doc__, PARAMETER_SECTIONS)
         listed_as_parameters = set(documented)
-        if _is_record(value):
-            documented |= _section_names(value.__doc__, ("Attributes",))
+        if _is_record(value):  # fields are inherited with their documentation
+            for base in value.__mro__:
+                if _ours(base):
+                    documented |= _section_names(base.__doc__, (*PARAMETER_SECTIONS,
+                                                                "Attributes"))
             documented |= _field_docstrings(value)
     else:
         function = inspect.unwrap(getattr(value, "__func__", value))
@@ -195,21 +193,13 @@ def all_problems() -> dict[str, list[str]]:
             if (found := problems(value, klass, name))}
 
 
-def backlog() -> set[str]:
-    """The dotted names of the backlog file (blank lines and ``#`` comments skipped)."""
-    lines = BACKLOG.read_text(encoding="utf-8").splitlines()
-    return {line.strip() for line in lines if line.strip() and not line.startswith("#")}
-
-
 def _report(app) -> None:
     from sphinx.util import logging
 
     logger = logging.getLogger(__name__)
-    excused = backlog()
     for dotted, found in sorted(all_problems().items()):
-        if dotted not in excused:
-            for problem in found:
-                logger.warning(f"{dotted}: {problem}", type="vdc", subtype="parameters")
+        for problem in found:
+            logger.warning(f"{dotted}: {problem}", type="vdc", subtype="parameters")
 
 
 def _protocol_of(name: str) -> str | None:

@@ -79,11 +79,14 @@ class PreviewDriver:
         Sample time [s].
     max_handwheel_deg : float
         Handwheel range [deg].
+    output_names : tuple of str
+        The input it drives (``steer_front``).
 
     Notes
     -----
     Reads ``x_position``, ``y_position``, ``yaw_angle``, ``side_slip``, ``vx``, ``yaw_rate``;
     drives ``steer_front``.
+
     """
 
     path: Path
@@ -113,7 +116,15 @@ class PreviewDriver:
 
     def errors(self, x: float, y: float, course: float) -> tuple[int, float, float]:
         """(nearest path point, lateral offset e [m] of the path from the car, left positive,
-        heading error e_ψ [rad] of the path against the course angle)."""
+        heading error e_ψ [rad] of the path against the course angle).
+
+        Parameters
+        ----------
+        x, y : float
+            The car's position [m].
+        course : float
+            Its course angle ψ + β [rad].
+        """
         window = slice(max(self._index - 50, 0), self._index + SEARCH_WINDOW)
         dx, dy = self.path.x[window] - x, self.path.y[window] - y
         self._index = index = window.start + int(np.argmin(dx**2 + dy**2))
@@ -124,7 +135,19 @@ class PreviewDriver:
         return index, across, heading_error
 
     def aim(self, index: int, lateral: float, heading: float, speed: float) -> float:
-        """The curvature κ* [1/m] the driver aims at."""
+        """The curvature κ* [1/m] the driver aims at.
+
+        Parameters
+        ----------
+        index : int
+            The nearest path point.
+        lateral : float
+            The path's lateral offset e [m].
+        heading : float
+            The heading error e_ψ [rad].
+        speed : float
+            The car's speed [m/s].
+        """
         v = self.vehicle
         lag = self.lag_fraction * v.mass * speed / (v.cornering_stiffness_front
                                                     + v.cornering_stiffness_rear)
@@ -165,10 +188,13 @@ class SpeedDriver:
         Largest total drive or brake torque [N m].
     reference : str
         Name of the speed reference in ``r`` [m/s].
+    dt : float
+        Sample time [s].
 
     Notes
     -----
     Reads ``vx`` and ``r[reference]``; drives ``drive_torque_<w>`` and ``brake_torque_<w>``.
+
     """
 
     kp: float = 1500.0

@@ -51,7 +51,21 @@ RESPONSIVENESS_FROM = 5.0
 def base_amplitude(plant: Plant, vehicle: VehicleParams, speed_kph: float = 80.0, *,
                    plant_dt: float = 1e-3, integrator: str = "rk4") -> float:
     """Handwheel angle A [deg] at 0.3 g in the 13.5 °/s slowly increasing steer (run at the
-    plant step ``plant_dt`` [s] with ``integrator``, as :func:`vdc.simulate`)."""
+    plant step ``plant_dt`` [s] with ``integrator``, as :func:`vdc.simulate`).
+
+    Parameters
+    ----------
+    plant : Plant
+        The vehicle plant.
+    vehicle : VehicleParams
+        Its parameters (the steering ratio).
+    speed_kph : float
+        Speed of the slowly increasing steer [km/h].
+    plant_dt : float
+        The plant step [s].
+    integrator : str
+        The plant's integrator.
+    """
     test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=vehicle,
                     speed_kph=speed_kph)
     run = simulate(plant, None, test, plant_dt=plant_dt, integrator=integrator)
@@ -65,6 +79,13 @@ def on_road(test: Maneuver, mu: float | None) -> Maneuver:
 
     FMVSS 126 is run on a dry surface (peak μ ≈ 0.9 by ASTM E1337); a lower ``mu`` shows how
     a controller copes with a wet or snowy road. ``None`` leaves the plant's default (μ = 1).
+
+    Parameters
+    ----------
+    test : Maneuver
+        The manoeuvre.
+    mu : float or None
+        Road friction [-] (``None``: the manoeuvre as given).
     """
     if mu is None:
         return test
@@ -74,13 +95,33 @@ def on_road(test: Maneuver, mu: float | None) -> Maneuver:
 def sine_with_dwell_test(vehicle: VehicleParams, amplitude_deg: float,
                          speed_kph: float = 80.0, mu: float | None = None) -> Maneuver:
     """The sine with dwell at ``amplitude_deg`` (handwheel; negative: right first) on a road of
-    friction ``mu`` (default: the plant's)."""
+    friction ``mu`` (default: the plant's).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (the steering ratio).
+    amplitude_deg : float
+        Handwheel amplitude [deg]; negative: right first.
+    speed_kph : float
+        Entry speed [km/h].
+    mu : float, optional
+        Road friction [-].
+    """
     return on_road(maneuver("sine_with_dwell", amplitude_deg=amplitude_deg, vehicle=vehicle,
                             speed_kph=speed_kph), mu)
 
 
 def judge(run: SimResult, test: Maneuver) -> SineWithDwellMetrics:
-    """The FMVSS 126 metrics of a sine-with-dwell run: ratios, displacement, verdicts."""
+    """The FMVSS 126 metrics of a sine-with-dwell run: ratios, displacement, verdicts.
+
+    Parameters
+    ----------
+    run : SimResult
+        The sine-with-dwell run.
+    test : Maneuver
+        Its manoeuvre (the beginning and completion of steer in ``info``).
+    """
     return sine_with_dwell_metrics(run, test)
 
 
@@ -90,7 +131,27 @@ def sine_with_dwell_run(
     plant_dt: float = 1e-3, integrator: str = "rk4",
 ) -> tuple[SineWithDwellMetrics, SimResult]:
     """One sine with dwell (:func:`sine_with_dwell_test`), simulated at the plant step
-    ``plant_dt`` [s] with ``integrator`` and judged."""
+    ``plant_dt`` [s] with ``integrator`` and judged.
+
+    Parameters
+    ----------
+    plant : Plant
+        The vehicle plant (with its actuators).
+    vehicle : VehicleParams
+        Its parameters (the steering ratio).
+    amplitude_deg : float
+        Handwheel amplitude [deg]; negative: right first.
+    controllers : mapping, optional
+        The run's controllers by name (none: the car without ESC).
+    speed_kph : float
+        Entry speed [km/h].
+    mu : float, optional
+        Road friction [-] (default: the plant's).
+    plant_dt : float
+        The plant step [s].
+    integrator : str
+        The plant's integrator.
+    """
     test = sine_with_dwell_test(vehicle, amplitude_deg, speed_kph, mu)
     run = simulate(plant, controllers, test, plant_dt=plant_dt, integrator=integrator)
     return judge(run, test), run
@@ -99,7 +160,17 @@ def sine_with_dwell_run(
 @dataclass(frozen=True)
 class SeriesResult:
     """The amplitude series: A, and per run the amplitude [deg], its metrics and its brake
-    effort."""
+    effort.
+
+    Parameters
+    ----------
+    base_amplitude : float
+        A [deg]: the handwheel angle at 0.3 g in the slowly increasing steer.
+    amplitudes : tuple of float
+        The handwheel amplitude of each run [deg].
+    results : tuple of SineWithDwellMetrics
+        The metrics of each run.
+    """
 
     base_amplitude: float
     amplitudes: tuple[float, ...]
@@ -109,6 +180,13 @@ class SeriesResult:
     without brake pressures."""
 
     def responsive_required(self, amplitude: float) -> bool:
+        """Whether the responsiveness criterion (the lateral displacement) applies at ``amplitude``.
+
+        Parameters
+        ----------
+        amplitude : float
+            A run's handwheel amplitude [deg] (the criterion applies from 5 A).
+        """
         return amplitude >= RESPONSIVENESS_FROM * self.base_amplitude - 1e-9
 
     @property
@@ -159,6 +237,29 @@ def sine_with_dwell_series(
     default road); ``direction``: +1 left first, −1 right first; ``amplitudes``: override the
     series (e.g. a quick subset); ``mu``: road friction of the sine-with-dwell runs;
     ``plant_dt`` [s] and ``integrator``: every run's plant step and integrator.
+
+    Parameters
+    ----------
+    plant : Plant
+        The vehicle plant (with its actuators).
+    vehicle : VehicleParams
+        Its parameters (the steering ratio).
+    make_controllers : callable, optional
+        Returns fresh controllers (a mapping by name) for each run; none: the car without ESC.
+    base : float, optional
+        A [deg].
+    direction : int
+        +1 left first, −1 right first.
+    amplitudes : sequence of float, optional
+        The handwheel amplitudes [deg] to run instead of the standard's series.
+    progress : bool
+        Show a progress bar over the runs.
+    mu : float, optional
+        Road friction of the sine-with-dwell runs [-].
+    plant_dt : float
+        The plant step [s].
+    integrator : str
+        The plant's integrator.
     """
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 (left first) or -1 (right first); got "
@@ -182,7 +283,13 @@ def sine_with_dwell_series(
 
 def brake_effort(run: SimResult) -> float:
     """∫ Σ_wheels p_brake dt [bar s] of a run with ``brake_pressure_<wheel>`` signals (0 for
-    a run without): what an ESC spends on its intervention."""
+    a run without): what an ESC spends on its intervention.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    """
     names = [name for name in corner_signal_names("brake_pressure") if name in run.signal_names]
     if not names:
         return 0.0

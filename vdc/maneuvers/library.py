@@ -95,11 +95,31 @@ Schedule = Callable[[np.ndarray], np.ndarray]
 class Maneuver:
     """Input schedules and what a test needs to judge the run.
 
-    ``road_friction`` is the road's friction coefficient μ [-] under the wheels: one value or
-    schedule for every wheel, or a mapping wheel (``fl``, ``fr``, ``rl``, ``rr``) → value or
-    schedule; ``None`` leaves the plant's default. :func:`vdc.simulate` writes it onto the
-    inputs the plant declares as its road friction (:attr:`vdc.plants.base.Plant.
-    road_friction_inputs`), whatever they are named.
+    Parameters
+    ----------
+    name : str
+        The manoeuvre's name (as in :data:`MANEUVERS`).
+    signals : mapping of str to schedule or float
+        Plant input → its schedule, a function of time ``t`` [s] (array in, array out), or a
+        constant, in the input's unit.
+    duration : float
+        Length of the run [s].
+    initial_speed : float
+        Speed the vehicle starts at [m/s].
+    references : mapping of str to schedule or float
+        Reference → schedule for the controllers' ``r`` (a driver's demands, a speed
+        reference), not applied to the plant.
+    path : Path, optional
+        The course for a path-following driver (its cones, for the cone tests).
+    info : dict
+        What the test needs to judge the run (the FMVSS 126 beginning and completion of steer
+        [s], ...).
+    road_friction : float, schedule or mapping, optional
+        The road's friction coefficient μ [-] under the wheels: one value or schedule for every
+        wheel, or a mapping wheel (``fl``, ``fr``, ``rl``, ``rr``) → value or schedule;
+        ``None`` leaves the plant's default. :func:`vdc.simulate` writes it onto the inputs the
+        plant declares as its road friction
+        (:attr:`~vdc.plants.base.Plant.road_friction_inputs`), whatever they are named.
     """
 
     name: str
@@ -114,7 +134,13 @@ class Maneuver:
 
 def sets_road_friction(*settings: str):
     """Declare the settings of a manoeuvre factory that are its road's friction μ (read by
-    :func:`road_friction_settings`: a scenario that gives its own road must not set them)."""
+    :func:`road_friction_settings`: a scenario that gives its own road must not set them).
+
+    Parameters
+    ----------
+    settings : str
+        The names of the factory's settings that are road friction (``mu``, ``mu_left``, ...).
+    """
     def declare(factory):
         factory.road_friction_settings = settings
         return factory
@@ -123,7 +149,13 @@ def sets_road_friction(*settings: str):
 
 def road_friction_settings(factory) -> tuple[str, ...]:
     """The settings of the manoeuvre ``factory`` that are its road's friction (none unless
-    declared with :func:`sets_road_friction`)."""
+    declared with :func:`sets_road_friction`).
+
+    Parameters
+    ----------
+    factory : callable
+        A manoeuvre function of :data:`MANEUVERS`.
+    """
     return tuple(getattr(factory, "road_friction_settings", ()))
 
 
@@ -146,7 +178,22 @@ def _speed(speed_kph: float) -> float:
 
 def step_steer(amplitude_deg: float = 30.0, speed_kph: float = 80.0, rate_deg_s: float = 400.0,
                duration: float = 4.0, vehicle: VehicleParams | None = None) -> Maneuver:
-    """ISO 7401 step steer: handwheel ramp at ``rate_deg_s`` to ``amplitude_deg``, then held."""
+    """ISO 7401 step steer: handwheel ramp at ``rate_deg_s`` to ``amplitude_deg``, then held.
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel angle held [deg].
+    speed_kph : float
+        Speed [km/h].
+    rate_deg_s : float
+        Handwheel rate of the ramp [deg/s].
+    duration : float
+        Length of the run [s].
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
+    """
     rise = abs(amplitude_deg) / positive_argument("rate_deg_s", rate_deg_s, "deg/s")
     shape = lambda t: amplitude_deg * _ramp(t, STEER_START, max(rise, 1e-6))  # noqa: E731
     info = {"amplitude_deg": amplitude_deg, "steer_start": STEER_START,
@@ -160,6 +207,18 @@ def ramp_steer(rate_deg_s: float = 13.5, speed_kph: float = 80.0, duration: floa
     """Slowly increasing steer (FMVSS 126 S6.3.1): handwheel ramp at ``rate_deg_s``.
 
     Find the handwheel angle at 0.3 g with :func:`vdc.metrics.handwheel_angle_at`.
+
+    Parameters
+    ----------
+    rate_deg_s : float
+        Handwheel rate [deg/s].
+    speed_kph : float
+        Speed [km/h].
+    duration : float
+        Length of the run [s].
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
     """
     rate = positive_argument("rate_deg_s", rate_deg_s, "deg/s")
     shape = lambda t: rate * np.maximum(t - STEER_START, 0.0)  # noqa: E731
@@ -169,7 +228,22 @@ def ramp_steer(rate_deg_s: float = 13.5, speed_kph: float = 80.0, duration: floa
 
 def sine_steer(amplitude_deg: float = 30.0, frequency_hz: float = 0.5, cycles: float = 3.0,
                speed_kph: float = 80.0, vehicle: VehicleParams | None = None) -> Maneuver:
-    """Sinusoidal steer of ``cycles`` periods (ISO 7401 sine input)."""
+    """Sinusoidal steer of ``cycles`` periods (ISO 7401 sine input).
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude [deg].
+    frequency_hz : float
+        Frequency [Hz].
+    cycles : float
+        Number of periods.
+    speed_kph : float
+        Speed [km/h].
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
+    """
     f = positive_argument("frequency_hz", frequency_hz, "Hz")
     end = STEER_START + cycles / f
 
@@ -184,7 +258,22 @@ def sine_steer(amplitude_deg: float = 30.0, frequency_hz: float = 0.5, cycles: f
 def swept_sine(amplitude_deg: float = 20.0, start_hz: float = 0.1, end_hz: float = 3.0,
                sweep_time: float = 20.0, speed_kph: float = 80.0,
                vehicle: VehicleParams | None = None) -> Maneuver:
-    """Linear chirp from ``start_hz`` to ``end_hz`` over ``sweep_time`` (frequency response)."""
+    """Linear chirp from ``start_hz`` to ``end_hz`` over ``sweep_time`` (frequency response).
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude [deg].
+    start_hz, end_hz : float
+        Frequencies at the start and at the end of the sweep [Hz].
+    sweep_time : float
+        Length of the sweep [s].
+    speed_kph : float
+        Speed [km/h].
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
+    """
     f0 = positive_argument("start_hz", start_hz, "Hz")
     f1 = positive_argument("end_hz", end_hz, "Hz")
     sweep = positive_argument("sweep_time", sweep_time, "s")
@@ -206,7 +295,24 @@ def _piecewise_linear(times, values) -> Schedule:
 def fishhook(amplitude_deg: float = 270.0, speed_kph: float = 80.0, rate_deg_s: float = 720.0,
              dwell: float = 0.25, hold: float = 3.0,
              vehicle: VehicleParams | None = None) -> Maneuver:
-    """NHTSA fishhook: steer to +A at ``rate_deg_s``, dwell, counter-steer to −A, hold."""
+    """NHTSA fishhook: steer to +A at ``rate_deg_s``, dwell, counter-steer to −A, hold.
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude A [deg].
+    speed_kph : float
+        Entry speed [km/h].
+    rate_deg_s : float
+        Handwheel rate [deg/s].
+    dwell : float
+        Time at +A before the counter-steer [s].
+    hold : float
+        Time at −A [s].
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
+    """
     rate = positive_argument("rate_deg_s", rate_deg_s, "deg/s")
     rise = abs(amplitude_deg) / rate
     t1 = STEER_START + rise
@@ -219,7 +325,17 @@ def fishhook(amplitude_deg: float = 270.0, speed_kph: float = 80.0, rate_deg_s: 
 
 
 def sine_with_dwell_shape(t, amplitude_deg: float, start: float = STEER_START) -> np.ndarray:
-    """FMVSS 126 handwheel angle [deg]: 0.7 Hz sine, 500 ms dwell at the second peak."""
+    """FMVSS 126 handwheel angle [deg]: 0.7 Hz sine, 500 ms dwell at the second peak.
+
+    Parameters
+    ----------
+    t : float or numpy.ndarray
+        Time [s].
+    amplitude_deg : float
+        Handwheel amplitude [deg], positive to the left first.
+    start : float
+        When the sine begins [s].
+    """
     f, tau = SWD_FREQUENCY, np.asarray(t, dtype=float) - start
     quarter = 1 / (4 * f)
     dwell_start, dwell_end = 3 * quarter, 3 * quarter + SWD_DWELL
@@ -235,6 +351,18 @@ def sine_with_dwell(amplitude_deg: float = 180.0, speed_kph: float = 80.0,
     """FMVSS 126 sine with dwell at ``amplitude_deg`` (positive: left first).
 
     ``info`` holds the beginning of steer (handwheel first at 5°) and the completion of steer.
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude [deg], positive to the left first.
+    speed_kph : float
+        Entry speed [km/h] (the standard's 80 km/h; the driver coasts).
+    vehicle : VehicleParams, optional
+        The vehicle whose steering ratio turns the handwheel angle into road-wheel steer
+        (default: the default sedan).
+    after : float
+        Time after the completion of steer that the run goes on [s].
     """
     if amplitude_deg == 0 or not math.isfinite(amplitude_deg):
         raise ParameterError(f"amplitude_deg must be finite and non-zero; got {amplitude_deg!r}")
@@ -251,7 +379,13 @@ def sine_with_dwell(amplitude_deg: float = 180.0, speed_kph: float = 80.0,
 
 
 def fmvss126_amplitudes(base_amplitude_deg: float) -> list[float]:
-    """FMVSS 126 amplitude series: 1.5 A, 2 A, ... up to max(6.5 A, 270°), capped at 300°."""
+    """FMVSS 126 amplitude series: 1.5 A, 2 A, ... up to max(6.5 A, 270°), capped at 300°.
+
+    Parameters
+    ----------
+    base_amplitude_deg : float
+        A: the handwheel angle at 0.3 g in the slowly increasing steer [deg].
+    """
     a = positive_argument("base_amplitude_deg", base_amplitude_deg, "deg")
     top = min(max(6.5 * a, 270.0), SWD_LARGEST_AMPLITUDE_DEG)
     series, k = [], 3
@@ -275,7 +409,15 @@ def double_lane_change(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> M
     """ISO 3888-1 double lane change at its nominal 80 km/h, held by a speed driver; steer with
     a path-following driver (:class:`~vdc.maneuvers.driver.PreviewDriver`) along the smoothest
     line through the lanes (:func:`~vdc.maneuvers.paths.double_lane_change_path`, 4.0 m/s² at
-    80 km/h)."""
+    80 km/h).
+
+    Parameters
+    ----------
+    speed_kph : float
+        Entry speed, held [km/h].
+    vehicle_width : float
+        The car's width [m], which sets the lanes' widths.
+    """
     return _path_following("double_lane_change", double_lane_change_path(vehicle_width),
                            speed_kph, 0.0)
 
@@ -287,6 +429,13 @@ def obstacle_avoidance(speed_kph: float = 80.0, vehicle_width: float = 1.8) -> M
     No line through its gates needs less than 10.5 m/s² at 80 km/h (the smoothest line with
     no clearance, :func:`~vdc.maneuvers.paths.smoothest_line`): a car of less grip cannot pass at
     the standard's speed; the default sedan (grip at most 9.0 m/s²) passes up to about 55 km/h.
+
+    Parameters
+    ----------
+    speed_kph : float
+        Entry speed, held [km/h].
+    vehicle_width : float
+        The car's width [m], which sets the lanes' widths.
     """
     return _path_following("obstacle_avoidance", obstacle_avoidance_path(vehicle_width),
                            speed_kph, 0.0)
@@ -296,13 +445,35 @@ def slalom(speed_kph: float = 60.0, cones: int = SLALOM_CONES, spacing: float = 
            vehicle_width: float = 1.8) -> Maneuver:
     """The 18 m pylon slalom (9 cones 18 m apart) at its 60 km/h entry speed, held; steer with
     a path-following driver along the smoothest line that passes each cone on alternate sides
-    (:func:`~vdc.maneuvers.paths.slalom_path`)."""
+    (:func:`~vdc.maneuvers.paths.slalom_path`).
+
+    Parameters
+    ----------
+    speed_kph : float
+        Entry speed, held [km/h].
+    cones : int
+        Number of cones.
+    spacing : float
+        Distance between cones [m].
+    vehicle_width : float
+        The car's width [m] (the line keeps it clear of each cone).
+    """
     return _path_following("slalom", slalom_path(cones, spacing, vehicle_width), speed_kph, 0.0)
 
 
 def constant_radius(radius: float = 100.0, start_speed_kph: float = 20.0,
                     end_speed_kph: float = 62.0, duration: float = 60.0) -> Maneuver:
-    """ISO 4138 constant radius: a left circle with the speed reference raised slowly."""
+    """ISO 4138 constant radius: a left circle with the speed reference raised slowly.
+
+    Parameters
+    ----------
+    radius : float
+        Radius of the circle [m].
+    start_speed_kph, end_speed_kph : float
+        The speed reference at the start and at the end of the run [km/h].
+    duration : float
+        Length of the run [s] (the slower, the closer to steady state).
+    """
     v0, v1 = _speed(start_speed_kph), _speed(end_speed_kph)
     return Maneuver(
         "constant_radius", {}, positive_argument("duration", duration, "s"), v0,
@@ -334,6 +505,23 @@ def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: fl
 
     ``brake_torque`` [N m] per wheel is the driver's demand, reached in ``rise_time`` [s] (an
     ABS overrides it and reads it as its reference); enough torque locks the wheels.
+
+    Parameters
+    ----------
+    speed_kph : float
+        Initial speed [km/h].
+    mu : float
+        Road friction [-].
+    brake_torque : float
+        Brake torque per wheel [N m].
+    start : float
+        When braking begins [s].
+    duration : float
+        Length of the run [s].
+    wheels : tuple of str
+        The braked wheels (``("",)`` for the single-wheel bench).
+    rise_time : float
+        Time of the torque ramp [s].
     """
     friction = positive_argument("mu", mu)
     return Maneuver("straight_braking", _brake_torques(brake_torque, wheels, start, rise_time),
@@ -345,7 +533,21 @@ def straight_braking(speed_kph: float = 100.0, mu: float = 0.9, brake_torque: fl
 def split_mu_braking(speed_kph: float = 100.0, mu_left: float = 0.9, mu_right: float = 0.2,
                      brake_torque: float = 3000.0, start: float = 0.2,
                      duration: float = 10.0) -> Maneuver:
-    """Full braking with different friction under the left and the right wheels."""
+    """Full braking with different friction under the left and the right wheels.
+
+    Parameters
+    ----------
+    speed_kph : float
+        Initial speed [km/h].
+    mu_left, mu_right : float
+        Road friction under the left and the right wheels [-].
+    brake_torque : float
+        Brake torque per wheel from ``start`` [N m] (the driver's demand).
+    start : float
+        When braking begins [s].
+    duration : float
+        Length of the run [s].
+    """
     mu = {"fl": positive_argument("mu_left", mu_left), "rl": mu_left,
           "fr": positive_argument("mu_right", mu_right), "rr": mu_right}
     return Maneuver("split_mu_braking", _brake_torques(brake_torque, WHEELS, start),
@@ -357,7 +559,25 @@ def split_mu_braking(speed_kph: float = 100.0, mu_left: float = 0.9, mu_right: f
 def mu_jump(speed_kph: float = 100.0, mu_before: float = 0.9, mu_after: float = 0.2,
             jump_time: float = 1.0, brake_torque: float = 3000.0, start: float = 0.2,
             duration: float = 10.0, wheels: tuple[str, ...] = WHEELS) -> Maneuver:
-    """Braking while the friction jumps from ``mu_before`` to ``mu_after`` at ``jump_time``."""
+    """Braking while the friction jumps from ``mu_before`` to ``mu_after`` at ``jump_time``.
+
+    Parameters
+    ----------
+    speed_kph : float
+        Initial speed [km/h].
+    mu_before, mu_after : float
+        Road friction before and after the jump [-].
+    jump_time : float
+        When the friction jumps [s].
+    brake_torque : float
+        Brake torque per wheel from ``start`` [N m] (the driver's demand).
+    start : float
+        When braking begins [s].
+    duration : float
+        Length of the run [s].
+    wheels : tuple of str
+        The braked wheels (``("",)`` for the single-wheel bench).
+    """
     before = positive_argument("mu_before", mu_before)
     after = positive_argument("mu_after", mu_after)
     return Maneuver("mu_jump", _brake_torques(brake_torque, wheels, start), duration,
@@ -367,7 +587,21 @@ def mu_jump(speed_kph: float = 100.0, mu_before: float = 0.9, mu_after: float = 
 
 def brake_in_turn(radius: float = 100.0, speed_kph: float = 80.0, brake_torque: float = 800.0,
                   start: float = 3.0, duration: float = 8.0) -> Maneuver:
-    """Braking in a steady left turn; steer with a path-following driver on the circle."""
+    """Braking in a steady left turn; steer with a path-following driver on the circle.
+
+    Parameters
+    ----------
+    radius : float
+        Radius of the circle [m].
+    speed_kph : float
+        Speed on the circle [km/h].
+    brake_torque : float
+        Brake torque per wheel from ``start`` [N m].
+    start : float
+        When braking begins [s].
+    duration : float
+        Length of the run [s].
+    """
     speed = _speed(speed_kph)
     return Maneuver("brake_in_turn", _brake_torques(brake_torque, WHEELS, start), duration, speed,
                     path=circle(radius), info={"brake_start": start, "radius": radius})
@@ -378,7 +612,23 @@ def split_mu_launch(drive_torque: float = 2000.0, mu_left: float = 0.2, mu_right
                     driven: tuple[str, ...] = ("fl", "fr"), start: float = 0.2,
                     duration: float = 5.0, rise_time: float = 0.05) -> Maneuver:
     """Full-throttle launch from rest on split friction; ``drive_torque`` per driven wheel,
-    reached in ``rise_time`` [s]. A TCS overrides the torques and reads them as the demand."""
+    reached in ``rise_time`` [s]. A TCS overrides the torques and reads them as the demand.
+
+    Parameters
+    ----------
+    drive_torque : float
+        Drive torque per driven wheel [N m] (the driver's demand).
+    mu_left, mu_right : float
+        Road friction under the left and the right wheels [-].
+    driven : tuple of str
+        The driven wheels.
+    start : float
+        When the torque begins to rise [s].
+    duration : float
+        Length of the run [s].
+    rise_time : float
+        Time of the torque ramp [s].
+    """
     torque = nonnegative_argument("drive_torque", drive_torque, "N m")
     rise = positive_argument("rise_time", rise_time, "s")
     signals: dict[str, Schedule | float] = {
@@ -397,6 +647,21 @@ def pedal_braking(speed_kph: float = 100.0, pressure_bar: float = 150.0, start: 
     An ABS overrides the commands and reads them as the driver's demand. The manoeuvre's path
     is the straight lane along x (from 10 m behind the start to ``lane_length`` [m]) for a
     path-keeping driver; road friction comes from the scenario's road.
+
+    Parameters
+    ----------
+    speed_kph : float
+        Initial speed [km/h].
+    pressure_bar : float
+        The driver's brake pressure command [bar].
+    start : float
+        When braking begins [s].
+    rise_time : float
+        Time of the pressure ramp [s].
+    duration : float
+        Length of the run [s].
+    lane_length : float
+        Length of the straight lane of the path [m].
     """
     pressure = positive_argument("pressure_bar", pressure_bar, "bar") * PASCAL_PER_BAR
     rise = positive_argument("rise_time", rise_time, "s")
@@ -415,6 +680,13 @@ def road_ride(speed_kph: float = 72.0, duration: float = 10.0) -> Maneuver:
     The road displacement under each wheel is added from the road profile, the rear wheels
     lagging the front ones by the wheelbase over the speed
     (:func:`vdc.maneuvers.roads.wheel_road_inputs`).
+
+    Parameters
+    ----------
+    speed_kph : float
+        Speed [km/h].
+    duration : float
+        Length of the run [s].
     """
     return Maneuver("road_ride", {}, positive_argument("duration", duration, "s"),
                     _speed(speed_kph))
@@ -443,7 +715,15 @@ MANEUVERS: dict[str, Callable[..., Maneuver]] = {
 
 
 def maneuver(name: str, **options) -> Maneuver:
-    """Build the manoeuvre ``name`` (one of :data:`MANEUVERS`) with its options."""
+    """Build the manoeuvre ``name`` (one of :data:`MANEUVERS`) with its options.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`MANEUVERS`.
+    options : dict
+        The manoeuvre's settings, as its function takes them.
+    """
     if name not in MANEUVERS:
         hint = did_you_mean(name, MANEUVERS)
         raise ConfigError(f"unknown manoeuvre {name!r}; known: {sorted(MANEUVERS)}.{hint}")

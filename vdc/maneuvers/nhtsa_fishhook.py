@@ -42,6 +42,17 @@ def nhtsa_fishhook(plant: Plant, vehicle: VehicleParams, entry_speed_kph: float 
 
     ``base_amplitude_deg``: A [deg] if already known (else measured on ``plant`` with no
     controller, as the standard measures it on the vehicle). ``info`` holds both amplitudes.
+
+    Parameters
+    ----------
+    plant : Plant
+        The vehicle plant.
+    vehicle : VehicleParams
+        Its parameters (steering ratio).
+    entry_speed_kph : float
+        Entry speed [km/h].
+    base_amplitude_deg : float, optional
+        A [deg].
     """
     positive_argument("entry_speed_kph", entry_speed_kph, "km/h")
     if base_amplitude_deg is None:

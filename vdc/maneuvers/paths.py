@@ -94,7 +94,17 @@ class Path:
 @dataclass(frozen=True)
 class Passage:
     """Where the centre of the car must pass: ``low <= y <= high`` [m] at the station ``x``,
-    or at every station from ``x`` to ``to`` [m] (a lane)."""
+    or at every station from ``x`` to ``to`` [m] (a lane).
+
+    Parameters
+    ----------
+    x : float
+        The station [m].
+    low, high : float
+        The lateral bounds of the car's centre there [m].
+    to : float, optional
+        The end of a lane: the bounds hold from ``x`` to ``to`` [m].
+    """
 
     x: float
     low: float
@@ -229,6 +239,17 @@ def double_lane_change_path(vehicle_width: float = 1.8, offset: float = DLC_OFFS
     at both ends of each lane. The path is the smoothest line (:func:`smoothest_line`) whose
     car stays ``clearance`` [m] inside each lane: peak curvature 0.0081 1/m (4.0 m/s² at
     80 km/h), where the lane centres joined by cosines over the transitions need 0.028 1/m.
+
+    Parameters
+    ----------
+    vehicle_width : float
+        The car's width b [m].
+    offset : float
+        Lateral offset of the middle lane [m].
+    run_out : float
+        Straight after the last lane [m].
+    clearance : float
+        Room kept between the car's side and a cone [m].
     """
     b = positive_argument("vehicle_width", vehicle_width, "m")
     widths = (1.1 * b + 0.25, 1.2 * b + 0.25, 1.3 * b + 0.25)
@@ -247,6 +268,17 @@ def obstacle_avoidance_path(vehicle_width: float = 1.8, run_out: float = 40.0,
     stays ``clearance`` [m] inside each lane: peak curvature 0.031 1/m, 7.3 m/s² at 55 km/h
     and 15.3 m/s² at the standard's 80 km/h. No line at all needs less than 0.0214 1/m (no
     clearance, curvature free to step): 10.5 m/s² at 80 km/h.
+
+    Parameters
+    ----------
+    vehicle_width : float
+        The car's width b [m].
+    run_out : float
+        Straight after the exit lane [m].
+    clearance : float
+        Room kept between the car's side and a cone [m].
+    ramp_length : float
+        Length over which the line's curvature ramps in and out [m].
     """
     b = positive_argument("vehicle_width", vehicle_width, "m")
     entry = 1.1 * b + 0.25
@@ -268,6 +300,19 @@ def slalom_path(cones: int = SLALOM_CONES, spacing: float = SLALOM_SPACING,
     clears every cone by ``clearance`` [m]: peak curvature 0.027 1/m for the 1.8 m car
     (7.4 m/s² at 60 km/h), where a sine through the same points needs 0.032 1/m. After the
     last cone the line swings out once and comes back within the cones' band.
+
+    Parameters
+    ----------
+    cones : int
+        Number of cones.
+    spacing : float
+        Distance between cones [m].
+    vehicle_width : float
+        The car's width [m].
+    clearance : float
+        Room kept between the car's side and a cone [m].
+    run_in : float
+        Straight before the first cone [m].
     """
     count = int(positive_argument("cones", cones, ""))
     spacing = positive_argument("spacing", spacing, "m")
@@ -283,7 +328,15 @@ def slalom_path(cones: int = SLALOM_CONES, spacing: float = SLALOM_SPACING,
 
 
 def circle(radius: float, laps: float = 3.0) -> Path:
-    """Left-hand circle of ``radius`` [m] starting at the origin heading along x (ISO 4138)."""
+    """Left-hand circle of ``radius`` [m] starting at the origin heading along x (ISO 4138).
+
+    Parameters
+    ----------
+    radius : float
+        Radius [m].
+    laps : float
+        Laps of the path.
+    """
     radius = positive_argument("radius", radius, "m")
     angle = np.arange(0.0, 2 * np.pi * laps, PATH_SPACING / radius)
     return Path(radius * np.sin(angle), radius * (1 - np.cos(angle)), np.zeros((0, 2)),

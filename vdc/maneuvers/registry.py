@@ -28,7 +28,17 @@ PROCEDURE = "procedure"
 @dataclass(frozen=True)
 class ManeuverType:
     """A manoeuvre kind: its function (``"package.module:name"``), its form and, for a
-    procedure, the settings it takes with their defaults."""
+    procedure, the settings it takes with their defaults.
+
+    Parameters
+    ----------
+    function_path : str
+        ``"package.module:name"``.
+    form : str
+        ``schedule``, ``on_plant`` or ``procedure``.
+    options : mapping of str to object
+        A procedure's settings with their defaults.
+    """
 
     function_path: str
     form: str = SCHEDULE

@@ -50,7 +50,15 @@ ISO8608_BAND = (0.011, 2.83)
 
 @dataclass(frozen=True)
 class RoadProfile:
-    """Road height [m] against distance [m] along the track; linear interpolation between."""
+    """Road height [m] against distance [m] along the track; linear interpolation between.
+
+    Parameters
+    ----------
+    distance : numpy.ndarray
+        Distance along the track [m], increasing.
+    height : numpy.ndarray
+        Road height there [m].
+    """
 
     distance: np.ndarray
     height: np.ndarray
@@ -70,13 +78,29 @@ def _class_value(road_class: str) -> float:
 
 
 def iso8608_psd(road_class: str, frequency) -> np.ndarray:
-    """G_d(n) [m³] of ``road_class`` at spatial frequency n [cycle/m]."""
+    """G_d(n) [m³] of ``road_class`` at spatial frequency n [cycle/m].
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class ``"A"`` to ``"H"``.
+    frequency : float or numpy.ndarray
+        Spatial frequency n [cycle/m].
+    """
     n = np.asarray(frequency, dtype=float)
     return _class_value(road_class) * (n / ISO8608_REFERENCE_FREQUENCY) ** -ISO8608_WAVINESS
 
 
 def iso8608_band_rms(road_class: str, band: tuple[float, float] = ISO8608_BAND) -> float:
-    """RMS height [m] of the class PSD over ``band``: √(G_d(n₀) n₀² (1/n_min − 1/n_max))."""
+    """RMS height [m] of the class PSD over ``band``: √(G_d(n₀) n₀² (1/n_min − 1/n_max)).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class ``"A"`` to ``"H"``.
+    band : tuple of float
+        (n_min, n_max) [cycle/m].
+    """
     low, high = band
     n0 = ISO8608_REFERENCE_FREQUENCY
     return math.sqrt(_class_value(road_class) * n0**2 * (1 / low - 1 / high))
@@ -130,7 +154,17 @@ def iso8608_profile(road_class: str, length: float = 1000.0, spacing: float = 0.
 
 
 def bump(height: float = 0.05, length: float = 0.5, position: float = 10.0) -> RoadProfile:
-    """A cosine bump of ``height`` [m] and base ``length`` [m] starting at ``position`` [m]."""
+    """A cosine bump of ``height`` [m] and base ``length`` [m] starting at ``position`` [m].
+
+    Parameters
+    ----------
+    height : float
+        Height [m].
+    length : float
+        Base length [m].
+    position : float
+        Where it starts [m].
+    """
     h = nonnegative_argument("height", height, "m")
     base = positive_argument("length", length, "m")
     distance = position + np.linspace(0.0, base, 51)
@@ -138,7 +172,17 @@ def bump(height: float = 0.05, length: float = 0.5, position: float = 10.0) -> R
 
 
 def pothole(depth: float = 0.05, length: float = 0.6, position: float = 10.0) -> RoadProfile:
-    """A pothole: steep edges ``depth`` [m] deep over ``length`` [m] from ``position`` [m]."""
+    """A pothole: steep edges ``depth`` [m] deep over ``length`` [m] from ``position`` [m].
+
+    Parameters
+    ----------
+    depth : float
+        Depth [m].
+    length : float
+        Length [m].
+    position : float
+        Where it starts [m].
+    """
     d = nonnegative_argument("depth", depth, "m")
     base = positive_argument("length", length, "m")
     edge = min(0.02, base / 4)
@@ -154,6 +198,19 @@ def wheel_road_inputs(left: RoadProfile, speed: float, wheelbase: float,
     Front wheels see the road at distance v t, rear wheels at v t − L (the front-to-rear
     delay L / v). ``right`` defaults to ``left`` (no roll input). Corner names follow the
     plant: ``("fl", "fr", "rl", "rr")``, ``("front", "rear")`` or ``("",)`` for a quarter car.
+
+    Parameters
+    ----------
+    left : RoadProfile
+        The road under the left wheels.
+    speed : float
+        Speed [m/s].
+    wheelbase : float
+        L [m].
+    right : RoadProfile, optional
+        The road under the right wheels.
+    corners : tuple of str
+        The plant's corners.
     """
     v = positive_argument("speed", speed, "m/s")
     base = nonnegative_argument("wheelbase", wheelbase, "m")

@@ -29,7 +29,15 @@ LOCK_MIN_SPEED = 15 / 3.6
 
 
 def ideal_stopping_distance(speed: float, mu: float) -> float:
-    """v² / (2 μ g) [m]: the stop at the friction limit, no reaction time."""
+    """v² / (2 μ g) [m]: the stop at the friction limit, no reaction time.
+
+    Parameters
+    ----------
+    speed : float
+        Initial speed v [m/s].
+    mu : float
+        Road friction μ [-].
+    """
     if not (speed >= 0 and mu > 0):
         raise ParameterError(f"speed must be >= 0 and mu > 0; got {speed!r}, {mu!r}")
     return speed**2 / (2 * mu * GRAVITY)
@@ -41,7 +49,13 @@ STOPPED_SPEED = 0.5
 
 def speed_signal(run) -> str:
     """The name of the path speed of ``run``: ``speed`` where the plant logs it (a spinning
-    car's body-axis v_x is not its speed), else ``vx``."""
+    car's body-axis v_x is not its speed), else ``vx``.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    """
     return "speed" if "speed" in run else "vx"
 
 
@@ -94,6 +108,13 @@ def mean_fully_developed_deceleration(run, *, signal: str | None = None) -> floa
 
     ``signal`` as :func:`stopping_distance`; MetricError if the run does not slow from 0.8 v₀
     to 0.1 v₀.
+
+    Parameters
+    ----------
+    run : SimResult
+        A braking run.
+    signal : str, optional
+        The speed signal (default: :func:`speed_signal`).
     """
     time, vx = _speed(run, signal, "mean_fully_developed_deceleration")
     distance = np.concatenate([[0.0], np.cumsum(np.diff(time) * (vx[1:] + vx[:-1]) / 2)])
@@ -108,7 +129,21 @@ def mean_fully_developed_deceleration(run, *, signal: str | None = None) -> floa
 
 def longest_lock(time, slip, vx, threshold: float = LOCK_SLIP,
                  min_speed: float = LOCK_MIN_SPEED) -> float:
-    """Longest time [s] a wheel stays locked (κ < ``threshold``) while v_x > ``min_speed``."""
+    """Longest time [s] a wheel stays locked (κ < ``threshold``) while v_x > ``min_speed``.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Time [s].
+    slip : numpy.ndarray
+        Longitudinal slip κ [-] of one wheel.
+    vx : numpy.ndarray
+        Speed [m/s].
+    threshold : float
+        κ below which the wheel counts as locked.
+    min_speed : float
+        Speed below which locking does not count [m/s].
+    """
     time = np.asarray(time, float)
     locked = (np.asarray(slip, float) < threshold) & (np.asarray(vx, float) > min_speed)
     longest = run_start = 0.0
@@ -121,7 +156,17 @@ def longest_lock(time, slip, vx, threshold: float = LOCK_SLIP,
 
 
 def slip_tracking_rms(slip, target, mask=None) -> float:
-    """RMS of slip − target over the samples in ``mask`` (all if None) [-]."""
+    """RMS of slip − target over the samples in ``mask`` (all if None) [-].
+
+    Parameters
+    ----------
+    slip : numpy.ndarray
+        Braking slip [-].
+    target : float or numpy.ndarray
+        Its target [-].
+    mask : numpy.ndarray of bool, optional
+        The samples to include.
+    """
     error = np.asarray(slip, float) - np.asarray(target, float)
     if mask is not None:
         error = error[np.asarray(mask, bool)]

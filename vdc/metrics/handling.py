@@ -68,7 +68,13 @@ class SineWithDwellMetrics(MetricRecord):
                 and self.ratio_at_1_75 <= FMVSS126_RATIO_LIMITS[1.75])
 
     def responsive(self, limit: float = FMVSS126_DISPLACEMENT_LIMIT) -> bool:
-        """Lateral displacement at BOS + 1.07 s at least ``limit`` [m]."""
+        """Lateral displacement at BOS + 1.07 s at least ``limit`` [m].
+
+        Parameters
+        ----------
+        limit : float
+            The smallest lateral displacement allowed [m].
+        """
         return self.lateral_displacement >= limit
 
 
@@ -179,6 +185,15 @@ def handwheel_angle_at(lateral_acceleration, handwheel_angle, target: float = 0.
 
     Linear interpolation between the samples around the crossing (FMVSS 126 S6.3.1 uses a
     linear fit of the ramp; at 13.5 °/s the two agree within the sampling).
+
+    Parameters
+    ----------
+    lateral_acceleration : numpy.ndarray
+        a_y of the run [m/s²].
+    handwheel_angle : numpy.ndarray
+        The handwheel angle of the run [deg].
+    target : float
+        The a_y sought [m/s²] (0.3 g by default).
     """
     ay = np.abs(np.asarray(lateral_acceleration, float))
     above = np.flatnonzero(ay >= target)
@@ -251,6 +266,17 @@ def understeer_gradient_at(run, *, wheelbase: float, lateral_acceleration: float
     ``band`` [m/s²] (both signs of a_y are folded onto one), on the first passage through the
     band only (up to where |a_y| first leaves it upwards: past the limit a car may spin and
     pass the band again). Positive: understeer.
+
+    Parameters
+    ----------
+    run : SimResult
+        A slowly increasing steer run.
+    wheelbase : float
+        L [m].
+    lateral_acceleration : float
+        Where K is read [m/s²].
+    band : float
+        Half-width of the a_y band the slope is fitted over [m/s²].
     """
     metric = "understeer_gradient_at"
     steer, yaw_rate, vx, ay = (run_signal(run, name, metric) for name in (
@@ -269,7 +295,13 @@ def understeer_gradient_at(run, *, wheelbase: float, lateral_acceleration: float
 
 
 def peak_roll_angle(roll_angle) -> float:
-    """Largest |φ| [rad]."""
+    """Largest |φ| [rad].
+
+    Parameters
+    ----------
+    roll_angle : numpy.ndarray
+        φ [rad].
+    """
     return float(np.max(np.abs(roll_angle)))
 
 
@@ -277,6 +309,15 @@ def wheel_lift_time(time, normal_loads, threshold: float = 0.0) -> float:
     """Total time [s] during which any wheel carries no more than ``threshold`` [N].
 
     ``normal_loads``: array (samples, wheels).
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Time [s].
+    normal_loads : numpy.ndarray
+        (samples, wheels) normal loads [N].
+    threshold : float
+        Load at or below which a wheel counts as lifted [N].
     """
     time = np.asarray(time, float)
     loads = np.asarray(normal_loads, float)

@@ -13,7 +13,15 @@ __all__ = ["cone_hits", "path_deviation"]
 
 
 def path_deviation(x, y, path: Path) -> tuple[float, float]:
-    """(largest, RMS) distance [m] of the points (x, y) from the path's polyline points."""
+    """(largest, RMS) distance [m] of the points (x, y) from the path's polyline points.
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        The points [m].
+    path : Path
+        The path.
+    """
     points = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
     reference = np.column_stack([path.x, path.y])
     distances = np.empty(len(points))
@@ -25,7 +33,19 @@ def path_deviation(x, y, path: Path) -> tuple[float, float]:
 
 def cone_hits(x, y, yaw_angle, cones, length: float = 4.7, width: float = 1.8) -> int:
     """Number of cones that the car's rectangle (``length`` × ``width``, centred on the
-    centre of gravity) touches at any sample."""
+    centre of gravity) touches at any sample.
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        The car's centre [m].
+    yaw_angle : numpy.ndarray
+        ψ [rad].
+    cones : numpy.ndarray
+        (cones, 2) positions [m].
+    length, width : float
+        The car's rectangle [m].
+    """
     cones = np.asarray(cones, float).reshape(-1, 2)
     x, y, yaw = (np.asarray(v, float) for v in (x, y, yaw_angle))
     hit = np.zeros(len(cones), dtype=bool)

@@ -41,14 +41,36 @@ class MetricRecord:
 
 
 def run_signal(run, name: str, metric: str) -> np.ndarray:
-    """Signal ``name`` of ``run`` as floats; MetricError naming the metric if it is missing."""
+    """Signal ``name`` of ``run`` as floats; MetricError naming the metric if it is missing.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    name : str
+        The signal.
+    metric : str
+        The metric, for the message.
+    """
     if name not in run:
         raise MetricError(f"{metric} needs the signal {name!r}, which the run does not log")
     return np.asarray(run[name], dtype=float)
 
 
 def maneuver_info(run, test, key: str, metric: str) -> float:
-    """``key`` from the test's ``info``, else from the run's; MetricError if neither has it."""
+    """``key`` from the test's ``info``, else from the run's; MetricError if neither has it.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    test : Maneuver
+        Its manoeuvre.
+    key : str
+        The info's key.
+    metric : str
+        The metric, for the message.
+    """
     for source in (getattr(test, "info", None), getattr(run, "info", None)):
         if source and key in source:
             return float(source[key])

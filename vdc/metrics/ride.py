@@ -36,14 +36,28 @@ def _wk_polynomials() -> tuple[np.ndarray, np.ndarray]:
 
 
 def iso2631_wk_response(frequency) -> np.ndarray:
-    """|W_k| at ``frequency`` [Hz] (band-limiting, a–v transition and upward step)."""
+    """|W_k| at ``frequency`` [Hz] (band-limiting, a–v transition and upward step).
+
+    Parameters
+    ----------
+    frequency : float or numpy.ndarray
+        Frequency [Hz].
+    """
     numerator, denominator = _wk_polynomials()
     s = 2j * np.pi * np.asarray(frequency, float)
     return np.abs(np.polyval(numerator, s) / np.polyval(denominator, s))
 
 
 def weighted_rms_acceleration(time, acceleration) -> float:
-    """Wk-weighted RMS vertical acceleration a_w [m/s²] (ISO 2631-1 eq. 1), uniform samples."""
+    """Wk-weighted RMS vertical acceleration a_w [m/s²] (ISO 2631-1 eq. 1), uniform samples.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Time [s], uniform.
+    acceleration : numpy.ndarray
+        Vertical acceleration [m/s²].
+    """
     time, acceleration = np.asarray(time, float), np.asarray(acceleration, float)
     steps = np.diff(time)
     if time.size < 3 or np.ptp(steps) > 1e-9 * steps.mean():
@@ -57,10 +71,24 @@ def weighted_rms_acceleration(time, acceleration) -> float:
 
 
 def rms(values) -> float:
-    """Root mean square."""
+    """Root mean square.
+
+    Parameters
+    ----------
+    values : array_like
+        The samples.
+    """
     return float(np.sqrt(np.mean(np.square(values))))
 
 
 def dynamic_tire_load_ratio(dynamic_tire_force, static_load: float) -> float:
-    """RMS dynamic tyre force over the static load [-] (road holding)."""
+    """RMS dynamic tyre force over the static load [-] (road holding).
+
+    Parameters
+    ----------
+    dynamic_tire_force : numpy.ndarray
+        The tyre force less its static value [N].
+    static_load : float
+        The static load [N].
+    """
     return rms(dynamic_tire_force) / float(static_load)

@@ -26,18 +26,38 @@ __all__ = ["peak_load_transfer_ratio", "rollover_index", "static_stability_facto
 
 
 def peak_load_transfer_ratio(run) -> float:
-    """Largest |LTR| [-] of a run with the ``load_transfer_ratio`` signal."""
+    """Largest |LTR| [-] of a run with the ``load_transfer_ratio`` signal.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    """
     return float(np.max(np.abs(run_signal(run, "load_transfer_ratio",
                                           "peak_load_transfer_ratio"))))
 
 
 def static_stability_factor(vehicle: VehicleParams) -> float:
-    """SSF = t / (2 h_cg) [-], with the mean of the two track widths."""
+    """SSF = t / (2 h_cg) [-], with the mean of the two track widths.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (track widths, CG height).
+    """
     instance_argument("vehicle", vehicle, VehicleParams)
     return (vehicle.track_front + vehicle.track_rear) / 2 / (2 * vehicle.cg_height)
 
 
 def rollover_index(run, vehicle: VehicleParams) -> float:
-    """Peak |a_y| / (SSF g) [-] of a run with ``lateral_acceleration`` (module text)."""
+    """Peak |a_y| / (SSF g) [-] of a run with ``lateral_acceleration`` (module text).
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    vehicle : VehicleParams
+        The vehicle (track widths, CG height).
+    """
     lateral = run_signal(run, "lateral_acceleration", "rollover_index")
     return float(np.max(np.abs(lateral)) / (static_stability_factor(vehicle) * GRAVITY))

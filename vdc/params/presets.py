@@ -91,7 +91,13 @@ def preset_names() -> tuple[str, ...]:
 
 
 def preset(name: str) -> object:
-    """Return the named parameter set (see :data:`PRESETS` for the names and sources)."""
+    """Return the named parameter set (see :data:`PRESETS` for the names and sources).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`PRESETS`.
+    """
     try:
         return PRESETS[name]()
     except KeyError:

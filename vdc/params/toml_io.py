@@ -67,7 +67,13 @@ def from_dict(cls: type[T], data: Mapping[str, Any], *, where: str = "") -> T:
 
 
 def to_dict(params: object) -> dict[str, Any]:
-    """The fields of a parameter dataclass as a plain mapping (nested tables for nested sets)."""
+    """The fields of a parameter dataclass as a plain mapping (nested tables for nested sets).
+
+    Parameters
+    ----------
+    params : object
+        A parameter dataclass.
+    """
     result: dict[str, Any] = {}
     for field in dataclasses.fields(params):
         value = getattr(params, field.name)
@@ -81,7 +87,15 @@ def to_dict(params: object) -> dict[str, Any]:
 
 
 def load_toml(cls: type[T], path: str | Path) -> T:
-    """Load the dataclass ``cls`` from a TOML file (unknown keys raise ``ConfigError``)."""
+    """Load the dataclass ``cls`` from a TOML file (unknown keys raise ``ConfigError``).
+
+    Parameters
+    ----------
+    cls : type
+        The parameter dataclass.
+    path : str or path
+        The TOML file.
+    """
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -122,6 +136,15 @@ def toml_text(table: Mapping[str, Any], header: str = "",
     """TOML text of a mapping (nested mappings become tables); floats are written exactly.
 
     ``unit_of(key)``: the unit written as a comment after a number of that key (None: none).
+
+    Parameters
+    ----------
+    table : mapping of str to object
+        The values.
+    header : str
+        A comment written first.
+    unit_of : callable, optional
+        Key → its unit, or None.
     """
     lines = [f"# {line}" for line in header.splitlines()]
     _write_table(lines, table, "", unit_of or (lambda key: None))
@@ -129,7 +152,15 @@ def toml_text(table: Mapping[str, Any], header: str = "",
 
 
 def save_toml(params: object, path: str | Path) -> Path:
-    """Write a parameter dataclass to a TOML file that :func:`load_toml` reads back exactly."""
+    """Write a parameter dataclass to a TOML file that :func:`load_toml` reads back exactly.
+
+    Parameters
+    ----------
+    params : object
+        A parameter dataclass.
+    path : str or path
+        The file to write.
+    """
     path = Path(path)
     path.write_text(toml_text(to_dict(params), f"{type(params).__name__} (vdc)"),
                     encoding="utf-8")

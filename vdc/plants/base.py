@@ -41,7 +41,13 @@ INTEGRATORS = ("rk4", "cvodes")
 
 
 def index_map(names: Sequence[str]) -> dict[str, int]:
-    """Position of each name, for building vectors by name instead of by index."""
+    """Position of each name, for building vectors by name instead of by index.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The names, in vector order.
+    """
     return {name: position for position, name in enumerate(names)}
 
 
@@ -53,6 +59,17 @@ def named_vector(
 
     Raises ``ConfigError`` for an unknown name (with the nearest valid one) or a wrong length,
     ``ParameterError`` for a non-finite value.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The names, in vector order.
+    values : mapping of str to float, or sequence of float
+        Values by name, or the whole vector.
+    what : str
+        What the vector is (``"state"``, ``"input"``), for the error messages.
+    defaults : mapping of str to float, optional
+        Values of the names a mapping leaves out (without: every name is required).
     """
     if isinstance(values, Mapping):
         unknown = [name for name in values if name not in names]
@@ -100,7 +117,15 @@ class Plant:
 
     # ----------------------------------------------------------------- to be provided
     def equations(self, x: SimpleNamespace, u: SimpleNamespace) -> tuple[dict, dict]:
-        """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols."""
+        """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols.
+
+        Parameters
+        ----------
+        x : types.SimpleNamespace
+            The states as CasADi SX symbols, by name (``x.vx``).
+        u : types.SimpleNamespace
+            The inputs as CasADi SX symbols, by name (``u.steer_front``).
+        """
         raise NotImplementedError
 
     def declared_input_roles(self) -> Mapping[str, str] | None:
@@ -158,7 +183,13 @@ class Plant:
         return declared
 
     def inputs_with_role(self, role: str) -> tuple[str, ...]:
-        """The inputs of one role, in input order."""
+        """The inputs of one role, in input order.
+
+        Parameters
+        ----------
+        role : str
+            One of :data:`vdc.conventions.SIGNAL_ROLES`.
+        """
         choice_argument("role", role, SIGNAL_ROLES)
         if self.input_roles is None:
             raise ConfigError(f"{type(self).__name__} declares no input roles "
@@ -169,7 +200,15 @@ class Plant:
         """Bounds of the decay rates σ [1/s] of modes the Jacobian at a sampled state can miss,
         by the state each lives on, as SX expressions of (x, u) like :meth:`equations`
         (a wheel's spin mode at rest: :func:`vdc.plants.wheel.standstill_spin_rate`). The RK4 guard
-        (:mod:`vdc.simulation.step_guard`) keeps every step below 2.785 / σ. Default: none."""
+        (:mod:`vdc.simulation.step_guard`) keeps every step below 2.785 / σ. Default: none.
+
+        Parameters
+        ----------
+        x : types.SimpleNamespace
+            The states as CasADi SX symbols, by name.
+        u : types.SimpleNamespace
+            The inputs as CasADi SX symbols, by name.
+        """
         return {}
 
     def validity_limits(self) -> tuple[ValidityLimit, ...]:
@@ -182,7 +221,13 @@ class Plant:
         return {name: 0.0 for name in self.input_names}
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
-        """A consistent initial state; vehicles roll straight at ``speed`` [m/s]."""
+        """A consistent initial state; vehicles roll straight at ``speed`` [m/s].
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+        """
         return np.zeros(len(self.state_names))
 
     # ----------------------------------------------------------------- generated views
@@ -237,7 +282,13 @@ class Plant:
 
     def output_function(self, names: Sequence[str]) -> ca.Function:
         """CasADi function (x, u) → the outputs ``names`` alone (the others are not computed:
-        what a fused loop's controllers measure)."""
+        what a fused loop's controllers measure).
+
+        Parameters
+        ----------
+        names : sequence of str
+            The outputs to compute.
+        """
         x, u, _, y = self._symbols
         rows = [self.output_names.index(name) for name in names]
         return ca.Function("measure", [x, u], [ca.densify(ca.vertcat(
@@ -263,6 +314,13 @@ class Plant:
         A mapping is completed consistently: the states it leaves out come from
         :meth:`initial_state` at ``speed``, else at the mapping's ``vx``, else at rest (a
         vehicle's wheels then roll at its speed instead of standing still under it).
+
+        Parameters
+        ----------
+        values : mapping of str to float, or sequence of float
+            States by name, or the full vector in :attr:`state_names` order.
+        speed : float, optional
+            Speed [m/s] of the rolling trim that completes a mapping.
         """
         if not isinstance(values, Mapping):
             return named_vector(self.state_names, values, "x0")
@@ -276,19 +334,53 @@ class Plant:
         return named_vector(self.state_names, values, "x0", defaults)
 
     def input_vector(self, values=None) -> np.ndarray:
-        """An input vector from a mapping by name (missing names from :meth:`default_input`)."""
+        """An input vector from a mapping by name (missing names from :meth:`default_input`).
+
+        Parameters
+        ----------
+        values : mapping of str to float, or sequence of float, optional
+            Inputs by name, or the full vector in :attr:`input_names` order.
+        """
         return named_vector(self.input_names, values or {}, "u", self.default_input())
 
     def derivative(self, t: float, x, u) -> np.ndarray:
-        """ẋ = f(x, u) as a numpy vector (``t`` unused: the plants are time invariant)."""
+        """ẋ = f(x, u) as a numpy vector (``t`` unused: the plants are time invariant).
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (unused).
+        x : numpy.ndarray
+            The state vector.
+        u : numpy.ndarray
+            The input vector.
+        """
         return np.array(self.dynamics(np.asarray(x, float), np.asarray(u, float))[0]).ravel()
 
     def output(self, t: float, x, u) -> np.ndarray:
-        """y = h(x, u) as a numpy vector."""
+        """y = h(x, u) as a numpy vector.
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (unused).
+        x : numpy.ndarray
+            The state vector.
+        u : numpy.ndarray
+            The input vector.
+        """
         return np.array(self.dynamics(np.asarray(x, float), np.asarray(u, float))[1]).ravel()
 
     def outputs_by_name(self, x, u) -> dict[str, float]:
-        """The outputs at (x, u) as a name → value mapping."""
+        """The outputs at (x, u) as a name → value mapping.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            The state vector.
+        u : numpy.ndarray
+            The input vector.
+        """
         return dict(zip(self.output_names, self.output(0.0, x, u), strict=True))
 
     def linearize(self, x0=None, u0=None, *, speed: float | None = None) -> control.StateSpace:
@@ -302,6 +394,15 @@ class Plant:
         of the deviations. For steady cornering use :func:`vdc.plants.trim.cornering_trim`. The
         model carries the plant's ``input_roles``, so a design on it commands the plant's control
         inputs by default.
+
+        Parameters
+        ----------
+        x0 : mapping of str to float, or sequence of float, optional
+            The operating state, by name or as a full vector (default: the rolling trim).
+        u0 : mapping of str to float, or sequence of float, optional
+            The operating input, by name or as a full vector (default: :meth:`default_input`).
+        speed : float, optional
+            Speed [m/s] of the trim that completes ``x0``.
         """
         x = self.state_vector({} if x0 is None else x0, speed)
         u = (self.input_vector(u0) if isinstance(u0, Mapping) or u0 is None
@@ -359,6 +460,15 @@ class Plant:
         With ``substeps`` = n > 1, RK4 takes n steps of dt / n inside the plant step (what
         :class:`vdc.simulation.step_guard.StepGuard` asks for where the plant is too stiff for dt).
         Built once per (dt, integrator, substeps) and cached on the plant.
+
+        Parameters
+        ----------
+        dt : float
+            The plant step [s].
+        integrator : str
+            ``"rk4"`` (fixed step) or ``"cvodes"`` (SUNDIALS, adaptive).
+        substeps : int
+            RK4 steps of ``dt / substeps`` inside one plant step.
         """
         choice_argument("integrator", integrator, INTEGRATORS)
         key = (float(dt), integrator, int(substeps))
@@ -416,6 +526,23 @@ class Plant:
         and output of the period is finite and every output stays inside the plant's
         :meth:`validity_limits`, else 0: the closed loop looks for the cause only where it is
         0, instead of checking every period's arrays in Python.
+
+        Parameters
+        ----------
+        dt : float
+            The plant step [s].
+        steps : int
+            Plant steps per call.
+        integrator : str
+            ``"rk4"`` (fixed step) or ``"cvodes"`` (SUNDIALS, adaptive).
+        compiled : bool
+            Generate and compile C (falls back to the virtual machine).
+        substeps : int
+            RK4 substeps per plant step.
+        rate_columns : tuple of int
+            Columns of X at which to return the stiff modes' decay rates.
+        checked : bool
+            Also return ok (finite and inside the validity limits).
         """
         key = (float(dt), int(steps), integrator, bool(compiled), int(substeps),
                tuple(rate_columns), bool(checked))
@@ -447,13 +574,31 @@ class Plant:
 
     def sound(self, states: ca.MX, outputs: ca.MX) -> ca.MX:
         """1 where every entry of a period's states and outputs is finite (|x| < ∞ is false for
-        an infinite or NaN x) and every limited output is strictly inside its limits, else 0."""
+        an infinite or NaN x) and every limited output is strictly inside its limits, else 0.
+
+        Parameters
+        ----------
+        states : casadi.MX
+            A period's states, one column per step.
+        outputs : casadi.MX
+            Its outputs, one column per step.
+        """
         return ca.mmin(self.sound_columns(states, outputs))
 
     def sound_columns(self, states: ca.MX, outputs: ca.MX, limits: bool = True) -> ca.MX:
         """Per column (plant step) of a period, as :meth:`sound` (1 × steps); with
         ``limits=False`` only whether the column is finite. Written with column sums, so that
-        a long segment is checked by a few vectorised operations."""
+        a long segment is checked by a few vectorised operations.
+
+        Parameters
+        ----------
+        states : casadi.MX
+            A period's states, one column per step.
+        outputs : casadi.MX
+            Its outputs, one column per step.
+        limits : bool
+            Also require every limited output inside its limits.
+        """
         finite = (ca.sum1(ca.fabs(states) < ca.inf) == states.shape[0]) * (
             ca.sum1(ca.fabs(outputs) < ca.inf) == outputs.shape[0])
         for limit in self.validity_limits() if limits else ():
@@ -463,7 +608,15 @@ class Plant:
 
 
 class NamedValues(Mapping):
-    """A read-only name → float view of a vector (what a controller receives as ``y``)."""
+    """A read-only name → float view of a vector (what a controller receives as ``y``).
+
+    Parameters
+    ----------
+    index : mapping of str to int
+        Name → position in ``values``.
+    values : numpy.ndarray
+        The vector (not copied: the view follows it).
+    """
 
     __slots__ = ("_index", "_values")
 

@@ -51,6 +51,8 @@ class LongitudinalVehicle(Plant):
         Share of the drive torque on the front axle, 0 (rear drive) to 1 (front drive).
     load_transfer_time_constant : float
         τ [s] of the acceleration that sets the load transfer.
+    v_min : float
+        Slip regularisation speed [m/s].
 
     Notes
     -----
@@ -61,6 +63,7 @@ class LongitudinalVehicle(Plant):
     ``grade`` θ [rad] (uphill positive). Outputs ``vx``, the wheel speeds, per axle
     ``longitudinal_slip``, ``braking_slip``, ``tire_force_x`` [N] and ``normal_load`` [N],
     ``longitudinal_acceleration`` [m/s²] and ``aero_drag`` [N].
+
     """
 
     vehicle: VehicleParams = field(default_factory=VehicleParams)

@@ -183,7 +183,15 @@ class _RidePlant(Plant):
 
 @dataclass(frozen=True, kw_only=True)
 class QuarterCar(_RidePlant):
-    """Nonlinear quarter car (states, inputs and outputs as ``linear_models.quarter_car``)."""
+    """Nonlinear quarter car (states, inputs and outputs as ``linear_models.quarter_car``).
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        The car.
+    nonlinearity : SuspensionNonlinearity
+        Bump stops, progressive rates, rebound damping.
+    """
 
     params: QuarterCarParams = QuarterCarParams()
     nonlinearity: SuspensionNonlinearity = SuspensionNonlinearity()
@@ -200,7 +208,15 @@ class QuarterCar(_RidePlant):
 
 @dataclass(frozen=True, kw_only=True)
 class HalfCar(_RidePlant):
-    """Nonlinear half car in the pitch plane (signals as ``linear_models.half_car_pitch``)."""
+    """Nonlinear half car in the pitch plane (signals as ``linear_models.half_car_pitch``).
+
+    Parameters
+    ----------
+    params : HalfCarParams
+        The car.
+    nonlinearity : SuspensionNonlinearity
+        Bump stops, progressive rates, rebound damping.
+    """
 
     params: HalfCarParams
     nonlinearity: SuspensionNonlinearity = SuspensionNonlinearity()
@@ -220,7 +236,15 @@ class HalfCar(_RidePlant):
 
 @dataclass(frozen=True, kw_only=True)
 class FullCar(_RidePlant):
-    """Nonlinear 7-DOF full car with anti-roll bars (signals as ``linear_models.full_car``)."""
+    """Nonlinear 7-DOF full car with anti-roll bars (signals as ``linear_models.full_car``).
+
+    Parameters
+    ----------
+    params : FullCarParams
+        The car.
+    nonlinearity : SuspensionNonlinearity
+        Bump stops, progressive rates, rebound damping.
+    """
 
     params: FullCarParams = FullCarParams()
     nonlinearity: SuspensionNonlinearity = SuspensionNonlinearity()

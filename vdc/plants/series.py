@@ -22,6 +22,13 @@ class Series(Plant):
 
     States: upstream then downstream. Inputs: upstream's, then the downstream inputs that are not
     driven. Outputs: downstream's, then the upstream outputs it does not already have.
+
+    Parameters
+    ----------
+    upstream : Plant
+        The actuator.
+    downstream : Plant
+        The plant it drives.
     """
 
     upstream: Plant
@@ -115,6 +122,11 @@ def series(*plants: Plant) -> Plant:
 
     Folded from the right, ``Series(brake, Series(engine, vehicle))``: each actuator drives the
     inputs of what follows it.
+
+    Parameters
+    ----------
+    plants : Plant
+        Actuators first, the driven plant last.
     """
     if len(plants) < 2:
         raise ConfigError("series needs at least two plants")

@@ -46,7 +46,15 @@ TOLERANCE = 1e-9
 
 @dataclass(frozen=True)
 class OperatingPoint:
-    """A trimmed point: every state and input by name, and what it was trimmed for."""
+    """A trimmed point: every state and input by name, and what it was trimmed for.
+
+    Parameters
+    ----------
+    state : dict of str to float
+        Every state.
+    input : dict of str to float
+        Every input.
+    """
 
     state: dict[str, float]
     input: dict[str, float]
@@ -61,7 +69,13 @@ class OperatingPoint:
         return self.speed**2 / self.radius
 
     def linearize(self, plant: Plant):
-        """``plant.linearize`` at this point: the named small-signal model of the turn."""
+        """``plant.linearize`` at this point: the named small-signal model of the turn.
+
+        Parameters
+        ----------
+        plant : Plant
+            The plant it was trimmed on.
+        """
         return plant.linearize(self.state, self.input)
 
 

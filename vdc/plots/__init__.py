@@ -32,7 +32,15 @@ FAMILIES = ("braking", "sine_with_dwell", "path", "ride")
 
 
 def manoeuvre_family(run, test=None) -> str | None:
-    """The family of ``run`` (one of :data:`FAMILIES`), ``None`` for a run of none."""
+    """The family of ``run`` (one of :data:`FAMILIES`), ``None`` for a run of none.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    test : Maneuver, optional
+        Its manoeuvre.
+    """
     info = {**run.info, **(getattr(test, "info", None) or {})}
     if "beginning_of_steer" in info and "completion_of_steer" in info:
         return "sine_with_dwell"
@@ -55,6 +63,21 @@ def standard_figures(run, test=None, *, wheel_radius: float | None = None,
     (at friction ``road_mu``) where no slip controller publishes its target. The ride figure
     reads the speed from the test (its initial speed: ``test`` is needed) and the road class
     from the run's ``info["iso8608_class"]``.
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    test : Maneuver, optional
+        Its manoeuvre.
+    wheel_radius : float, optional
+        R [m].
+    peak_slip : float, optional
+        The tyre's peak braking slip [-].
+    road_mu : float, optional
+        The road's friction [-].
+    title : str
+        The figures' title.
     """
     family = manoeuvre_family(run, test)
     if family == "braking":

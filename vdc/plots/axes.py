@@ -21,17 +21,39 @@ WHEEL_STYLES = {"fl": "-", "fr": "--", "rl": "-.", "rr": ":"}
 
 def for_drawing(run):
     """``run`` thinned to about :data:`DRAWN_POINTS` rows (the metrics are computed on the
-    full run, never on this)."""
+    full run, never on this).
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    """
     return run.decimated(max(1, len(run.time) // DRAWN_POINTS))
 
 
 def scaled(run, name: str) -> np.ndarray:
-    """Signal ``name`` of ``run`` in its display unit (deg, km/h, bar, ...)."""
+    """Signal ``name`` of ``run`` in its display unit (deg, km/h, bar, ...).
+
+    Parameters
+    ----------
+    run : SimResult
+        The run.
+    name : str
+        The signal.
+    """
     return run[name] * display_unit(name, run.units.get(name))[1]
 
 
 def quantity_label(name: str, words: str | None = None) -> str:
-    """Axis label of the quantity of ``name`` in its display unit: ``"braking slip [-]"``."""
+    """Axis label of the quantity of ``name`` in its display unit: ``"braking slip [-]"``.
+
+    Parameters
+    ----------
+    name : str
+        The signal.
+    words : str, optional
+        Words instead of the signal table's.
+    """
     label = axis_label(name)
     if words is None:
         return label
@@ -40,13 +62,39 @@ def quantity_label(name: str, words: str | None = None) -> str:
 
 
 def draw_signal(axis, run, name: str, **style):
-    """Plot ``name`` against time in its display unit; returns the line."""
+    """Plot ``name`` against time in its display unit; returns the line.
+
+    Parameters
+    ----------
+    axis : matplotlib.axes.Axes
+        The axes to draw on.
+    run : SimResult
+        The run.
+    name : str
+        The signal.
+    style : dict
+        Line properties for matplotlib.
+    """
     (line,) = axis.plot(run.time, scaled(run, name), **{"linewidth": 1.0, **style})
     return line
 
 
 def draw_wheels(axis, run, base: str, wheels: Sequence[str], **style) -> None:
-    """One line per wheel of ``base_<wheel>``, labelled with the wheel."""
+    """One line per wheel of ``base_<wheel>``, labelled with the wheel.
+
+    Parameters
+    ----------
+    axis : matplotlib.axes.Axes
+        The axes to draw on.
+    run : SimResult
+        The run.
+    base : str
+        The signal's name without its wheel.
+    wheels : sequence of str
+        The wheels.
+    style : dict
+        Line properties for matplotlib.
+    """
     for wheel in wheels:
         name = f"{base}_{wheel}"
         if name in run:

@@ -17,7 +17,17 @@ __all__ = ["label_time_axes", "save_figures"]
 
 def label_time_axes(axes, ylabels, titles=None) -> None:
     """Y label (with its unit: ``"speed [km/h]"``), title, time label, light grid and a small
-    legend on each axis of a time-series grid."""
+    legend on each axis of a time-series grid.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        The axes of the grid.
+    ylabels : sequence of str
+        The y labels.
+    titles : sequence of str, optional
+        The titles.
+    """
     titles = titles if titles is not None else [None] * len(ylabels)
     for axis, ylabel, title in zip(np.ravel(axes), ylabels, titles, strict=True):
         axis.set_ylabel(ylabel)

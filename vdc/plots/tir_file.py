@@ -83,7 +83,13 @@ def _title(tire: MagicFormulaTire) -> str:
 
 
 def plot_pure_slip(tire: MagicFormulaTire) -> Figure:
-    """F_x(κ), F_y(α), M_z(α): at four loads (top row) and three cambers at F_z0 (bottom)."""
+    """F_x(κ), F_y(α), M_z(α): at four loads (top row) and three cambers at F_z0 (bottom).
+
+    Parameters
+    ----------
+    tire : MagicFormulaTire
+        The tyre.
+    """
     kappa, alpha = _slip_axes(tire)
     zero_k, zero_a = 0.0 * kappa, 0.0 * alpha
     figure = Figure(figsize=(15, 8.5), layout="constrained")
@@ -118,7 +124,13 @@ def plot_pure_slip(tire: MagicFormulaTire) -> Figure:
 
 
 def plot_combined_slip(tire: MagicFormulaTire) -> Figure:
-    """F_x(κ) per slip angle, F_y(α) per braking slip, and the F_x–F_y diagram, at F_z0."""
+    """F_x(κ) per slip angle, F_y(α) per braking slip, and the F_x–F_y diagram, at F_z0.
+
+    Parameters
+    ----------
+    tire : MagicFormulaTire
+        The tyre.
+    """
     kappa, alpha = _slip_axes(tire)
     load = tire.coefficients["FNOMIN"]
     figure = Figure(figsize=(15, 4.8), layout="constrained")
@@ -146,7 +158,13 @@ def plot_combined_slip(tire: MagicFormulaTire) -> Figure:
 
 
 def plot_moments(tire: MagicFormulaTire) -> Figure:
-    """Overturning moment M_x(α) and rolling resistance moment M_y(κ) at four loads."""
+    """Overturning moment M_x(α) and rolling resistance moment M_y(κ) at four loads.
+
+    Parameters
+    ----------
+    tire : MagicFormulaTire
+        The tyre.
+    """
     kappa, alpha = _slip_axes(tire)
     figure = Figure(figsize=(11, 4.5), layout="constrained")
     ax_mx, ax_my = figure.subplots(1, 2)
@@ -172,6 +190,13 @@ def plot_moments(tire: MagicFormulaTire) -> Figure:
 def write_tir_figures(tire: MagicFormulaTire, out_dir: str | Path) -> list[Path]:
     """Write the pure-slip, combined-slip and moment figures of ``tire`` as PNGs named after
     its file (``<stem>_pure_slip.png``, ``<stem>_combined_slip.png``, ``<stem>_moments.png``).
+
+    Parameters
+    ----------
+    tire : MagicFormulaTire
+        The tyre.
+    out_dir : str or path
+        The folder to write into.
     """
     stem = Path(tire.coefficients.source).stem
     figures = {

@@ -50,7 +50,13 @@ BASELINE_FILE = Path(__file__).with_name("baseline.json")
 
 @dataclass(frozen=True)
 class Scenario:
-    """A checked scenario, ready to be assembled and run."""
+    """A checked scenario, ready to be assembled and run.
+
+    Parameters
+    ----------
+    spec : ScenarioSpec
+        The checked scenario.
+    """
 
     spec: ScenarioSpec
 
@@ -69,7 +75,13 @@ class Scenario:
         return assemble(self.spec)
 
     def run(self, progress: bool = False) -> ScenarioResult:
-        """Assemble and run; the metrics and requirement checks."""
+        """Assemble and run; the metrics and requirement checks.
+
+        Parameters
+        ----------
+        progress : bool
+            A progress bar over the run.
+        """
         from vdc.scenarios.runner import run_assembled
 
         return run_assembled(self.assemble(), progress=progress)
@@ -89,7 +101,19 @@ def scenario_names() -> tuple[str, ...]:
 @dataclass(frozen=True)
 class ScenarioTables:
     """A scenario's tables and where they came from, before the checks (what a sweep copies
-    and changes for each of its runs)."""
+    and changes for each of its runs).
+
+    Parameters
+    ----------
+    name : str
+        The scenario's name.
+    tables : dict
+        Its TOML tables.
+    source : str
+        Where they came from (a file or ``built-in``), for the messages.
+    folder : path or None
+        The file's folder (relative paths in the file are read from there).
+    """
 
     name: str
     tables: dict
@@ -109,18 +133,36 @@ def _builtin_unparsed(name: str) -> ScenarioTables:
 
 
 def scenario_tables(source: str | Path) -> ScenarioTables:
-    """The tables of one scenario, a built-in name or a TOML file, before the checks."""
+    """The tables of one scenario, a built-in name or a TOML file, before the checks.
+
+    Parameters
+    ----------
+    source : str or path
+        A built-in name or a TOML file.
+    """
     (found,) = _unparsed([source])
     return found
 
 
 def builtin(name: str) -> Scenario:
-    """The built-in scenario ``name`` (with a suggestion when misspelt)."""
+    """The built-in scenario ``name`` (with a suggestion when misspelt).
+
+    Parameters
+    ----------
+    name : str
+        A built-in scenario (``vdc scenarios`` lists them).
+    """
     return _builtin_unparsed(name).parse()
 
 
 def load(path: str | Path) -> Scenario:
-    """The scenario in the TOML file ``path`` (checked; ConfigError names file/table/key)."""
+    """The scenario in the TOML file ``path`` (checked; ConfigError names file/table/key).
+
+    Parameters
+    ----------
+    path : str or path
+        The scenario file.
+    """
     return Scenario(load_spec(path))
 
 
@@ -182,7 +224,15 @@ def collect(sources: Iterable[str | Path] | None = None,
 
 
 def run(scenario: Scenario | str | Path, progress: bool = False) -> ScenarioResult:
-    """Run one scenario: a :class:`Scenario`, a built-in name or a TOML file."""
+    """Run one scenario: a :class:`Scenario`, a built-in name or a TOML file.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or path
+        The scenario, a built-in name or a TOML file.
+    progress : bool
+        A progress bar over the run.
+    """
     if not isinstance(scenario, Scenario):
         (scenario,) = collect([scenario])
     return scenario.run(progress=progress)

@@ -41,7 +41,19 @@ ValueErrors)."""
 
 @dataclass
 class Assembled:
-    """A scenario ready to run."""
+    """A scenario ready to run.
+
+    Parameters
+    ----------
+    spec : ScenarioSpec
+        The scenario.
+    tire : TireModel or None
+        Its tyre.
+    plant : Plant
+        The plant with its actuators.
+    make_controllers : callable
+        Returns fresh controllers (by name) for a run.
+    """
 
     spec: ScenarioSpec
     parameters: object
@@ -128,7 +140,13 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
 
 def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
     """The left and right road profiles of ``spec`` (an ISO 8608 road from its seeds, or one
-    cosine bump on a flat road, the same on both tracks)."""
+    cosine bump on a flat road, the same on both tracks).
+
+    Parameters
+    ----------
+    spec : ScenarioSpec
+        The checked scenario.
+    """
     profile = spec.road_profile
     try:
         if "bump_height" in profile:
@@ -145,7 +163,15 @@ def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
 
 @dataclass(frozen=True)
 class ScenarioRoad:
-    """The road a previewing controller looks at: the left track and the speed [m/s]."""
+    """The road a previewing controller looks at: the left track and the speed [m/s].
+
+    Parameters
+    ----------
+    profile : RoadProfile
+        The left track.
+    speed : float
+        The speed [m/s].
+    """
 
     profile: RoadProfile
     speed: float
@@ -232,10 +258,16 @@ def _check_figure_signals(spec: ScenarioSpec, plant, controllers) -> None:
 def assemble(spec: ScenarioSpec) -> Assembled:
     """Build the parameters, tyres, plant, manoeuvre and controllers of ``spec``.
 
+    Parameters
+    ----------
+    spec : ScenarioSpec
+        The checked scenario.
+
     Raises
     ------
     ConfigError
         Naming the file and table of the first thing that does not fit.
+
     """
     given = _parameters(spec)
     vehicle_plant, plant = _plant(spec, given)

@@ -38,13 +38,35 @@ SCENARIO_COLUMN = 26
 
 def name_width(names) -> int:
     """Width of a text table's scenario column: the longest name plus two spaces, at least
-    :data:`SCENARIO_COLUMN`."""
+    :data:`SCENARIO_COLUMN`.
+
+    Parameters
+    ----------
+    names : iterable of str
+        The scenario names of the table.
+    """
     return max([SCENARIO_COLUMN, *(len(name) + 2 for name in names)])
 
 
 @dataclass(frozen=True)
 class Row:
-    """One line of the comparison."""
+    """One line of the comparison.
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario.
+    metric : str
+        The metric (or the verdict).
+    baseline, now : float or None
+        The recorded and the new value (``None`` where a side has none).
+    tolerance : str
+        The metric's tolerance, as text.
+    status : str
+        ``ok``, ``moved``, ``new``, ``missing``, ``not finite`` or ``verdict changed``.
+    unit : str
+        The metric's unit.
+    """
 
     scenario: str
     metric: str
@@ -68,7 +90,15 @@ class Row:
 
 @dataclass(frozen=True)
 class Comparison:
-    """Every metric of both sides, compared."""
+    """Every metric of both sides, compared.
+
+    Parameters
+    ----------
+    rows : tuple of Row
+        One row per metric and verdict of every scenario.
+    baseline_file : str
+        The baseline file compared with.
+    """
 
     rows: tuple[Row, ...]
     baseline_file: str
@@ -83,7 +113,13 @@ class Comparison:
         return not self.failures
 
     def table(self, only_failures: bool = False) -> str:
-        """A text table: scenario, metric, baseline, now, change, tolerance, status."""
+        """A text table: scenario, metric, baseline, now, change, tolerance, status.
+
+        Parameters
+        ----------
+        only_failures : bool
+            Only the rows that moved beyond their tolerance, changed verdict or are missing.
+        """
         rows = self.failures if only_failures else self.rows
         width = name_width(r.scenario for r in rows)
         header = (f"{'scenario':<{width}}{'metric':<30}{'baseline':>13}{'now':>13}"
@@ -110,7 +146,13 @@ def _number(value: float | None) -> str:
 
 
 def row_values(row: Row) -> tuple[str, str, str]:
-    """(baseline, now, change) as text; a verdict row reads pass / fail."""
+    """(baseline, now, change) as text; a verdict row reads pass / fail.
+
+    Parameters
+    ----------
+    row : Row
+        The row.
+    """
     if row.metric == VERDICT:
         verdict = {None: "—", 1.0: "pass", 0.0: "fail"}
         return verdict[row.baseline], verdict[row.now], "—"
@@ -118,14 +160,28 @@ def row_values(row: Row) -> tuple[str, str, str]:
 
 
 def write_baseline(results: Mapping[str, ScenarioResult], path: str | Path) -> Path:
-    """Record ``results`` (metrics with units and tolerances, verdicts) as a baseline."""
+    """Record ``results`` (metrics with units and tolerances, verdicts) as a baseline.
+
+    Parameters
+    ----------
+    results : mapping of str to ScenarioResult
+        The scenarios run, by name.
+    path : str or path
+        The file to write.
+    """
     data = {"format": FORMAT,
             "scenarios": {name: r.to_dict() for name, r in sorted(results.items())}}
     return write_atomically(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
 def read_baseline(path: str | Path) -> dict[str, dict]:
-    """Scenario → {"passed": bool, "metrics": {name: value}} from a baseline file."""
+    """Scenario → {"passed": bool, "metrics": {name: value}} from a baseline file.
+
+    Parameters
+    ----------
+    path : str or path
+        The baseline file.
+    """
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: no such baseline file (write one with `vdc baseline "
@@ -179,6 +235,15 @@ def compare(results: Mapping[str, ScenarioResult], baseline: str | Path,
 
     A scenario of the baseline that was not run is *missing*, unless ``only`` names the
     scenarios that were meant to run (``vdc regress --only``): then the others are left out.
+
+    Parameters
+    ----------
+    results : mapping of str to ScenarioResult
+        The scenarios run now, by name.
+    baseline : str or path
+        The baseline file.
+    only : iterable of str, optional
+        The scenarios meant to run (the others of the baseline are left out).
     """
     recorded = read_baseline(baseline)
     if only:

@@ -75,7 +75,25 @@ def hook_damping(*, params: QuarterCarParams, mode: str = "continuous",
                  dt: float = 0.001) -> HookDamping:
     """Sky/groundhook damping (:class:`controllers.ride.hook_damping.HookDamping`) on the
     scenario's quarter car, compensating its own passive damper; settings as there [N s/m,
-    Hz, N, s]."""
+    Hz, N, s].
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        The scenario's car.
+    mode : str
+        As :class:`controllers.ride.hook_damping.HookDamping`.
+    sky_damping, ground_damping, relative_damping : float
+        Coefficients [N s/m].
+    damper_range : tuple of float
+        The damper's coefficient range [N s/m].
+    damper_bandwidth : float
+        The valve's bandwidth [Hz].
+    max_force : float
+        Force limit [N].
+    dt : float
+        Sample time [s].
+    """
     instance_argument("params", params, QuarterCarParams)
     return HookDamping(sky_damping=sky_damping, ground_damping=ground_damping,
                        relative_damping=relative_damping, mode=mode,
@@ -87,7 +105,19 @@ def h2_state_feedback(*, params, weights: Mapping[str, float] = NO_WEIGHTS,
                       max_force: float = 3000.0, dt: float = 0.001) -> StateFeedback:
     """The H2 active suspension (:func:`controllers.ride.h2_suspension.h2_suspension`) of the
     scenario's quarter, half or full car, its forces clipped to ±``max_force`` [N];
-    ``weights`` replace the default weights of the outputs they name (the others stay)."""
+    ``weights`` replace the default weights of the outputs they name (the others stay).
+
+    Parameters
+    ----------
+    params : QuarterCarParams, HalfCarParams or FullCarParams
+        The scenario's car.
+    weights : mapping of str to float
+        Output weights replacing the defaults.
+    max_force : float
+        Force limit [N].
+    dt : float
+        Sample time [s].
+    """
     default = h2_suspension(params)
     if not weights:
         return default.controller(dt=dt, max_force=max_force)
@@ -100,7 +130,25 @@ def preview_suspension_mpc(*, params: QuarterCarParams, road, preview: bool = Tr
                            stroke: float = 0.07) -> LinearMPC:
     """The predictive active suspension (:func:`controllers.ride.suspension_mpc.suspension_mpc`) of
     the scenario's quarter car, previewing the scenario's road when
-    ``preview``; settings as there [s, -, N, m]."""
+    ``preview``; settings as there [s, -, N, m].
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        The scenario's car.
+    road : ScenarioRoad
+        The scenario's road.
+    preview : bool
+        Preview the road.
+    dt : float
+        Sample time [s].
+    horizon : int
+        N.
+    max_force : float
+        Force limit [N].
+    stroke : float
+        Suspension travel limit [m].
+    """
     look_ahead = (RoadPreview(road.profile, road.speed, dt, horizon * dt) if preview
                   else None)
     return suspension_mpc(params, dt=dt, horizon=horizon, max_force=max_force, stroke=stroke,

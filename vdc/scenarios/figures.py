@@ -18,7 +18,15 @@ __all__ = ["save_scenario_figures", "scenario_figures", "series_figure"]
 
 
 def series_figure(series, title: str) -> Figure:
-    """Yaw-rate ratios and lateral displacement over the amplitude, with the FMVSS 126 limits."""
+    """Yaw-rate ratios and lateral displacement over the amplitude, with the FMVSS 126 limits.
+
+    Parameters
+    ----------
+    series : SeriesResult
+        The FMVSS 126 series.
+    title : str
+        The figure's title.
+    """
     amplitudes = np.asarray(series.amplitudes)
     figure = Figure(figsize=(9, 5.2), layout="constrained")
     ratios, displacement = figure.subplots(2, 1, sharex=True)
@@ -49,7 +57,13 @@ def series_figure(series, title: str) -> Figure:
 
 def scenario_figures(result: ScenarioResult) -> dict[str, Figure]:
     """File name → figure, for every run (and the series) of ``result``: the scenario's own
-    signals, the standard figure of its manoeuvre family (:mod:`vdc.plots`) and the series."""
+    signals, the standard figure of its manoeuvre family (:mod:`vdc.plots`) and the series.
+
+    Parameters
+    ----------
+    result : ScenarioResult
+        The scenario's result.
+    """
     figures = {}
     for label, run in result.runs.items():
         signals = [s for s in result.plot_signals if s in run]
@@ -67,5 +81,13 @@ def scenario_figures(result: ScenarioResult) -> dict[str, Figure]:
 
 
 def save_scenario_figures(result: ScenarioResult, out_dir: str | Path) -> list[Path]:
-    """Write the figures of ``result`` to ``out_dir``; the paths written."""
+    """Write the figures of ``result`` to ``out_dir``; the paths written.
+
+    Parameters
+    ----------
+    result : ScenarioResult
+        The scenario's result.
+    out_dir : str or path
+        The folder.
+    """
     return save_figures(scenario_figures(result), out_dir)

@@ -59,7 +59,17 @@ SAMPLED_TIME = Tolerance(absolute=5e-3)
 
 @dataclass
 class RunContext:
-    """What a measure may read: the run, the test world and the objects that made it."""
+    """What a measure may read: the run, the test world and the objects that made it.
+
+    Parameters
+    ----------
+    maneuver : Maneuver
+        The manoeuvre that was run.
+    tire : TireModel or None
+        The scenario's tyre model.
+    controllers : mapping of str to object
+        The run's controllers by name.
+    """
 
     run: SimResult
     """The simulated run (for a series: the run at the largest amplitude)."""
@@ -78,13 +88,27 @@ class RunContext:
     """Analyses that several measures read (the FMVSS 126 metrics, the step response)."""
 
     def once(self, key, compute: Callable[[], object]):
-        """``compute()`` the first time ``key`` is asked for, the stored result after."""
+        """``compute()`` the first time ``key`` is asked for, the stored result after.
+
+        Parameters
+        ----------
+        key : hashable
+            What is computed.
+        compute : callable
+            Computes it, without arguments.
+        """
         if key not in self.cache:
             self.cache[key] = compute()
         return self.cache[key]
 
     def signal(self, name: str) -> np.ndarray:
-        """A signal of the run by name (ConfigError with the nearest name when absent)."""
+        """A signal of the run by name (ConfigError with the nearest name when absent).
+
+        Parameters
+        ----------
+        name : str
+            The signal's name.
+        """
         if name not in self.run:
             raise ConfigError(f"the run has no signal {name!r}."
                               f"{did_you_mean(name, self.run.signal_names)}")
@@ -92,7 +116,13 @@ class RunContext:
 
     def controller_of_type(self, cls: type) -> object:
         """The scenario's controller of class ``cls``, or the one a
-        :class:`~vdc.simulation.measured.Measured` wraps (ConfigError when there is none)."""
+        :class:`~vdc.simulation.measured.Measured` wraps (ConfigError when there is none).
+
+        Parameters
+        ----------
+        cls : type
+            The controller's class.
+        """
         for controller in self.controllers.values():
             inner = controller.controller if isinstance(controller, Measured) else controller
             if isinstance(inner, cls):
@@ -102,7 +132,13 @@ class RunContext:
 
     def friction(self, wheel: str) -> float:
         """Road friction μ under ``wheel`` (the manoeuvre's road friction, a constant; the
-        plant's default μ = 1 where it gives none)."""
+        plant's default μ = 1 where it gives none).
+
+        Parameters
+        ----------
+        wheel : str
+            ``fl``, ``fr``, ``rl`` or ``rr``.
+        """
         friction = self.maneuver.road_friction
         value = friction.get(wheel, 1.0) if isinstance(friction, Mapping) else friction
         value = 1.0 if value is None else value
@@ -114,7 +150,23 @@ class RunContext:
 
 @dataclass(frozen=True)
 class Measure:
-    """A registered measure: ``function(context, **options) -> float``."""
+    """A registered measure: ``function(context, **options) -> float``.
+
+    Parameters
+    ----------
+    name : str
+        The metric's name in scenario files.
+    function : callable
+        ``function(context, **options) -> float``: the value of one run.
+    unit : str or None
+        The metric's unit (``None``: it depends on the options, see :meth:`unit_for`).
+    tolerance : Tolerance
+        How far a run may move it from the baseline.
+    needs_series : bool
+        Whether it reads an FMVSS 126 series rather than one run.
+    limit_drawn : str, optional
+        The signal its requirement's limit is drawn on in the scenario's figure.
+    """
 
     name: str
     function: Callable[..., float]
@@ -138,12 +190,24 @@ class Measure:
         return (self.function.__doc__ or "").strip().splitlines()[0]
 
     def condition(self, options: Mapping[str, object]) -> str:
-        """When the metric applies, as the options limit it (for plot labels)."""
+        """When the metric applies, as the options limit it (for plot labels).
+
+        Parameters
+        ----------
+        options : mapping of str to object
+            The metric's options in the scenario.
+        """
         speed = options.get("while_faster_than_kph", 0.0)
         return f" while v_x > {speed:g} km/h" if speed else ""
 
     def unit_for(self, options: Mapping[str, object]) -> str:
-        """The metric's unit with these options."""
+        """The metric's unit with these options.
+
+        Parameters
+        ----------
+        options : mapping of str to object
+            The metric's options in the scenario.
+        """
         if self.unit is not None:
             return self.unit
         return signal_unit(str(options.get("signal", ""))) or ""
@@ -163,7 +227,13 @@ def _measure(unit: str | None, tolerance: Tolerance, needs_series: bool = False,
 
 
 def get_measure(name: str) -> Measure:
-    """The measure ``name`` (ConfigError with the nearest name when unknown)."""
+    """The measure ``name`` (ConfigError with the nearest name when unknown).
+
+    Parameters
+    ----------
+    name : str
+        The metric's name.
+    """
     if name not in MEASURES:
         raise ConfigError(f"unknown measure {name!r}.{did_you_mean(name, MEASURES)} "
                           f"Valid measures: {', '.join(sorted(MEASURES))}")
@@ -456,6 +526,6 @@ def peak_load_transfer(context: RunContext) -> float:
 
 @_measure("-", SHARE)
 def rollover_index_peak(context: RunContext) -> float:
-    """Peak |a_y| over the static stability factor times g (:func:`vdc.metrics.
-    rollover_index`)."""
+    """Peak |a_y| over the static stability factor times g
+    (:func:`vdc.metrics.rollover_index`)."""
     return rollover_index(context.run, context.parameters)

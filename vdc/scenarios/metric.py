@@ -46,7 +46,15 @@ class Tolerance:
         return self.absolute == 0 and self.relative == 0
 
     def allows(self, baseline: float, now: float) -> bool:
-        """Whether ``now`` is within tolerance of ``baseline`` (False when either is not finite)."""
+        """Whether ``now`` is within tolerance of ``baseline`` (False when either is not finite).
+
+        Parameters
+        ----------
+        baseline : float
+            The recorded value.
+        now : float
+            The new one.
+        """
         if not (math.isfinite(baseline) and math.isfinite(now)):
             return False
         return abs(now - baseline) <= self.absolute + self.relative * abs(baseline)
@@ -70,7 +78,15 @@ EXACT = Tolerance()
 
 @dataclass(frozen=True)
 class Metric:
-    """One number a scenario reports."""
+    """One number a scenario reports.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    description : str
+        What it is.
+    """
 
     value: float
     unit: str = ""
@@ -88,6 +104,17 @@ class Check:
     """One requirement: ``value`` compared with ``limit`` by ``relation`` ("<=" or ">=").
 
     A NaN value fails either way (a metric that could not be computed meets nothing).
+
+    Parameters
+    ----------
+    metric : str
+        The metric.
+    value : float
+        Its value.
+    relation : str
+        ``"<="`` or ``">="``.
+    limit : float
+        The limit.
     """
 
     metric: str

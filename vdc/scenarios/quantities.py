@@ -82,12 +82,20 @@ def setting_value(value: float | str, setting: Setting | None) -> float:
     """The setting's value in its own unit: a number as given, a quantity string converted;
     checked against the setting's plausible range.
 
+    Parameters
+    ----------
+    value : float or str
+        A number, or a quantity such as ``"1500 bar/s"``.
+    setting : Setting or None
+        The setting's unit and plausible range.
+
     Raises
     ------
     QuantityError
         For a string that is no quantity of the setting's dimension, or a value outside the
         plausible range (the message names the unit and the range, and suggests a unit that
         would make the number plausible).
+
     """
     if isinstance(value, str):
         if setting is None:

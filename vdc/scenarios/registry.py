@@ -14,14 +14,32 @@ __all__ = ["ACTUATORS", "CONTROLLERS", "PLANTS", "ControllerType", "PlantType", 
 
 
 def resolve(path: str) -> type:
-    """The object at ``"package.module:Name"``."""
+    """The object at ``"package.module:Name"``.
+
+    Parameters
+    ----------
+    path : str
+        ``"package.module:Name"``.
+    """
     module, _, name = path.partition(":")
     return getattr(importlib.import_module(module), name)
 
 
 @dataclass(frozen=True)
 class PlantType:
-    """A plant model and the parameter set it is built from."""
+    """A plant model and the parameter set it is built from.
+
+    Parameters
+    ----------
+    plant : str
+        The class, ``"package.module:Name"``.
+    parameters : str
+        The parameter set's class.
+    parameters_argument : str
+        The constructor argument that takes it.
+    takes_tires : bool
+        Whether the plant takes tyre models.
+    """
 
     plant: str
     parameters: str
@@ -32,7 +50,17 @@ class PlantType:
 
 @dataclass(frozen=True)
 class ControllerType:
-    """A controller class and the constructor arguments the scenario wires (never settings)."""
+    """A controller class and the constructor arguments the scenario wires (never settings).
+
+    Parameters
+    ----------
+    cls : str
+        The class, ``"package.module:Name"``.
+    wired : tuple of str
+        The constructor arguments the scenario supplies.
+    design_vehicle : bool
+        Whether it is designed on the plant's bicycle model.
+    """
 
     cls: str
     wired: tuple[str, ...] = ()

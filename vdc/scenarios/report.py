@@ -117,7 +117,17 @@ def report_html(results: Mapping[str, ScenarioResult],
 
 def write_report(results: Mapping[str, ScenarioResult], folder: str | Path,
                  comparison: Comparison | None = None) -> Path:
-    """Write ``folder/report.html`` (atomically); its path."""
+    """Write ``folder/report.html`` (atomically); its path.
+
+    Parameters
+    ----------
+    results : mapping of str to ScenarioResult
+        The scenarios by name.
+    folder : str or path
+        The folder.
+    comparison : Comparison, optional
+        The comparison with a baseline.
+    """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     return write_atomically(folder / REPORT_NAME, report_html(results, comparison))

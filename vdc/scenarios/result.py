@@ -11,7 +11,21 @@ __all__ = ["ScenarioResult"]
 
 @dataclass
 class ScenarioResult:
-    """Metrics by name, the requirement checks, and the runs (for figures and reports)."""
+    """Metrics by name, the requirement checks, and the runs (for figures and reports).
+
+    Parameters
+    ----------
+    name : str
+        The scenario.
+    metrics : dict of str to Metric
+        The metrics by name.
+    checks : list of Check
+        The requirement checks.
+    plot_signals : tuple of str
+        The signals of its own figure.
+    description : str
+        What it shows.
+    """
 
     name: str
     metrics: dict[str, Metric]
@@ -49,7 +63,13 @@ class ScenarioResult:
         return {name: metric.value for name, metric in self.metrics.items()}
 
     def check_of(self, metric: str) -> Check | None:
-        """The requirement on ``metric`` (``None`` when it has none)."""
+        """The requirement on ``metric`` (``None`` when it has none).
+
+        Parameters
+        ----------
+        metric : str
+            The metric.
+        """
         return next((c for c in self.checks if c.metric == metric), None)
 
     def to_dict(self) -> dict:

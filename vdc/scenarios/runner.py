@@ -41,6 +41,13 @@ def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult
     baseline fails on it, and a requirement on it fails. A metric that cannot judge the run (a
     car that did not stop, a run cut before the steer: a ``MetricError``) is NaN with its
     reason, and the scenario fails; the other metrics are kept.
+
+    Parameters
+    ----------
+    scenario : Assembled
+        The scenario.
+    progress : bool
+        A progress bar.
     """
     spec = scenario.spec
     series = None

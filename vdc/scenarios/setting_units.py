@@ -23,7 +23,17 @@ __all__ = ["SETTINGS", "Setting", "settings_markdown", "setting_for", "unit_comm
 
 @dataclass(frozen=True)
 class Setting:
-    """A setting's unit (as pint writes it; ``"-"``: dimensionless) and plausible range."""
+    """A setting's unit (as pint writes it; ``"-"``: dimensionless) and plausible range.
+
+    Parameters
+    ----------
+    unit : str
+        The unit, as pint writes it (``"-"``: dimensionless).
+    low, high : float
+        The plausible range, in the unit.
+    meaning : str
+        What the setting is, in words.
+    """
 
     unit: str
     low: float
@@ -31,7 +41,13 @@ class Setting:
     meaning: str
 
     def contains(self, value: float) -> bool:
-        """Whether ``value`` (in :attr:`unit`) is plausible."""
+        """Whether ``value`` (in :attr:`unit`) is plausible.
+
+        Parameters
+        ----------
+        value : float
+            A value in the setting's unit.
+        """
         return self.low <= value <= self.high
 
     def describe_range(self) -> str:
@@ -197,13 +213,25 @@ SETTINGS: dict[str, Setting] = {
 
 
 def setting_for(name: str) -> Setting | None:
-    """The unit and range of the setting ``name`` (None for a setting that is no number)."""
+    """The unit and range of the setting ``name`` (None for a setting that is no number).
+
+    Parameters
+    ----------
+    name : str
+        The setting's key.
+    """
     return SETTINGS.get(name)
 
 
 def unit_comment(name: str) -> str | None:
     """The unit to write beside a number of the setting ``name`` in an exported file: none
-    where it is dimensionless, unknown or already in the name (``speed_kph``)."""
+    where it is dimensionless, unknown or already in the name (``speed_kph``).
+
+    Parameters
+    ----------
+    name : str
+        The setting's key.
+    """
     setting = SETTINGS.get(name)
     if setting is None or setting.unit == "-" or name.endswith(
             ("_kph", "_deg", "_deg_s", "_bar", "_hz")):

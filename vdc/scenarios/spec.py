@@ -45,7 +45,13 @@ __all__ = ["ComponentSpec", "MetricSpec", "ScenarioSpec", "load_spec", "parse_sp
 
 @dataclass(frozen=True)
 class ComponentSpec:
-    """A named kind of thing (a tyre model, a plant, a controller type) and its settings."""
+    """A named kind of thing (a tyre model, a plant, a controller type) and its settings.
+
+    Parameters
+    ----------
+    kind : str
+        The kind's name (``magic_formula``, ``planar``, ``abs_rule``, ...).
+    """
 
     kind: str
     settings: dict[str, Any] = field(default_factory=dict)
@@ -56,7 +62,19 @@ class ComponentSpec:
 
 @dataclass(frozen=True)
 class MetricSpec:
-    """One metric: the measure that computes it, its options, requirement and tolerance."""
+    """One metric: the measure that computes it, its options, requirement and tolerance.
+
+    Parameters
+    ----------
+    name : str
+        The metric's name in the scenario.
+    compute : str
+        The measure that computes it (:func:`vdc.scenarios.measures.get_measure`).
+    options : dict
+        The measure's options.
+    at_most, at_least : float, optional
+        The requirement's limits.
+    """
 
     name: str
     compute: str
@@ -69,7 +87,47 @@ class MetricSpec:
 
 @dataclass(frozen=True)
 class ScenarioSpec:
-    """Everything a scenario run needs, checked."""
+    """Everything a scenario run needs, checked.
+
+    Parameters
+    ----------
+    name : str
+        The scenario's name.
+    description : str
+        What it shows.
+    source : str
+        Its file (or ``built-in``).
+    vehicle_preset : str or None
+        The vehicle preset it starts from.
+    vehicle_file : path or None
+        A vehicle TOML file it starts from instead.
+    tire, tire_rear : ComponentSpec or None
+        The front and rear tyre models (None: the plant's default; the rear as the front).
+    plant : ComponentSpec
+        The plant.
+    actuators : tuple of str
+        The actuators put in series before it, by name.
+    maneuver : ComponentSpec
+        The manoeuvre.
+    road_mu : dict of str to float, or None
+        The road's friction under each wheel [-].
+    road_profile : dict or None
+        The road's profile settings (an ISO 8608 class with its seeds, or a bump).
+    controllers : dict of str to ComponentSpec
+        The controllers by name.
+    duration : float or None
+        The run's length [s] (default: the manoeuvre's).
+    plant_step : float
+        The plant step [s].
+    integrator : str
+        The plant's integrator.
+    stop_at_standstill : bool
+        End the run when the car stops.
+    metrics : tuple of MetricSpec
+        The metrics with their requirements.
+    figure_signals : tuple of str
+        The signals of the scenario's own figure.
+    """
 
     name: str
     description: str
@@ -340,7 +398,13 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
-    """The tables of the TOML file ``path`` (ConfigError when missing or malformed)."""
+    """The tables of the TOML file ``path`` (ConfigError when missing or malformed).
+
+    Parameters
+    ----------
+    path : str or path
+        The TOML file.
+    """
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: no such scenario file")
@@ -354,6 +418,12 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 def load_spec(path: str | Path) -> ScenarioSpec:
-    """Read and check the scenario file ``path``."""
+    """Read and check the scenario file ``path``.
+
+    Parameters
+    ----------
+    path : str or path
+        The scenario file.
+    """
     path = Path(path)
     return parse_spec(read_toml(path), str(path), path.parent)

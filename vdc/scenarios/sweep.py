@@ -109,7 +109,17 @@ def _check(source: ScenarioTables, samples: Sequence[Mapping]) -> None:
 
 @dataclass(frozen=True)
 class SweepResult:
-    """The runs of a sweep: one row per sample, in the order of the samples."""
+    """The runs of a sweep: one row per sample, in the order of the samples.
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario.
+    parameters : tuple of str
+        The paths varied.
+    metrics : tuple of str
+        The metrics.
+    """
 
     scenario: str
     parameters: tuple[str, ...]
@@ -125,7 +135,13 @@ class SweepResult:
         return self.table[self.table["status"] == STATUS_ERROR]
 
     def save(self, path: str | Path) -> Path:
-        """Write the table: ``.parquet`` (pyarrow, ``pip install "vdc[parquet]"``) or ``.csv``."""
+        """Write the table: ``.parquet`` (pyarrow, ``pip install "vdc[parquet]"``) or ``.csv``.
+
+        Parameters
+        ----------
+        path : str or path
+            The file.
+        """
         path = Path(path)
         if path.suffix not in TABLE_FORMATS:
             raise ConfigError(f"a sweep table is {' or '.join(TABLE_FORMATS)}; got {str(path)!r}")

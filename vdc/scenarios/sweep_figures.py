@@ -18,7 +18,13 @@ PASSED, FAILED, ERROR = "tab:green", "tab:red", "tab:gray"
 
 def parameter_label(path: str) -> str:
     """``"maneuver.speed_kph [km/h]"``: the unit from the key's suffix or the signal table;
-    ``[as in the scenario file]`` where neither tells (never a guessed unit)."""
+    ``[as in the scenario file]`` where neither tells (never a guessed unit).
+
+    Parameters
+    ----------
+    path : str
+        The parameter's path.
+    """
     key = path.rsplit(".", 1)[-1]
     for suffix in sorted(SUFFIX_UNITS, key=len, reverse=True):
         if key.endswith(suffix):
@@ -61,7 +67,17 @@ def metric_figure(result, metric: str, over: str) -> Figure:
     """``metric`` of every run against the parameter ``over``: one line per combination of the
     other parameters, points coloured by verdict; the runs that raised are marked × on the
     bottom edge at their ``over`` value. A named setting (a road class) is spread evenly in
-    sorted order."""
+    sorted order.
+
+    Parameters
+    ----------
+    result : SweepResult
+        The sweep.
+    metric : str
+        The metric.
+    over : str
+        The parameter on the horizontal axis.
+    """
     x, names = _positions(result, over)
     y = _column(result, metric, "metric").astype(float)
     colours = np.array(_verdict_colours(result))
@@ -95,7 +111,15 @@ def metric_figure(result, metric: str, over: str) -> Figure:
 
 def pass_fail_figure(result, x: str, y: str) -> Figure:
     """Every run at its (x, y) parameter values, green where the scenario passed, red where it
-    failed, grey where it raised."""
+    failed, grey where it raised.
+
+    Parameters
+    ----------
+    result : SweepResult
+        The sweep.
+    x, y : str
+        The parameters on the axes.
+    """
     xs, x_names = _positions(result, x)
     ys, y_names = _positions(result, y)
     colours = _verdict_colours(result)

@@ -32,7 +32,13 @@ def _names(parameters: Mapping) -> list[str]:
 
 
 def grid(values: Mapping[str, Sequence]) -> list[dict]:
-    """Every combination of the given values, the last parameter varying fastest."""
+    """Every combination of the given values, the last parameter varying fastest.
+
+    Parameters
+    ----------
+    values : mapping of str to sequence
+        Parameter path → its values.
+    """
     names = _names(values)
     for name in names:
         if isinstance(values[name], str) or not len(values[name]):
@@ -66,7 +72,17 @@ def _count(samples: int) -> int:
 
 def latin_hypercube(ranges: Mapping[str, tuple[float, float]], samples: int,
                     seed: int | None = 0) -> list[dict]:
-    """``samples`` points of a Latin hypercube over the ranges (low, high) of each parameter."""
+    """``samples`` points of a Latin hypercube over the ranges (low, high) of each parameter.
+
+    Parameters
+    ----------
+    ranges : mapping of str to (float, float)
+        Parameter path → (low, high).
+    samples : int
+        Number of points.
+    seed : int or None
+        The seed.
+    """
     from scipy.stats import qmc
 
     names, bounds = _ranges(ranges)
@@ -77,7 +93,17 @@ def latin_hypercube(ranges: Mapping[str, tuple[float, float]], samples: int,
 
 def monte_carlo(ranges: Mapping[str, tuple[float, float]], samples: int,
                 seed: int | None = 0) -> list[dict]:
-    """``samples`` independent points, uniform over the ranges (low, high)."""
+    """``samples`` independent points, uniform over the ranges (low, high).
+
+    Parameters
+    ----------
+    ranges : mapping of str to (float, float)
+        Parameter path → (low, high).
+    samples : int
+        Number of points.
+    seed : int or None
+        The seed.
+    """
     names, bounds = _ranges(ranges)
     generator = np.random.default_rng(seed)
     points = generator.uniform(bounds[:, 0], bounds[:, 1], size=(_count(samples), len(names)))
@@ -86,7 +112,13 @@ def monte_carlo(ranges: Mapping[str, tuple[float, float]], samples: int,
 
 def parse_values(text: str) -> list:
     """Values from the command line: ``"0.2:0.9:8"`` (8 values from 0.2 to 0.9), or a list
-    ``"60,80,100"`` (whole numbers stay integers, others are floats, else words)."""
+    ``"60,80,100"`` (whole numbers stay integers, others are floats, else words).
+
+    Parameters
+    ----------
+    text : str
+        The values as written.
+    """
     text = text.strip()
     if ":" in text:
         parts = text.split(":")

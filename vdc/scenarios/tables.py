@@ -70,15 +70,40 @@ class Table:
         return f"[{path}]" if path else "top level"
 
     def error(self, key: str | None, message: str) -> ConfigError:
-        """A ConfigError naming file, table and key."""
+        """A ConfigError naming file, table and key.
+
+        Parameters
+        ----------
+        key : str or None
+            The key the error is about (``None``: the table itself).
+        message : str
+            What is wrong.
+        """
         place = self._where(self.path) + (f" {key}" if key else "")
         return ConfigError(f"{self.file}: {place}: {message}")
 
     def has(self, key: str) -> bool:
+        """Whether the table holds ``key`` (without marking it read).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        """
         return key in self.data
 
     def get(self, key: str, kind: str, default: Any = REQUIRED) -> Any:
-        """The value of ``key``, of ``kind`` (see :data:`KINDS`); ``default`` when absent."""
+        """The value of ``key``, of ``kind`` (see :data:`KINDS`); ``default`` when absent.
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        kind : str
+            One of :data:`KINDS`.
+        default : object, optional
+            The value when the key is absent (without: the key is required).
+        """
         self._read.add(key)
         if key not in self.data:
             if default is REQUIRED:
@@ -95,7 +120,17 @@ class Table:
 
     def quantity(self, key: str, setting: Setting | None, default: Any = REQUIRED) -> float:
         """A number in the setting's unit, or a quantity string with its unit, inside the
-        setting's plausible range (:func:`vdc.scenarios.quantities.setting_value`)."""
+        setting's plausible range (:func:`vdc.scenarios.quantities.setting_value`).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        setting : Setting or None
+            The setting's unit and plausible range (``None``: a plain number).
+        default : object, optional
+            The value when the key is absent (without: the key is required).
+        """
         if isinstance(self.data.get(key), str):
             self._read.add(key)
             value = self.data[key]
@@ -109,14 +144,30 @@ class Table:
             raise self.error(key, str(error)) from None
 
     def positive(self, key: str, default: Any = REQUIRED) -> float | None:
-        """A number > 0."""
+        """A number > 0.
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        default : object, optional
+            The value when the key is absent (without: the key is required).
+        """
         value = self.get(key, "number", default)
         if key in self.data and not value > 0:
             raise self.error(key, f"must be > 0; found {value!r}")
         return value
 
     def strings(self, key: str, default: Any = REQUIRED) -> tuple[str, ...]:
-        """A list of strings."""
+        """A list of strings.
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        default : object, optional
+            The value when the key is absent (without: the key is required).
+        """
         value = self.get(key, "list", default)
         if key not in self.data:
             return value
@@ -127,7 +178,17 @@ class Table:
         return tuple(value)
 
     def choice(self, key: str, valid: Iterable[str], default: Any = REQUIRED) -> str:
-        """A string that is one of ``valid`` (with the nearest one suggested)."""
+        """A string that is one of ``valid`` (with the nearest one suggested).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        valid : iterable of str
+            The valid values.
+        default : object, optional
+            The value when the key is absent (without: the key is required).
+        """
         value = self.get(key, "string", default)
         valid = tuple(valid)
         if value is not default and value not in valid:
@@ -136,7 +197,15 @@ class Table:
         return value
 
     def table(self, key: str, required: bool = False) -> Table | None:
-        """A sub-table (``None`` when absent and not required)."""
+        """A sub-table (``None`` when absent and not required).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        required : bool
+            A ConfigError when the sub-table is absent.
+        """
         if key not in self.data and not required:
             self._read.add(key)
             return None
@@ -148,7 +217,13 @@ class Table:
         return {k: v for k, v in self.data.items() if k not in self._read}
 
     def finish(self, extra: Iterable[str] = ()) -> None:
-        """Refuse any key that was not read."""
+        """Refuse any key that was not read.
+
+        Parameters
+        ----------
+        extra : iterable of str
+            Keys read elsewhere (not refused).
+        """
         valid = sorted(self._read | set(extra))
         for key in self.data:
             if key not in self._read:
@@ -184,6 +259,17 @@ def check_options(table: Table, values: Mapping[str, Any], options: Mapping[str,
     A number goes where the default is a float, an integer where it is an int, a list where
     it is a tuple (converted to a tuple), a sub-table where the default is a dataclass (its
     fields checked the same way, then ``dataclasses.replace`` on the default).
+
+    Parameters
+    ----------
+    table : Table
+        The table the values come from (for the error messages).
+    values : mapping of str to object
+        The values as the file gives them.
+    options : mapping of str to object
+        Option name → its default, whose type sets the kind of value allowed.
+    owner : str
+        What the options belong to (a controller's or manoeuvre's name), for the messages.
     """
     checked: dict[str, Any] = {}
     for key in values:
@@ -231,7 +317,15 @@ def _numbers_by_name(table: Table) -> dict[str, float | tuple[float, ...]]:
 
 def settable_defaults(owner: object, wired: Iterable[str] = ()) -> dict[str, object]:
     """Setting → default of a dataclass (its init fields) or a function (its arguments with
-    defaults), leaving out the ``wired`` ones that a scenario supplies itself."""
+    defaults), leaving out the ``wired`` ones that a scenario supplies itself.
+
+    Parameters
+    ----------
+    owner : object
+        A dataclass or a function.
+    wired : iterable of str
+        The settings the scenario supplies itself (left out).
+    """
     wired = set(wired)
     if dataclasses.is_dataclass(owner):
         defaults = {}

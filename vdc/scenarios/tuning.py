@@ -72,7 +72,17 @@ CACHE_DIGITS = 12
 
 @dataclass(frozen=True)
 class Tunable:
-    """A tunable parameter: its path in the scenario, its bounds [its unit], log scale."""
+    """A tunable parameter: its path in the scenario, its bounds [its unit], log scale.
+
+    Parameters
+    ----------
+    path : str
+        The parameter's path in the scenario (``controllers.abs.slip_release``).
+    low, high : float
+        Its bounds, in its unit.
+    log : bool
+        Search on a logarithmic scale (``low > 0``).
+    """
 
     path: str
     low: float
@@ -95,13 +105,27 @@ class Tunable:
         return self.low, self.high
 
     def value(self, coordinate: float) -> float:
-        """The parameter's value at a search coordinate."""
+        """The parameter's value at a search coordinate.
+
+        Parameters
+        ----------
+        coordinate : float
+            The search coordinate, 0 at ``low`` and 1 at ``high``.
+        """
         return float(10.0**coordinate) if self.log else float(coordinate)
 
 
 @dataclass(frozen=True)
 class Bound:
-    """A constraint on one metric, on every case: ``at_most`` and/or ``at_least``."""
+    """A constraint on one metric, on every case: ``at_most`` and/or ``at_least``.
+
+    Parameters
+    ----------
+    metric : str
+        A metric of the scenario.
+    at_most, at_least : float, optional
+        The bound's upper and lower limits, in the metric's unit.
+    """
 
     metric: str
     at_most: float | None = None
@@ -116,7 +140,13 @@ class Bound:
                                  f"exceeds at_most {self.at_most:g}")
 
     def violation(self, value: float) -> float:
-        """Relative amount by which ``value`` breaks the bound (0 when it holds)."""
+        """Relative amount by which ``value`` breaks the bound (0 when it holds).
+
+        Parameters
+        ----------
+        value : float
+            The metric's value on one case.
+        """
         excess = 0.0
         if self.at_most is not None and value > self.at_most:
             excess += (value - self.at_most) / max(abs(self.at_most), 1e-12)
@@ -128,6 +158,15 @@ class Bound:
 @dataclass
 class TuneResult:
     """The outcome of :func:`tune`.
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario tuned.
+    objective_metric : str
+        The metric optimised.
+    cases : list of dict
+        The cases, path → value.
 
     Attributes
     ----------
@@ -152,6 +191,7 @@ class TuneResult:
     improved : bool
         Whether the best candidate scores better than the scenario as shipped (feasible where
         the shipped one is not, or a better objective); when not, ``best`` is no tuning.
+
     """
 
     best: dict[str, float]
@@ -472,7 +512,15 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
 
 
 def tuned_tables(scenario, result: TuneResult) -> dict:
-    """The scenario's tables with the tuned values set (what ``vdc tune`` writes as a file)."""
+    """The scenario's tables with the tuned values set (what ``vdc tune`` writes as a file).
+
+    Parameters
+    ----------
+    scenario : str, path or mapping
+        The scenario as given to :func:`tune`.
+    result : TuneResult
+        The search's outcome.
+    """
     source = scenario_source(scenario)
     tables = with_values(source.tables, result.best)
     tables["name"] = f"{source.name}_tuned"
@@ -484,7 +532,15 @@ def tuned_tables(scenario, result: TuneResult) -> dict:
 
 @dataclass
 class ParetoFront:
-    """The runs of :func:`pareto_front`: every sample and the non-dominated ones."""
+    """The runs of :func:`pareto_front`: every sample and the non-dominated ones.
+
+    Parameters
+    ----------
+    objectives : tuple of str
+        The two metrics traded, both minimised.
+    samples : pandas.DataFrame
+        Every sample run: parameters, both objectives, feasible.
+    """
 
     objectives: tuple[str, str]
     samples: object
@@ -505,7 +561,37 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
     """The trade-off of two metrics (both minimised) over ``samples`` Latin-hypercube points
     of ``parameters``: every feasible point that no other beats in both (arguments as
     :func:`tune`; the scenario's own requirements, usually bounds on the very metrics traded,
-    count only with ``requirements=True``)."""
+    count only with ``requirements=True``).
+
+    Parameters
+    ----------
+    scenario : str, path or mapping
+        A built-in scenario, a scenario file or its tables.
+    parameters : sequence of Tunable
+        The paths to vary, with their bounds.
+    objectives : tuple of str
+        The two metrics traded, both minimised.
+    samples : int
+        Latin-hypercube samples.
+    cases : sequence of mappings
+        Path → value of each case.
+    aggregate : {"mean", "max"}
+        Each objective over the cases: the mean or the worst.
+    constraints : sequence of Bound
+        Bounds on metrics, on every case.
+    seed : int
+        The samples' seed.
+    workers : int
+        Processes of the batches.
+    scheduler : str or distributed.Client, optional
+        A Dask cluster instead (as :func:`vdc.scenarios.sweep.sweep`).
+    cache : path, optional
+        A JSON-lines file of every run, reused when run again.
+    requirements : bool
+        Whether the scenario's own requirements must hold on every case.
+    progress : bool
+        A progress bar over the samples.
+    """
     import pandas as pd
 
     choice_argument("aggregate", aggregate, AGGREGATES)

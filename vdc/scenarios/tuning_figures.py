@@ -15,7 +15,15 @@ def _case_label(case: dict) -> str:
 
 
 def convergence_figure(result, unit: str) -> Figure:
-    """The best feasible objective after each generation, and every candidate's."""
+    """The best feasible objective after each generation, and every candidate's.
+
+    Parameters
+    ----------
+    result : TuneResult
+        The search's outcome.
+    unit : str
+        The objective's unit.
+    """
     figure = Figure(figsize=(8, 4.5), layout="constrained")
     axis = figure.subplots()
     history = result.history[result.history["generation"] >= 0]  # the search, not shipped
@@ -41,7 +49,15 @@ def convergence_figure(result, unit: str) -> Figure:
 
 
 def comparison_figure(result, unit: str) -> Figure:
-    """The objective metric on every case, as shipped and tuned."""
+    """The objective metric on every case, as shipped and tuned.
+
+    Parameters
+    ----------
+    result : TuneResult
+        The search's outcome.
+    unit : str
+        The objective's unit.
+    """
     figure = Figure(figsize=(8, 4.5), layout="constrained")
     axis = figure.subplots()
     positions = np.arange(len(result.cases))
@@ -62,7 +78,17 @@ def comparison_figure(result, unit: str) -> Figure:
 
 
 def front_figure(front, units: tuple[str, str], points: dict | None = None) -> Figure:
-    """Every sample and the front of two objectives; ``points``: name → (x, y) to compare."""
+    """Every sample and the front of two objectives; ``points``: name → (x, y) to compare.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        The front.
+    units : tuple of str
+        The objectives' units.
+    points : dict, optional
+        Name → (x, y) to compare.
+    """
     x, y = front.objectives
     figure = Figure(figsize=(8, 5.5), layout="constrained")
     axis = figure.subplots()

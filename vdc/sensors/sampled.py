@@ -28,7 +28,15 @@ LATENCY_TOLERANCE = 1e-9
 
 def noise_per_sample(density: float, dt: float) -> float:
     """Standard deviation of white noise of density ``density`` [unit/√Hz] sampled every
-    ``dt`` [s] with the Nyquist bandwidth 1 / (2 dt): σ = density √(1 / (2 dt))."""
+    ``dt`` [s] with the Nyquist bandwidth 1 / (2 dt): σ = density √(1 / (2 dt)).
+
+    Parameters
+    ----------
+    density : float
+        Noise density [unit/√Hz].
+    dt : float
+        Sample time [s].
+    """
     return density * math.sqrt(1.0 / (2.0 * dt))
 
 
@@ -83,5 +91,13 @@ class SampledSensor:
         return self._line[0]
 
     def measure(self, t: float, signals: Mapping[str, float]) -> dict[str, float]:
-        """The readings of this sample from the true ``signals``."""
+        """The readings of this sample from the true ``signals``.
+
+        Parameters
+        ----------
+        t : float
+            The sample's time [s].
+        signals : mapping of str to float
+            The true signals by name.
+        """
         raise NotImplementedError

@@ -56,7 +56,13 @@ class Controller(Protocol):
 
 def named_controllers(controllers) -> dict[str, Controller]:
     """The controllers by name: a mapping as given, a sequence named ``<Type>_<index>``, a single
-    one by its type; TypeError for anything that is no Controller."""
+    one by its type; TypeError for anything that is no Controller.
+
+    Parameters
+    ----------
+    controllers : Controller, sequence or mapping, optional
+        The controllers as given to :func:`vdc.simulate`.
+    """
     if controllers is None:
         return {}
     if isinstance(controllers, Mapping):
@@ -75,13 +81,29 @@ def named_controllers(controllers) -> dict[str, Controller]:
 
 
 def published_names(controller) -> tuple[str, ...]:
-    """The signals a controller publishes (none unless it names them)."""
+    """The signals a controller publishes (none unless it names them).
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller.
+    """
     return tuple(getattr(controller, "published_names", ()) or ())
 
 
 def check_first_command(controller, command, name: str) -> None:
     """A controller's first command sets every output it declares (later ones may hold some):
-    an output never set would stay at 0 without a word."""
+    an output never set would stay at 0 without a word.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller.
+    command : mapping
+        Its first command.
+    name : str
+        Its name, for the message.
+    """
     if isinstance(command, Mapping):
         unset = [signal for signal in controller.output_names if signal not in command]
         if unset:
@@ -93,6 +115,25 @@ def check_first_command(controller, command, name: str) -> None:
 
 def apply_command(held, index, controller, command, name, t,
                    published: dict[str, float]) -> None:
+    """Check one controller's command and write it into the held inputs and the published signals.
+
+    Parameters
+    ----------
+    held : numpy.ndarray
+        The plant inputs held between samples.
+    index : mapping of str to int
+        Plant input → its position in ``held``.
+    controller : Controller
+        The controller.
+    command : mapping
+        What its ``step`` returned.
+    name : str
+        Its name, for the messages.
+    t : float
+        The sample's time [s].
+    published : dict of str to float
+        The published signals, updated.
+    """
     if type(command) is not dict and not isinstance(command, Mapping):
         raise ConfigError(f"controller {name!r} returned a {type(command).__name__} at "
         f"t = {t:.4f} s; step() must return a mapping of its output names "

@@ -82,7 +82,17 @@ class SegmentResults(NamedTuple):
 def laws_of(controllers: dict, measured: tuple[str, ...],
             required: bool) -> dict[str, SymbolicLaw] | None:
     """Every controller's symbolic law, or ``None`` when one has none (a ConfigError naming it
-    when ``required``)."""
+    when ``required``).
+
+    Parameters
+    ----------
+    controllers : dict
+        The controllers by name.
+    measured : tuple of str
+        The signals the laws may read.
+    required : bool
+        Raise for a controller without a law (``fused=True``) instead of returning ``None``.
+    """
     laws = {}
     for name, controller in controllers.items():
         offer = getattr(controller, "symbolic_law", None)
@@ -218,7 +228,17 @@ class FusedLoop:
 
     # ------------------------------------------------------------------ the functions
     def tick_function(self, steps: int, substeps: int, columns: tuple[int, ...]) -> ca.Function:
-        """One controller period: the due controllers, then ``steps`` plant steps."""
+        """One controller period: the due controllers, then ``steps`` plant steps.
+
+        Parameters
+        ----------
+        steps : int
+            Plant steps per controller period.
+        substeps : int
+            RK4 substeps per plant step.
+        columns : tuple of int
+            The plant steps of the tick whose stiff-mode rates the guard reads.
+        """
         plant, wiring = self.wiring.plant, self.wiring
         n_x, n_u = len(plant.state_names), len(plant.input_names)
         x = ca.MX.sym("x", n_x)
@@ -272,14 +292,42 @@ class FusedLoop:
              measured_next, tick + 1, states, outputs, applied, stiff])
 
     def initial_measurement(self, x0: np.ndarray, inputs: np.ndarray) -> np.ndarray:
-        """What the controllers measure at the start: the outputs at ``x0`` with ``inputs``."""
+        """What the controllers measure at the start: the outputs at ``x0`` with ``inputs``.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The initial state.
+        inputs : numpy.ndarray
+            The plant inputs held at the start.
+        """
         return self.wiring.plant.output(0.0, x0, inputs)[self.measured_rows]
 
     def run(self, steps: int, ticks: int, substeps: int, compiled: bool | str, carry,
             schedule: np.ndarray, given: np.ndarray, *, views: bool = True) -> SegmentResults:
         """``ticks`` ticks of ``steps`` plant steps each from the carried values ``carry``
         (:meth:`function` with the inputs ``schedule`` (U) and ``given`` (R)). With ``views``
-        the arrays are the function's buffers, valid until its next call; else copies."""
+        the arrays are the function's buffers, valid until its next call; else copies.
+
+        Parameters
+        ----------
+        steps : int
+            Plant steps per tick.
+        ticks : int
+            Ticks of the segment.
+        substeps : int
+            RK4 substeps per plant step.
+        compiled : bool or str
+            As for :meth:`function`.
+        carry : tuple
+            (x, memory, held, published, measured, tick) carried from the segment before.
+        schedule : numpy.ndarray
+            U: the scheduled plant inputs, one column per plant step.
+        given : numpy.ndarray
+            R: the references, one column per tick.
+        views : bool
+            Return the function's buffers (no copy).
+        """
         function = self.function(steps, ticks, substeps, compiled)
         call = function.views if views else function
         return SegmentResults._make(call(*carry, schedule, given))
@@ -291,6 +339,17 @@ class FusedLoop:
         ``compiled``: True, False, or "cached" (compiled where its library is already built).
         Kept per plant (:data:`FUNCTIONS`) by the laws and their wiring, so runs of the same
         controllers share it (a sweep over road friction or speed builds it once).
+
+        Parameters
+        ----------
+        steps : int
+            Plant steps per tick.
+        ticks : int
+            Ticks per call.
+        substeps : int
+            RK4 substeps per plant step.
+        compiled : bool or str
+            True, False or ``"cached"``.
         """
         columns = () if self.guard is None else self.guard.rate_columns(steps)
         key = (self.signature, steps, ticks, substeps, compiled, columns)
@@ -330,16 +389,40 @@ class FusedLoop:
 
     def ticks_to_boundary(self, k: int, total: int) -> int:
         """Whole ticks from plant step ``k`` to the end of the tick that crosses the next
-        Jacobian boundary, or to the last whole tick of the run."""
+        Jacobian boundary, or to the last whole tick of the run.
+
+        Parameters
+        ----------
+        k : int
+            The plant step the segment starts at.
+        total : int
+            The run's plant steps.
+        """
         crossing = (k // self.boundary + 1) * self.boundary
         return min(-(-(crossing - k) // self.period), (total - k) // self.period)
 
     def crosses(self, k: int) -> bool:
-        """Whether the tick from plant step ``k`` crosses a Jacobian boundary."""
+        """Whether the tick from plant step ``k`` crosses a Jacobian boundary.
+
+        Parameters
+        ----------
+        k : int
+            The plant step the tick starts at.
+        """
         return (k + self.period) // self.boundary > k // self.boundary
 
     def non_finite_command(self, held: np.ndarray, published: np.ndarray, t: float) -> None:
-        """SimulationError naming the controller and signal of the first non-finite value."""
+        """SimulationError naming the controller and signal of the first non-finite value.
+
+        Parameters
+        ----------
+        held : numpy.ndarray
+            The held commands after the tick.
+        published : numpy.ndarray
+            The published signals after the tick.
+        t : float
+            The tick's time [s].
+        """
         for route in self.routes:
             controller = self.wiring.controllers[route.name]
             for signal, row in zip(controller.output_names, route.commands, strict=True):

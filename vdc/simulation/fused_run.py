@@ -155,7 +155,13 @@ class FusedRun:
     # ------------------------------------------------------------------ the three passes
     def single_step_segment(self, ticks: int) -> bool | None:
         """Keep what the numeric loop would of ``ticks`` single-step ticks: whether all were
-        kept (None where a schedule fails: the segment was not run)."""
+        kept (None where a schedule fails: the segment was not run).
+
+        Parameters
+        ----------
+        ticks : int
+            Ticks of the segment.
+        """
         loop, guard, period = self.loop, self.guard, self.loop.period
         results = self.segment(ticks, loop.length, 1, self.compiled)
         if results is None:
@@ -181,7 +187,13 @@ class FusedRun:
 
     def substepped_segment(self, ticks: int) -> bool:
         """Keep what the numeric loop would of ``ticks`` ticks with the guard's substeps:
-        whether the run goes on from the kept ones (else the next tick runs alone)."""
+        whether the run goes on from the kept ones (else the next tick runs alone).
+
+        Parameters
+        ----------
+        ticks : int
+            Ticks of the segment.
+        """
         results = self.segment(ticks, SUBSTEPPED_TICKS, self.substeps, self.compiled is True)
         if results is None:
             return False
@@ -245,7 +257,17 @@ class FusedRun:
 
     # ------------------------------------------------------------------ shared steps
     def inputs(self, k: int, steps: int, ticks: int) -> tuple[np.ndarray, np.ndarray]:
-        """(U, R) of ``ticks`` ticks from plant step ``k``: as the numeric loop samples them."""
+        """(U, R) of ``ticks`` ticks from plant step ``k``: as the numeric loop samples them.
+
+        Parameters
+        ----------
+        k : int
+            The plant step the segment starts at.
+        steps : int
+            Plant steps per tick.
+        ticks : int
+            Ticks of the segment.
+        """
         schedule, samples = self.wiring.sample_schedules(self.log_time[k:k + steps])
         given = np.array([samples[name] for name in self.loop.given_schedules])
         return schedule, given.reshape(-1, ticks)
@@ -254,7 +276,19 @@ class FusedRun:
                 compiled: bool | str) -> SegmentResults | None:
         """``ticks`` ticks from the current step through the ``length``-tick function, the
         inputs padded; None where a schedule fails (the tick alone raises as the numeric loop
-        does)."""
+        does).
+
+        Parameters
+        ----------
+        ticks : int
+            Ticks to run.
+        length : int
+            Ticks of the function called (the segment is padded to it).
+        substeps : int
+            RK4 substeps per plant step.
+        compiled : bool or str
+            As for :meth:`vdc.simulation.fused_loop.FusedLoop.function`.
+        """
         period = self.loop.period
         try:
             schedule, given = self.inputs(self.k, ticks * period, ticks)
@@ -269,7 +303,17 @@ class FusedRun:
                              schedule, given)
 
     def keep(self, results: SegmentResults, accepted: int, substeps: int) -> None:
-        """Log the first ``accepted`` ticks of a segment (up to a stop condition's step)."""
+        """Log the first ``accepted`` ticks of a segment (up to a stop condition's step).
+
+        Parameters
+        ----------
+        results : SegmentResults
+            The segment's results.
+        accepted : int
+            Ticks to keep.
+        substeps : int
+            The substeps they ran with.
+        """
         period = self.loop.period
         kept = accepted * period
         hit = first_stop(self.stop, self.log_time[self.k:self.k + kept],
@@ -286,7 +330,21 @@ class FusedRun:
     def record(self, kept: int, results: SegmentResults, published: np.ndarray,
                substeps: int, sound: bool) -> None:
         """Log ``kept`` steps from the current one; check the validity limits of a stretch
-        that is not sound."""
+        that is not sound.
+
+        Parameters
+        ----------
+        kept : int
+            Plant steps to log.
+        results : SegmentResults
+            The segment's results.
+        published : numpy.ndarray
+            The published signals of each step.
+        substeps : int
+            The substeps they ran with.
+        sound : bool
+            Whether the segment's function found the stretch finite and inside the limits.
+        """
         time = self.log_time[self.k:self.k + kept]
         states, outputs = results.states[:, :kept], results.outputs[:, :kept]
         self.log.record(self.k, time, self.carry.x, states, results.applied[:, :kept],

@@ -43,7 +43,15 @@ __all__ = ["LoopGradient", "loop_gradient"]
 @dataclass(frozen=True)
 class LoopGradient:
     """J and dJ/dθ at the given parameter values, and the function to evaluate them
-    elsewhere."""
+    elsewhere.
+
+    Parameters
+    ----------
+    value : float
+        J.
+    gradient : dict of str to float
+        dJ/dθ by parameter.
+    """
 
     value: float
     gradient: dict[str, float]
@@ -53,7 +61,13 @@ class LoopGradient:
     """θ (in the order of ``parameters``) → (J, dJ/dθ)."""
 
     def at(self, values: Mapping[str, float]) -> tuple[float, dict[str, float]]:
-        """(J, gradient) with ``values`` in place of some parameters."""
+        """(J, gradient) with ``values`` in place of some parameters.
+
+        Parameters
+        ----------
+        values : mapping of str to float
+            Parameter values.
+        """
         theta = np.array([values.get(n, v) for n, v in self.parameters.items()])
         value, gradient = self.function(theta)
         return float(value), dict(zip(self.parameters, np.ravel(np.array(gradient)),
@@ -63,7 +77,15 @@ class LoopGradient:
                  iterations: int = 50) -> tuple[dict[str, float], float]:
         """Gradient-based refinement: (the parameters that minimise J from these, J there),
         by L-BFGS-B on the exact gradient, within ``bounds`` (name → (low, high); default
-        a factor of ten either way of each start value)."""
+        a factor of ten either way of each start value).
+
+        Parameters
+        ----------
+        bounds : mapping of str to (float, float), optional
+            Name → (low, high).
+        iterations : int
+            L-BFGS-B's iterations.
+        """
         import scipy.optimize
 
         start = np.array(list(self.parameters.values()), dtype=float)

@@ -59,7 +59,13 @@ def raise_if_requested() -> None:
 
 def interrupted(error: BaseException) -> bool:
     """Whether ``error`` is, or came from, a Ctrl-C (the flag, or a ``KeyboardInterrupt`` in
-    its chain: CasADi's ``SystemError`` carries it as its cause)."""
+    its chain: CasADi's ``SystemError`` carries it as its cause).
+
+    Parameters
+    ----------
+    error : BaseException
+        The exception.
+    """
     if _state["requested"]:
         return True
     seen = set()

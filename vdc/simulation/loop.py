@@ -32,7 +32,15 @@ __all__ = ["Standstill", "simulate"]
 
 @dataclass(frozen=True)
 class Standstill:
-    """Stop when ``signal`` (default the forward speed ``vx``) falls below ``below`` [m/s]."""
+    """Stop when ``signal`` (default the forward speed ``vx``) falls below ``below`` [m/s].
+
+    Parameters
+    ----------
+    signal : str
+        The speed signal.
+    below : float
+        The threshold [m/s].
+    """
 
     signal: str = "vx"
     below: float = 0.3

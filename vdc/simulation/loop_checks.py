@@ -19,7 +19,17 @@ Schedule = float | Callable[[np.ndarray], np.ndarray]
 
 def evaluate_schedule(schedule: Schedule, time: np.ndarray, name: str) -> np.ndarray:
     """The schedule's values at ``time``: a number, or a function giving one value per time
-    (or one value for all); anything else is a ConfigError naming the schedule."""
+    (or one value for all); anything else is a ConfigError naming the schedule.
+
+    Parameters
+    ----------
+    schedule : float or callable
+        The schedule.
+    time : numpy.ndarray
+        The times [s].
+    name : str
+        Its name, for the message.
+    """
     try:
         if not callable(schedule):
             values = np.full(time.shape, float(schedule))
@@ -37,7 +47,17 @@ def evaluate_schedule(schedule: Schedule, time: np.ndarray, name: str) -> np.nda
 
 def require_positive_parameter(values: np.ndarray, name: str, time: np.ndarray) -> None:
     """A parameter input (road friction μ) must stay > 0: at μ ≤ 0 the tyres give no force
-    and the states fail far from the cause."""
+    and the states fail far from the cause.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        The parameter's values.
+    name : str
+        Its name.
+    time : numpy.ndarray
+        Their times [s].
+    """
     bad = ~(values > 0)
     if np.any(bad):
         step = int(np.argmax(bad))
@@ -47,7 +67,17 @@ def require_positive_parameter(values: np.ndarray, name: str, time: np.ndarray) 
 
 def raise_non_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None:
     """SimulationError naming the first state that is not finite in ``states`` (n_x, steps)
-    and the time [s] of its column."""
+    and the time [s] of its column.
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant.
+    states : numpy.ndarray
+        (n_x, steps) states.
+    time : numpy.ndarray
+        The columns' times [s].
+    """
     bad = ~np.isfinite(states)
     step = int(np.argmax(bad.any(axis=0)))
     name = plant.state_names[int(np.argmax(bad[:, step]))]
@@ -56,7 +86,19 @@ def raise_non_finite(plant: Plant, states: np.ndarray, time: np.ndarray) -> None
 
 def first_stop(stop, time, names, y) -> tuple[int, object] | None:
     """(column, condition) of the first column of outputs ``y`` where one of the ``stop``
-    conditions holds, or None."""
+    conditions holds, or None.
+
+    Parameters
+    ----------
+    stop : sequence of callable
+        Conditions on the outputs by name.
+    time : numpy.ndarray
+        The columns' times [s].
+    names : sequence of str
+        The output names.
+    y : numpy.ndarray
+        The outputs, one column per step.
+    """
     if not stop:
         return None
     signals = {name: y[i] for i, name in enumerate(names)}

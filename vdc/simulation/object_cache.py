@@ -27,6 +27,13 @@ class ObjectCache:
         self._entries: dict[int, dict] = {}
 
     def of(self, owner: object) -> dict:
+        """The entries kept for ``owner`` (an empty dict the first time).
+
+        Parameters
+        ----------
+        owner : object
+            The live object.
+        """
         key = id(owner)
         entries = self._entries.get(key)
         if entries is None:

@@ -31,7 +31,13 @@ class ProgressBar:
                          bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} {unit} [{elapsed}]")
 
     def update(self, done: float) -> None:
-        """Move the bar to ``done`` out of ``total``."""
+        """Move the bar to ``done`` out of ``total``.
+
+        Parameters
+        ----------
+        done : float
+            Work done.
+        """
         self._bar.update(done - self._bar.n)
 
     def close(self) -> None:

@@ -38,6 +38,17 @@ class SimResult:
     states, then the inputs (an input is logged as applied, after the zero-order hold), then
     the signals the controllers published (their references, activation, phase, solver
     status, held between their samples). ``result.units[name]`` is its SI unit.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Time of each row [s].
+    states, inputs, outputs : numpy.ndarray
+        One row per time, one column per name.
+    state_names, input_names, output_names : tuple of str
+        The columns' names.
+    published_names : tuple of str
+        The columns of ``published``.
     """
 
     time: np.ndarray
@@ -82,7 +93,21 @@ class SimResult:
                      units: Mapping[str, str] | None = None, info: Mapping | None = None,
                      stop_reason: str = "time") -> SimResult:
         """A result from measured or synthetic signals (a test track's log, a hand-made run):
-        every signal is an output, each of the shape of ``time``."""
+        every signal is an output, each of the shape of ``time``.
+
+        Parameters
+        ----------
+        time : array_like
+            Time of each sample [s].
+        signals : mapping of str to sequence of float
+            The signals by name.
+        units : mapping of str to str, optional
+            Units of signals the signal table does not know.
+        info : mapping, optional
+            What the run's test needs to judge it.
+        stop_reason : str
+            Why the run ended.
+        """
         time = np.asarray(time, dtype=float)
         names = tuple(signals)
         columns = []
@@ -120,7 +145,13 @@ class SimResult:
         return name in self.signal_names
 
     def decimated(self, every: int) -> SimResult:
-        """Every ``every``-th row of the run (the rows of ``simulate(log_every=every)``)."""
+        """Every ``every``-th row of the run (the rows of ``simulate(log_every=every)``).
+
+        Parameters
+        ----------
+        every : int
+            Keep every ``every``-th row.
+        """
         if isinstance(every, bool) or not isinstance(every, int) or every < 1:
             raise ConfigError(f"every must be a whole number >= 1; got {every!r}")
         rows = slice(None, None, every)
@@ -150,6 +181,11 @@ class SimResult:
         ``pip install "vdc[parquet]"``), with names, units, stop reason and info.
 
         The info is stored as JSON: tuples come back as lists, arrays as lists of numbers.
+
+        Parameters
+        ----------
+        path : str or path
+            The file (``.npz`` or ``.parquet``).
         """
         path = Path(path)
         suffix = _file_format(path)
@@ -170,7 +206,13 @@ class SimResult:
 
     @classmethod
     def load(cls, path: str | Path) -> SimResult:
-        """Read a run written by :meth:`save`."""
+        """Read a run written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or path
+            The file.
+        """
         path = Path(path)
         suffix = _file_format(path)
         if not path.is_file():
@@ -219,6 +261,17 @@ class SimResult:
 
         ``limits``: signal → ``(label, value in SI)`` pairs drawn as dashed horizontal lines
         (the requirement limits of a scenario).
+
+        Parameters
+        ----------
+        signals : sequence of str
+            The signals, one panel each.
+        path : str or path, optional
+            Where to save the figure.
+        title : str, optional
+            The figure's title.
+        limits : mapping, optional
+            Signal → (label, value in SI) pairs drawn as dashed lines.
         """
         from matplotlib.figure import Figure  # imported here: matplotlib is slow to import
 

@@ -27,6 +27,13 @@ def road_friction_schedules(plant: Plant, road_friction) -> dict[str, object]:
     a mapping names a wheel that is none of :data:`~vdc.conventions.WHEELS` or leaves out a
     wheel the plant has a road under, and where one input is the road under wheels given
     different values (a split road on a bicycle).
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant.
+    road_friction : float, schedule, mapping or None
+        The manoeuvre's road friction.
     """
     if road_friction is None:
         return {}

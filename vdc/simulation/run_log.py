@@ -86,6 +86,23 @@ class RunLog:
         ``x`` is the state at step k, ``x_next`` (n_x, steps) the states after each step, ``u``
         and ``y`` (n, steps) the inputs and outputs of each step, ``published`` the published
         values, held over the period (n_p,) or per step (n_p, steps).
+
+        Parameters
+        ----------
+        k : int
+            The period's first plant step.
+        time : numpy.ndarray
+            The steps' times [s].
+        x : numpy.ndarray
+            The state at step k.
+        x_next : numpy.ndarray
+            (n_x, steps) the states after each step.
+        u, y : numpy.ndarray
+            (n, steps) inputs and outputs.
+        published : numpy.ndarray
+            The published signals.
+        substeps : int
+            The RK4 substeps of the period.
         """
         per_step = published.ndim == 2
         end = k + len(time)
@@ -120,6 +137,15 @@ class RunLog:
         with the inputs and published values held from the last step and the outputs
         ``output(t_final, state, inputs)``; returns the rows kept (a run that ran its whole
         time ends where it was asked, the row kept where ``total`` is on the decimation grid).
+
+        Parameters
+        ----------
+        total : int
+            Plant steps run.
+        t_final : float
+            The end time [s].
+        output : callable
+            ``output(t, x, u)``.
         """
         if total % self.every:
             return self.rows(total)
@@ -133,5 +159,11 @@ class RunLog:
         return row + 1
 
     def rows(self, end: int) -> int:
-        """Rows kept of a run that ended after ``end`` plant steps."""
+        """Rows kept of a run that ended after ``end`` plant steps.
+
+        Parameters
+        ----------
+        end : int
+            Plant steps run.
+        """
         return -(-end // self.every)

@@ -70,7 +70,13 @@ def _compiled_jacobian(plant):
 
 
 def rk4_amplification(z):
-    """|R(z)| of classic RK4 for complex ``z = λ h`` (any shape)."""
+    """|R(z)| of classic RK4 for complex ``z = λ h`` (any shape).
+
+    Parameters
+    ----------
+    z : complex or numpy.ndarray
+        λ h.
+    """
     z = np.asarray(z, dtype=complex)
     return np.abs(1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4))))
 
@@ -92,7 +98,13 @@ def _boundary_table(samples: int = 721) -> tuple[np.ndarray, np.ndarray]:
 
 def stable_steps(eigenvalues) -> np.ndarray:
     """Largest step h [s] with |R(λ h)| ≤ 1 for each eigenvalue λ [1/s] (any shape); ``inf``
-    where Re λ ≥ 0 (a mode that grows in the plant too)."""
+    where Re λ ≥ 0 (a mode that grows in the plant too).
+
+    Parameters
+    ----------
+    eigenvalues : complex or numpy.ndarray
+        λ [1/s].
+    """
     lam = np.asarray(eigenvalues, dtype=complex)
     angles, radii = _boundary_table()
     decaying = lam.real < 0
@@ -127,7 +139,13 @@ class StabilityLimit:
     """[1/s]"""
 
     def describe(self, plant_dt: float) -> str:
-        """One sentence for an error or a report."""
+        """One sentence for an error or a report.
+
+        Parameters
+        ----------
+        plant_dt : float
+            The run's plant step [s].
+        """
         return (f"at t = {self.time:.4f} s the mode of {self.state!r} (eigenvalue "
                 f"{self.eigenvalue.real:.4g}{self.eigenvalue.imag:+.3g}j 1/s) allows RK4 steps "
                 f"up to {self.step:.3g} s; plant_dt = {plant_dt:g} s")
@@ -181,7 +199,13 @@ class StepGuard:
 
     def rate_columns(self, steps: int) -> tuple[int, ...]:
         """Columns of a ``steps``-step period whose declared modes the period function
-        reports: every :attr:`stride`-th and the last (none for a plant that declares none)."""
+        reports: every :attr:`stride`-th and the last (none for a plant that declares none).
+
+        Parameters
+        ----------
+        steps : int
+            Plant steps of the period.
+        """
         if self._rates is None:
             return ()
         if steps not in self._columns:
@@ -190,7 +214,15 @@ class StepGuard:
         return self._columns[steps]
 
     def at_start(self, x: np.ndarray, u: np.ndarray) -> int:
-        """Substeps for the first period, from the start state and the first input."""
+        """Substeps for the first period, from the start state and the first input.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            The start state.
+        u : numpy.ndarray
+            The first input.
+        """
         self._jacobian_count = self._count(0.0, x, u, self._jacobian_step(x, u))
         declared = self._declared_step(self._rates(x, u)[0].ravel()) if self._rates else math.inf
         return max(self._jacobian_count, self._count(0.0, x, u, declared))
@@ -203,6 +235,21 @@ class StepGuard:
         :meth:`rate_columns`); ``finite``: the period is known to be finite (it was found
         sound), so that it need not be looked at. A period that blew up is judged from the
         start state and the finite states before the blow-up.
+
+        Parameters
+        ----------
+        k : int
+            The plant step the period started at.
+        x : numpy.ndarray
+            The state at its start.
+        u : numpy.ndarray
+            Its input.
+        states : numpy.ndarray
+            X: the period's states.
+        rates : numpy.ndarray or None
+            S: the declared modes' rates at :meth:`rate_columns`.
+        finite : bool
+            The period is known to be finite.
         """
         steps = states.shape[1]
         blew_up = not finite and not np.isfinite(states[:, -1]).all()  # non-finite stays so

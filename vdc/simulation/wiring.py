@@ -165,7 +165,29 @@ def _total_steps(t_final, maneuver, plant_dt: float) -> int:
 
 @dataclass
 class Wiring:
-    """Everything a run needs, checked and built once before the loop."""
+    """Everything a run needs, checked and built once before the loop.
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant.
+    controllers : dict of str to Controller
+        The controllers by name.
+    references : dict of str to schedule
+        The schedules given to the controllers as ``r``.
+    maneuver : Maneuver or None
+        The manoeuvre.
+    x0 : numpy.ndarray
+        The initial state.
+    plant_dt : float
+        The plant step [s].
+    total : int
+        Plant steps of the run.
+    period : int
+        Plant steps per controller period.
+    inputs_index, outputs_index : dict of str to int
+        Name → position.
+    """
 
     plant: Plant
     controllers: dict[str, Controller]
@@ -208,7 +230,13 @@ class Wiring:
         schedule at the step's middle, second-order accurate for a schedule with kinks; the
         plant's default elsewhere), and the controllers' schedules (the overridden ones, the
         references) at each period start. Raises where a schedule fails or a parameter
-        leaves its range."""
+        leaves its range.
+
+        Parameters
+        ----------
+        time : numpy.ndarray
+            The plant steps' start times [s].
+        """
         midpoints = time + self.plant_dt / 2
         inputs = np.repeat(self.defaults[:, None], time.size, axis=1)
         for row, name, schedule in self.open_loop:
@@ -225,6 +253,29 @@ class Wiring:
 
 def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
           validity_limits: bool) -> Wiring:
+    """Check and build everything a run needs (the arguments of :func:`vdc.simulate`).
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant.
+    controllers : Controller, sequence or mapping, optional
+        The controllers.
+    inputs : Maneuver or mapping
+        The manoeuvre, or schedules by input name.
+    t_final : float or None
+        The run's end [s].
+    x0 : mapping or array_like, optional
+        The initial state.
+    plant_dt : float
+        The plant step [s].
+    integrator : str
+        The plant's integrator.
+    compiled : bool or str
+        The compile policy.
+    validity_limits : bool
+        Check the plant's validity limits.
+    """
     named = named_controllers(controllers)
     schedules, references, maneuver = _schedules(inputs)
     road = road_friction_schedules(plant, getattr(maneuver, "road_friction", None))

@@ -81,7 +81,13 @@ class CorneringScaled:
         return bounds[0], float(bk.arctan2(bk.tan(bounds[1]), self.factor))
 
     def on_side(self, side: str) -> CorneringScaled:
-        """The scaled tyre mounted on ``side`` (:func:`vdc.tires.base.mounted`)."""
+        """The scaled tyre mounted on ``side`` (:func:`vdc.tires.base.mounted`).
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``.
+        """
         return CorneringScaled(mounted(self.tire, side), self.factor)
 
 
@@ -139,6 +145,15 @@ def vehicle_on_tires(vehicle: VehicleParams, front: TireModel,
 
     C_f = 2 C_α,front(F_zf / 2), C_r = 2 C_α,rear(F_zr / 2) [N/rad]: a plant built from this
     vehicle and these tyres uses the tyres as given (:func:`axle_tires` scales nothing).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    front : TireModel
+        The front tyre.
+    rear : TireModel, optional
+        The rear tyre (default: the front one).
     """
     rear = front if rear is None else rear
     return dataclasses.replace(
@@ -158,11 +173,23 @@ def plant_vehicle(vehicle: VehicleParams, front: TireModel, rear: TireModel,
     :data:`AGREEMENT`): tyres and a vehicle that disagree are refused, since either choice
     would silently override one of them.
 
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    front, rear : TireModel
+        The axles' tyres.
+    cornering_stiffness : str
+        ``"vehicle"``, ``"tires"`` or ``"auto"``.
+    tires_given : bool
+        Whether the user gave the tyres.
+
     Raises
     ------
     ParameterError
         For another ``cornering_stiffness``, naming the valid ones; for tyres that disagree
         with the vehicle, naming both stiffnesses and the choices.
+
     """
     if cornering_stiffness not in CORNERING_STIFFNESS_SOURCES:
         raise ParameterError(
@@ -187,7 +214,19 @@ def plant_vehicle(vehicle: VehicleParams, front: TireModel, rear: TireModel,
 def plant_tires(vehicle: VehicleParams, tire: TireModel | None, tire_rear: TireModel | None,
                 cornering_stiffness: str) -> tuple[TireModel, VehicleParams]:
     """(front tyre, vehicle) of a plant given ``tire`` (None: the lecture's Magic Formula) and
-    ``tire_rear`` (None: the front one): :func:`plant_vehicle` with the tyres given or not."""
+    ``tire_rear`` (None: the front one): :func:`plant_vehicle` with the tyres given or not.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle.
+    tire : TireModel or None
+        The front tyre (None: the lecture's Magic Formula).
+    tire_rear : TireModel or None
+        The rear tyre (None: the front one).
+    cornering_stiffness : str
+        ``"vehicle"``, ``"tires"`` or ``"auto"`` (:func:`plant_vehicle`).
+    """
     from vdc.tires.magic_formula import MagicFormula
 
     given = tire is not None or tire_rear is not None

@@ -120,6 +120,13 @@ def mounted(tire, side: str):
     offers ``on_side(side)``, its mirror image on the other side; every other model is the same
     on both sides. The plants mount each axle's tyre on both sides with it, so that a handed fit
     gives a car whose left and right tyres are mirror images, as on a real car.
+
+    Parameters
+    ----------
+    tire : TireModel
+        The tyre model.
+    side : str
+        ``"left"`` or ``"right"``.
     """
     if side not in SIDES:
         raise ParameterError(f"side must be 'left' or 'right'; got {side!r}")
@@ -130,7 +137,19 @@ def mounted(tire, side: str):
 def axle_lateral_force(tire, alpha, wheel_load, mu):
     """F_y of an axle's two tyres at slip angle α [rad], each under ``wheel_load`` [N]: the
     single-track model's axle force. A handed fit adds its left and right mirror images (their
-    ply-steer and conicity cancel); a tyre that is the same on both sides is evaluated once."""
+    ply-steer and conicity cancel); a tyre that is the same on both sides is evaluated once.
+
+    Parameters
+    ----------
+    tire : TireModel
+        The axle's tyre.
+    alpha : float, numpy.ndarray or casadi.SX
+        Slip angle α [rad].
+    wheel_load : float, numpy.ndarray or casadi.SX
+        Load of each tyre [N].
+    mu : float, numpy.ndarray or casadi.SX
+        Road friction [-].
+    """
     left, right = (mounted(tire, side) for side in SIDES)
     if left is right:
         return 2 * left.forces(0.0, alpha, wheel_load, mu).Fy
@@ -139,7 +158,13 @@ def axle_lateral_force(tire, alpha, wheel_load, mu):
 
 
 def positive_load(Fz):
-    """max(F_z, 0): the load a tyre can use; zero when it has lifted off [N]."""
+    """max(F_z, 0): the load a tyre can use; zero when it has lifted off [N].
+
+    Parameters
+    ----------
+    Fz : float, numpy.ndarray or casadi.SX
+        Normal load F_z [N].
+    """
     return bk.maximum(Fz, 0.0)
 
 
@@ -147,6 +172,11 @@ def check_friction(mu) -> None:
     """Raise ``ParameterError`` unless a numeric road friction μ is finite and > 0.
 
     Symbolic μ (CasADi) is not checked: it has no value yet.
+
+    Parameters
+    ----------
+    mu : float, numpy.ndarray or casadi.SX
+        Road friction [-].
     """
     if bk.is_symbolic(mu):
         return
@@ -234,6 +264,13 @@ def theoretical_slip(kappa, alpha):
 
     (Pacejka 2012, sec. 3.2.1; the lecture's slide 50.) The denominator is held at
     :data:`LOCK_MARGIN` so a locked wheel gives a large but finite slip, i.e. full sliding.
+
+    Parameters
+    ----------
+    kappa : float, numpy.ndarray or casadi.SX
+        Longitudinal slip κ [-].
+    alpha : float, numpy.ndarray or casadi.SX
+        Slip angle α [rad].
     """
     denominator = bk.maximum(1.0 + kappa, LOCK_MARGIN)
     return kappa / denominator, bk.tan(alpha) / denominator
@@ -244,5 +281,10 @@ def practical_slip(sigma_x):
 
     Braking (σ_x <= 0) maps onto (−1, 0]; driving slips σ_x >= 1 (infinite κ) are held at
     σ_x = 1 − 1e-3, i.e. κ = 999.
+
+    Parameters
+    ----------
+    sigma_x : float, numpy.ndarray or casadi.SX
+        Theoretical longitudinal slip σ_x [-].
     """
     return sigma_x / bk.maximum(1.0 - sigma_x, 1e-3)

@@ -99,7 +99,21 @@ class CarpetTire:
         loads: Sequence[float] = (1000.0, 2000.0, 3000.0, 4000.0, 5000.0, 6000.0, 8000.0),
         reference_friction: float = 1.0,
     ) -> CarpetTire:
-        """Tabulate another tyre model's pure-slip curves at μ = ``reference_friction``."""
+        """Tabulate another tyre model's pure-slip curves at μ = ``reference_friction``.
+
+        Parameters
+        ----------
+        model : TireModel
+            The tyre to tabulate.
+        slip_ratios : sequence of float
+            κ grid [-].
+        slip_angles : sequence of float
+            α grid [rad].
+        loads : sequence of float
+            F_z grid [N].
+        reference_friction : float
+            μ of the tabulation [-].
+        """
         kappa, load_k = np.meshgrid(slip_ratios, loads)
         alpha, load_a = np.meshgrid(slip_angles, loads)
         longitudinal = model.forces(kappa, 0.0 * kappa, load_k, mu=reference_friction)

@@ -54,7 +54,15 @@ CARPET = ("Carpet plot (of the MF)", "Magic Formula")
 
 
 def tire_model(name: str, **parameters) -> TireModel:
-    """Build the tyre model called ``name`` (a key of :data:`MODELS`) with ``parameters``."""
+    """Build the tyre model called ``name`` (a key of :data:`MODELS`) with ``parameters``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MODELS`.
+    parameters : dict
+        The model's settings.
+    """
     try:
         cls = MODELS[name]
     except KeyError:

@@ -40,7 +40,15 @@ NEWTONS_PER_KILONEWTON = 1000.0
 
 
 def magic_formula_curve(x, B, C, D, E):
-    """y = D sin(C atan(B x − E (B x − atan(B x)))) (Pacejka 2012 eq. 4.49; slide 46)."""
+    """y = D sin(C atan(B x − E (B x − atan(B x)))) (Pacejka 2012 eq. 4.49; slide 46).
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or casadi.SX
+        The slip (κ or α, in the unit the coefficients were fitted in).
+    B, C, D, E : float, numpy.ndarray or casadi.SX
+        Stiffness, shape, peak and curvature factors.
+    """
     bx = B * x
     return D * bk.sin(C * bk.arctan(bx - E * (bx - bk.arctan(bx))))
 
@@ -109,7 +117,15 @@ class _BakkerChannel:
 class LongitudinalCoefficients(_BakkerChannel):
     """F_x0(κ): D = a1F_z² + a2F_z, BCD = (a3F_z² + a4F_z) e^(−a5F_z), E = a6F_z² + a7F_z + a8,
     κ in percent (slide 46). Defaults: the 1987 example passenger-car set (Bakker, Nyborg and
-    Pacejka, SAE 870421)."""
+    Pacejka, SAE 870421).
+
+    Parameters
+    ----------
+    shape : float
+        The shape factor C.
+    a1, a2, a3, a4, a5, a6, a7, a8 : float
+        The coefficients, loads in kN (above).
+    """
 
     shape: float = 1.65
     a1: float = -21.3
@@ -128,7 +144,13 @@ class LongitudinalCoefficients(_BakkerChannel):
         self._require_force_channel()
 
     def stiffness(self, load_kn):
-        """B C D = (a3 F_z² + a4 F_z) e^(−a5 F_z) [N per percent]."""
+        """B C D = (a3 F_z² + a4 F_z) e^(−a5 F_z) [N per percent].
+
+        Parameters
+        ----------
+        load_kn : float or numpy.ndarray
+            Normal load F_z [kN].
+        """
         return (self.a3 * load_kn * load_kn + self.a4 * load_kn) * bk.exp(-self.a5 * load_kn)
 
 
@@ -136,7 +158,15 @@ class LongitudinalCoefficients(_BakkerChannel):
 @dataclass(frozen=True, kw_only=True)
 class LateralCoefficients(_BakkerChannel):
     """F_y0(α): D = a1F_z² + a2F_z, BCD = a3 sin(a4 atan(a5F_z)), E = a6F_z² + a7F_z + a8,
-    α in degrees (slide 46). Defaults: the 1987 example set (SAE 870421)."""
+    α in degrees (slide 46). Defaults: the 1987 example set (SAE 870421).
+
+    Parameters
+    ----------
+    shape : float
+        The shape factor C.
+    a1, a2, a3, a4, a5, a6, a7, a8 : float
+        The coefficients, loads in kN (above).
+    """
 
     shape: float = 1.30
     a1: float = -22.1
@@ -155,7 +185,13 @@ class LateralCoefficients(_BakkerChannel):
         self._require_force_channel()
 
     def stiffness(self, load_kn):
-        """B C D = a3 sin(a4 atan(a5 F_z)) [N per degree]."""
+        """B C D = a3 sin(a4 atan(a5 F_z)) [N per degree].
+
+        Parameters
+        ----------
+        load_kn : float or numpy.ndarray
+            Normal load F_z [kN].
+        """
         return self.a3 * bk.sin(self.a4 * bk.arctan(self.a5 * load_kn))
 
 
@@ -164,7 +200,15 @@ class LateralCoefficients(_BakkerChannel):
 class AligningCoefficients(_BakkerChannel):
     """M_z0(α): D = a1F_z² + a2F_z, BCD = (a3F_z² + a4F_z) e^(−a5F_z), E = a6F_z² + a7F_z + a8,
     α in degrees (slide 47). D < 0 gives the aligning sign (M_z < 0 for α > 0, ISO 8855).
-    Defaults: the 1987 example set (SAE 870421)."""
+    Defaults: the 1987 example set (SAE 870421).
+
+    Parameters
+    ----------
+    shape : float
+        The shape factor C.
+    a1, a2, a3, a4, a5, a6, a7, a8 : float
+        The coefficients, loads in kN (above).
+    """
 
     shape: float = 2.40
     a1: float = -2.72
@@ -179,7 +223,13 @@ class AligningCoefficients(_BakkerChannel):
     slip_per_radian = DEGREES_PER_RADIAN
 
     def stiffness(self, load_kn):
-        """B C D = (a3 F_z² + a4 F_z) e^(−a5 F_z) [N m per degree]."""
+        """B C D = (a3 F_z² + a4 F_z) e^(−a5 F_z) [N m per degree].
+
+        Parameters
+        ----------
+        load_kn : float or numpy.ndarray
+            Normal load F_z [kN].
+        """
         return (self.a3 * load_kn * load_kn + self.a4 * load_kn) * bk.exp(-self.a5 * load_kn)
 
 
@@ -224,7 +274,13 @@ class LectureLateralFit:
             )
 
     def curve_parameters(self, Fz):
-        """(B, C, D, E) at load F_z [N]."""
+        """(B, C, D, E) at load F_z [N].
+
+        Parameters
+        ----------
+        Fz : float or numpy.ndarray
+            Normal load F_z [N].
+        """
         load = positive_load(Fz)
         B = bk.maximum(self.b0 + (self.reference_load - load) * self.b1, 0.0)
         C = self.c0 - (load - self.reference_load) * self.c1

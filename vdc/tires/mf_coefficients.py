@@ -98,6 +98,17 @@ _SECTION_OF = {
 class MFCoefficients(dict):
     """Coefficient name (TNO spelling, upper case) → value, SI units, every optional one filled.
 
+    Parameters
+    ----------
+    values : dict
+        Coefficient name → value.
+    fittyp : int
+        The file's FITTYP (52, 61 or 62: MF 5.2, 6.1, 6.2).
+    source : str
+        The file.
+    tyre_side : str
+        ``"left"`` or ``"right"``.
+
     Attributes
     ----------
     fittyp : int
@@ -107,6 +118,7 @@ class MFCoefficients(dict):
     tyre_side : str
         "left", "right" or "symmetric": the TYRESIDE the file was fitted for ("left" when
         not given, as TNO's default).
+
     """
 
     def __init__(self, values: dict, *, fittyp: int, source: str, tyre_side: str) -> None:
@@ -132,11 +144,17 @@ class MFCoefficients(dict):
 def coefficients_from_tir(tir: TirFile) -> MFCoefficients:
     """The Magic Formula coefficients of a read ``.tir`` file, with defaults filled in.
 
+    Parameters
+    ----------
+    tir : TirFile
+        The read file.
+
     Raises
     ------
     TirFormatError
         A required coefficient missing, or a coefficient the formula uses given as text or
         out of its range (naming file, line and section).
+
     """
     given = tir.values()
     values = {}

@@ -19,14 +19,30 @@ __all__ = ["contact_patch", "has_contact_patch"]
 
 
 def has_contact_patch(c: MFCoefficients) -> bool:
-    """True when the file gives what the contact patch needs (radius, width and its law)."""
+    """True when the file gives what the contact patch needs (radius, width and its law).
+
+    Parameters
+    ----------
+    c : MFCoefficients
+        The coefficients.
+    """
     needed = all(name in c for name in ("UNLOADED_RADIUS", "WIDTH", "VERTICAL_STIFFNESS"))
     law = ("Q_A1", "Q_A2") if c.is_mf52 else ("Q_RA1", "Q_RA2")
     return needed and any(c[name] != 0 for name in law)
 
 
 def contact_patch(c: MFCoefficients, Fz, dpi):
-    """(2a, 2b): contact length and width [m] at load F_z [N] and pressure change dp_i [-]."""
+    """(2a, 2b): contact length and width [m] at load F_z [N] and pressure change dp_i [-].
+
+    Parameters
+    ----------
+    c : MFCoefficients
+        The coefficients.
+    Fz : float or casadi.SX
+        F_z [N].
+    dpi : float or casadi.SX
+        Pressure change dp_i [-].
+    """
     R0, width = c["UNLOADED_RADIUS"], c["WIDTH"]
     load = bk.maximum(Fz, 0.0)
     if c.is_mf52:

@@ -41,7 +41,21 @@ def _free_radius(c, omega):
 
 def effective_rolling_radius(c: MFCoefficients, kappa, Fz, vx, dpi=0.0):
     """(R_e [m], Ω [rad/s], R_Ω [m]) at slip κ, load F_z [N], speed V_x [m/s] and pressure
-    change dp_i [-] (the ``dpi`` of :func:`~vdc.tires.mf_steady_state.steady_state`)."""
+    change dp_i [-] (the ``dpi`` of :func:`~vdc.tires.mf_steady_state.steady_state`).
+
+    Parameters
+    ----------
+    c : MFCoefficients
+        The coefficients.
+    kappa : float or casadi.SX
+        κ [-].
+    Fz : float or casadi.SX
+        F_z [N].
+    vx : float or casadi.SX
+        V_x [m/s].
+    dpi : float or casadi.SX
+        Pressure change dp_i [-].
+    """
     vertical_stiffness = c["VERTICAL_STIFFNESS"] * (1 + c["PFZ1"] * dpi)
     load_ratio = bk.maximum(Fz, 0.0) / c["FNOMIN"]
     compression = (c["FNOMIN"] / vertical_stiffness) * (
@@ -57,7 +71,25 @@ def effective_rolling_radius(c: MFCoefficients, kappa, Fz, vx, dpi=0.0):
 
 def loaded_radius(c: MFCoefficients, Fz, Fx, Fy, gamma, omega, free_radius, dpi=0.0):
     """(R_l [m], ρ_z [m]): loaded radius and vertical deflection under load F_z [N] and
-    pressure change dp_i [-]."""
+    pressure change dp_i [-].
+
+    Parameters
+    ----------
+    c : MFCoefficients
+        The coefficients.
+    Fz : float or casadi.SX
+        F_z [N].
+    Fx, Fy : float or casadi.SX
+        Forces [N].
+    gamma : float or casadi.SX
+        Camber γ [rad].
+    omega : float or casadi.SX
+        Spin rate Ω [rad/s].
+    free_radius : float or casadi.SX
+        R_Ω [m].
+    dpi : float or casadi.SX
+        Pressure change dp_i [-].
+    """
     R0, Fz0 = c["UNLOADED_RADIUS"], c["FNOMIN"]
     q_fz1 = ((c["VERTICAL_STIFFNESS"] * R0 / Fz0) ** 2 - 4 * c["Q_FZ2"]) ** 0.5
     load = bk.maximum(Fz, 0.0)

@@ -19,7 +19,25 @@ __all__ = ["relaxation_lengths"]
 def relaxation_lengths(c: MFCoefficients, Fz, gamma, dfz, dpi, Kxk, Kya) -> dict:
     """What the file gives of ``Cx``, ``Cy`` [N/m] (carcass stiffnesses) and ``sigmax``,
     ``sigmay`` [m] (relaxation lengths) at load F_z [N], camber γ [rad], df_z, dp_i [-] and the
-    slip stiffnesses K_xκ [N], K_yα [N/rad]."""
+    slip stiffnesses K_xκ [N], K_yα [N/rad].
+
+    Parameters
+    ----------
+    c : MFCoefficients
+        The coefficients.
+    Fz : float or casadi.SX
+        F_z [N].
+    gamma : float or casadi.SX
+        Camber γ [rad].
+    dfz : float or casadi.SX
+        Normalised load change df_z [-].
+    dpi : float or casadi.SX
+        Pressure change dp_i [-].
+    Kxk : float or casadi.SX
+        K_xκ [N].
+    Kya : float or casadi.SX
+        K_yα [N/rad].
+    """
     out = {}
     if c.is_mf52:
         if c["PTX1"] != 0 and "UNLOADED_RADIUS" in c:

@@ -50,7 +50,15 @@ _ROOT_EPSILON = 1e-9
 
 
 def magic_formula_curve(x, B, C, D, E):
-    """y = D sin(C atan(B x − E (B x − atan(B x)))) (4.E9, 4.E19)."""
+    """y = D sin(C atan(B x − E (B x − atan(B x)))) (4.E9, 4.E19).
+
+    Parameters
+    ----------
+    x : float or casadi.SX
+        The slip.
+    B, C, D, E : float or casadi.SX
+        Stiffness, shape, peak and curvature factors.
+    """
     bx = B * x
     return D * bk.sin(C * bk.arctan(bx - E * (bx - bk.arctan(bx))))
 

@@ -127,7 +127,13 @@ class MagicFormulaTire:
 
     def on_side(self, side: str) -> MagicFormulaTire:
         """This tyre mounted on the ``side`` of the car (mirrored where that is not the side
-        its file was fitted for; see :func:`vdc.tires.base.mounted`)."""
+        its file was fitted for; see :func:`vdc.tires.base.mounted`).
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``.
+        """
         return self if side == self.side else dataclasses.replace(self, side=side)
 
     def evaluate(self, kappa, alpha, Fz, gamma=0.0, vx=None, pressure=None) -> dict:
@@ -301,7 +307,17 @@ def load_tir(path, *, side: str | None = None, apply_limits: bool = True,
 def tir_tire(file: str = "MagicFormula61_Parameters", apply_limits: bool = True,
              reference_friction: float | None = None) -> MagicFormulaTire:
     """The tyre of a ``.tir`` file on the side it was fitted for: the scenario files' ``[tire]
-    model = "tir"`` (``file`` a path or the name of a shipped file; see :func:`load_tir`)."""
+    model = "tir"`` (``file`` a path or the name of a shipped file; see :func:`load_tir`).
+
+    Parameters
+    ----------
+    file : str or path
+        A ``.tir`` file, or the name of a shipped one.
+    apply_limits : bool
+        Clip the inputs to the file's ranges.
+    reference_friction : float, optional
+        μ of the surface the tyre was measured on (default: the tyre's peak friction).
+    """
     return load_tir(file, apply_limits=apply_limits, reference_friction=reference_friction)
 
 
@@ -309,10 +325,16 @@ def tir_path(path) -> Path:
     """The ``.tir`` file ``path`` names: the file itself, or, where no such file exists, the
     shipped file of that name (with or without ``.tir``; see :func:`builtin_tir_files`).
 
+    Parameters
+    ----------
+    path : str or path
+        A file, or the name of a shipped one.
+
     Raises
     ------
     TirFormatError
         Neither exists (with the nearest shipped name).
+
     """
     candidate = Path(path)
     if candidate.is_file():

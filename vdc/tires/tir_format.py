@@ -155,11 +155,23 @@ class TirFile:
         return merged
 
     def line_of(self, name: str) -> int | None:
-        """The line where parameter ``name`` was given, if it was."""
+        """The line where parameter ``name`` was given, if it was.
+
+        Parameters
+        ----------
+        name : str
+            The parameter (TNO spelling).
+        """
         return next((line for (_, key), line in self.lines.items() if key == name), None)
 
     def header_line(self, section: str) -> int | None:
-        """The line of the ``[section]`` header, if the file has that section."""
+        """The line of the ``[section]`` header, if the file has that section.
+
+        Parameters
+        ----------
+        section : str
+            The section, without brackets.
+        """
         return self.lines.get((section, None))
 
 

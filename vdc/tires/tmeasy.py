@@ -113,7 +113,13 @@ class TMeasyDirection:
                 )
 
     def at_load(self, load_ratio):
-        """(dF0, s_M, F_M, s_S, F_S) at F_z = load_ratio · F_zN."""
+        """(dF0, s_M, F_M, s_S, F_S) at F_z = load_ratio · F_zN.
+
+        Parameters
+        ----------
+        load_ratio : float or casadi.SX
+            F_z / F_zN [-].
+        """
 
         def degressive(one, two):
             value = load_ratio * (2 * one - two / 2 - (one - two / 2) * load_ratio)

@@ -16,7 +16,13 @@ CYCLES = ("NEDC", "WLTC_class1", "WLTC_class2", "WLTC_class3a", "WLTC_class3b")
 
 
 def cycle_speed(name: str) -> tuple[np.ndarray, np.ndarray]:
-    """(time [s], speed [m/s]) of the cycle ``name`` at 1 Hz."""
+    """(time [s], speed [m/s]) of the cycle ``name`` at 1 Hz.
+
+    Parameters
+    ----------
+    name : str
+        The cycle.
+    """
     if name not in CYCLES:
         hint = did_you_mean(name, CYCLES)
         raise ConfigError(f"unknown drive cycle {name!r}; known: {CYCLES}.{hint}")
@@ -27,7 +33,13 @@ def cycle_speed(name: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def drive_cycle(name: str = "WLTC_class3b") -> Maneuver:
-    """The cycle as a manoeuvre: reference ``speed_reference`` [m/s] for a speed driver."""
+    """The cycle as a manoeuvre: reference ``speed_reference`` [m/s] for a speed driver.
+
+    Parameters
+    ----------
+    name : str
+        The cycle.
+    """
     time, speed = cycle_speed(name)
     return Maneuver(name, {}, float(time[-1]), float(speed[0]),
                     references={"speed_reference": lambda t: np.interp(t, time, speed)},
