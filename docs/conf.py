@@ -25,6 +25,7 @@ extensions = [
     "numpydoc",
     "sphinx.ext.viewcode",
     "sphinx.ext.mathjax",
+    "vdc_docstrings",
     "vdc_api",
     "vdc_gallery",
     "vdc_parameter_docs",
@@ -41,40 +42,20 @@ myst_heading_anchors = 3
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"
 autodoc_default_options = {"exclude-members": "__init__"}
-autodoc_mock_imports = []
 
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 
 nitpicky = True
-suppress_warnings = []
-
-html_theme = "furo"
-html_title = f"vdc {release}"
-html_static_path = []
-html_show_sourcelink = True
-
-
-def _absolute_values_are_not_substitutions(app, what, name, obj, options, lines):
-    """The docstrings write |x| for an absolute value or a norm, which reStructuredText would
-    read as a substitution: escape every ``|`` outside double-backtick literals."""
-    for index, line in enumerate(lines):
-        parts = line.split("``")
-        lines[index] = "``".join(part if literal % 2 else part.replace("|", r"\|")
-                                 for literal, part in enumerate(parts))
-
-
-def setup(app):
-    """Escape the docstrings' absolute values before numpydoc reads them."""
-    app.connect("autodoc-process-docstring", _absolute_values_are_not_substitutions,
-                priority=300)
-
 nitpick_ignore_regex = [
     # private helpers are not in the reference (a private base class, a private method)
     (r"py:.*", r"(.*\.)?_[A-Za-z]\w*(\..*)?"),
-]
-nitpick_ignore_regex += [
     # bases and types from the standard library and the dependencies (no intersphinx offline)
     (r"py:.*", r"(collections|typing|enum|abc|numpy|casadi|control|scipy|pandas)(\..*)?"),
 ]
+
+html_theme = "furo"
+html_title = f"vdc {release}"
+html_show_sourcelink = True
+

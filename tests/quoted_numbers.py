@@ -13,25 +13,28 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 
-MARKER = re.compile(r"([-+−]?\d[\d,]*(?:\.\d+)?(?:e[-+−]?\d+)?)<!-- quoted: ([\w.]+) -->")
-"""A number followed by its marker."""
+MARKER = re.compile(r"([-+−]?\d[\d,]*(?:\.\d+)?(?:e[-+−]?\d+)?)"
+                    r"<!-- quoted: ([\w.]+)(?: in ([^ ]+))? -->")
+"""A number followed by its marker, which may name the number's unit (``in mm``) where it is
+not the unit the run measures in."""
 
 RELATIVE = 1e-3
 """Relative agreement allowed beyond the quoted digits (round-off differs between machines)."""
 
 
-def quoted_numbers() -> dict[str, tuple[str, Path]]:
-    """Every marked number of the guide pages: key → (the number as written, its page)."""
+def quoted_numbers() -> dict[str, tuple[str, Path, str | None]]:
+    """Every marked number of the guide pages: key → (the number as written, its page, the
+    unit it is written in where the marker names one)."""
     found = {}
     for page in sorted(DOCS.glob("*.md")):
-        for number, key in MARKER.findall(page.read_text(encoding="utf-8")):
+        for number, key, unit in MARKER.findall(page.read_text(encoding="utf-8")):
             if key in found:
                 raise AssertionError(f"{key} is quoted twice ({found[key][1].name}, {page.name})")
-            found[key] = (number, page)
+            found[key] = (number, page, unit or None)
     return found
 
 
-def check_quoted(key: str, measured: float) -> None:
+def check_quoted(key: str, measured: float, unit: str | None = None) -> None:
     """Fail unless the page's number under ``key`` is ``measured`` to its quoted digits.
 
     Parameters
@@ -40,10 +43,16 @@ def check_quoted(key: str, measured: float) -> None:
         The marker's key.
     measured : float
         The value the test measured.
+    unit : str, optional
+        Its unit, converted to the unit the marker names (if it names one).
     """
     numbers = quoted_numbers()
     assert key in numbers, f"no number marked <!-- quoted: {key} --> in docs/*.md"
-    written, page = numbers[key]
+    written, page, written_unit = numbers[key]
+    if written_unit is not None and unit not in (None, "-", written_unit):
+        import pint
+
+        measured = pint.UnitRegistry().Quantity(measured, unit).to(written_unit).magnitude
     text = written.replace(",", "").replace("−", "-")
     mantissa = text.lower().split("e")[0]
     decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0

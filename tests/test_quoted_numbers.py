@@ -31,8 +31,9 @@ def test_every_quoted_number_is_checked_by_a_test():
 def test_a_quoted_number_must_match_to_its_digits(monkeypatch, tmp_path):
     import quoted_numbers as module
 
-    (tmp_path / "page.md").write_text("stops in 118.7<!-- quoted: example.distance --> m and "
-                                      "R = 2.6e-8<!-- quoted: example.weight -->\n")
+    (tmp_path / "page.md").write_text("stops in 118.7<!-- quoted: example.distance --> m, "
+                                      "R = 2.6e-8<!-- quoted: example.weight -->, travel "
+                                      "83.6<!-- quoted: example.travel in mm --> mm\n")
     monkeypatch.setattr(module, "DOCS", tmp_path)
     check_quoted("example.distance", 118.66)
     check_quoted("example.weight", 2.64e-8)
@@ -40,6 +41,9 @@ def test_a_quoted_number_must_match_to_its_digits(monkeypatch, tmp_path):
         check_quoted("example.distance", 118.9)
     with pytest.raises(AssertionError, match="quotes 2.6e-8"):
         check_quoted("example.weight", 2.8e-8)
+    check_quoted("example.travel", 0.08359, "m")
+    with pytest.raises(AssertionError, match="quotes 83.6"):
+        check_quoted("example.travel", 0.0841, "m")
     with pytest.raises(AssertionError, match="no number marked"):
         check_quoted("example.missing", 1.0)
 
@@ -51,4 +55,5 @@ def test_numbers_quoted_from_the_suite_are_its_recorded_metrics():
     assert keys
     for key in keys:
         scenario, metric = key.removeprefix(SUITE).split(".")
-        check_quoted(key, scenarios[scenario]["metrics"][metric]["value"])
+        record = scenarios[scenario]["metrics"][metric]
+        check_quoted(key, record["value"], record.get("unit"))

@@ -22,6 +22,8 @@ from collections import defaultdict
 from functools import cache
 from pathlib import Path
 
+from vdc_docstrings import escape_bars
+
 PACKAGES = ("vdc", "controllers", "linear_models")
 """The top-level packages of the reference, in the order of the index."""
 
@@ -173,10 +175,7 @@ def summary_of(module_name: str, name: str) -> str:
             return role.group(0)
         return f":{kind}:`~{home}.{target}`"
 
-    text = re.sub(r":(\w+):`(~?)([^`<>]+)`", qualified, text)
-    parts = text.split("``")
-    return "``".join(part if literal % 2 else part.replace("|", r"\|")
-                     for literal, part in enumerate(parts))
+    return escape_bars(re.sub(r":(\w+):`(~?)([^`<>]+)`", qualified, text))
 
 
 def _title(text: str, underline: str) -> list[str]:
