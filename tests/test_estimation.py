@@ -6,6 +6,7 @@ import functools
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 from controllers.estimation.measured_abs import abs_on_measurements
 from controllers.estimation.measured_esc import esc_on_measurements
@@ -63,12 +64,14 @@ def test_abs_on_wheel_speed_sensors_and_the_speed_estimate_stops_short(mu):
     """No true vx in the loop: the ABS reads the estimate, the sensors' wheel speeds and
     pressures (Measured refuses any other read), over 10 sensor seeds."""
     ideal = ideal_stopping_distance(SPEED, _peak_friction(mu))
+    over_ideal = []
     for seed in SEEDS:
         controllers = abs_on_measurements(CAR.vehicle, seed=seed)
         assert "vx" not in controllers["abs"].reads
         run = simulate(PLANT, controllers, _braking(mu), stop=[Standstill()], plant_dt=PLANT_DT)
         assert run.stop_reason.startswith("standstill")
-        assert stopping_distance(run, signal="vx") <= STOPPING_BOUND * ideal, seed
+        over_ideal.append(stopping_distance(run, signal="vx") / ideal)
+        assert over_ideal[-1] <= STOPPING_BOUND, seed
         for wheel in WHEELS:
             assert longest_lock(run.time, run[f"longitudinal_slip_{wheel}"],
                                 run["vx"]) <= LOCK_LIMIT, (seed, wheel)
@@ -76,6 +79,7 @@ def test_abs_on_wheel_speed_sensors_and_the_speed_estimate_stops_short(mu):
         error = np.abs(run["vx_estimate"] - run["vx"])[moving]
         allowed = np.maximum(SPEED_TOLERANCE * run["vx"][moving], SPEED_FLOOR)
         assert np.all(error <= allowed), seed
+    check_quoted(f"abs_on_sensors.largest_over_ideal_mu_{round(100 * mu)}", max(over_ideal))
 
 
 def _speed_sample(estimator, speeds, acceleration) -> dict[str, float]:
@@ -140,6 +144,7 @@ def test_friction_estimate_follows_a_step_from_09_to_03_within_half_a_second():
     signals.update({f"mu_{w}": (lambda t: np.where(t < FRICTION_STEP, 0.9, 0.3))
                     for w in WHEELS})
     test = Maneuver("friction_step_braking", signals, 25.0, SPEED)
+    after, before_step = [], []
     for seed in SEEDS:
         controllers = abs_on_measurements(CAR.vehicle, seed=seed)
         abs_controller = controllers.pop("abs")
@@ -157,6 +162,14 @@ def test_friction_estimate_follows_a_step_from_09_to_03_within_half_a_second():
         # 5 % release): the estimate knows the road is high-μ, less closely
         before = (run.time > BRAKE_START + FRICTION_SETTLING) & (run.time < FRICTION_STEP)
         assert np.min(run["mu_estimate"][before]) > 0.8, seed
+        after.append(run["mu_estimate"][judged])
+        before_step.append(run["mu_estimate"][before])
+    after, before_step = np.concatenate(after), np.concatenate(before_step)
+    check_quoted("friction_step.largest_error", np.max(np.abs(after - 0.3)))
+    check_quoted("friction_step.lowest_after", np.min(after))
+    check_quoted("friction_step.highest_after", np.max(after))
+    check_quoted("friction_step.lowest_before", np.min(before_step))
+    check_quoted("friction_step.highest_before", np.max(before_step))
 
 
 WET = 0.5                 # acceptance: the FMVSS 126 series on a μ = 0.5 road ...
