@@ -58,8 +58,16 @@ def _braking(mu: float) -> Maneuver:
     return Maneuver("pressure_braking", signals, 25.0, SPEED, info={"brake_start": BRAKE_START})
 
 
+QUOTED_OVER_IDEAL = {0.9: "abs_on_sensors.largest_over_ideal_mu_90",
+                     0.6: "abs_on_sensors.largest_over_ideal_mu_60",
+                     0.35: "abs_on_sensors.largest_over_ideal_mu_35",
+                     0.2: "abs_on_sensors.largest_over_ideal_mu_20"}
+"""The largest stopping distance over the ideal one on each road, as docs/estimation.md
+quotes it."""
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("mu", [0.9, 0.6, 0.35, 0.2])
+@pytest.mark.parametrize("mu", list(QUOTED_OVER_IDEAL))
 def test_abs_on_wheel_speed_sensors_and_the_speed_estimate_stops_short(mu):
     """No true vx in the loop: the ABS reads the estimate, the sensors' wheel speeds and
     pressures (Measured refuses any other read), over 10 sensor seeds."""
@@ -79,7 +87,7 @@ def test_abs_on_wheel_speed_sensors_and_the_speed_estimate_stops_short(mu):
         error = np.abs(run["vx_estimate"] - run["vx"])[moving]
         allowed = np.maximum(SPEED_TOLERANCE * run["vx"][moving], SPEED_FLOOR)
         assert np.all(error <= allowed), seed
-    check_quoted(f"abs_on_sensors.largest_over_ideal_mu_{round(100 * mu)}", max(over_ideal))
+    check_quoted(QUOTED_OVER_IDEAL[mu], max(over_ideal))
 
 
 def _speed_sample(estimator, speeds, acceleration) -> dict[str, float]:
