@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 from controllers.yaw.brake_allocation import QPAllocation, SingleWheelAllocation, yaw_moment_arms
 from controllers.yaw.esc import ESC
@@ -179,6 +180,10 @@ def test_without_esc_the_car_fails_the_sine_with_dwell(uncontrolled):
     failing = [a for a, r in zip(uncontrolled.amplitudes, uncontrolled.results, strict=True)
                if not r.stable]
     assert min(failing) < 5 * uncontrolled.base_amplitude  # it spins well inside the series
+    worst = uncontrolled.worst()
+    check_quoted("esc_series.no_esc_ratio_at_1_00", worst["ratio_at_1_00"])
+    check_quoted("esc_series.no_esc_ratio_at_1_75", worst["ratio_at_1_75"])
+    check_quoted("esc_series.no_esc_lateral_displacement", worst["lateral_displacement"])
 
 
 @pytest.mark.slow
@@ -202,6 +207,10 @@ def test_esc_passes_fmvss126_over_the_whole_series(uncontrolled, upper, allocati
         if amplitude >= 5 * result.base_amplitude - 1e-9:
             assert run.lateral_displacement >= LATERAL_DISPLACEMENT_MIN, (amplitude, run)
     assert result.passed
+    worst = result.worst()
+    check_quoted("esc_series.sliding_mode_ratio_at_1_00", worst["ratio_at_1_00"])
+    check_quoted("esc_series.sliding_mode_ratio_at_1_75", worst["ratio_at_1_75"])
+    check_quoted("esc_series.sliding_mode_lateral_displacement", worst["lateral_displacement"])
     for esc in escs:  # every QP of the MPC and of the allocation solved
         statuses = set(getattr(esc.allocator, "statuses", [])) | set(
             getattr(esc.law, "statuses", []))
