@@ -341,6 +341,11 @@ def test_both_side_slip_estimates_follow_a_step_steer_on_sensors():
     assert np.degrees(np.max(np.abs(run["side_slip"]))) > 1.5
     assert rms_deg("side_slip_estimate") <= 0.25
     assert rms_deg("side_slip_kinematic_estimate") <= 0.4
+    check_quoted("step_steer_on_sensors.peak_side_slip_deg",
+                 np.degrees(np.max(np.abs(run["side_slip"]))))
+    check_quoted("step_steer_on_sensors.ekf_rms_deg", rms_deg("side_slip_estimate"))
+    check_quoted("step_steer_on_sensors.kinematic_rms_deg",
+                 rms_deg("side_slip_kinematic_estimate"))
 
 
 def test_slip_targets_read_from_a_friction_signal_are_the_peak_at_that_friction():
@@ -390,6 +395,7 @@ def test_tcs_on_sensors_launches_on_split_mu_near_the_traction_limit():
     test = maneuver("split_mu_launch", drive_torque=2000.0, mu_left=0.2, mu_right=0.9,
                     duration=4.0)
     radius, launch = CAR.vehicle.wheel_radius, test.info["launch_start"]
+    shares, slip_errors = [], []
     for seed in SEEDS:
         controllers = tcs_on_measurements(CAR.vehicle, seed=seed)
         assert "vx" not in controllers["tcs"].reads
@@ -402,10 +408,15 @@ def test_tcs_on_sensors_launches_on_split_mu_near_the_traction_limit():
             for k in range(start, run.time.size, 100)]) / CAR.vehicle.mass
         acceleration = (run["vx"][-1] - run["vx"][start]) / (run.time[-1] - run.time[start])
         assert acceleration >= TRACTION_SHARE * limit, seed
+        shares.append(acceleration / limit)
         judged = run["vx"] > TCS_JUDGED_FROM
         for wheel in ("fl", "fr"):
             slip = np.asarray(traction_slip(run[f"wheel_speed_{wheel}"], radius, run["vx"]))
-            assert np.max(np.abs(slip[judged] - 0.1)) <= TCS_SLIP_BAND, (seed, wheel)
+            slip_errors.append(np.max(np.abs(slip[judged] - 0.1)))
+            assert slip_errors[-1] <= TCS_SLIP_BAND, (seed, wheel)
+    check_quoted("tcs_on_sensors.lowest_share", min(shares))
+    check_quoted("tcs_on_sensors.highest_share", max(shares))
+    check_quoted("tcs_on_sensors.largest_slip_error", max(slip_errors))
 
 
 def test_speed_estimate_with_the_driven_wheels_known_follows_the_free_ones():
