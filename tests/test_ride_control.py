@@ -9,6 +9,7 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg
+from quoted_numbers import check_quoted
 
 import linear_models as lm
 from controllers.optimal.lqr import lqr
@@ -238,6 +239,32 @@ def test_h2_prediction_matches_the_nonlinear_plant(road_runs):
     predicted["wk"] = predicted["body_acceleration_wk"]
     for name, value in measured.items():
         assert value == pytest.approx(predicted[name], rel=0.05), name
+
+
+QUOTED_RIDE_TABLE = {
+    "passive": ("ride_table.passive_wk", "ride_table.passive_travel_mm",
+                "ride_table.passive_tire_load"),
+    "h2": ("ride_table.h2_wk", "ride_table.h2_travel_mm", "ride_table.h2_tire_load"),
+    "skyhook": ("ride_table.skyhook_active_wk", "ride_table.skyhook_active_travel_mm",
+                "ride_table.skyhook_active_tire_load"),
+    "skyhook_semi_active": ("ride_table.skyhook_semi_active_wk",
+                            "ride_table.skyhook_semi_active_travel_mm",
+                            "ride_table.skyhook_semi_active_tire_load"),
+    "groundhook": ("ride_table.groundhook_wk", "ride_table.groundhook_travel_mm",
+                   "ride_table.groundhook_tire_load"),
+}
+"""Run → the keys under which docs/active_suspension.md quotes its W_k RMS [m/s²], RMS travel
+[mm] and RMS dynamic tyre force over the static load."""
+
+
+def test_the_quarter_car_table_of_the_docs_quotes_these_runs(road_runs):
+    runs, h2 = road_runs
+    for name, (wk, travel, tire_load) in QUOTED_RIDE_TABLE.items():
+        ride = _ride(runs[name])
+        check_quoted(wk, ride["wk"])
+        check_quoted(travel, 1000.0 * ride["suspension_travel"])
+        check_quoted(tire_load, ride["dynamic_tire_force"] / STATIC_LOAD)
+    check_quoted("ride_table.h2_predicted_wk", h2.predicted_rms("C", SPEED)["body_acceleration_wk"])
 
 
 def test_skyhook_improves_comfort_and_groundhook_road_holding(road_runs):
