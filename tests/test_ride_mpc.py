@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
+from quoted_numbers import check_quoted
 
 from controllers.predictive.mpc import LinearMPC
 from controllers.ride.h2_suspension import h2_suspension
@@ -102,6 +103,24 @@ def test_mpc_keeps_force_and_stroke_where_the_saturated_lqr_hits_the_bump_stop(b
         run = bump_runs[name]
         assert np.abs(run["actuator_force"]).max() <= 2000.0 + 1e-6
         assert np.abs(run["suspension_travel"]).max() < clearance
+
+
+QUOTED_BUMP_TABLE = {
+    "lqr": ("bump_table.h2_travel_mm", "bump_table.h2_force", "bump_table.h2_acceleration"),
+    "mpc": ("bump_table.mpc_travel_mm", "bump_table.mpc_force", "bump_table.mpc_acceleration"),
+    "mpc_preview": ("bump_table.preview_travel_mm", "bump_table.preview_force",
+                    "bump_table.preview_acceleration"),
+}
+"""Run → the keys under which docs/active_suspension.md quotes its largest travel [mm], largest
+actuator force [N] and RMS body acceleration [m/s²]."""
+
+
+def test_the_bump_table_of_the_docs_quotes_these_runs(bump_runs):
+    for name, (travel, force, acceleration) in QUOTED_BUMP_TABLE.items():
+        run = bump_runs[name]
+        check_quoted(travel, 1000.0 * np.abs(run["suspension_travel"]).max())
+        check_quoted(force, np.abs(run["actuator_force"]).max())
+        check_quoted(acceleration, rms(run["body_acceleration"]))
 
 
 def test_preview_beats_the_mpc_without_it(bump_runs):
