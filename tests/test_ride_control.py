@@ -265,6 +265,12 @@ def test_the_quarter_car_table_of_the_docs_quotes_these_runs(road_runs):
         check_quoted(travel, 1000.0 * ride["suspension_travel"])
         check_quoted(tire_load, ride["dynamic_tire_force"] / STATIC_LOAD)
     check_quoted("ride_table.h2_predicted_wk", h2.predicted_rms("C", SPEED)["body_acceleration_wk"])
+    poles = np.linalg.eigvals(np.asarray(h2.closed_loop().A))
+    fast, slow = max(poles, key=lambda p: abs(p.imag)), min(poles, key=lambda p: abs(p.imag))
+    check_quoted("ride_table.h2_fast_pole_real", fast.real)
+    check_quoted("ride_table.h2_fast_pole_imag", abs(fast.imag))
+    check_quoted("ride_table.h2_slow_pole_real", slow.real)
+    check_quoted("ride_table.h2_slow_pole_imag", abs(slow.imag))
 
 
 def test_skyhook_improves_comfort_and_groundhook_road_holding(road_runs):
@@ -285,6 +291,14 @@ def test_semi_active_damper_only_dissipates_within_its_range(road_runs):
     assert np.all(damper_force * rate <= 1e-9)
 
 
+QUOTED_FULL_CAR = {
+    "heave_acceleration": ("full_car.passive_heave", "full_car.h2_heave"),
+    "roll_acceleration": ("full_car.passive_roll", "full_car.h2_roll"),
+    "pitch_acceleration": ("full_car.passive_pitch", "full_car.h2_pitch"),
+}
+"""Signal → the keys under which docs/active_suspension.md quotes its RMS, passive and H2."""
+
+
 def test_full_car_lqr_lowers_heave_roll_and_pitch_on_independent_tracks():
     params, duration = FullCarParams(), 30.0
     left = iso8608_profile("C", length=SPEED * duration + 100.0, seed=11)
@@ -297,6 +311,9 @@ def test_full_car_lqr_lowers_heave_roll_and_pitch_on_independent_tracks():
     settled = passive.time >= 3.0
     for signal in ("heave_acceleration", "roll_acceleration", "pitch_acceleration"):
         assert rms(active[signal][settled]) < 0.8 * rms(passive[signal][settled]), signal
+        passive_key, active_key = QUOTED_FULL_CAR[signal]
+        check_quoted(passive_key, rms(passive[signal][settled]))
+        check_quoted(active_key, rms(active[signal][settled]))
 
 
 # ---------------------------------------------------------------------- the hook laws
