@@ -204,8 +204,13 @@ def road_runs():
                                                passive_damping=PARAMS.damping,
                                                damper_bandwidth=30.0)},
         "groundhook": {"ground": groundhook(passive_damping=PARAMS.damping)},
+        "skyhook_on_off": {"sky": skyhook(mode="on_off", damper_range=(300.0, 4000.0),
+                                          passive_damping=PARAMS.damping,
+                                          damper_bandwidth=30.0)},
     }
     runs = {name: simulate(plant, c, inputs, DURATION) for name, c in controllers.items()}
+    runs["h2_wk"] = simulate(plant, h2_suspension(PARAMS, comfort="wk").controllers(
+        dt=0.0005, max_force=3000.0), inputs, DURATION, plant_dt=0.0005)
     return runs, h2
 
 
@@ -252,9 +257,34 @@ QUOTED_RIDE_TABLE = {
                             "ride_table.skyhook_semi_active_tire_load"),
     "groundhook": ("ride_table.groundhook_wk", "ride_table.groundhook_travel_mm",
                    "ride_table.groundhook_tire_load"),
+    "skyhook_on_off": ("ride_table.skyhook_on_off_wk", "ride_table.skyhook_on_off_travel_mm",
+                       "ride_table.skyhook_on_off_tire_load"),
+    "h2_wk": ("ride_table.h2_wk_comfort_wk", "ride_table.h2_wk_comfort_travel_mm",
+              "ride_table.h2_wk_comfort_tire_load"),
 }
 """Run → the keys under which docs/active_suspension.md quotes its W_k RMS [m/s²], RMS travel
 [mm] and RMS dynamic tyre force over the static load."""
+
+
+def _hook_law_prediction(sky: float, ground: float, relative: float) -> float:
+    """Stationary W_k RMS [m/s²] on the class C road of the linear quarter car with the active
+    hook law F = −c_sky ż_s + c_gnd ż_u − c_rel v in place of its damper: u = k y closed around
+    ``quarter_car_road_velocity`` by hand (its passive damper c_s cancelled by + c_s v)."""
+    model = quarter_car_road_velocity(PARAMS)
+    outputs, inputs = list(model.output_labels), list(model.input_labels)
+    a, b, c, d = (np.asarray(matrix) for matrix in (model.A, model.B, model.C, model.D))
+    k = np.zeros(len(outputs))
+    k[outputs.index("body_velocity")] = -sky
+    k[outputs.index("wheel_velocity")] = ground
+    k[outputs.index("suspension_velocity")] = PARAMS.damping - relative
+    force, road = inputs.index("actuator_force"), [inputs.index("road_velocity")]
+    gain = np.atleast_2d(k / (1.0 - k @ d[:, force]))  # u = k (C x + D_r w) / (1 − k D_u)
+    closed = control.ss(a + np.outer(b[:, force], gain @ c), b[:, road] + np.outer(
+        b[:, force], gain @ d[:, road]), c + np.outer(d[:, force], gain @ c),
+        d[:, road] + np.outer(d[:, force], gain @ d[:, road]),
+        inputs=["road_velocity"], outputs=outputs, states=list(model.state_labels))
+    intensity = {"road_velocity": iso8608_velocity_intensity("C", SPEED)}
+    return stationary_rms(wk_weighting(closed), intensity)["body_acceleration_wk"]
 
 
 def test_the_quarter_car_table_of_the_docs_quotes_these_runs(road_runs):
@@ -265,6 +295,11 @@ def test_the_quarter_car_table_of_the_docs_quotes_these_runs(road_runs):
         check_quoted(travel, 1000.0 * ride["suspension_travel"])
         check_quoted(tire_load, ride["dynamic_tire_force"] / STATIC_LOAD)
     check_quoted("ride_table.h2_predicted_wk", h2.predicted_rms("C", SPEED)["body_acceleration_wk"])
+    check_quoted("ride_table.h2_wk_comfort_predicted_wk", h2_suspension(
+        PARAMS, comfort="wk").predicted_rms("C", SPEED)["body_acceleration_wk"])
+    check_quoted("ride_table.passive_predicted_wk", _hook_law_prediction(0.0, 0.0, PARAMS.damping))
+    check_quoted("ride_table.skyhook_active_predicted_wk", _hook_law_prediction(2500.0, 0.0, 300.0))
+    check_quoted("ride_table.groundhook_predicted_wk", _hook_law_prediction(0.0, 500.0, 2000.0))
     poles = np.linalg.eigvals(np.asarray(h2.closed_loop().A))
     fast, slow = max(poles, key=lambda p: abs(p.imag)), min(poles, key=lambda p: abs(p.imag))
     check_quoted("ride_table.h2_fast_pole_real", fast.real)
