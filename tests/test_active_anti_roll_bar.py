@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 from controllers.ride.active_anti_roll_bar import ActiveAntiRollBar, roll_feedback_design
 from vdc import simulate
@@ -59,6 +60,8 @@ def test_fishhook_amplitude_and_timing_follow_the_procedure(plant, fishhook_runs
     assert at_peak[-1] - at_peak[0] == pytest.approx(0.25, abs=2e-3)  # the 250 ms dwell
     at_counter = passive.time[np.isclose(handwheel, -amplitude, rtol=1e-9)]
     assert at_counter[-1] - at_counter[0] == pytest.approx(3.0, abs=2e-3)  # the 3 s hold
+    check_quoted("fishhook.base_amplitude_deg", base)
+    check_quoted("fishhook.amplitude_deg", amplitude)
 
 
 def test_active_bar_halves_the_roll_and_keeps_every_wheel_down(fishhook_runs):
@@ -69,10 +72,16 @@ def test_active_bar_halves_the_roll_and_keeps_every_wheel_down(fishhook_runs):
     assert peak_load_transfer_ratio(active) < peak_load_transfer_ratio(passive)
 
 
+QUOTED_UNDERSTEER = {None: "bar_split.passive_deg_per_g", 0.3: "bar_split.front_30_deg_per_g",
+                     0.6: "bar_split.front_60_deg_per_g", 0.8: "bar_split.front_80_deg_per_g"}
+"""Front share of the bars' moment (None: passive) → the key under which
+docs/active_suspension.md quotes the understeer gradient at 4 m/s² [deg/g]."""
+
+
 def test_front_rear_split_shifts_the_understeer_balance(plant):
     test = maneuver("ramp_steer", rate_deg_s=13.5, duration=12.0, vehicle=SUV, speed_kph=80.0)
     gradient = {}
-    for share in (None, 0.3, 0.8):
+    for share in QUOTED_UNDERSTEER:
         controllers = None if share is None else {"bar": ActiveAntiRollBar(vehicle=SUV,
                                                                           front_share=share)}
         run = simulate(plant, controllers, test)
@@ -80,6 +89,9 @@ def test_front_rear_split_shifts_the_understeer_balance(plant):
                                                  lateral_acceleration=4.0)
     # more of the bars' moment at the front: more front load transfer, more understeer
     assert gradient[0.3] < gradient[None] < gradient[0.8]
+    assert gradient[0.3] < gradient[0.6] < gradient[0.8]
+    for share, key in QUOTED_UNDERSTEER.items():
+        check_quoted(key, np.degrees(gradient[share]) * GRAVITY)
 
 
 def test_active_bar_fused_and_numeric_agree(plant):
@@ -101,6 +113,8 @@ def test_bar_designed_on_yaw_roll_feeds_back_the_lateral_states(plant, fishhook_
                                                     design=design)}, test)
     assert _lift(run) == 0.0
     assert peak_load_transfer_ratio(run) < peak_load_transfer_ratio(passive)
+    check_quoted("yaw_roll_bar.peak_roll_deg", np.degrees(np.abs(run["roll_angle"]).max()))
+    check_quoted("yaw_roll_bar.peak_load_transfer_ratio", peak_load_transfer_ratio(run))
 
 
 @pytest.mark.parametrize("model", ["roll_1d", "yaw_roll"])
