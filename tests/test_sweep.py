@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+from quoted_numbers import check_quoted
 
 from vdc.cli import main
 from vdc.errors import ConfigError, ParameterError
@@ -187,3 +188,32 @@ def test_a_named_setting_is_swept_and_drawn_in_sorted_order(tmp_path):
     assert [tick.get_text() for tick in axis.get_xticklabels()] == ["B", "C"]
     figure = pass_fail_figure(result, "road.profile.iso8608_class", "maneuver.duration")
     assert [tick.get_text() for tick in figure.axes[0].get_xticklabels()] == ["B", "C"]
+
+
+QUOTED_ROAD_SWEEP = {
+    ("B", 72): ("ride_sweep.b_72_wk", "ride_sweep.b_72_travel_mm", "ride_sweep.b_72_tire_load"),
+    ("B", 108): ("ride_sweep.b_108_wk", "ride_sweep.b_108_travel_mm",
+                 "ride_sweep.b_108_tire_load"),
+    ("C", 72): ("ride_sweep.c_72_wk", "ride_sweep.c_72_travel_mm", "ride_sweep.c_72_tire_load"),
+    ("C", 108): ("ride_sweep.c_108_wk", "ride_sweep.c_108_travel_mm",
+                 "ride_sweep.c_108_tire_load"),
+    ("D", 72): ("ride_sweep.d_72_wk", "ride_sweep.d_72_travel_mm", "ride_sweep.d_72_tire_load"),
+    ("D", 108): ("ride_sweep.d_108_wk", "ride_sweep.d_108_travel_mm",
+                 "ride_sweep.d_108_tire_load"),
+}
+"""(road class, speed [km/h]) → the keys under which docs/active_suspension.md quotes the H2
+quarter car's W_k RMS [m/s²], RMS travel [mm] and tyre load over the static load."""
+
+
+@pytest.mark.slow
+def test_the_road_class_sweep_of_the_docs_quotes_these_runs():
+    """The sweep the page shows (`vdc sweep ride_quarter_car_h2 ...`), as the page runs it."""
+    samples = grid({"road.profile.iso8608_class": ["B", "C", "D"],
+                    "maneuver.speed_kph": [72.0, 108.0], "road.profile.length": [1900.0]})
+    table = sweep("ride_quarter_car_h2", samples).table
+    for _, row in table.iterrows():
+        wk, travel, tire_load = QUOTED_ROAD_SWEEP[(row["road.profile.iso8608_class"],
+                                                   round(row["maneuver.speed_kph"]))]
+        check_quoted(wk, row["wk_weighted_rms_m_s2"])
+        check_quoted(travel, 1000.0 * row["rms_suspension_travel_m"])
+        check_quoted(tire_load, row["dynamic_tire_load_ratio"])
