@@ -266,6 +266,8 @@ def test_esc_needs_the_road_friction_it_is_told():
     told = sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, make(0.5), **wet)
     assert not assumed_dry.stable
     assert told.stable
+    check_quoted("esc_wet.assumed_dry_ratio_at_1_75_at_60_deg",
+                 assumed_dry.results[0].ratio_at_1_75)
     with pytest.raises(ParameterError, match="mu"):
         sine_with_dwell_series(HYDRAULIC, PLANT.vehicle, base=20.6, amplitudes=(60.0,), mu=-1)
 
