@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 from vdc import simulate
 from vdc.conventions import GRAVITY
@@ -121,5 +122,26 @@ def test_the_moose_test_at_80_kph_needs_more_grip_than_the_car_has():
                                   (plant.rear_tire, v.static_load_rear)))
     grip = peak / v.mass
     assert least == pytest.approx(10.55, abs=0.05)
+    check_quoted("cone_paths.moose_least_any_line", least)
     assert grip == pytest.approx(9.0, abs=0.05)
     assert grip < least < GRAVITY * 1.1
+
+
+QUOTED_PATHS = {
+    "double_lane_change": (double_lane_change_path, 80.0, "cone_paths.lane_change_curvature",
+                           "cone_paths.lane_change_needs"),
+    "slalom": (slalom_path, 60.0, "cone_paths.slalom_curvature", "cone_paths.slalom_needs"),
+    "moose": (obstacle_avoidance_path, 55.0, "cone_paths.moose_curvature",
+              "cone_paths.moose_needs"),
+}
+"""Path → (its function, the speed [km/h] docs/simulation.md quotes, the keys of its peak
+curvature [1/m] and of the lateral acceleration it needs there [m/s²])."""
+
+
+def test_the_peak_curvatures_of_the_docs_are_the_paths():
+    for make, speed_kph, curvature_key, needs_key in QUOTED_PATHS.values():
+        peak = float(np.max(np.abs(make(vehicle_width=CAR_WIDTH).curvature)))
+        check_quoted(curvature_key, peak)
+        check_quoted(needs_key, peak * (speed_kph * KPH) ** 2)
+    moose = float(np.max(np.abs(obstacle_avoidance_path(vehicle_width=CAR_WIDTH).curvature)))
+    check_quoted("cone_paths.moose_needs_at_80", moose * (80 * KPH) ** 2)

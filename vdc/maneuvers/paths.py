@@ -237,7 +237,7 @@ def double_lane_change_path(vehicle_width: float = 1.8, offset: float = DLC_OFFS
 
     Lane widths 1.1 b + 0.25, 1.2 b + 0.25 and 1.3 b + 0.25 m with the vehicle width b; cones
     at both ends of each lane. The path is the smoothest line (:func:`smoothest_line`) whose
-    car stays ``clearance`` [m] inside each lane: peak curvature 0.0081 1/m (4.0 m/s² at
+    car stays ``clearance`` [m] inside each lane: peak curvature 0.0080 1/m (4.0 m/s² at
     80 km/h), where the lane centres joined by cosines over the transitions need 0.028 1/m.
 
     Parameters
@@ -265,8 +265,8 @@ def obstacle_avoidance_path(vehicle_width: float = 1.8, run_out: float = 40.0,
 
     Widths 1.1 b + 0.25 m (entry), b + 1 m (side lane), 1.3 b + 0.25 m but >= 3 m (exit); the
     side lane is offset by the entry width + 1 m. The path is the smoothest line whose car
-    stays ``clearance`` [m] inside each lane: peak curvature 0.031 1/m, 7.3 m/s² at 55 km/h
-    and 15.3 m/s² at the standard's 80 km/h. No line at all needs less than 0.0214 1/m (no
+    stays ``clearance`` [m] inside each lane: peak curvature 0.031 1/m, 7.2 m/s² at 55 km/h
+    and 15.2 m/s² at the standard's 80 km/h. No line at all needs less than 0.0214 1/m (no
     clearance, curvature free to step): 10.5 m/s² at 80 km/h.
 
     Parameters
@@ -297,8 +297,8 @@ def slalom_path(cones: int = SLALOM_CONES, spacing: float = SLALOM_SPACING,
     The 18 m pylon slalom: 9 cones 18 m apart, timed from 6 m before the first cone to 6 m
     after the last, entered at 60 km/h (Laboratorio Automotriz, "Prueba de slalom", 2010). The
     path is the smoothest line (:func:`smoothest_line`) whose car, ``vehicle_width`` wide,
-    clears every cone by ``clearance`` [m]: peak curvature 0.027 1/m for the 1.8 m car
-    (7.4 m/s² at 60 km/h), where a sine through the same points needs 0.032 1/m. After the
+    clears every cone by ``clearance`` [m]: peak curvature 0.026 1/m for the 1.8 m car
+    (7.3 m/s² at 60 km/h), where a sine through the same points needs 0.032 1/m. After the
     last cone the line swings out once and comes back within the cones' band.
 
     Parameters
