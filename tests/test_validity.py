@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from quoted_numbers import check_quoted
 
 from vdc import simulate
 from vdc.errors import ConfigError, ParameterError, ValidityError
@@ -58,6 +59,9 @@ def test_the_high_cg_fishhook_stops_when_the_car_starts_to_roll_over(roll):
     assert lifted.any()
     assert np.all(free["tire_force_y_rl"][lifted] == 0.0)
     assert np.all(free["tire_force_x_rl"][lifted] == 0.0)
+    if roll:  # the case docs/simulation.md describes
+        check_quoted("high_cg_fishhook.first_wheel_lift_s", free.time[np.argmax(lifted)])
+        check_quoted("high_cg_fishhook.rolling_over_s", error.time)
 
 
 def test_a_roll_angle_beyond_the_linear_roll_model_is_named():
