@@ -9,7 +9,10 @@ measures the number calls :func:`check_quoted` with the key and what it measured
 from __future__ import annotations
 
 import re
+from functools import cache
 from pathlib import Path
+
+import pint
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 
@@ -20,6 +23,11 @@ not the unit the run measures in."""
 
 RELATIVE = 1e-3
 """Relative agreement allowed beyond the quoted digits (round-off differs between machines)."""
+
+
+@cache
+def _units() -> pint.UnitRegistry:
+    return pint.UnitRegistry()
 
 
 def quoted_numbers() -> dict[str, tuple[str, Path, str | None]]:
@@ -50,9 +58,7 @@ def check_quoted(key: str, measured: float, unit: str | None = None) -> None:
     assert key in numbers, f"no number marked <!-- quoted: {key} --> in docs/*.md"
     written, page, written_unit = numbers[key]
     if written_unit is not None and unit not in (None, "-", written_unit):
-        import pint
-
-        measured = pint.UnitRegistry().Quantity(measured, unit).to(written_unit).magnitude
+        measured = _units().Quantity(measured, unit).to(written_unit).magnitude
     text = written.replace(",", "").replace("−", "-")
     mantissa = text.lower().split("e")[0]
     decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0

@@ -3,9 +3,9 @@
 Every public module of ``vdc``, ``controllers`` and ``linear_models`` (no part of its dotted
 name starting with ``_``) gets one page, grouped as the packages are: a package's page shows its
 docstring, the public names it exports with a link to the module that defines each, and its
-subpackages and modules; a module's page documents the names of its ``__all__`` that it defines
-itself. So every public name is documented exactly once, at its home, and found from every
-package that exports it.
+subpackages and modules; a module's page documents the public names whose home it is
+(:func:`home_of`). So every public name is documented exactly once, at its home, and found from
+every package that exports it.
 
 The pages are generated into ``docs/api/`` when the build starts (``builder-inited``) and are not
 kept in git.
@@ -102,12 +102,13 @@ def home_of(module_name: str, name: str) -> str:
     else:
         homes = getattr(importlib.import_module(module_name), "HOMES", {})
         home = home_of(f"{module_name}.{homes[name]}", name) if name in homes else module_name
-    return home if home in _all_public_modules() else module_name
+    return home if home in all_public_modules() else module_name
 
 
 @cache
-def _all_public_modules() -> frozenset[str]:
-    return frozenset(module for package in PACKAGES for module in public_modules(package))
+def all_public_modules() -> tuple[str, ...]:
+    """Every public module of the three packages, in the order of the index."""
+    return tuple(module for package in PACKAGES for module in public_modules(package))
 
 
 @cache
@@ -116,7 +117,7 @@ def documented_names() -> dict[str, tuple[str, ...]]:
     module's ``__all__``, each at its home (:func:`home_of`), so a name that a package exports
     is documented even where its defining module does not list it."""
     found = defaultdict(set)
-    for module_name in sorted(_all_public_modules()):
+    for module_name in all_public_modules():
         for name in exported_names(module_name):
             found[home_of(module_name, name)].add(name)
     return {module: tuple(sorted(names)) for module, names in found.items()}
@@ -170,12 +171,12 @@ def summary_of(module_name: str, name: str) -> str:
     home = home_of(module_name, name)
 
     def qualified(role) -> str:  # a reference as the home module would resolve it
-        kind, tilde, target = role.groups()
+        kind, target = role.groups()
         if target.startswith(PACKAGES):
             return role.group(0)
         return f":{kind}:`~{home}.{target}`"
 
-    return escape_bars(re.sub(r":(\w+):`(~?)([^`<>]+)`", qualified, text))
+    return escape_bars(re.sub(r":(\w+):`~?([^`<>]+)`", qualified, text))
 
 
 def _title(text: str, underline: str) -> list[str]:
@@ -194,12 +195,11 @@ def page_text(module_name: str, children: list[str]) -> str:
     """
     lines = _title(f"``{module_name}``", "=")
     lines += [f".. automodule:: {module_name}", "   :no-members:", ""]
-    exported = exported_names(module_name)
-    elsewhere = [name for name in exported if home_of(module_name, name) != module_name]
+    homes = {name: home_of(module_name, name) for name in exported_names(module_name)}
+    elsewhere = {name: home for name, home in homes.items() if home != module_name}
     if elsewhere:
         lines += [".. rubric:: Exported here, defined in a module below", ""]
-        for name in elsewhere:
-            home = home_of(module_name, name)
+        for name, home in elsewhere.items():
             lines.append(f"- :py:{role_of(module_name, name)}:`~{home}.{name}` — "
                          f"{summary_of(module_name, name)} (``{home}``)")
         lines.append("")
@@ -221,9 +221,8 @@ def page_text(module_name: str, children: list[str]) -> str:
     return "\n".join(lines)
 
 
-def write_pages(source_folder: Path) -> list[str]:
-    """Write every page of the reference and its index into ``source_folder/api``; returns the
-    modules written.
+def write_pages(source_folder: Path) -> None:
+    """Write every page of the reference and its index into ``source_folder/api``.
 
     Parameters
     ----------
@@ -233,16 +232,12 @@ def write_pages(source_folder: Path) -> list[str]:
     folder = source_folder / API_FOLDER
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir()
-    written = []
-    for package in PACKAGES:
-        modules = public_modules(package)
-        for module_name in modules:
-            depth = module_name.count(".") + 1
-            children = [m for m in modules
-                        if m.startswith(f"{module_name}.") and m.count(".") + 1 == depth + 1]
-            (folder / f"{module_name}.rst").write_text(page_text(module_name, children),
-                                                       encoding="utf-8")
-            written.append(module_name)
+    modules = all_public_modules()
+    for module_name in modules:
+        children = [m for m in modules if m.startswith(f"{module_name}.")
+                    and m.count(".") == module_name.count(".") + 1]
+        (folder / f"{module_name}.rst").write_text(page_text(module_name, children),
+                                                   encoding="utf-8")
     index = _title("API reference", "=") + [
         "Every public name of the three packages, documented once in the module that defines "
         "it and listed on each package that exports it. ``controllers`` exports every "
@@ -256,7 +251,6 @@ def write_pages(source_folder: Path) -> list[str]:
         "",
     ]
     (folder / "index.rst").write_text("\n".join(index), encoding="utf-8")
-    return written
 
 
 def home_target(target: str, module_name: str | None = None,
@@ -367,7 +361,7 @@ def missing_names(documented: set[str]) -> list[str]:
         The dotted names of the objects the built reference describes.
     """
     missing = []
-    for module_name in sorted(_all_public_modules()):
+    for module_name in all_public_modules():
         for name in exported_names(module_name):
             if f"{home_of(module_name, name)}.{name}" not in documented:
                 missing.append(f"{module_name}.{name}")

@@ -24,14 +24,12 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from sphinx.util import logging
+from vdc_api import PACKAGES
 
 LOGGER = logging.getLogger(__name__)
 
 GALLERY_FOLDER = "gallery"
 """The folder of the generated pages, relative to the docs source folder."""
-
-PACKAGES = ("vdc", "controllers", "linear_models")
-"""The packages whose source is part of every run's key."""
 
 TIMEOUT = 600.0
 """[s] Longest run of one example before the build gives up on it."""
@@ -106,8 +104,9 @@ def run_example(script: Path, repository: Path, runs: Path) -> dict:
     key = run_key(script, repository)
     folder = runs / script.stem
     record = folder / "run.txt"
-    if record.exists() and record.read_text(encoding="utf-8").startswith(key):
-        _, seconds, code = record.read_text(encoding="utf-8").split("\n")[0:3]
+    kept = record.read_text(encoding="utf-8").split("\n") if record.exists() else []
+    if kept and kept[0] == key:
+        seconds, code = kept[1:3]
         return {"figures": sorted(folder.glob("*.png")), "seconds": float(seconds),
                 "code": int(code), "printed": (folder / "printed.txt").read_text("utf-8")}
     shutil.rmtree(folder, ignore_errors=True)

@@ -24,10 +24,9 @@ import inspect
 import warnings
 from functools import cache
 
+import vdc_api
 from numpydoc.docscrape import NumpyDocString
-
-PACKAGES = ("vdc", "controllers", "linear_models")
-"""The packages whose public names are checked."""
+from vdc_api import PACKAGES
 
 PROTOCOLS = ("vdc.tires.base.TireModel", "vdc.simulation.controller.Controller",
              "controllers.yaw.interfaces.YawMomentLaw",
@@ -98,18 +97,30 @@ def _is_record(klass: type) -> bool:
                                                and hasattr(klass, "_fields"))
 
 
-def _protocol_methods(name: str):
+@cache
+def _protocols() -> dict[str, type]:
+    """The classes of :data:`PROTOCOLS`, by dotted name."""
+    found = {}
     for dotted in PROTOCOLS:
         module_name, _, class_name = dotted.rpartition(".")
-        protocol = getattr(importlib.import_module(module_name), class_name)
-        if name in vars(protocol):
-            yield vars(protocol)[name]
+        found[dotted] = getattr(importlib.import_module(module_name), class_name)
+    return found
+
+
+def _protocol_of(name: str) -> str | None:
+    """The first protocol with a method ``name`` (its dotted name), or None."""
+    return next((dotted for dotted, protocol in _protocols().items() if name in vars(protocol)),
+                None)
+
+
+def _protocol_methods(name: str) -> list:
+    return [vars(protocol)[name] for protocol in _protocols().values() if name in vars(protocol)]
 
 
 def _inherited_documentation(klass: type, name: str, parameters: list[str]) -> set[str]:
     candidates = [vars(base)[name] for base in klass.__mro__[1:]
                   if _ours(base) and name in vars(base)]
-    candidates += list(_protocol_methods(name))
+    candidates += _protocol_methods(name)
     documented = set()
     for candidate in candidates:
         function = inspect.unwrap(getattr(candidate, "__func__", candidate))
@@ -168,22 +179,19 @@ def public_objects() -> dict[str, tuple]:
     The functions and classes of every public module's ``__all__`` that the module defines,
     and the public methods (and static and class methods) that those classes define.
     """
-    import vdc_api
-
     found = {}
-    for package in PACKAGES:
-        for module_name in vdc_api.public_modules(package):
-            module = importlib.import_module(module_name)
-            for name in vdc_api.defined_names(module_name):
-                value = getattr(module, name)
-                if not (inspect.isclass(value) or inspect.isfunction(value)):
-                    continue
-                found[f"{module_name}.{name}"] = (value, None, None)
-                if inspect.isclass(value):
-                    for member, attribute in vars(value).items():
-                        function = getattr(attribute, "__func__", attribute)
-                        if not member.startswith("_") and inspect.isfunction(function):
-                            found[f"{module_name}.{name}.{member}"] = (attribute, value, member)
+    for module_name in vdc_api.all_public_modules():
+        module = importlib.import_module(module_name)
+        for name in vdc_api.defined_names(module_name):
+            value = getattr(module, name)
+            if not (inspect.isclass(value) or inspect.isfunction(value)):
+                continue
+            found[f"{module_name}.{name}"] = (value, None, None)
+            if inspect.isclass(value):
+                for member, attribute in vars(value).items():
+                    function = getattr(attribute, "__func__", attribute)
+                    if not member.startswith("_") and inspect.isfunction(function):
+                        found[f"{module_name}.{name}.{member}"] = (attribute, value, member)
     return found
 
 
@@ -202,14 +210,6 @@ def _report(app) -> None:
             logger.warning(f"{dotted}: {problem}", type="vdc", subtype="parameters")
 
 
-def _protocol_of(name: str) -> str | None:
-    for dotted in PROTOCOLS:
-        module_name, _, class_name = dotted.rpartition(".")
-        if name in vars(getattr(importlib.import_module(module_name), class_name)):
-            return dotted
-    return None
-
-
 def _show_implementations(app, what, name, obj, skip, options):
     """An undocumented method that implements a protocol's method is shown (with the
     protocol's docstring, :func:`_protocol_docstring`)."""
@@ -226,8 +226,7 @@ def _protocol_docstring(app, what, name, obj, options, lines):
     protocol = _protocol_of(method)
     if protocol is None:
         return
-    module_name, _, class_name = protocol.rpartition(".")
-    docstring = vars(getattr(importlib.import_module(module_name), class_name))[method].__doc__
+    docstring = vars(_protocols()[protocol])[method].__doc__
     lines[:] = [f"Implements :meth:`{protocol}.{method}`.", "",
                 *inspect.cleandoc(docstring or "").splitlines()]
 
