@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import bench_batch
+import bench_cli
 import bench_fused
 import bench_mpc
 import bench_ride
@@ -41,6 +42,7 @@ def benchmarks(quick: bool) -> dict:
         "ride": lambda: bench_ride.measure(1 if quick else 3),
         "tires": lambda: bench_tires.measure(5_000 if quick else 20_000, repeats),
         "tir": lambda: bench_tir.measure(100_000 if quick else 1_000_000, repeats),
+        "cli": lambda: bench_cli.measure(repeats),
     }
 
 

@@ -62,9 +62,11 @@ def test_tires_command_names_a_missing_tir_file(tmp_path, capsys):
     assert "no such .tir file" in capsys.readouterr().err
 
 
-def test_no_command_prints_help(capsys):
-    assert main([]) == 0
-    assert "tires" in capsys.readouterr().out
+def test_no_command_is_a_usage_error(capsys):
+    assert main([]) == 2
+    printed = capsys.readouterr()
+    assert printed.out == ""
+    assert "usage: vdc" in printed.err and "a command is required" in printed.err
 
 
 def _run(arguments, tmp_path):
@@ -199,7 +201,12 @@ def test_the_users_own_pytest_example_passes_on_its_baseline():
     spec = importlib.util.spec_from_file_location("my_suite_example", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    module.test_my_scenarios_meet_their_requirements_and_have_not_moved()
+    from vdc.scenarios.testing import scenario_params
+
+    cases = scenario_params(EXAMPLES / "my_suite")
+    assert [case.id for case in cases] == ["abs_wet_road", "side_slip_lqr"]
+    for case in cases:
+        module.test_scenario_meets_its_requirements_and_has_not_moved(*case.values)
 
 
 def test_the_abs_example_prints_no_distance_for_a_stop_that_did_not_stop():

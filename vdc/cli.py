@@ -3,7 +3,11 @@
 
 Exit status: 0 every requirement holds and (``regress``) nothing moved from the baseline; 1 a
 requirement failed or a metric moved; 2 a usage or configuration error, reported on one line
-before anything runs; 130 interrupted.
+before anything runs (also ``vdc`` without a command); 130 interrupted; 141 the reader of the
+output closed it (``vdc run abs_dry | head -1``), as for a program ended by SIGPIPE.
+
+Parsing the arguments imports nothing of the physics: ``vdc --help``, ``vdc COMMAND --help``
+and ``vdc scenarios`` answer from the package's own tables; each handler imports what it runs.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import signal
 import sys
 import tempfile
 import threading
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -30,7 +35,7 @@ from vdc.errors import (
 
 __all__ = ["main"]
 
-OK, FAILED, USAGE, INTERRUPTED = 0, 1, 2, 130
+OK, FAILED, USAGE, INTERRUPTED, CLOSED_PIPE = 0, 1, 2, 130, 141
 METRICS_COMMANDS = ("suite", "run", "regress", "baseline")
 """The commands that write the suite's metrics (only after every scenario ran)."""
 METRICS_NAME = "metrics.json"
@@ -70,6 +75,14 @@ def _writable_folder(path: str, option: str) -> Path:
     return folder
 
 
+def _names(text: str) -> list[str]:
+    """argparse type of ``--only``: one name or several separated by commas."""
+    names = [name.strip() for name in text.split(",")]
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"expected NAME or NAME,NAME,...; got {text!r}")
+    return names
+
+
 def _scenarios(arguments: argparse.Namespace):
     from vdc.scenarios import collect
 
@@ -100,7 +113,14 @@ def _run_suite(arguments, scenarios, figures: bool):
     report = _writable_folder(arguments.report, "--report") if arguments.report else None
     stale = out / METRICS_NAME
     stale.unlink(missing_ok=True)  # an interrupted run must not leave an older file behind
-    results = run_suite(scenarios, progress=True)
+    junit = getattr(arguments, "junit", None)
+    if junit:
+        _writable_folder(str(Path(junit).parent), "--junit")
+        Path(junit).unlink(missing_ok=True)  # nor an older report
+    started: dict[str, float] = {}
+    results = run_suite(scenarios, progress=True,
+                        on_start=lambda name: started.setdefault(name, time.perf_counter()))
+    arguments.seconds = _durations(started, time.perf_counter())
     write_baseline(results, stale)
     sys.stdout.write(_results_table(results) + "\n")
     if figures:
@@ -115,6 +135,20 @@ def _run_suite(arguments, scenarios, figures: bool):
     return results, failed, report
 
 
+def _durations(started: dict[str, float], end: float) -> dict[str, float]:
+    """Each scenario's run time [s] from the instants the runs started."""
+    instants = [*started.values(), end]
+    return {name: instants[i + 1] - instants[i] for i, name in enumerate(started)}
+
+
+def _write_junit(arguments, results, comparison=None) -> None:
+    if getattr(arguments, "junit", None):
+        from vdc.scenarios.junit import write_junit
+
+        path = write_junit(arguments.junit, results, comparison, arguments.seconds)
+        sys.stdout.write(f"JUnit report: {path}\n")
+
+
 def _write_report(results, report, comparison=None) -> None:
     if report is not None:
         from vdc.scenarios.report import write_report
@@ -125,6 +159,7 @@ def _write_report(results, report, comparison=None) -> None:
 def _suite(arguments: argparse.Namespace) -> int:
     results, failed, report = _run_suite(arguments, _scenarios(arguments), arguments.figures)
     _write_report(results, report)
+    _write_junit(arguments, results)
     return FAILED if failed else OK
 
 
@@ -137,16 +172,45 @@ def _run(arguments: argparse.Namespace) -> int:
     return FAILED if failed else OK
 
 
+def regress_baseline(sources: Sequence[str], baseline: str | None) -> Path:
+    """The baseline ``vdc regress`` compares with: ``baseline`` when given; else the
+    ``baseline.json`` in the one folder given as source, when it has one; else the built-in
+    suite's.
+
+    Parameters
+    ----------
+    sources : sequence of str
+        The scenario sources of the command line.
+    baseline : str or None
+        The ``--baseline`` option.
+    """
+    from vdc.scenarios import BASELINE_FILE
+
+    if baseline is not None:
+        return Path(baseline)
+    beside = {Path(source) / BASELINE_FILE.name for source in sources if Path(source).is_dir()}
+    found = [path for path in beside if path.is_file()]
+    if len(found) > 1:
+        raise UsageError(f"each of {sorted(map(str, found))} has a baseline; name one with "
+                         "--baseline")
+    if found:
+        return found[0]
+    return BASELINE_FILE
+
+
 def _regress(arguments: argparse.Namespace) -> int:
     from vdc.scenarios import compare, read_baseline
 
+    baseline = regress_baseline(arguments.sources, arguments.baseline)
     scenarios = _scenarios(arguments)
-    read_baseline(arguments.baseline)  # a missing or malformed baseline fails before the runs
+    read_baseline(baseline)  # a missing or malformed baseline fails before the runs
+    sys.stdout.write(f"comparing with the baseline {baseline}\n")
     results, failed, report = _run_suite(arguments, scenarios, False)
-    comparison = compare(results, arguments.baseline, only=arguments.only)
+    comparison = compare(results, baseline, only=arguments.only)
     sys.stdout.write(comparison.table() + "\n")
     _write_report(results, report, comparison)
-    sys.stdout.write(f"{len(comparison.failures)} differences from {arguments.baseline}; "
+    _write_junit(arguments, results, comparison)
+    sys.stdout.write(f"{len(comparison.failures)} differences from {baseline}; "
                      f"{len(failed)} scenarios fail their requirements\n")
     return FAILED if failed or not comparison.passed else OK
 
@@ -164,7 +228,7 @@ def _baseline(arguments: argparse.Namespace) -> int:
 
 
 def _list(arguments: argparse.Namespace) -> int:
-    from vdc.scenarios import collect
+    from vdc.scenarios.baseline import name_width
 
     if arguments.export:
         from vdc.params.toml_io import toml_text
@@ -179,12 +243,17 @@ def _list(arguments: argparse.Namespace) -> int:
                              unit_of=unit_comment)
             sys.stdout.write(f"{write_atomically(folder / f'{name}.toml', text)}\n")
         return OK
-    from vdc.scenarios.baseline import name_width
+    if arguments.sources:
+        from vdc.scenarios import collect
 
-    scenarios = collect(arguments.sources)
-    width = name_width(scenario.name for scenario in scenarios)
-    for scenario in scenarios:
-        sys.stdout.write(f"{scenario.name:<{width}}{scenario.description.splitlines()[0]}\n")
+        listed = {s.name: s.description for s in collect(arguments.sources)}
+    else:  # the built-in suite's own tables, checked by its tests: nothing to parse
+        from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+
+        listed = {name: table["description"] for name, table in BUILTIN_TABLES.items()}
+    width = name_width(listed)
+    for name, description in listed.items():
+        sys.stdout.write(f"{name:<{width}}{description.splitlines()[0]}\n")
     return OK
 
 
@@ -368,20 +437,41 @@ def _tires(arguments: argparse.Namespace) -> int:
     return OK
 
 
+class HelpWithDefaults(argparse.HelpFormatter):
+    """Help text that ends with each option's default, where it has one."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        no_default = any(action.default is value for value in (None, False, argparse.SUPPRESS))
+        if action.option_strings and not no_default and "default:" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+class _CommandParser(argparse.ArgumentParser):
+    """A command's parser: its help shows the defaults too."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", HelpWithDefaults)
+        super().__init__(*args, **kwargs)
+
+
+JUNIT_HELP = ("also write a JUnit XML report to FILE for CI: one test case per scenario, a "
+              "failure per requirement not met")
 SOURCES_HELP = ("scenario files (.toml), folders of them, or built-in scenario names "
                 "(default: the built-in suite)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``vdc`` command."""
-    from vdc.scenarios import BASELINE_FILE
-
-    parser = argparse.ArgumentParser(prog="vdc", description="Vehicle dynamics control toolbox.")
+    parser = argparse.ArgumentParser(prog="vdc", description="Vehicle dynamics control toolbox.",
+                                     formatter_class=HelpWithDefaults)
     parser.add_argument("--version", action="version", version=f"vdc {__version__}")
-    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND",
+                                     parser_class=_CommandParser)
 
     def output_options(command, figures: bool) -> None:
-        command.add_argument("--out", default="out", help="output folder (default: out)")
+        command.add_argument("--out", default="out", help="output folder")
         command.add_argument("--report", metavar="DIR",
                              help="also write a self-contained HTML report to DIR/report.html")
         if figures:
@@ -391,24 +481,31 @@ def build_parser() -> argparse.ArgumentParser:
     suite = commands.add_parser("suite", help="run scenarios, judge each against its "
                                 "requirements, write metrics.json")
     suite.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
-    suite.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
+    suite.add_argument("--only", type=_names, action="extend", metavar="NAME[,NAME...]",
+                          help="run only these scenarios (repeat or separate by commas)")
     output_options(suite, figures=True)
+    suite.add_argument("--junit", metavar="FILE", help=JUNIT_HELP)
     suite.set_defaults(handler=_suite)
 
     regress = commands.add_parser("regress", help="run scenarios and compare every metric and "
                                   "verdict with a baseline; exit 1 on any difference")
     regress.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
-    regress.add_argument("--baseline", default=str(BASELINE_FILE),
-                         help="baseline file (default: the built-in suite's)")
-    regress.add_argument("--only", nargs="+", metavar="NAME", help="run only these scenarios")
+    regress.add_argument("--baseline", metavar="FILE",
+                         help="baseline file (default: the baseline.json in the folder given as "
+                              "SCENARIO, else the built-in suite's)")
+    regress.add_argument("--only", type=_names, action="extend", metavar="NAME[,NAME...]",
+                            help="run only these scenarios (repeat or separate by commas)")
     output_options(regress, figures=False)
+    regress.add_argument("--junit", metavar="FILE", help=JUNIT_HELP + "; a moved metric fails "
+                         "its scenario's case")
     regress.set_defaults(handler=_regress)
 
     baseline = commands.add_parser("baseline", help="run scenarios and record their metrics "
                                    "as a baseline for `vdc regress`")
     baseline.add_argument("sources", nargs="*", metavar="SCENARIO", help=SOURCES_HELP)
     baseline.add_argument("--write", required=True, metavar="FILE", help="baseline file")
-    baseline.add_argument("--only", nargs="+", metavar="NAME", help="record only these")
+    baseline.add_argument("--only", type=_names, action="extend", metavar="NAME[,NAME...]",
+                             help="record only these (repeat or separate by commas)")
     baseline.set_defaults(handler=_baseline)
 
     run = commands.add_parser("run", help="run one scenario and save its figures")
@@ -434,11 +531,11 @@ def build_parser() -> argparse.ArgumentParser:
                                "hypercube (lhs) or Monte Carlo (mc) over each parameter's range")
     sweeping.add_argument("--samples", type=int, default=16, help="points of lhs / mc")
     sweeping.add_argument("--seed", type=int, default=0, help="seed of lhs / mc")
-    sweeping.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    sweeping.add_argument("--workers", type=int, default=1, help="worker processes")
     sweeping.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                           help="run on this Dask cluster instead (pip install "
                                "\"vdc[distributed]\")")
-    sweeping.add_argument("--out", default="out", help="output folder (default: out)")
+    sweeping.add_argument("--out", default="out", help="output folder")
     sweeping.set_defaults(handler=_sweep)
 
     tuning = commands.add_parser(
@@ -452,28 +549,30 @@ def build_parser() -> argparse.ArgumentParser:
                         help="the metric to minimise; twice for a trade-off front")
     tuning.add_argument("--maximize", action="store_true", help="maximise the objective")
     tuning.add_argument("--aggregate", choices=("mean", "max"), default="mean",
-                        help="the objective over the cases: mean or worst (default mean)")
+                        help="the objective over the cases: mean or worst")
     tuning.add_argument("--constraint", action="append", metavar="METRIC<=VALUE",
                         help="a bound on a metric on every case (repeat); the scenario's "
                              "own requirements hold too")
     tuning.add_argument("--case", action="append", metavar="PATH=VALUES",
                         help="cases to hold on, e.g. road.mu=0.9,0.6,0.35,0.2 (repeat: every "
                              "combination)")
-    tuning.add_argument("--generations", type=int, default=10)
+    tuning.add_argument("--generations", type=int, default=10,
+                        help="generations of the evolutionary search")
     tuning.add_argument("--population", type=int, default=8,
                         help="candidates per parameter and generation")
     tuning.add_argument("--samples", type=int, default=32, help="points of a front")
-    tuning.add_argument("--seed", type=int, default=0)
-    tuning.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    tuning.add_argument("--seed", type=int, default=0,
+                        help="seed of the search's random draws (the same seed, the same run)")
+    tuning.add_argument("--workers", type=int, default=1, help="worker processes")
     tuning.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                         help="run on this Dask cluster (pip install \"vdc[distributed]\")")
-    tuning.add_argument("--out", default="out", help="output folder (default: out); its "
-                        "tune_cache.jsonl makes a repeated run resume")
+    tuning.add_argument("--out", default="out", help="output folder; its tune_cache.jsonl "
+                        "makes a repeated run resume")
     tuning.set_defaults(handler=_tune)
 
     tires = commands.add_parser(
         "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")
-    tires.add_argument("--out", default="out", help="output folder (default: out)")
+    tires.add_argument("--out", default="out", help="output folder")
     tires.add_argument("--load", type=_positive_float, default=4000.0, help="normal load Fz [N]")
     tires.add_argument("--tir", metavar="FILE",
                        help="instead: the standard figures of a .tir tyre file (a path or the "
@@ -498,8 +597,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         # background job of a script inherits SIGINT ignored)
         signal.signal(signal.SIGINT, signal.default_int_handler)
     if arguments.command is None:
-        parser.print_help()
-        return OK
+        parser.print_usage(sys.stderr)
+        sys.stderr.write("vdc: error: a command is required (vdc --help lists them)\n")
+        return USAGE
     try:
         return arguments.handler(arguments)
     except (UsageError, ConfigError, TirFormatError, ParameterError) as error:
@@ -512,9 +612,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         unwritten = "; no metrics written" if arguments.command in METRICS_COMMANDS else ""
         sys.stderr.write(f"vdc {arguments.command}: interrupted{unwritten}\n")
         return INTERRUPTED
-    except BrokenPipeError:  # pragma: no cover - output piped into a closed reader
+    except BrokenPipeError:  # the reader closed the output: end quietly, as SIGPIPE would
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return FAILED
+        return CLOSED_PIPE
     except OSError as error:  # a full disk, a folder gone: the run failed, on one line
         place = f"{error.filename}: " if error.filename else ""
         sys.stderr.write(f"vdc {arguments.command}: error: {place}"

@@ -1,19 +1,18 @@
-"""A user's own regression test: their scenarios meet their requirements and have not moved
-from their baseline. Run with ``python -m pytest examples/my_suite``; after an intended
-change, record the new baseline with ``vdc baseline examples/my_suite --write
+"""A user's own regression test: each of their scenarios is its own test case, which meets its
+requirements and has not moved from their baseline. Run with ``python -m pytest
+examples/my_suite`` (add ``--junitxml=report.xml`` for CI: one case per scenario); after an
+intended change, record the new baseline with ``vdc baseline examples/my_suite --write
 examples/my_suite/baseline.json`` and say why in the commit."""
 
 from pathlib import Path
 
-from vdc import scenarios
+import pytest
+
+from vdc.scenarios.testing import check_scenario, scenario_params
 
 HERE = Path(__file__).parent
 
 
-def test_my_scenarios_meet_their_requirements_and_have_not_moved():
-    results = scenarios.run_suite(scenarios.collect([HERE]))
-    failed = {name: [str(c) for c in r.checks if not c.passed]
-              for name, r in results.items() if not r.passed}
-    assert not failed, failed
-    comparison = scenarios.compare(results, HERE / "baseline.json")
-    assert comparison.passed, comparison.table(only_failures=True)
+@pytest.mark.parametrize("scenario", scenario_params(HERE))
+def test_scenario_meets_its_requirements_and_has_not_moved(scenario):
+    check_scenario(scenario, HERE / "baseline.json")
