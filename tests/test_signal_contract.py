@@ -307,8 +307,8 @@ def test_a_result_saved_and_loaded_is_the_same(tmp_path, suffix):
 
 def test_result_files_refuse_what_they_cannot_read(tmp_path):
     run = _short_run()
-    with pytest.raises(ConfigError, match=r"a result file is .npz or .parquet; got"):
-        run.save(tmp_path / "run.csv")
+    with pytest.raises(ConfigError, match=r"a result file is .npz, .parquet, .csv, .mat; got"):
+        run.save(tmp_path / "run.txt")
     with pytest.raises(ConfigError, match="no result file"):
         SimResult.load(tmp_path / "missing.npz")
     pd = pytest.importorskip("pandas")

@@ -13,6 +13,7 @@ from vdc.errors import ConfigError, ParameterError
 from vdc.scenarios.sweep import sweep, with_values
 from vdc.scenarios.sweep_figures import metric_figure, parameter_label, pass_fail_figure
 from vdc.scenarios.sweep_samples import grid, latin_hypercube, monte_carlo, parse_values
+from vdc.scenarios.table_files import read_table
 
 SPEED, AMPLITUDE = "maneuver.speed_kph", "maneuver.amplitude_deg"
 
@@ -117,10 +118,15 @@ def test_a_sweep_of_a_misspelt_parameter_fails_before_any_run():
 
 def test_the_sweep_table_is_saved_and_drawn(step_sweep, tmp_path):
     pytest.importorskip("pyarrow")
-    back = pd.read_parquet(step_sweep.save(tmp_path / "sweep.parquet"))
-    pd.testing.assert_frame_equal(back, step_sweep.table)
-    assert pd.read_csv(step_sweep.save(tmp_path / "sweep.csv")).shape == step_sweep.table.shape
-    with pytest.raises(ConfigError, match=r"a sweep table is .parquet or .csv"):
+    units = {SPEED: "km/h", AMPLITUDE: "deg", "yaw_rate_overshoot": "-",
+             "steady_lateral_acceleration": "m/s²", "passed": "-"}
+    for suffix in (".parquet", ".csv"):
+        back = read_table(step_sweep.save(tmp_path / f"sweep{suffix}"))
+        pd.testing.assert_frame_equal(back, step_sweep.table, check_dtype=suffix == ".parquet")
+        assert {name: back.attrs["units"][name] for name in units} == units, suffix
+    assert pd.read_parquet(tmp_path / "sweep.parquet").shape == step_sweep.table.shape
+    assert pd.read_csv(tmp_path / "sweep.csv", header=[0, 1]).columns[0] == (SPEED, "km/h")
+    with pytest.raises(ConfigError, match=r"a table file is .parquet or .csv"):
         step_sweep.save(tmp_path / "sweep.json")
     figure = metric_figure(step_sweep, "steady_lateral_acceleration", SPEED)
     axis = figure.axes[0]
@@ -135,7 +141,9 @@ def test_the_sweep_table_is_saved_and_drawn(step_sweep, tmp_path):
 def test_parameter_labels_name_a_unit_only_where_one_is_known():
     assert parameter_label("road.mu") == "road.mu [-]"
     assert parameter_label("maneuver.rate_deg_s") == "maneuver.rate_deg_s [deg/s]"
-    assert parameter_label("vehicle.mass") == "vehicle.mass [as in the scenario file]"
+    assert parameter_label("vehicle.mass") == "vehicle.mass [kg]"  # the setting's unit
+    assert parameter_label("controllers.h2.weights.made_up") == \
+        "controllers.h2.weights.made_up [as in the scenario file]"
 
 
 def test_the_sweep_command_writes_the_table_and_the_figures(tmp_path, capsys):

@@ -15,6 +15,7 @@ import vdc.scenarios.tuning as tuning
 from vdc.cli import main
 from vdc.errors import ConfigError, ParameterError
 from vdc.scenarios.sweep import sweep
+from vdc.scenarios.table_files import read_table
 from vdc.scenarios.tuning import Bound, Tunable, pareto_front, tune, tuned_tables
 
 FRICTIONS = ({"road.mu": 0.9}, {"road.mu": 0.6}, {"road.mu": 0.35}, {"road.mu": 0.2})
@@ -170,8 +171,11 @@ def test_the_tune_command_writes_a_scenario_file_and_figures(tmp_path, capsys):
         assert (tmp_path / name).read_bytes().startswith(b"\x89PNG"), name
     history = (tmp_path / "tune_history.csv").read_text().splitlines()
     assert history[0].startswith("generation,")
+    # a units row under the names: the objective (W_k RMS) is an acceleration
+    units = read_table(tmp_path / "tune_history.csv").attrs["units"]
+    assert units["objective"] == "m/s²" and units["generation"] == "-"
     # the scenario as shipped (-1), the initial population (0) and one generation
-    assert {line.split(",")[0] for line in history[1:]} == {"-1", "0", "1"}
+    assert {line.split(",")[0] for line in history[2:]} == {"-1", "0", "1"}
     status = main(["tune", "ride_quarter_car_h2", "--param",
                    "controllers.h2.weights.tire_deflection=1e4:1e5:log", "--objective",
                    "wk_weighted_rms_m_s2", "--objective", "dynamic_tire_load_ratio", "--case",
@@ -254,9 +258,8 @@ def test_a_tune_that_cannot_beat_the_shipped_setting_says_so_and_writes_no_tuned
     assert not (tmp_path / "abs_dry_tuned.toml").exists()
     # the search's own best so far: none of its candidates is feasible (the shipped one is
     # drawn as its own line, not as the search's)
-    import pandas as pd
 
-    history = pd.read_csv(tmp_path / "tune_history.csv")
+    history = read_table(tmp_path / "tune_history.csv")
     assert not history[history["generation"] >= 0]["feasible"].any()
     again = tune("abs_dry", [Tunable("controllers.abs.slip_release", 0.012, 0.02)],
                  "stopping_distance_m", generations=1, population=2,

@@ -362,6 +362,7 @@ def _tune(arguments: argparse.Namespace) -> int:
     from vdc.params.toml_io import toml_text
     from vdc.plots.figures import save_figures
     from vdc.scenarios.baseline import write_atomically
+    from vdc.scenarios.table_files import write_table
     from vdc.scenarios.tuning import pareto_front, tune, tuned_tables
     from vdc.scenarios.tuning_figures import comparison_figure, convergence_figure, front_figure
 
@@ -377,7 +378,7 @@ def _tune(arguments: argparse.Namespace) -> int:
                              samples=arguments.samples, aggregate=arguments.aggregate,
                              **options)
         sys.stdout.write(front.front.to_string(index=False) + "\n")
-        front.samples.to_csv(out / "front.csv", index=False)
+        write_table(front.samples, front.samples.attrs["units"], out / "front.csv")
         paths = save_figures({"tune_front.png": front_figure(front, ("-", "-"))}, out)
         sys.stdout.write("".join(f"{path}\n" for path in [out / "front.csv", *paths]))
         return OK
@@ -403,9 +404,9 @@ def _tune(arguments: argparse.Namespace) -> int:
         stale = out / f"{result.scenario}_tuned.toml"
         stale.unlink(missing_ok=True)  # an older search's file must not look like this one's
         sys.stdout.write("no candidate beats the scenario as shipped: no tuned file written\n")
-    written.append(write_atomically(out / "tune_history.csv",
-                                    result.history.to_csv(index=False)))
     unit = _metric_unit(arguments.scenario, result.objective_metric)
+    written.append(write_table(result.history, result.history.attrs["units"],
+                               out / "tune_history.csv"))
     paths = save_figures({"tune_convergence.png": convergence_figure(result, unit),
                           "tune_comparison.png": comparison_figure(result, unit)}, out)
     sys.stdout.write("".join(f"{path}\n" for path in [*written, *paths]))

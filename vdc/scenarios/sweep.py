@@ -29,8 +29,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from vdc.errors import ConfigError, RunInterrupted
-from vdc.files import write_atomically
 from vdc.scenarios import ScenarioTables, scenario_tables
+from vdc.scenarios.table_files import NO_UNIT, parameter_unit, write_table
 from vdc.simulation import interrupts
 from vdc.simulation.progress import ProgressBar
 
@@ -43,7 +43,6 @@ logger = logging.getLogger(__name__)
 
 STATUS_OK, STATUS_ERROR = "ok", "error"
 """The status of a run: it ran (whatever its verdict), or it raised."""
-TABLE_FORMATS = (".parquet", ".csv")
 
 
 def scenario_source(scenario) -> ScenarioTables:
@@ -125,7 +124,9 @@ class SweepResult:
     parameters: tuple[str, ...]
     metrics: tuple[str, ...]
     units: dict[str, str]
-    """Metric → unit."""
+    """Column → unit: each parameter's (its setting's; empty where unknown) and each
+    metric's; ``-`` for the verdict, status and error columns. Also
+    ``table.attrs["units"]``."""
     table: pd.DataFrame
     """Columns: the parameters, the metrics, ``passed``, ``status`` and ``error``."""
 
@@ -135,24 +136,17 @@ class SweepResult:
         return self.table[self.table["status"] == STATUS_ERROR]
 
     def save(self, path: str | Path) -> Path:
-        """Write the table: ``.parquet`` (pyarrow, ``pip install "vdc[parquet]"``) or ``.csv``.
+        """Write the table with a unit per column (:mod:`vdc.scenarios.table_files`):
+        ``.parquet`` (pyarrow, ``pip install "vdc[parquet]"``; units in the fields' metadata)
+        or ``.csv`` (a row of units under the names). :func:`~vdc.scenarios.table_files.read_table`
+        reads it back.
 
         Parameters
         ----------
         path : str or path
             The file.
         """
-        path = Path(path)
-        if path.suffix not in TABLE_FORMATS:
-            raise ConfigError(f"a sweep table is {' or '.join(TABLE_FORMATS)}; got {str(path)!r}")
-        if path.suffix == ".csv":
-            return write_atomically(path, self.table.to_csv(index=False))
-        try:
-            data = self.table.to_parquet(index=False)
-        except ImportError:
-            raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" (or "
-                              "save to .csv)") from None
-        return write_atomically(path, data)
+        return write_table(self.table, self.units, path)
 
 
 def sweep(scenario, samples: Sequence[Mapping[str, object]], *, workers: int = 1,
@@ -222,9 +216,13 @@ def _table(source: ScenarioTables, parameters: tuple[str, ...], samples: list[di
         row.update(passed=record.get("passed"), status=record["status"],
                    error=record["error"])
         rows.append(row)
-    return SweepResult(source.name, parameters, metrics, units,
-                       pd.DataFrame(rows, columns=[*parameters, *metrics, "passed", "status",
-                                                   "error"]))
+    columns = [*parameters, *metrics, "passed", "status", "error"]
+    units = {**{name: parameter_unit(name) for name in parameters}, **units,
+             **dict.fromkeys(("passed", "status", "error"), NO_UNIT)}
+    units = {name: units.get(name) or "" for name in columns}
+    frame = pd.DataFrame(rows, columns=columns)
+    frame.attrs["units"] = dict(units)
+    return SweepResult(source.name, parameters, metrics, units, frame)
 
 
 def _execute(source: ScenarioTables, samples: list[dict], workers: int,

@@ -6,6 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from vdc.errors import ConfigError, did_you_mean
+from vdc.scenarios.table_files import parameter_unit
 from vdc.signals import signal_unit
 
 __all__ = ["metric_figure", "parameter_label", "pass_fail_figure"]
@@ -17,14 +18,18 @@ PASSED, FAILED, ERROR = "tab:green", "tab:red", "tab:gray"
 
 
 def parameter_label(path: str) -> str:
-    """``"maneuver.speed_kph [km/h]"``: the unit from the key's suffix or the signal table;
-    ``[as in the scenario file]`` where neither tells (never a guessed unit).
+    """``"maneuver.speed_kph [km/h]"``: the unit of the setting
+    (:func:`vdc.scenarios.table_files.parameter_unit`), else from the key's suffix or the
+    signal table; ``[as in the scenario file]`` where none tells (never a guessed unit).
 
     Parameters
     ----------
     path : str
         The parameter's path.
     """
+    unit = parameter_unit(path)
+    if unit is not None:
+        return f"{path} [{unit}]"
     key = path.rsplit(".", 1)[-1]
     for suffix in sorted(SUFFIX_UNITS, key=len, reverse=True):
         if key.endswith(suffix):

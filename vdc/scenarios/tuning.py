@@ -56,6 +56,7 @@ from vdc.errors import (
 from vdc.files import write_atomically
 from vdc.scenarios.sweep import STATUS_OK, scenario_source, sweep, with_values
 from vdc.scenarios.sweep_samples import latin_hypercube
+from vdc.scenarios.table_files import NO_UNIT, parameter_unit
 from vdc.simulation.progress import ProgressBar
 from vdc.validation import choice_argument
 
@@ -182,7 +183,8 @@ class TuneResult:
     per_case : list of dict
         The best candidate's metrics on each case.
     history : pandas.DataFrame
-        One row per candidate evaluated: generation, parameters, objective, feasible, score.
+        One row per candidate evaluated: generation, parameters, objective, feasible, score;
+        ``history.attrs["units"]`` gives each column's unit.
     convergence : list of float
         The best feasible objective after each generation, the initial population first (NaN
         while none is feasible).
@@ -269,9 +271,9 @@ class _Evaluator:
             except RunInterrupted as interrupt:  # Ctrl-C: the finished runs are cached
                 done = interrupt.result.table.to_dict("records")
                 self._keep([wanted[_sample_index(row, samples)] for row in done], done,
-                           interrupt.result.metrics)
+                           interrupt.result.metrics, interrupt.result.units)
                 raise
-            self._keep(wanted, result.table.to_dict("records"), result.metrics)
+            self._keep(wanted, result.table.to_dict("records"), result.metrics, result.units)
             self.runs += len(samples)
         records = [[self.records[self._key(values, case)] for case in self.cases]
                    for values in candidates]
@@ -279,13 +281,16 @@ class _Evaluator:
                                            for runs in records for r in runs)
         return records
 
-    def _keep(self, keys: list[str], rows: list[dict], metrics: Sequence[str]) -> None:
-        """Record the runs of ``rows`` under ``keys`` (in order) and append them to the cache."""
+    def _keep(self, keys: list[str], rows: list[dict], metrics: Sequence[str],
+              units: Mapping[str, str]) -> None:
+        """Record the runs of ``rows`` under ``keys`` (in order), with the metrics' units, and
+        append them to the cache."""
         lines = []
         for key, row in zip(keys, rows, strict=True):
             record = {"status": row["status"], "error": row["error"],
                       "passed": bool(row["passed"]) if row["status"] == STATUS_OK else False,
-                      "metrics": {m: float(row[m]) for m in metrics}}
+                      "metrics": {m: float(row[m]) for m in metrics},
+                      "units": {m: units.get(m, "") for m in metrics}}
             self.records[key] = record
             lines.append(json.dumps({"key": key, "record": record}))
         if self.cache_file is not None:
@@ -400,6 +405,15 @@ def _fingerprint(source) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def _metric_unit_of(records: Sequence[dict], metric: str) -> str:
+    """The unit of ``metric`` as the runs' records give it (:data:`NO_UNIT` if none ran)."""
+    for record in records:
+        unit = record.get("units", {}).get(metric)
+        if unit is not None:
+            return unit or NO_UNIT
+    return NO_UNIT
+
+
 def _shipped_values(source, parameters: Sequence[Tunable]) -> dict[str, float]:
     """Each tuned path's value in the scenario as shipped (NaN where the file leaves it to
     its default)."""
@@ -496,6 +510,10 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
         polish=False, init="latinhypercube", callback=after_generation, tol=0.0)
     bar.close()
     history = pd.DataFrame(evaluator.history)
+    history.attrs["units"] = {
+        "generation": NO_UNIT, **{p.path: parameter_unit(p.path) for p in parameters},
+        "objective": _metric_unit_of(baseline_records, objective), "feasible": NO_UNIT,
+        "score": NO_UNIT, "failed": NO_UNIT}
     searched = history[history["generation"] != SHIPPED_GENERATION]
     if not evaluator.any_ran:
         raise SimulationError(f"every run of the tune of {source.name!r} raised; the first: "
@@ -544,7 +562,8 @@ class ParetoFront:
 
     objectives: tuple[str, str]
     samples: object
-    """pandas.DataFrame: the parameters, both objectives (aggregated), feasible, on_front."""
+    """pandas.DataFrame: the parameters, both objectives (aggregated), feasible, on_front;
+    ``samples.attrs["units"]`` gives each column's unit."""
 
     @property
     def front(self):
@@ -608,8 +627,8 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
                            fingerprint=_fingerprint(source),
                            requirement_bounds=requirement_bounds)
     candidates = [evaluator.values([point[p.path] for p in parameters]) for point in points]
-    rows = []
-    for values, runs in zip(candidates, evaluator.run(candidates), strict=True):
+    rows, all_runs = [], evaluator.run(candidates)
+    for values, runs in zip(candidates, all_runs, strict=True):
         one, feasible, _ = evaluator.judge(runs)
         two, _, _ = evaluator.judge(runs, objectives[1])
         rows.append({**values, objectives[0]: one, objectives[1]: two, "feasible": feasible})
@@ -621,4 +640,8 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
         dominated = ok & (a <= a[i]) & (b <= b[i]) & ((a < a[i]) | (b < b[i]))
         on_front[i] = not dominated.any()
     table["on_front"] = on_front
+    records = [record for runs in all_runs for record in runs]
+    table.attrs["units"] = {**{p.path: parameter_unit(p.path) for p in parameters},
+                            **{name: _metric_unit_of(records, name) for name in objectives},
+                            "feasible": NO_UNIT, "on_front": NO_UNIT}
     return ParetoFront(tuple(objectives), table)

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
-import zipfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,21 +11,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
-from vdc.files import replacing
 from vdc.signals import axis_label, display_unit, signal_unit
+from vdc.simulation.result_files import read_result, write_result
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = ["SimResult"]
 
-FILE_FORMATS = (".npz", ".parquet")
-"""What :meth:`SimResult.save` writes: numpy's archive (always), Parquet (with pyarrow)."""
-METADATA_KEY = b"vdc"
-"""Key of the Parquet schema metadata that holds the names, units and info."""
-TABLES = {"states": "state_names", "inputs": "input_names", "outputs": "output_names",
-          "published": "published_names"}
-"""The logged tables and the attribute that names their columns."""
 
 
 @dataclass(frozen=True)
@@ -177,80 +168,32 @@ class SimResult:
 
     # ----------------------------------------------------------------- files
     def save(self, path: str | Path) -> Path:
-        """Write the run to ``path``: ``.npz`` (numpy) or ``.parquet`` (needs pyarrow:
-        ``pip install "vdc[parquet]"``), with names, units, stop reason and info.
+        """Write the run to ``path`` with every name, unit, table, the stop reason and the
+        info, in the format of its suffix (:mod:`vdc.simulation.result_files`): ``.npz``
+        (numpy), ``.parquet`` (needs pyarrow: ``pip install "vdc[parquet]"``; units in each
+        field's metadata), ``.csv`` (a row of names, a row of units; the rest in the sidecar
+        ``PATH.json``) or ``.mat`` (MATLAB: ``time``, ``signals.NAME``, ``units.NAME``).
 
         The info is stored as JSON: tuples come back as lists, arrays as lists of numbers.
 
         Parameters
         ----------
         path : str or path
-            The file (``.npz`` or ``.parquet``).
+            The file (``.npz``, ``.parquet``, ``.csv`` or ``.mat``).
         """
-        path = Path(path)
-        suffix = _file_format(path)
-        meta = json.dumps(self._metadata(), default=_json_value)
-        if suffix == ".npz":
-            with replacing(path) as temporary:  # whole or not at all (a full disk, Ctrl-C)
-                np.savez_compressed(temporary, time=self.time,
-                                    substeps=_or_empty(self.substeps), metadata=np.array(meta),
-                                    **{t: getattr(self, t) for t in TABLES})
-            return path
-        pa, pq = _pyarrow()
-        table = pa.Table.from_pandas(self.to_pandas(), preserve_index=True)
-        schema = table.schema.with_metadata({**(table.schema.metadata or {}),
-                                             METADATA_KEY: meta.encode()})
-        with replacing(path) as temporary:
-            pq.write_table(table.cast(schema), temporary)
-        return path
+        return write_result(self, path)
 
     @classmethod
     def load(cls, path: str | Path) -> SimResult:
-        """Read a run written by :meth:`save`.
+        """Read a run written by :meth:`save` (or any CSV with a row of names, ``time``
+        first, and a row of units: every column an output).
 
         Parameters
         ----------
         path : str or path
             The file.
         """
-        path = Path(path)
-        suffix = _file_format(path)
-        if not path.is_file():
-            raise ConfigError(f"no result file {str(path)!r}")
-        if suffix == ".npz":
-            try:
-                with path.open("rb") as handle, np.load(handle, allow_pickle=False) as archive:
-                    meta = json.loads(str(archive["metadata"]))
-                    arrays = {name: archive[name] for name in (*TABLES, "time", "substeps")}
-            except (zipfile.BadZipFile, EOFError, KeyError, ValueError, OSError) as error:
-                raise ConfigError(f"{str(path)!r} is no complete vdc result ({error}); was its "
-                                  f"writing cut short?") from None
-        else:
-            _, pq = _pyarrow()
-            table = pq.read_table(path)
-            metadata = table.schema.metadata or {}
-            if METADATA_KEY not in metadata:
-                raise ConfigError(f"{str(path)!r} is a Parquet file but no vdc result (no "
-                                  "'vdc' metadata)")
-            meta = json.loads(metadata[METADATA_KEY])
-            frame = table.to_pandas()
-            arrays = {"time": frame.index.to_numpy(dtype=float), "substeps": np.array([])}
-            for table, names_key in TABLES.items():
-                names = meta[names_key]
-                arrays[table] = (frame[names].to_numpy(dtype=float) if names
-                                 else np.empty((len(frame), 0)))
-        substeps = arrays.pop("substeps")
-        return cls(
-            time=arrays["time"], states=arrays["states"], inputs=arrays["inputs"],
-            outputs=arrays["outputs"], published=arrays["published"],
-            **{names_key: tuple(meta[names_key]) for names_key in TABLES.values()},
-            stop_reason=meta["stop_reason"], info=meta["info"], units=meta["units"],
-            substeps=substeps.astype(int) if substeps.size else None,
-        )
-
-    def _metadata(self) -> dict:
-        return {**{key: list(getattr(self, key)) for key in TABLES.values()},
-                "units": dict(self.units), "stop_reason": self.stop_reason, "info": self.info}
+        return cls(**read_result(path))
 
     # ----------------------------------------------------------------- figures
     def plot(self, signals: Sequence[str], path: str | Path | None = None,
@@ -298,32 +241,3 @@ class SimResult:
         if path is not None:
             figure.savefig(path, dpi=100)
         return figure
-
-
-def _file_format(path: Path) -> str:
-    if path.suffix not in FILE_FORMATS:
-        raise ConfigError(f"a result file is {' or '.join(FILE_FORMATS)}; got {str(path)!r}")
-    return path.suffix
-
-
-def _pyarrow():
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" "
-                          "(or save to .npz)") from None
-    return pa, pq
-
-
-def _or_empty(values: np.ndarray | None) -> np.ndarray:
-    return np.array([], dtype=int) if values is None else values
-
-
-def _json_value(value):
-    """JSON form of the numpy values a manoeuvre's info holds."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"info value {value!r:.60} cannot be stored in a result file")
