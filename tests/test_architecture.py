@@ -26,6 +26,7 @@ VDC_LAYERS = (
     ("metrics", ("vdc.metrics",)),
     ("test world", ("vdc.maneuvers",)),
     ("figures", ("vdc.plots",)),
+    ("exchange", ("vdc.fmi",)),
     ("application", ("vdc.scenarios", "vdc.cli", "vdc.__main__")),
 )
 """vdc's layers, bottom up: a module imports only its own layer and those below."""

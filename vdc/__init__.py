@@ -5,7 +5,8 @@ validation, signals, backend, ...) and :mod:`vdc.params`; the physics core (:mod
 :mod:`vdc.plants`, :mod:`vdc.sensors`); the engine (:mod:`vdc.simulation`: the closed loop,
 :func:`vdc.simulate`, and many runs at once, :func:`vdc.simulate_batch`); the metrics
 (:mod:`vdc.metrics`); the test world (:mod:`vdc.maneuvers`: manoeuvres, standards'
-procedures, paths, roads, drivers, cycles); the figures (:mod:`vdc.plots`); and the scenario
+procedures, paths, roads, drivers, cycles); the figures (:mod:`vdc.plots`); the exchange with
+other tools (:mod:`vdc.fmi`: FMUs out and in); and the scenario
 files and the command line (:mod:`vdc.scenarios`, ``python -m vdc``). See
 ``docs/architecture.md``.
 """

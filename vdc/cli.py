@@ -1,5 +1,5 @@
 """Command line: ``vdc suite``, ``vdc regress``, ``vdc baseline``, ``vdc run``, ``vdc scenarios``,
-``vdc sweep``, ``vdc tune``, ``vdc tires``.
+``vdc sweep``, ``vdc tune``, ``vdc export-fmu``, ``vdc tires``.
 
 Exit status: 0 every requirement holds and (``regress``) nothing moved from the baseline; 1 a
 requirement failed or a metric moved; 2 a usage or configuration error, reported on one line
@@ -459,6 +459,32 @@ class _CommandParser(argparse.ArgumentParser):
 
 JUNIT_HELP = ("also write a JUnit XML report to FILE for CI: one test case per scenario, a "
               "failure per requirement not met")
+def _export_fmu(arguments: argparse.Namespace) -> int:
+    from vdc.fmi import export
+    from vdc.scenarios import collect
+
+    (scenario,) = collect([arguments.scenario])
+    assembled = scenario.assemble()
+    if assembled.maneuver is None:
+        raise UsageError(f"{scenario.name} is a series of runs (a procedure); export the FMU of "
+                         "a scenario of one run")
+    controllers = None if arguments.plant_only else assembled.make_controllers()
+    target = Path(arguments.out)
+    _writable_folder(str(target.parent), "--out")
+    path = export(target, assembled.plant, controllers, plant_step=assembled.spec.plant_step,
+                  fmi_version=arguments.fmi, speed=assembled.maneuver.initial_speed)
+    from vdc.fmi.model_description import variable_names
+
+    inputs = variable_names(path, "input")
+    sys.stdout.write(f"{path}\n")
+    sys.stdout.write(f"FMI {arguments.fmi} co-simulation FMU of {scenario.name}: "
+                     f"{type(assembled.plant).__name__}"
+                     f"{'' if controllers is None else ' closed by ' + ', '.join(controllers)}, "
+                     f"fixed-step RK4 at {assembled.spec.plant_step:g} s. The manoeuvre stays "
+                     f"outside: its {len(inputs)} inputs are {', '.join(inputs)}\n")
+    return OK
+
+
 SOURCES_HELP = ("scenario files (.toml), folders of them, or built-in scenario names "
                 "(default: the built-in suite)")
 
@@ -570,6 +596,16 @@ def build_parser() -> argparse.ArgumentParser:
     tuning.add_argument("--out", default="out", help="output folder; its tune_cache.jsonl "
                         "makes a repeated run resume")
     tuning.set_defaults(handler=_tune)
+
+    fmu = commands.add_parser(
+        "export-fmu", help="export a scenario's plant, closed by its controllers, as an FMI "
+                           "co-simulation FMU built from the generated C")
+    fmu.add_argument("scenario", help="a built-in name or a .toml file")
+    fmu.add_argument("--out", required=True, metavar="FILE.fmu", help="the FMU file")
+    fmu.add_argument("--fmi", choices=("2.0", "3.0"), default="2.0", help="the FMI version")
+    fmu.add_argument("--plant-only", action="store_true",
+                     help="the plant (with its actuators) alone, without the controllers")
+    fmu.set_defaults(handler=_export_fmu)
 
     tires = commands.add_parser(
         "tires", help="write the tyre-curve figures (every model, μ families, combined slip)")

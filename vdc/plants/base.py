@@ -108,6 +108,10 @@ class Plant:
 
     dt = 0.0
     """Continuous time (python-control's meaning)."""
+    symbolic = True
+    """Whether the plant is written as CasADi expressions (:meth:`equations`): a plant that is
+    not (an FMU, :class:`vdc.fmi.FmuPlant`) steps itself, so it runs in the numeric loop, with
+    no RK4 guard and no fused loop."""
     state_names: tuple[str, ...] = ()
     input_names: tuple[str, ...] = ()
     output_names: tuple[str, ...] = ()
@@ -162,6 +166,17 @@ class Plant:
             raise ConfigError(f"{type(self).__name__}: signals {unknown} have no unit; declare "
                               "them in signal_units = {name: unit}")
         return units
+
+    def start_run(self, x0: np.ndarray) -> None:
+        """Called by the loop before a run's first step. A plant with a state of its own (an
+        FMU) starts it at ``x0`` here; a plant written as expressions keeps none (default:
+        nothing).
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The run's initial state.
+        """
 
     def declared_road_friction(self) -> Mapping[str, tuple[str, ...]]:
         """The inputs that are the road's friction coefficient μ [-]: input name → the wheels

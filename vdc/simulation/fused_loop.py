@@ -226,6 +226,54 @@ class FusedLoop:
                                                              strict=True)))
         """What the generated functions depend on: equal for runs of equal controllers."""
 
+    def _sample(self, memory, held, published, measured, tick, given, input_at):
+        """The due controllers' sample on MX symbols: the next memory, held commands and
+        published values, entry by entry (each held where its controller is not due).
+        ``input_at(row)``: the plant input of that row at the tick's start."""
+        memory_parts = [memory[i] for i in range(self.memory0.size)]
+        held_parts = [held[i] for i in range(len(self.command_rows))]
+        published_parts = [published[i] for i in range(len(self.published_names))]
+        for route in self.routes:
+            sources = {"p": lambda i: published_parts[i], "R": lambda i: given[i],
+                       "U": input_at, "value": lambda v: v}
+            r = ca.vertcat(*(sources[kind](where) for kind, where in route.given), ca.MX(0, 1))
+            y = ca.vertcat(*(measured[i] for i in route.measured), ca.MX(0, 1))
+            m = ca.vertcat(*memory_parts[route.memory], ca.MX(0, 1))
+            m_next, commands, values = route.law.function(m, y, r)
+            hold = _always if route.ratio == 1 else _when(ca.fmod(tick, route.ratio) == 0)
+
+            for offset, i in enumerate(range(route.memory.start, route.memory.stop)):
+                memory_parts[i] = hold(m_next[offset], memory_parts[i])
+            for offset, i in enumerate(route.commands):
+                held_parts[i] = hold(commands[offset], held_parts[i])
+            for offset, i in enumerate(route.published):
+                published_parts[i] = hold(values[offset], published_parts[i])
+        return memory_parts, held_parts, published_parts
+
+    def controller_function(self) -> ca.Function:
+        """The controllers' sample at one tick, apart from the plant: (memory, held,
+        published, measured, tick, u, R) → (next memory, held commands, published values, the
+        plant inputs applied: ``u`` with the commanded rows replaced). What an exported FMU
+        (:mod:`vdc.fmi`) calls at each controller period, the same sample as the tick's.
+        """
+        n_u = len(self.wiring.plant.input_names)
+        memory = ca.MX.sym("memory", self.memory0.size)
+        held = ca.MX.sym("held", len(self.command_rows))
+        published = ca.MX.sym("published", len(self.published_names))
+        measured = ca.MX.sym("measured", len(self.measured_rows))
+        tick, u = ca.MX.sym("tick"), ca.MX.sym("u", n_u)
+        given = ca.MX.sym("R", len(self.given_schedules))
+        memory_parts, held_parts, published_parts = self._sample(
+            memory, held, published, measured, tick, given, lambda row: u[row])
+        command_of_row = dict(zip(self.command_rows, held_parts, strict=True))
+        applied = ca.vertcat(*(command_of_row.get(row, u[row]) for row in range(n_u)))
+        return ca.Function(
+            "controllers", [memory, held, published, measured, tick, u, given],
+            [ca.vertcat(*memory_parts, ca.MX(0, 1)), ca.vertcat(*held_parts, ca.MX(0, 1)),
+             ca.vertcat(*published_parts, ca.MX(0, 1)), applied],
+            ["memory", "held", "published", "measured", "tick", "u", "R"],
+            ["memory_next", "held_next", "published_next", "applied"])
+
     # ------------------------------------------------------------------ the functions
     def tick_function(self, steps: int, substeps: int, columns: tuple[int, ...]) -> ca.Function:
         """One controller period: the due controllers, then ``steps`` plant steps.
@@ -249,24 +297,8 @@ class FusedLoop:
         tick = ca.MX.sym("tick")
         schedule = ca.MX.sym("U", n_u, steps)
         given = ca.MX.sym("R", len(self.given_schedules))
-        memory_parts = [memory[i] for i in range(self.memory0.size)]
-        held_parts = [held[i] for i in range(len(self.command_rows))]
-        published_parts = [published[i] for i in range(len(self.published_names))]
-        for route in self.routes:
-            sources = {"p": lambda i: published_parts[i], "R": lambda i: given[i],
-                       "U": lambda i: schedule[i, 0], "value": lambda v: v}
-            r = ca.vertcat(*(sources[kind](where) for kind, where in route.given), ca.MX(0, 1))
-            y = ca.vertcat(*(measured[i] for i in route.measured), ca.MX(0, 1))
-            m = ca.vertcat(*memory_parts[route.memory], ca.MX(0, 1))
-            m_next, commands, values = route.law.function(m, y, r)
-            hold = _always if route.ratio == 1 else _when(ca.fmod(tick, route.ratio) == 0)
-
-            for offset, i in enumerate(range(route.memory.start, route.memory.stop)):
-                memory_parts[i] = hold(m_next[offset], memory_parts[i])
-            for offset, i in enumerate(route.commands):
-                held_parts[i] = hold(commands[offset], held_parts[i])
-            for offset, i in enumerate(route.published):
-                published_parts[i] = hold(values[offset], published_parts[i])
+        memory_parts, held_parts, published_parts = self._sample(
+            memory, held, published, measured, tick, given, lambda row: schedule[row, 0])
         command_of_row = dict(zip(self.command_rows, held_parts, strict=True))
         applied = ca.vertcat(*(
             ca.repmat(command_of_row[row], 1, steps) if row in command_of_row

@@ -91,7 +91,8 @@ def simulate(
     progress : bool
         Draw a progress bar on standard error.
     stability_guard : bool
-        With RK4, read the plant's declared stiff modes every 10 ms and its Jacobian's
+        With RK4 on a plant written as expressions (not an FMU, which steps itself), read the
+        plant's declared stiff modes every 10 ms and its Jacobian's
         eigenvalues at the start and every 0.5 s, and split the plant step into substeps
         where it exceeds RK4's stability limit (:mod:`vdc.simulation.step_guard`);
         ``SimulationError`` where 256 substeps would not do.
@@ -123,7 +124,7 @@ def simulate(
     wiring = wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
                    validity_limits)
     guard = (StepGuard(plant, wiring.plant_dt, compiled=wiring.compiled)
-             if stability_guard and integrator == "rk4" else None)
+             if stability_guard and integrator == "rk4" and plant.symbolic else None)
     laws = _fused_laws(wiring, fused, integrator)
     return _run(wiring, stop, progress, guard, log_every, log, laws)
 
@@ -133,6 +134,12 @@ def _fused_laws(wiring: Wiring, fused: bool | str, integrator: str) -> dict | No
     if fused not in (True, False, "auto"):
         raise ParameterError(f"fused must be True, False or 'auto'; got {fused!r}")
     if fused is False or not wiring.controllers:
+        return None
+    if not wiring.plant.symbolic:
+        if fused is True:
+            raise ConfigError(f"a fused loop generates the plant's code; "
+                              f"{type(wiring.plant).__name__} is no expression (it steps "
+                              "itself): run it with fused=False or 'auto'")
         return None
     if integrator != "rk4":
         if fused is True:
@@ -273,6 +280,7 @@ def _numeric_loop(wiring: Wiring, stop: Sequence, progress: bool, guard: StepGua
     plant, plant_dt, total, period = wiring.plant, wiring.plant_dt, wiring.total, wiring.period
     held = plant.input_vector()
     x = wiring.x0
+    plant.start_run(x)
     measured_now = plant.output(0.0, x, held)
     log_time = np.arange(total) * plant_dt
     published = dict.fromkeys(wiring.published_units, 0.0)
