@@ -11,6 +11,7 @@ import argparse
 
 import numpy as np
 from matplotlib.figure import Figure
+from tqdm.auto import tqdm
 
 from controllers.slip.abs_rule import RuleBasedABS
 from controllers.slip.slip_control import SlipPI, SlipSlidingMode
@@ -106,7 +107,7 @@ def main(argv: list[str] | None = None) -> None:
     figures = {}
     print(f"{'surface':<10}" + "".join(f"{v:>16}" for v in (
         "locked", "rule-based ABS", "slip PI", "sliding mode")) + "   stopping distance [m]")
-    for name, surface in cases.items():
+    for name, surface in tqdm(cases.items(), desc="surfaces", disable=None, leave=False):
         results = runs(car, surface)
         print(f"{name:<10}" + "".join(f"{distance(r):>16}" for r in results.values()))
         stem = f"abs_{name.replace(' μ', '_mu')}"

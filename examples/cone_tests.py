@@ -3,7 +3,7 @@
 sedan's grip rules out the standard's 80 km/h). Prints cones hit, path deviation and peak
 lateral acceleration, and saves the car's track over the cones.
 
-Run:  python examples/cone_tests.py --out out/
+Run:  python examples/cone_tests.py --out out/ [--quick]
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import argparse
 
 import numpy as np
 from matplotlib.figure import Figure
+from tqdm.auto import tqdm
 
 from vdc import simulate
 from vdc.maneuvers import double_lane_change, obstacle_avoidance, slalom
@@ -44,12 +45,15 @@ def car_outline(x: float, y: float, heading: float) -> np.ndarray:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="out", help="folder for the figure")
+    parser.add_argument("--quick", action="store_true", help="the first test only (tests)")
     arguments = parser.parse_args()
+    tests = dict(list(TESTS.items())[:1]) if arguments.quick else TESTS
     plant = PlanarVehicle()
-    figure = Figure(figsize=(11, 8.5), layout="constrained")
-    axes = figure.subplots(len(TESTS), 1)
+    figure = Figure(figsize=(11, 2.9 * len(tests) + 0.5), layout="constrained")
+    axes = np.atleast_1d(figure.subplots(len(tests), 1))
     print(f"{'test':<42}{'cones hit':>10}{'deviation [m]':>15}{'max a_y [m/s²]':>16}")
-    for ax, (label, make) in zip(axes, TESTS.items(), strict=True):
+    for ax, (label, make) in zip(axes, tqdm(tests.items(), desc="tests", disable=None,
+                                            leave=False), strict=True):
         test = make()
         driver = PreviewDriver(test.path, plant.vehicle)
         run = simulate(plant, {"driver": driver, "speed": SpeedDriver()}, test)

@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> None:
         make = None if choice is None else (
             lambda c=choice: {"esc": ESC(design, upper=c[0], allocation=c[1])})
         results[label] = sine_with_dwell_series(plant, car.vehicle, make, base=base,
-                                                amplitudes=subset)
+                                                amplitudes=subset, progress=True)
 
     ratios = Figure(figsize=(10, 4.5), layout="constrained")
     axes = ratios.subplots(1, 2, sharey=True)

@@ -14,6 +14,7 @@ import argparse
 
 import numpy as np
 from matplotlib.figure import Figure
+from tqdm.auto import tqdm
 
 from controllers import NonlinearMPC
 from vdc import simulate
@@ -39,7 +40,7 @@ def main(argv: list[str] | None = None) -> None:
     plant = NonlinearBicycle()
     solvers = ("rti", "sqp") if arguments.quick else ("rti", "sqp", "ipopt")
     runs, logs = {}, {}
-    for solver in solvers:
+    for solver in tqdm(solvers, desc="solvers", disable=None, leave=False):
         mpc = NonlinearMPC(plant, 0.05, 20, ("steer_front",),
                            {"y_position": 1.0, "yaw_angle": 10.0, "vy": 0.1, "yaw_rate": 1.0},
                            {"steer_front": 1.0}, input_bounds={"steer_front": (-0.06, 0.06)},

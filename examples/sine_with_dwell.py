@@ -12,6 +12,7 @@ import argparse
 
 import numpy as np
 from matplotlib.figure import Figure
+from tqdm.auto import tqdm
 
 from vdc import simulate
 from vdc.maneuvers import fmvss126_amplitudes, maneuver
@@ -34,7 +35,7 @@ def main(argv: list[str] | None = None) -> None:
     traces = Figure(figsize=(10, 4.5), layout="constrained")
     trace_axis = traces.subplots()
     rows = []
-    for value in series:
+    for value in tqdm(series, desc="amplitudes", disable=None, leave=False):
         test = maneuver("sine_with_dwell", amplitude_deg=value, vehicle=plant.vehicle)
         run = simulate(plant, None, test)
         result = sine_with_dwell_metrics(run, test)

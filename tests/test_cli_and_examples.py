@@ -100,14 +100,19 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
     figures themselves are drawn and checked by the test of `vdc tires` above)."""
     calls = []
 
-    def record(out, load):
-        calls.append((out, load))
+    def record(out, load, models):
+        calls.append((out, load, tuple(models)))
         return [Path(out) / name for name in FIGURES]
 
     monkeypatch.setattr("vdc.plots.tires.write_tire_figures", record)
     printed = _run_example("tire_curves.py", ["--out", str(tmp_path), "--load", "3000"], capsys)
-    assert calls == [(str(tmp_path), 3000.0)]
+    from vdc.tires import default_models
+
+    every = tuple(default_models())
+    assert calls == [(str(tmp_path), 3000.0, every)]
     assert printed.split()[-1].endswith(FIGURES[-1])
+    _run_example("tire_curves.py", ["--out", str(tmp_path), "--quick"], capsys)
+    assert calls[-1] == (str(tmp_path), 4000.0, every[:3])  # --quick: the first three
 
 
 @pytest.mark.parametrize(

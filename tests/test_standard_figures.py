@@ -68,6 +68,56 @@ def test_the_braking_figure_draws_a_published_target_instead_of_the_peak():
     assert "target" in labels and not any("peak slip" in label for label in labels)
 
 
+def _handed_back_run() -> SimResult:
+    """An ABS stop from 20 m/s at 8 m/s²: slips cycle between 2 and 6 % while faster than
+    12 km/h, then every wheel locks (the ABS has handed back); μ 0.9 left, 0.2 right."""
+    time = np.arange(0.0, 2.5, DT)
+    speed = np.maximum(20.0 - 8.0 * time, 0.0)
+    cycling = 0.04 + 0.02 * np.sin(2 * np.pi * 8 * time)
+    slip = np.where(speed > 12 / 3.6, cycling, 1.0)
+    signals = {"speed": speed, "vx": speed, "longitudinal_acceleration": np.full_like(time, -8)}
+    for wheel in WHEELS:
+        signals[f"wheel_speed_{wheel}"] = (1 - slip) * speed / RADIUS
+        signals[f"braking_slip_{wheel}"] = slip
+        signals[f"brake_pressure_{wheel}"] = np.full_like(time, 40e5)
+    return SimResult.from_signals(time, signals, info={"brake_start": 0.0})
+
+
+def test_the_slip_panel_shows_the_regulated_interval_and_each_wheels_peak():
+    peaks = {"fl": 0.075, "rl": 0.079, "fr": 0.018, "rr": 0.019}
+    frictions = {"fl": 0.9, "rl": 0.9, "fr": 0.2, "rr": 0.2}
+    slips = braking_figure(_handed_back_run(), RADIUS, peak_slip=peaks,
+                           road_mu=frictions).axes[1]
+    low, high = slips.get_ylim()
+    assert high == pytest.approx(1.7 * 0.079)  # the cycling and the peaks, not the lock at 1
+    assert low < 0.0 < 0.02
+    drawn = {line.get_label(): line.get_ydata()[0] for line in slips.lines
+             if line.get_label().startswith("peak slip")}
+    assert drawn == {f"peak slip {w} at μ = {frictions[w]:g}: {peaks[w]:.3f}": peaks[w]
+                     for w in WHEELS}
+    (shade,) = [patch for patch in slips.patches if "handed back" in patch.get_label()]
+    handed_back_at = (20.0 - 12 / 3.6) / 8.0  # [s] when the speed falls to 12 km/h
+    assert shade.get_x() == pytest.approx(handed_back_at, abs=2 * DT)
+
+
+def test_a_requirement_line_is_drawn_where_it_judges_in_the_panels_unit():
+    from vdc.simulation.results import LimitLine
+
+    time = np.arange(0.0, 4.0, DT)
+    vx = np.maximum(25.0 - 7.0 * time, 0.0)
+    run = SimResult.from_signals(time, {"vx": vx, "yaw_rate": 0.05 * np.sin(time)})
+    judged = vx > 15 / 3.6
+    limits = {"yaw_rate": [LimitLine("max_yaw_rate <=", 0.15, judged, " while v_x > 15 km/h"),
+                           LimitLine("_max_yaw_rate", -0.15, judged)]}
+    axis = run.plot(["vx", "yaw_rate"], limits=limits).axes[1]
+    (line,) = [line for line in axis.lines if line.get_label().startswith("max_yaw_rate")]
+    assert line.get_label() == "max_yaw_rate <= 8.59 deg/s while v_x > 15 km/h"
+    values = np.asarray(line.get_ydata(), float)
+    assert np.allclose(values[judged], math.degrees(0.15)) and np.isnan(values[~judged]).all()
+    (shade,) = [p for p in axis.patches if p.get_label() == "not judged"]
+    assert shade.get_x() == pytest.approx(time[np.argmin(judged)])
+
+
 def _swd_run(amplitude: float = 200.0) -> SimResult:
     time = np.arange(0.0, 6.0, DT)
     steer = np.radians(sine_with_dwell_shape(time, amplitude, start=0.5)) / 16.0
@@ -128,7 +178,14 @@ def test_the_ride_figure_puts_the_road_in_its_class():
         "road_displacement_fl": height, "heave_acceleration": np.gradient(np.gradient(
             height, DT), DT) * 0.1, "suspension_travel_fl": 0.1 * height,
         "dynamic_tire_force_fl": 1e4 * height}, info={"iso8608_class": "C"})
-    road_axis = ride_figure(run, speed=speed, road_class="C").axes[0]
+    figure = ride_figure(run, speed=speed, road_class="C")
+    road_axis = figure.axes[0]
+    travel, spread = figure.axes[2], figure.axes[4]  # a long run: the last seconds and the
+    assert travel.get_xlim()[0] >= 20.0 - 3.0 - 0.2  # whole run's distribution beside them
+    assert travel.get_xlabel() == "time [s] (the last 3 s of 20 s)"
+    rms = float(np.sqrt(np.mean((0.1 * height * 1e3) ** 2)))  # [mm]
+    assert f"RMS {rms:.3g} mm" in travel.lines[0].get_label()
+    assert spread.patches and spread.get_shared_y_axes().joined(spread, travel)
     measured = road_axis.lines[0]
     band = [line for line in road_axis.lines if line.get_label() == "class C mean"][0]
     inside = np.interp(measured.get_xdata(), band.get_xdata(), band.get_ydata())

@@ -55,7 +55,7 @@ def manoeuvre_family(run, test=None) -> str | None:
 
 
 def standard_figures(run, test=None, *, wheel_radius: float | None = None,
-                     peak_slip: float | None = None, road_mu: float | None = None,
+                     peak_slip=None, road_mu=None,
                      title: str = "") -> dict[str, Figure]:
     """Family name → its standard figure for ``run`` (empty for a run of no family).
 
@@ -72,10 +72,10 @@ def standard_figures(run, test=None, *, wheel_radius: float | None = None,
         Its manoeuvre.
     wheel_radius : float, optional
         R [m].
-    peak_slip : float, optional
-        The tyre's peak braking slip [-].
-    road_mu : float, optional
-        The road's friction [-].
+    peak_slip : float or mapping of str to float, optional
+        The tyre's peak braking slip [-] (one, or each wheel's).
+    road_mu : float or mapping of str to float, optional
+        The road's friction [-] (one, or under each wheel).
     title : str
         The figures' title.
     """

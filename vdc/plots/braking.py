@@ -9,6 +9,9 @@ deceleration with the mean fully developed deceleration (UN R13-H) where the run
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
+import numpy as np
 from matplotlib.figure import Figure
 
 from vdc.conventions import WHEELS
@@ -20,11 +23,22 @@ __all__ = ["braking_figure"]
 
 KMH = 3.6
 """km/h per m/s."""
+HANDBACK_SPEED = 12 / KMH
+"""[m/s] the slip controllers' hand-back speed (their default ``min_speed``)."""
+SLIP_MARGIN = 1.7
+"""The slip panel reaches this factor above the largest slip of the regulated interval (the
+legend sits in the rest)."""
 
 
-def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
-                   road_mu: float | None = None, title: str = "") -> Figure:
+def braking_figure(run, wheel_radius: float, *, peak_slip: float | Mapping | None = None,
+                   road_mu: float | Mapping | None = None, title: str = "",
+                   handback_speed: float = HANDBACK_SPEED) -> Figure:
     """Speed and ωR, slip against target, pressure, deceleration of a braking run.
+
+    The slip panel is scaled to the regulated interval — from the brake's start while the
+    vehicle is faster than ``handback_speed`` — so that the ABS cycling of a few percent is
+    seen; the rest (below the hand-back speed the wheels may lock) is shaded, and a slip beyond
+    the scale runs off the panel.
 
     Parameters
     ----------
@@ -32,11 +46,15 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
         Of a vehicle with ``wheel_speed_<w>`` and ``braking_slip_<w>`` (PlanarVehicle).
     wheel_radius : float
         R [m], for the circumferential speeds ωR.
-    peak_slip : float, optional
-        The tyre's peak braking slip λ* [-], drawn where no controller publishes a target.
-    road_mu : float, optional
-        The friction μ [-] that peak slip is for (named in the legend).
+    peak_slip : float or mapping of str to float, optional
+        The tyre's peak braking slip λ* [-], one for every wheel or each wheel's own (on a
+        split road), drawn where no controller publishes a target.
+    road_mu : float or mapping of str to float, optional
+        The friction μ [-] that peak slip is for (named in the legend), likewise.
     title : str
+        The figure's title.
+    handback_speed : float
+        [m/s] below which the slip controllers hand the brakes back to the driver.
     """
     try:
         mfdd = mean_fully_developed_deceleration(run)
@@ -59,10 +77,9 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
             draw_signal(slips, run, name, color="tab:red", linestyle="--", linewidth=0.8,
                         label="target" if name == references[0] else None)
     elif peak_slip is not None:
-        on = f" at μ = {road_mu:g}" if road_mu is not None else ""
-        slips.axhline(peak_slip, color="tab:red", linestyle="--", linewidth=1.0,
-                      label=f"tyre's peak slip{on}: {peak_slip:.3f}")
-    slips.set_ylim(-0.05, 1.05)
+        _peak_slip_lines(slips, wheels, peak_slip, road_mu)
+    peaks = () if peak_slip is None else _per_wheel(peak_slip, wheels).values()
+    _regulated_interval(slips, run, wheels, speed, handback_speed, peaks)
     slips.set_ylabel(quantity_label("braking_slip", "braking slip λ"))
     if any(f"brake_pressure_{w}" in run for w in wheels):
         draw_wheels(pressures, run, "brake_pressure", wheels)
@@ -79,7 +96,48 @@ def braking_figure(run, wheel_radius: float, *, peak_slip: float | None = None,
     for axis in (speeds, slips, pressures, deceleration):
         axis.grid(True, alpha=0.3)
         axis.legend(fontsize="small", loc="best", ncol=2)
+    slips.legend(fontsize="x-small", loc="upper left", ncol=3)
     for axis in (pressures, deceleration):
         axis.set_xlabel("time [s]")
     figure.suptitle(title or "Braking")
     return figure
+
+
+def _per_wheel(value, wheels) -> dict:
+    return {w: value[w] for w in wheels if w in value} if isinstance(value, Mapping) else \
+        dict.fromkeys(wheels, value)
+
+
+def _peak_slip_lines(axis, wheels, peak_slip, road_mu) -> None:
+    """Each wheel's peak slip (one line where all wheels share it), in the wheel's colour."""
+    peaks, frictions = _per_wheel(peak_slip, wheels), _per_wheel(road_mu, wheels)
+    shared = len(set(peaks.values())) == 1 and len(set(frictions.values())) == 1
+    colours = {line.get_label(): line.get_color() for line in axis.lines}
+    for wheel, peak in peaks.items():
+        mu = frictions.get(wheel)
+        on = f" at μ = {mu:g}" if mu is not None else ""
+        if shared:
+            axis.axhline(peak, color="tab:red", linestyle="--", linewidth=1.0,
+                         label=f"tyre's peak slip{on}: {peak:.3f}")
+            return
+        axis.axhline(peak, color=colours.get(wheel, "tab:red"), linestyle="--",
+                     linewidth=1.0, label=f"peak slip {wheel}{on}: {peak:.3f}")
+
+
+def _regulated_interval(axis, run, wheels, speed: str, handback_speed: float,
+                        peaks) -> None:
+    """Scale the slip panel to the slips and targets from the brake's start while faster than
+    the hand-back speed, and to the ``peaks`` drawn; shade the rest of the run."""
+    start = float(run.info.get("brake_start", 0.0) or 0.0)
+    regulated = (run.time >= start) & (run[speed] > handback_speed)
+    names = [f"{base}_{w}" for base in ("braking_slip", "braking_slip_reference")
+             for w in wheels]
+    slips = [run[name][regulated] for name in names if name in run]
+    largest = max([float(np.max(s)) for s in slips if s.size] + list(peaks) or [1.0])
+    axis.set_ylim(-0.02 * SLIP_MARGIN * max(largest, 0.05),
+                  min(1.05, SLIP_MARGIN * max(largest, 0.05)))
+    below = run.time[run[speed] <= handback_speed]
+    if below.size and regulated.any():
+        axis.axvspan(float(below[0]), float(run.time[-1]), color="0.85", alpha=0.6,
+                     linewidth=0, label=f"below {handback_speed * KMH:.0f} km/h: handed "
+                                        "back")

@@ -3,7 +3,10 @@
 Four panels: the spatial PSD of the road under the front-left wheel over the ISO 8608 class
 band (its mean line and the class limits, half and double it); the PSD of the body's heave
 acceleration, raw and weighted by ISO 2631-1 W_k, with the W_k-weighted RMS; the suspension
-travel of every corner; the dynamic tyre force of every corner. PSDs are Welch estimates
+travel of every corner; the dynamic tyre force of every corner. For a run longer than twice
+:data:`TRACE_WINDOW` the last two are drawn over its last seconds, with the whole run's
+distribution of each corner beside them (RMS, and the ±3σ band of the corner that spreads
+most): a minute of four corners drawn whole is a solid band. PSDs are Welch estimates
 (Hann windows, 50 % overlap) over the whole run.
 """
 
@@ -14,7 +17,15 @@ from matplotlib.figure import Figure
 
 from vdc.maneuvers.roads import ISO8608_BAND, iso8608_psd
 from vdc.metrics.ride import iso2631_wk_response, weighted_rms_acceleration
-from vdc.plots.axes import draw_signal, draw_wheels, for_drawing, quantity_label
+from vdc.plots.axes import (
+    WHEEL_STYLES,
+    draw_signal,
+    draw_wheels,
+    for_drawing,
+    quantity_label,
+    scaled,
+)
+from vdc.signals import display_unit
 
 __all__ = ["ride_figure"]
 
@@ -24,6 +35,11 @@ DYNAMIC_RANGE = 1e-6
 """The acceleration PSD is drawn down to this fraction of its peak."""
 WELCH_SEGMENTS = 8
 """Segments of the Welch estimate (a longer run resolves lower frequencies)."""
+TRACE_WINDOW = 3.0
+"""[s] of a long ride run drawn as a trace (a minute of 4 corners is a solid band); its whole
+distribution is drawn beside it."""
+HISTOGRAM_BINS = 60
+"""Bins of the distribution beside a trace."""
 
 
 def _corner_name(run, base: str) -> str | None:
@@ -61,7 +77,15 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
     """
     dt = float(np.mean(np.diff(run.time)))
     figure = Figure(figsize=(12, 8), layout="constrained")
-    (road, comfort), (travel, holding) = figure.subplots(2, 2)
+    long_run = road_class is not None and run.time[-1] - run.time[0] > 2 * TRACE_WINDOW
+    if long_run:  # a trace of the last seconds, and the whole run's distribution beside it
+        grid = figure.add_gridspec(2, 4, width_ratios=(4, 1, 4, 1))
+        road, comfort = figure.add_subplot(grid[0, 0:2]), figure.add_subplot(grid[0, 2:4])
+        travel, holding = figure.add_subplot(grid[1, 0]), figure.add_subplot(grid[1, 2])
+        spreads = (figure.add_subplot(grid[1, 1], sharey=travel),
+                   figure.add_subplot(grid[1, 3], sharey=holding))
+    else:
+        (road, comfort), (travel, holding) = figure.subplots(2, 2)
     road_name = _corner_name(run, "road_displacement")
     if road_class is None:  # a bump or a pothole: its time history says more than a PSD
         _event_panels(run, road, comfort, road_name)
@@ -103,13 +127,21 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
         comfort.set_ylabel("acceleration PSD [(m/s²)²/Hz]")
     corners = [c for c in CORNERS if (f"suspension_travel_{c}" if c else "suspension_travel")
                in run]
-    shown = for_drawing(run)
-    _corner_lines(travel, shown, "suspension_travel", corners)
+    if long_run:
+        last = _last_seconds(run, TRACE_WINDOW)
+        for axis, spread, base in zip((travel, holding), spreads,
+                                      ("suspension_travel", "dynamic_tire_force"), strict=True):
+            _trace_and_distribution(axis, spread, run, last, base, corners)
+    else:
+        shown = for_drawing(run)
+        _corner_lines(travel, shown, "suspension_travel", corners)
+        _corner_lines(holding, shown, "dynamic_tire_force", corners)
     travel.set_ylabel(quantity_label("suspension_travel", "suspension travel"))
-    _corner_lines(holding, shown, "dynamic_tire_force", corners)
     holding.set_ylabel(quantity_label("dynamic_tire_force", "dynamic tyre force"))
+    window = f" (the last {TRACE_WINDOW:g} s of {run.time[-1] - run.time[0]:.0f} s)" \
+        if long_run else ""
     for axis in (travel, holding):
-        axis.set_xlabel("time [s]")
+        axis.set_xlabel(f"time [s]{window}")
     for axis in (road, comfort, travel, holding):
         axis.grid(True, alpha=0.3, which="both")
         if axis.get_legend_handles_labels()[0]:
@@ -136,6 +168,42 @@ def _event_panels(run, road, comfort, road_name: str | None) -> None:
         comfort.set_ylabel(quantity_label(acceleration, acceleration.replace("_", " ")))
     for axis in (road, comfort):
         axis.set_xlabel("time [s]")
+
+
+def _last_seconds(run, seconds: float):
+    """The rows of ``run`` in its last ``seconds``."""
+    import dataclasses
+
+    rows = run.time >= run.time[-1] - seconds
+    return dataclasses.replace(run, time=run.time[rows], states=run.states[rows],
+                               inputs=run.inputs[rows], outputs=run.outputs[rows],
+                               published=run.published[rows], substeps=None)
+
+
+def _trace_and_distribution(trace, spread, run, shown, base: str, corners) -> None:
+    """The last seconds of each corner's signal (``shown``) on ``trace``, labelled with its
+    RMS over the whole run; beside it on ``spread`` (same vertical axis) each corner's
+    distribution over the whole run; on both the ±3σ band of the corner that spreads most."""
+    widest = 0.0
+    for corner in corners:
+        name = f"{base}_{corner}" if corner else base
+        values = scaled(run, name)
+        unit, _ = display_unit(name, run.units.get(name))
+        widest = max(widest, float(np.std(values)))
+        rms = float(np.sqrt(np.mean(values ** 2)))
+        style = {"linestyle": WHEEL_STYLES.get(corner, "-")}
+        line = draw_signal(trace, shown, name, label=f"{corner + ': ' if corner else ''}RMS "
+                           f"{rms:.3g} {unit}", **style, **({} if corner else
+                                                             {"color": "black"}))
+        spread.hist(values, bins=HISTOGRAM_BINS, density=True, histtype="step",
+                    orientation="horizontal", color=line.get_color(), **style)
+    for axis in (trace, spread):
+        for sign in (-1.0, 1.0):
+            axis.axhline(sign * 3 * widest, color="tab:red", linestyle="--", linewidth=0.8,
+                         label="±3σ of the widest" if sign > 0 and axis is trace else None)
+    spread.set_xlabel("distribution\nover the run")
+    spread.set_xticks([])
+    spread.tick_params(labelleft=False)
 
 
 def _corner_lines(axis, run, base: str, corners) -> None:

@@ -226,7 +226,8 @@ def plot_combined_slip(
     return figure
 
 
-def write_tire_figures(out_dir: str | Path, load: float = 4000.0) -> list[Path]:
+def write_tire_figures(out_dir: str | Path, load: float = 4000.0,
+                       models: Mapping[str, TireModel] | None = None) -> list[Path]:
     """Write the lateral, longitudinal, aligning-moment, combined-slip and F_x–F_y figures of
     every model as PNGs.
 
@@ -236,12 +237,15 @@ def write_tire_figures(out_dir: str | Path, load: float = 4000.0) -> list[Path]:
         Folder to write to (created if missing).
     load
         Normal load F_z [N].
+    models : mapping of str to TireModel, optional
+        The models by display name (default: every model of the catalogue,
+        :func:`vdc.tires.catalog.default_models`).
 
     Returns
     -------
     The paths written.
     """
-    models = default_models()
+    models = default_models() if models is None else dict(models)
     figures = {
         "tire_lateral.png": plot_friction_families(models, "lateral", load),
         "tire_longitudinal.png": plot_friction_families(models, "longitudinal", load),

@@ -200,6 +200,20 @@ class Measure:
         speed = options.get("while_faster_than_kph", 0.0)
         return f" while v_x > {speed:g} km/h" if speed else ""
 
+    def applies(self, run, options: Mapping[str, object]):
+        """Where in ``run`` the metric judges it, as the options limit it: a bool per sample
+        (``v_x`` above ``while_faster_than_kph``), or ``None`` for the whole run.
+
+        Parameters
+        ----------
+        run : SimResult
+            The run.
+        options : mapping of str to object
+            The metric's options in the scenario.
+        """
+        speed = float(options.get("while_faster_than_kph", 0.0) or 0.0)
+        return run["vx"] > speed * KPH if speed else None
+
     def unit_for(self, options: Mapping[str, object]) -> str:
         """The metric's unit with these options.
 

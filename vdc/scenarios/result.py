@@ -39,7 +39,7 @@ class ScenarioResult:
     series: object | None = None
     """The FMVSS 126 :class:`~vdc.maneuvers.fmvss126.SeriesResult` of a series scenario."""
     signal_limits: dict = field(default_factory=dict)
-    """Signal → ``(label, value)`` requirement lines for its plot."""
+    """Signal → its requirements' :class:`~vdc.simulation.results.LimitLine` for its plot."""
     maneuver: object = None
     """The :class:`~vdc.maneuvers.Maneuver` of the run (for its standard figure)."""
     figure_options: dict = field(default_factory=dict)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
+from vdc.conventions import WHEELS
 from vdc.errors import MetricError
 from vdc.maneuvers.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
 from vdc.scenarios.assembly import Assembled
@@ -12,6 +13,7 @@ from vdc.scenarios.measures import RunContext, get_measure
 from vdc.scenarios.metric import Check, Metric
 from vdc.scenarios.result import ScenarioResult
 from vdc.simulation.loop import Standstill, simulate
+from vdc.simulation.results import LimitLine
 from vdc.tires.peak_slip import peak_slip
 
 __all__ = ["run_assembled"]
@@ -77,26 +79,33 @@ def run_assembled(scenario: Assembled, progress: bool = False) -> ScenarioResult
             checks.append(Check(item.name, value, relation, limit))
             if measure.limit_drawn:
                 lines = limits.setdefault(item.options["signal"], [])
-                label = f"{item.name} {relation} {limit:g}{measure.condition(item.options)}"
-                lines.append((label, limit))
-                if measure.limit_drawn == "abs":
-                    lines.append((f"_{label}", -limit))  # "_": one legend entry for both
+                applies = measure.applies(run, item.options)
+                condition = measure.condition(item.options)
+                lines.append(LimitLine(f"{item.name} {relation}", limit, applies, condition))
+                if measure.limit_drawn == "abs":  # "_": one legend entry for both
+                    lines.append(LimitLine(f"_{item.name}", -limit, applies, condition))
     return ScenarioResult(spec.name, metrics, checks, {"run": run}, spec.figure_signals,
                           spec.description, spec.source, series, limits, test,
                           _figure_options(scenario, test))
 
 
 def _figure_options(scenario: Assembled, test) -> dict:
-    """The wheel radius and the tyre's peak braking slip on the test's lowest road friction (at
-    the static front wheel load), for the standard braking figure; empty for a plant without
+    """The wheel radius, and each wheel's road friction and its tyre's peak braking slip there
+    (at the wheel's static load), for the standard braking figure; empty for a plant without
     wheels."""
     vehicle = getattr(scenario.vehicle_plant, "vehicle", None)
     tire = getattr(scenario.vehicle_plant, "tire", None)
     if vehicle is None or tire is None:
         return {}
     friction = test.road_friction
-    values = friction.values() if isinstance(friction, Mapping) else (friction,)
-    mu = min((float(value) for value in values if value is not None and not callable(value)),
-             default=1.0)
-    slip = peak_slip(tire, vehicle.static_load_front / 2, mu).braking_slip
-    return {"wheel_radius": vehicle.wheel_radius, "peak_slip": float(slip), "road_mu": mu}
+    by_wheel = dict(friction) if isinstance(friction, Mapping) else dict.fromkeys(WHEELS,
+                                                                                  friction)
+    mu = {w: float(v) for w, v in by_wheel.items() if v is not None and not callable(v)}
+    if not mu:
+        mu = dict.fromkeys(WHEELS, 1.0)
+    axle = {"f": (tire, vehicle.static_load_front / 2),
+            "r": (getattr(scenario.vehicle_plant, "rear_tire", None) or tire,
+                  vehicle.static_load_rear / 2)}
+    slip = {w: float(peak_slip(*axle.get(w[:1], axle["f"]), value).braking_slip)
+            for w, value in mu.items()}
+    return {"wheel_radius": vehicle.wheel_radius, "peak_slip": slip, "road_mu": mu}

@@ -6,7 +6,7 @@ import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -17,8 +17,31 @@ from vdc.simulation.result_files import read_result, write_result
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["SimResult"]
+__all__ = ["LimitLine", "SimResult"]
 
+
+
+class LimitLine(NamedTuple):
+    """A requirement's limit drawn on a signal's panel by :meth:`SimResult.plot`.
+
+    Parameters
+    ----------
+    label : str
+        The requirement: the metric and its relation (``max_yaw_rate_rad_s <=``); the value
+        follows in the panel's unit. A label that starts with ``_`` has no legend entry.
+    value : float
+        The limit, in the signal's SI unit.
+    applies : numpy.ndarray or None
+        Where the requirement judges the run, a bool per logged sample (``None``: the whole
+        run): the line is drawn there only, the rest of the run shaded.
+    condition : str
+        When it applies, in words (`` while v_x > 15 km/h``).
+    """
+
+    label: str
+    value: float
+    applies: np.ndarray | None = None
+    condition: str = ""
 
 
 @dataclass(frozen=True)
@@ -202,8 +225,9 @@ class SimResult:
         """One panel per signal against time, each in its display unit (deg, km/h, bar; see
         :func:`vdc.signals.display_unit`); saved to ``path`` when given (never shown).
 
-        ``limits``: signal → ``(label, value in SI)`` pairs drawn as dashed horizontal lines
-        (the requirement limits of a scenario).
+        ``limits``: signal → :class:`LimitLine` (or ``(label, value in SI)`` pairs) drawn as
+        dashed horizontal lines (the requirement limits of a scenario), in the panel's unit and
+        only where each applies (the rest of the run shaded).
 
         Parameters
         ----------
@@ -214,7 +238,7 @@ class SimResult:
         title : str, optional
             The figure's title.
         limits : mapping, optional
-            Signal → (label, value in SI) pairs drawn as dashed lines.
+            Signal → :class:`LimitLine` (or (label, value in SI) pairs) drawn as dashed lines.
         """
         from matplotlib.figure import Figure  # imported here: matplotlib is slow to import
 
@@ -225,11 +249,14 @@ class SimResult:
         axes = np.atleast_1d(figure.subplots(len(signals), 1, sharex=True))
         for axis, name in zip(axes, signals, strict=True):
             unit = self.units.get(name) if name in self else None
-            _, scale = display_unit(name, unit)
+            shown_unit, scale = display_unit(name, unit)
             axis.plot(shown.time, shown[name] * scale, linewidth=1.0)
-            for label, value in (limits or {}).get(name, ()):
-                axis.axhline(value * scale, color="tab:red", linestyle="--", linewidth=1.0,
-                             label=label)
+            lines = [LimitLine(*limit) for limit in (limits or {}).get(name, ())]
+            for limit in lines:
+                _draw_limit(axis, self.time, limit, scale, shown_unit)
+            judged = next((line.applies for line in lines if line.applies is not None), None)
+            if judged is not None:
+                _shade_outside(axis, self.time, np.asarray(judged, dtype=bool))
             if axis.get_legend_handles_labels()[0]:
                 axis.legend(fontsize="small", loc="best")
             axis.set_ylabel(axis_label(name, unit))
@@ -241,3 +268,26 @@ class SimResult:
         if path is not None:
             figure.savefig(path, dpi=100)
         return figure
+
+
+def _draw_limit(axis, time: np.ndarray, limit: LimitLine, scale: float,
+                unit: str | None) -> None:
+    """A requirement's line on ``axis`` in its display unit, where it applies."""
+    value = limit.value * scale
+    shown_unit = f" {unit}" if unit and unit != "-" else ""
+    text = limit.label if limit.label.startswith("_") else (
+        f"{limit.label} {value:.3g}{shown_unit}{limit.condition}")
+    if limit.applies is None:
+        axis.axhline(value, color="tab:red", linestyle="--", linewidth=1.0, label=text)
+    else:
+        axis.plot(time, np.where(limit.applies, value, np.nan), color="tab:red",
+                  linestyle="--", linewidth=1.0, label=text)
+
+
+def _shade_outside(axis, time: np.ndarray, judged: np.ndarray) -> None:
+    """Shade the stretches of the run where no requirement of the panel judges it."""
+    outside = np.concatenate(([False], ~judged, [False])).astype(int)
+    changes = np.flatnonzero(np.diff(outside))
+    for number, (start, stop) in enumerate(zip(changes[::2], changes[1::2], strict=True)):
+        axis.axvspan(time[start], time[min(stop, time.size - 1)], color="0.85", alpha=0.6,
+                     linewidth=0, label="not judged" if number == 0 else None)
