@@ -19,7 +19,8 @@ import sys
 
 from report import Row, print_rows
 
-COMMANDS = ("suite", "regress", "baseline", "run", "scenarios", "sweep", "tune", "tires")
+COMMANDS = ("suite", "regress", "baseline", "run", "scenarios", "sweep", "tune", "export-fmu",
+            "tires")
 BUDGET = 0.5
 """[s] the import time the command line may spend before it answers."""
 HEAVY = ("-c", "import vdc.scenarios.collection, vdc.scenarios.runner")

@@ -107,14 +107,21 @@ def _protocols() -> dict[str, type]:
     return found
 
 
+def _declares(protocol: type, name: str) -> bool:
+    """Whether ``protocol`` declares the method ``name`` (not a dunder typing adds, such as
+    ``__init__``)."""
+    return name in vars(protocol) and not (name.startswith("__") and name.endswith("__"))
+
+
 def _protocol_of(name: str) -> str | None:
     """The first protocol with a method ``name`` (its dotted name), or None."""
-    return next((dotted for dotted, protocol in _protocols().items() if name in vars(protocol)),
-                None)
+    return next((dotted for dotted, protocol in _protocols().items()
+                 if _declares(protocol, name)), None)
 
 
 def _protocol_methods(name: str) -> list:
-    return [vars(protocol)[name] for protocol in _protocols().values() if name in vars(protocol)]
+    return [vars(protocol)[name] for protocol in _protocols().values()
+            if _declares(protocol, name)]
 
 
 def _inherited_documentation(klass: type, name: str, parameters: list[str]) -> set[str]:

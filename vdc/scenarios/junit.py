@@ -3,7 +3,7 @@ Actions, Jenkins): one test case per scenario, one failure per requirement that 
 per metric that could not judge its run and (``vdc regress``) per metric that moved from the
 baseline, each with the measured value, the limit and the tolerance in its message.
 
-Written with the standard library (:mod:`xml.etree.ElementTree`) in the common JUnit schema:
+Written with the standard library (``xml.etree.ElementTree``) in the common JUnit schema:
 ``<testsuites><testsuite><testcase><failure message type>text</failure></testcase>``.
 """
 
