@@ -182,7 +182,7 @@ def test_the_ride_figure_puts_the_road_in_its_class():
     road_axis = figure.axes[0]
     travel, spread = figure.axes[2], figure.axes[4]  # a long run: the last seconds and the
     assert travel.get_xlim()[0] >= 20.0 - 3.0 - 0.2  # whole run's distribution beside them
-    assert travel.get_xlabel() == "time [s] (the last 3 s of 20 s)"
+    assert travel.get_xlabel() == "time (the last 3 s of 20 s) [s]"
     rms = float(np.sqrt(np.mean((0.1 * height * 1e3) ** 2)))  # [mm]
     assert f"RMS {rms:.3g} mm" in travel.lines[0].get_label()
     assert spread.patches and spread.get_shared_y_axes().joined(spread, travel)

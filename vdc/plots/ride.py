@@ -141,7 +141,7 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
     window = f" (the last {TRACE_WINDOW:g} s of {run.time[-1] - run.time[0]:.0f} s)" \
         if long_run else ""
     for axis in (travel, holding):
-        axis.set_xlabel(f"time [s]{window}")
+        axis.set_xlabel(f"time{window} [s]")
     for axis in (road, comfort, travel, holding):
         axis.grid(True, alpha=0.3, which="both")
         if axis.get_legend_handles_labels()[0]:
