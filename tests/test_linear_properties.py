@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from linear_checks import frequency_response
 
@@ -15,6 +15,10 @@ from vdc.params import FullCarParams, QuarterCarParams, SuspensionCorner, Vehicl
 
 EXAMPLES = 60
 DC_GAIN_TOLERANCE = 1e-9  # relative; random sets are less well conditioned than the presets
+FASTEST = 120.0
+"""[m/s] the fastest a car of these tests is driven: an oversteering set whose critical speed
+lies beyond it (a nearly neutral car, lf = lr and equal stiffness to round-off, has one of
+10⁸ m/s) is driven at the drawn ``speed`` instead, still below its critical speed."""
 
 vehicles = st.builds(
     VehicleParams,
@@ -37,10 +41,14 @@ corners = st.builds(
 
 @settings(max_examples=EXAMPLES, deadline=None)
 @given(vehicle=vehicles, speed_fraction=st.floats(0.05, 0.95), speed=st.floats(1.0, 60.0))
+@example(vehicle=VehicleParams(mass=800.0, sprung_mass=700.0, yaw_inertia=800.0,
+                               lf=0.8000000000000002, lr=0.8, cornering_stiffness_front=42994.0,
+                               cornering_stiffness_rear=42994.0),
+         speed_fraction=0.5, speed=1.0)  # neutral to round-off: critical speed 4.9e8 m/s
 def test_bicycle_dc_gain_is_the_closed_form_for_any_stable_vehicle(vehicle, speed_fraction,
                                                                    speed):
     critical = cornering.critical_speed(vehicle)
-    vx = speed_fraction * critical if np.isfinite(critical) else speed
+    vx = speed_fraction * critical if critical < FASTEST else speed
     model = lm.bicycle(vehicle, vx)
     dc = frequency_response(model, "yaw_rate", "steer_front", np.array([0.0]))[0].real
     assert np.isclose(dc, cornering.yaw_rate_gain(vehicle, vx), rtol=DC_GAIN_TOLERANCE, atol=0)

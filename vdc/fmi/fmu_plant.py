@@ -98,7 +98,6 @@ class FmuPlant(Plant):
                              for v in (*self._inputs, *self._outputs, *self._states)}
         self._annotation = _vdc_annotation(self.path)
         self._instance = None
-        self._time = 0.0
         self._unzipped: str | None = None
 
     def _signal(self, variable) -> str:
@@ -174,12 +173,10 @@ class FmuPlant(Plant):
         if self._unzipped is None:
             self._unzipped = tempfile.mkdtemp(prefix="vdc_fmu_")
             fmpy.extract(str(self.path), self._unzipped)
-        self._messages: list[str] = []
         self._instance = _Instance(self, self._unzipped)
         self._instance.start({v.valueReference: float(value)
                               for v, value in zip(self._states, np.asarray(x0, float),
                                                   strict=True)})
-        self._time = 0.0
 
     def output(self, t: float, x, u) -> np.ndarray:
         """The FMU's outputs with the inputs ``u`` set, at its current state (``x``, which the

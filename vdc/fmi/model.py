@@ -249,7 +249,7 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
     functions = _plant_functions(plant, identifier, plant_step, substeps)
     units = plant.units
     variables: list[FmuVariable] = []
-    commanded = {row for row in wiring.controlled}
+    commanded = set(wiring.controlled)
     defaults = wiring.defaults
     for row, name in enumerate(plant.input_names):
         if row not in commanded:
