@@ -36,9 +36,9 @@ def run() -> SimResult:
 def _assert_same_run(loaded: SimResult, run: SimResult) -> None:
     for table in ("state_names", "input_names", "output_names", "published_names"):
         assert getattr(loaded, table) == getattr(run, table), table
-    for table in ("time", "states", "inputs", "outputs", "published"):
-        np.testing.assert_allclose(getattr(loaded, table), getattr(run, table), rtol=1e-12,
-                                   atol=0, err_msg=table)
+    for table in ("time", "states", "inputs", "outputs", "published"):  # to the last bit
+        np.testing.assert_array_equal(getattr(loaded, table), getattr(run, table),
+                                      err_msg=table)
     assert loaded.units == run.units
     assert loaded.stop_reason == run.stop_reason
     assert loaded.info == {"amplitude_deg": 90.0, "cones": [[0.0, 0.0], [0.0, 0.0]],
