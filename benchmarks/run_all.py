@@ -26,6 +26,7 @@ import bench_ride
 import bench_simulate
 import bench_tir
 import bench_tires
+import readme_table
 from report import markdown_table
 
 HERE = Path(__file__).resolve().parent
@@ -77,6 +78,9 @@ def main(argv: list[str] | None = None) -> None:
         "the baseline's (< 1 is faster), measured in the same run; medians.\n\n" + table)
     print(table)
     print(f"written to {arguments.out}", file=sys.stderr)
+    if not arguments.quick and not arguments.only and arguments.out == HERE / "results":
+        readme_table.rewrite()  # the README quotes the last full run, never an older one
+        print(f"and the table of {readme_table.README}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
+import readme_table  # noqa: E402
 from report import Row, markdown_table, rows_from_json  # noqa: E402
 
 
@@ -27,3 +28,17 @@ def test_the_table_writes_ratios_below_one_as_fractions_and_reads_back():
     assert "| 1/2 | one by one | ratio ≤ 1/1.8 | yes |" in table
     assert "| ≤ 200 µs | yes |" in table
     assert rows_from_json([row.to_dict() for row in rows]) == rows
+
+
+def test_the_readme_quotes_the_last_full_benchmark_run():
+    """The README's performance table is the selection of results.json it would write now:
+    a benchmark run that moved a figure rewrote it (run_all.py), and a hand edit is caught."""
+    import json
+
+    results = json.loads(readme_table.RESULTS.read_text(encoding="utf-8"))
+    assert not results["quick"]
+    text = readme_table.README.read_text(encoding="utf-8")
+    written = text.split(readme_table.START)[1].split(readme_table.END)[0]
+    assert written == "\n" + readme_table.block(results)
+    assert len(readme_table.selected(rows_from_json(results["rows"]))) == \
+        len(readme_table.SELECTION)  # every selected case is in the run
