@@ -132,3 +132,11 @@ def test_a_signal_named_time_is_refused(tmp_path):
     for suffix in (".csv", ".mat", ".parquet"):
         with pytest.raises(ConfigError, match="named 'time'"):
             log.save(tmp_path / f"t{suffix}")
+
+
+def test_since_keeps_the_rows_from_an_instant_in_every_table(run):
+    later = run.since(0.1)
+    kept = run.time >= 0.1
+    assert later.time[0] == run.time[kept][0] and later.time.size == int(kept.sum())
+    for table in ("states", "inputs", "outputs", "published", "substeps"):
+        np.testing.assert_array_equal(getattr(later, table), getattr(run, table)[kept])

@@ -404,22 +404,13 @@ def _tune(arguments: argparse.Namespace) -> int:
         stale = out / f"{result.scenario}_tuned.toml"
         stale.unlink(missing_ok=True)  # an older search's file must not look like this one's
         sys.stdout.write("no candidate beats the scenario as shipped: no tuned file written\n")
-    unit = _metric_unit(arguments.scenario, result.objective_metric)
+    unit = result.history.attrs["units"]["objective"]
     written.append(write_table(result.history, result.history.attrs["units"],
                                out / "tune_history.csv"))
     paths = save_figures({"tune_convergence.png": convergence_figure(result, unit),
                           "tune_comparison.png": comparison_figure(result, unit)}, out)
     sys.stdout.write("".join(f"{path}\n" for path in [*written, *paths]))
     return OK
-
-
-def _metric_unit(scenario: str, metric: str) -> str:
-    from vdc.scenarios import scenario_tables
-    from vdc.scenarios.measures import get_measure
-
-    table = scenario_tables(scenario).tables.get("metrics", {}).get(metric, {})
-    measure = get_measure(table.get("compute", metric))
-    return measure.unit_for({k: v for k, v in table.items() if k in measure.options}) or "-"
 
 
 def _tires(arguments: argparse.Namespace) -> int:

@@ -17,15 +17,13 @@ from __future__ import annotations
 
 import shutil
 import tempfile
-import xml.etree.ElementTree as ElementTree
-import zipfile
 from pathlib import Path
 
 import numpy as np
 
 from vdc.errors import ConfigError, SimulationError
+from vdc.fmi.model_description import description_root
 from vdc.plants.base import Plant
-from vdc.signals import signal_unit
 
 __all__ = ["FmuPlant", "STATE_PREFIX"]
 
@@ -44,8 +42,7 @@ def _fmpy():
 def _vdc_annotation(path: Path) -> dict[str, dict[str, str]]:
     """Input name → the attributes of its ``<Input>`` in the FMU's vdc annotation (empty
     for an FMU of another tool)."""
-    with zipfile.ZipFile(path) as archive:
-        root = ElementTree.fromstring(archive.read("modelDescription.xml"))
+    root = description_root(path)
     found = {}
     for parent in (*root.iter("Tool"), *root.iter("Annotation")):
         if parent.get("name") == "vdc" or parent.get("type") == "vdc":
@@ -94,8 +91,13 @@ class FmuPlant(Plant):
         self.input_names = tuple(v.name for v in self._inputs)
         self.output_names = tuple(v.name for v in self._outputs)
         self.state_names = tuple(v.name[len(STATE_PREFIX):] for v in self._states)
-        self.signal_units = {self._signal(v): v.unit or signal_unit(self._signal(v)) or ""
-                             for v in (*self._inputs, *self._outputs, *self._states)}
+        self.signal_units = {self._signal(v): v.unit
+                             for v in (*self._inputs, *self._outputs, *self._states) if v.unit}
+        """The model description's units (:attr:`units` takes vdc's signal table for the
+        rest, and names a signal neither knows)."""
+        self._references = {kind: [v.valueReference for v in variables] for kind, variables in
+                            (("inputs", self._inputs), ("outputs", self._outputs),
+                             ("states", self._states))}
         self._annotation = _vdc_annotation(self.path)
         self._instance = None
         self._unzipped: str | None = None
@@ -174,9 +176,7 @@ class FmuPlant(Plant):
             self._unzipped = tempfile.mkdtemp(prefix="vdc_fmu_")
             fmpy.extract(str(self.path), self._unzipped)
         self._instance = _Instance(self, self._unzipped)
-        self._instance.start({v.valueReference: float(value)
-                              for v, value in zip(self._states, np.asarray(x0, float),
-                                                  strict=True)})
+        self._instance.start(self._references["states"], x0)
 
     def output(self, t: float, x, u) -> np.ndarray:
         """The FMU's outputs with the inputs ``u`` set, at its current state (``x``, which the
@@ -192,8 +192,8 @@ class FmuPlant(Plant):
             The input vector.
         """
         instance = self._running()
-        instance.set(self._inputs, np.asarray(u, float))
-        return instance.get(self._outputs)
+        instance.set(self._references["inputs"], u)
+        return instance.get(self._references["outputs"])
 
     def period_function(self, dt: float, steps: int, integrator: str = "rk4",
                         compiled: bool = False, substeps: int = 1,
@@ -221,7 +221,7 @@ class FmuPlant(Plant):
         if integrator != "rk4" or substeps != 1 or rate_columns:
             raise ConfigError(f"{self!r} integrates with its own solver: integrator, substeps "
                               "and the RK4 guard do not apply")
-        return _FmuPeriod(self, float(dt), int(steps), bool(checked))
+        return _FmuPeriod(self, float(dt), bool(checked))
 
     # ----------------------------------------------------------------- the instance
     def _running(self) -> _Instance:
@@ -250,23 +250,25 @@ class _Instance:
             self.fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
                                  modelIdentifier=identifier,
                                  instanceName=plant.instance_name)
+            self._setter, self._getter = self.fmu.setReal, self.fmu.getReal
         else:
             self.fmu = FMU3Slave(guid=description.instantiationToken,
                                  unzipDirectory=unzipped, modelIdentifier=identifier,
                                  instanceName=plant.instance_name)
+            self._setter, self._getter = self.fmu.setFloat64, self.fmu.getFloat64
 
-    def start(self, states: dict[int, float]) -> None:
+    def start(self, references: list[int], values: np.ndarray) -> None:
+        """Instantiate and initialise, the variables ``references`` set to ``values`` first."""
         if self.version.startswith("2"):
             self.fmu.instantiate(callbacks=self._callbacks())
             self.fmu.setupExperiment(startTime=0.0)
-            self._call(self.fmu.setReal, list(states), list(states.values()))
+            self.set(references, values)
             self.fmu.enterInitializationMode()
-            self.fmu.exitInitializationMode()
         else:
             self.fmu.instantiate(logMessage=self._log3)
-            self._call(self.fmu.setFloat64, list(states), list(states.values()))
+            self.set(references, values)
             self.fmu.enterInitializationMode(startTime=0.0)
-            self.fmu.exitInitializationMode()
+        self.fmu.exitInitializationMode()
         self.time = 0.0
 
     def _callbacks(self):
@@ -300,16 +302,14 @@ class _Instance:
             said = "; ".join(self.messages[-3:]) or str(error)
             raise SimulationError(f"{self.plant!r} at t = {self.time:.6g} s: {said}") from None
 
-    def set(self, variables, values: np.ndarray) -> None:
-        if variables:
-            setter = self.fmu.setReal if self.version.startswith("2") else self.fmu.setFloat64
-            self._call(setter, [v.valueReference for v in variables], list(map(float, values)))
+    def set(self, references: list[int], values: np.ndarray) -> None:
+        if references:
+            self._call(self._setter, references, np.asarray(values, float).tolist())
 
-    def get(self, variables) -> np.ndarray:
-        if not variables:
+    def get(self, references: list[int]) -> np.ndarray:
+        if not references:
             return np.zeros(0)
-        getter = self.fmu.getReal if self.version.startswith("2") else self.fmu.getFloat64
-        return np.asarray(self._call(getter, [v.valueReference for v in variables]), float)
+        return np.asarray(self._call(self._getter, references), float)
 
     def step(self, dt: float) -> None:
         self._call(self.fmu.doStep, self.time, dt)
@@ -324,13 +324,14 @@ class _Instance:
 
 
 class _FmuPeriod:
-    """``steps`` FMU steps per call, shaped as a plant's period function."""
+    """FMU steps of ``dt``, one per input column of a call, shaped as a plant's period
+    function."""
 
-    def __init__(self, plant: FmuPlant, dt: float, steps: int, checked: bool) -> None:
-        self.plant, self.dt, self.steps, self.checked = plant, dt, steps, checked
+    def __init__(self, plant: FmuPlant, dt: float, checked: bool) -> None:
+        self.plant, self.dt, self.checked = plant, dt, checked
 
     def views(self, x0, inputs):
-        """(X, Y, y_next[, ok]) of ``steps`` FMU steps from ``x0`` with the inputs ``inputs``.
+        """(X, Y, y_next[, ok]) of one FMU step per column of ``inputs``, from ``x0``.
 
         Parameters
         ----------
@@ -340,17 +341,17 @@ class _FmuPeriod:
             One input column per step.
         """
         plant = self.plant
-        instance = plant._running()
+        instance, references = plant._running(), plant._references
         inputs = np.asarray(inputs, float).reshape(len(plant.input_names), -1)
         steps = inputs.shape[1]
         states = np.empty((len(plant.state_names), steps))
         outputs = np.empty((len(plant.output_names), steps))
         for k in range(steps):
-            instance.set(plant._inputs, inputs[:, k])
-            outputs[:, k] = instance.get(plant._outputs)
+            instance.set(references["inputs"], inputs[:, k])
+            outputs[:, k] = instance.get(references["outputs"])
             instance.step(self.dt)
-            states[:, k] = instance.get(plant._states)
-        measured = instance.get(plant._outputs)
+            states[:, k] = instance.get(references["states"])
+        measured = instance.get(references["outputs"])
         results = [states, outputs, measured]
         if self.checked:
             sound = np.isfinite(states).all() and np.isfinite(outputs).all()

@@ -226,13 +226,14 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
         [m/s] the initial speed where ``x0`` does not give it.
     """
     from vdc.maneuvers import Maneuver
+    from vdc.simulation.controller import named_controllers
     from vdc.simulation.fused_loop import FusedLoop, laws_of
     from vdc.simulation.wiring import wire
 
     identifier = _checked_identifier(identifier)
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise ConfigError(f"substeps must be a whole number >= 1; got {substeps!r}")
-    named = {} if controllers is None else _named(controllers)
+    named = {} if controllers is None else named_controllers(controllers)
     laws = {}
     for name, controller in named.items():
         law = laws_of({name: controller}, plant.output_names, required=False)
@@ -266,8 +267,7 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
         variables.append(FmuVariable(_free(name, variables), OUTPUT, "y", row, units[name],
                                      None, "plant output"))
     if loop is not None:
-        functions["controllers"] = _renamed(loop.controller_function(),
-                                            f"{identifier}_controllers")
+        functions["controllers"] = loop.controller_function(f"{identifier}_controllers")
         for index, name in enumerate(loop.published_names):
             variables.append(FmuVariable(_free(name, variables), OUTPUT, "p", index,
                                          wiring.published_units[name], None,
@@ -309,12 +309,6 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
                      if wiring.inputs_index[name] not in commanded})
 
 
-def _named(controllers) -> dict:
-    from vdc.simulation.controller import named_controllers
-
-    return named_controllers(controllers)
-
-
 def _given_signals(plant, named: dict, laws: dict) -> tuple[dict, dict]:
     """What the controllers read from ``r``, as constant schedules (plant inputs: their
     demands) and references (the rest), so that the wiring routes each to an FMU input."""
@@ -342,13 +336,6 @@ def _given_unit(name: str, units: dict) -> str:
 def _free(name: str, taken: list[FmuVariable]) -> str:
     """``name``, or ``y.NAME`` where an input already has that name."""
     return f"y.{name}" if any(v.name == name for v in taken) else name
-
-
-def _renamed(function: ca.Function, name: str) -> ca.Function:
-    inputs = [ca.MX.sym(function.name_in(i), function.sparsity_in(i))
-              for i in range(function.n_in())]
-    return ca.Function(name, inputs, function.call(inputs),
-                       function.name_in(), function.name_out())
 
 
 def _require_unique(variables: list[FmuVariable]) -> None:

@@ -18,8 +18,8 @@ import xml.etree.ElementTree as ElementTree
 from vdc._version import __version__
 from vdc.fmi.model import FmuModel, FmuVariable
 
-__all__ = ["FMI_VERSIONS", "base_unit", "instantiation_token", "model_description",
-           "variable_names"]
+__all__ = ["FMI_VERSIONS", "base_unit", "description_root", "instantiation_token",
+           "model_description", "variable_names"]
 
 FMI_VERSIONS = ("2.0", "3.0")
 """The FMI versions an FMU is exported in."""
@@ -211,6 +211,20 @@ def model_description(model: FmuModel, version: str, sources: list[str]) -> str:
     return ElementTree.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 
 
+def description_root(path) -> ElementTree.Element:
+    """The root element of an FMU's ``modelDescription.xml``.
+
+    Parameters
+    ----------
+    path : str or path
+        The ``.fmu`` file.
+    """
+    import zipfile
+
+    with zipfile.ZipFile(path) as archive:
+        return ElementTree.fromstring(archive.read("modelDescription.xml"))
+
+
 def variable_names(path, causality: str) -> list[str]:
     """The names of an FMU's variables of one causality, read from its model description
     (FMI 2.0 or 3.0).
@@ -222,9 +236,5 @@ def variable_names(path, causality: str) -> list[str]:
     causality : str
         ``input``, ``output``, ``parameter``, ``local``, ...
     """
-    import zipfile
-
-    with zipfile.ZipFile(path) as archive:
-        root = ElementTree.fromstring(archive.read("modelDescription.xml"))
-    return [element.get("name") for element in root.find("ModelVariables")
+    return [element.get("name") for element in description_root(path).find("ModelVariables")
             if element.get("causality") == causality]

@@ -111,17 +111,20 @@ def _per_wheel(value, wheels) -> dict:
 def _peak_slip_lines(axis, wheels, peak_slip, road_mu) -> None:
     """Each wheel's peak slip (one line where all wheels share it), in the wheel's colour."""
     peaks, frictions = _per_wheel(peak_slip, wheels), _per_wheel(road_mu, wheels)
-    shared = len(set(peaks.values())) == 1 and len(set(frictions.values())) == 1
+
+    def on(wheel: str) -> str:
+        mu = frictions.get(wheel)
+        return f" at μ = {mu:g}" if mu is not None else ""
+
+    if len(set(peaks.values())) == 1 and len(set(frictions.values())) == 1:
+        wheel, peak = next(iter(peaks.items()))
+        axis.axhline(peak, color="tab:red", linestyle="--", linewidth=1.0,
+                     label=f"tyre's peak slip{on(wheel)}: {peak:.3f}")
+        return
     colours = {line.get_label(): line.get_color() for line in axis.lines}
     for wheel, peak in peaks.items():
-        mu = frictions.get(wheel)
-        on = f" at μ = {mu:g}" if mu is not None else ""
-        if shared:
-            axis.axhline(peak, color="tab:red", linestyle="--", linewidth=1.0,
-                         label=f"tyre's peak slip{on}: {peak:.3f}")
-            return
         axis.axhline(peak, color=colours.get(wheel, "tab:red"), linestyle="--",
-                     linewidth=1.0, label=f"peak slip {wheel}{on}: {peak:.3f}")
+                     linewidth=1.0, label=f"peak slip {wheel}{on(wheel)}: {peak:.3f}")
 
 
 def _regulated_interval(axis, run, wheels, speed: str, handback_speed: float,

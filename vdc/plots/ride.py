@@ -128,7 +128,7 @@ def ride_figure(run, *, speed: float, road_class: str | None = None,
     corners = [c for c in CORNERS if (f"suspension_travel_{c}" if c else "suspension_travel")
                in run]
     if long_run:
-        last = _last_seconds(run, TRACE_WINDOW)
+        last = run.since(run.time[-1] - TRACE_WINDOW)
         for axis, spread, base in zip((travel, holding), spreads,
                                       ("suspension_travel", "dynamic_tire_force"), strict=True):
             _trace_and_distribution(axis, spread, run, last, base, corners)
@@ -168,16 +168,6 @@ def _event_panels(run, road, comfort, road_name: str | None) -> None:
         comfort.set_ylabel(quantity_label(acceleration, acceleration.replace("_", " ")))
     for axis in (road, comfort):
         axis.set_xlabel("time [s]")
-
-
-def _last_seconds(run, seconds: float):
-    """The rows of ``run`` in its last ``seconds``."""
-    import dataclasses
-
-    rows = run.time >= run.time[-1] - seconds
-    return dataclasses.replace(run, time=run.time[rows], states=run.states[rows],
-                               inputs=run.inputs[rows], outputs=run.outputs[rows],
-                               published=run.published[rows], substeps=None)
 
 
 def _trace_and_distribution(trace, spread, run, shown, base: str, corners) -> None:

@@ -15,13 +15,13 @@ A parameter column's unit is its setting's (:mod:`vdc.scenarios.setting_units`: 
 from __future__ import annotations
 
 import csv
-import io
 from collections.abc import Mapping
 from pathlib import Path
 
 from vdc.errors import ConfigError
 from vdc.files import write_atomically
 from vdc.scenarios.setting_units import setting_for
+from vdc.simulation.result_files import csv_header, pyarrow_modules
 
 __all__ = ["NO_UNIT", "TABLE_FORMATS", "parameter_unit", "read_table", "write_table"]
 
@@ -71,18 +71,9 @@ def write_table(frame, units: Mapping[str, str], path: str | Path) -> Path:
         raise ConfigError(f"a table file is {' or '.join(TABLE_FORMATS)}; got {str(path)!r}")
     by_column = _units(frame, units)
     if path.suffix == ".csv":
-        text = io.StringIO()
-        writer = csv.writer(text, lineterminator="\n")
-        writer.writerow(by_column)
-        writer.writerow(by_column.values())
         rows = frame.to_csv(index=False, header=False, na_rep=MISSING)
-        return write_atomically(path, text.getvalue() + rows)
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" (or "
-                          "save to .csv)") from None
+        return write_atomically(path, csv_header(by_column) + rows)
+    pa, pq = pyarrow_modules()
     table = pa.Table.from_pandas(frame, preserve_index=False)
     fields = [table.schema.field(name).with_metadata({UNIT_KEY: by_column[name].encode()})
               for name in table.schema.names]
@@ -118,8 +109,7 @@ def read_table(path: str | Path):
                             keep_default_na=False, na_values=[MISSING])
         frame.attrs["units"] = dict(zip(names, units, strict=True))
         return frame
-    import pyarrow.parquet as pq
-
+    _, pq = pyarrow_modules()
     table = pq.read_table(path)
     frame = table.to_pandas()
     frame.attrs["units"] = {field.name: (field.metadata or {}).get(UNIT_KEY, b"").decode()

@@ -60,8 +60,8 @@ from vdc.scenarios.table_files import NO_UNIT, parameter_unit
 from vdc.simulation.progress import ProgressBar
 from vdc.validation import choice_argument
 
-__all__ = ["AGGREGATES", "Bound", "ParetoFront", "Tunable", "TuneResult", "pareto_front",
-           "tune", "tuned_tables"]
+__all__ = ["AGGREGATES", "Bound", "ParetoFront", "Tunable", "TuneResult", "metric_unit",
+           "pareto_front", "tune", "tuned_tables"]
 
 AGGREGATES = ("mean", "max")
 """How the objective combines the cases: their mean, or the worst (largest)."""
@@ -271,9 +271,9 @@ class _Evaluator:
             except RunInterrupted as interrupt:  # Ctrl-C: the finished runs are cached
                 done = interrupt.result.table.to_dict("records")
                 self._keep([wanted[_sample_index(row, samples)] for row in done], done,
-                           interrupt.result.metrics, interrupt.result.units)
+                           interrupt.result.metrics)
                 raise
-            self._keep(wanted, result.table.to_dict("records"), result.metrics, result.units)
+            self._keep(wanted, result.table.to_dict("records"), result.metrics)
             self.runs += len(samples)
         records = [[self.records[self._key(values, case)] for case in self.cases]
                    for values in candidates]
@@ -281,16 +281,13 @@ class _Evaluator:
                                            for runs in records for r in runs)
         return records
 
-    def _keep(self, keys: list[str], rows: list[dict], metrics: Sequence[str],
-              units: Mapping[str, str]) -> None:
-        """Record the runs of ``rows`` under ``keys`` (in order), with the metrics' units, and
-        append them to the cache."""
+    def _keep(self, keys: list[str], rows: list[dict], metrics: Sequence[str]) -> None:
+        """Record the runs of ``rows`` under ``keys`` (in order) and append them to the cache."""
         lines = []
         for key, row in zip(keys, rows, strict=True):
             record = {"status": row["status"], "error": row["error"],
                       "passed": bool(row["passed"]) if row["status"] == STATUS_OK else False,
-                      "metrics": {m: float(row[m]) for m in metrics},
-                      "units": {m: units.get(m, "") for m in metrics}}
+                      "metrics": {m: float(row[m]) for m in metrics}}
             self.records[key] = record
             lines.append(json.dumps({"key": key, "record": record}))
         if self.cache_file is not None:
@@ -405,13 +402,23 @@ def _fingerprint(source) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _metric_unit_of(records: Sequence[dict], metric: str) -> str:
-    """The unit of ``metric`` as the runs' records give it (:data:`NO_UNIT` if none ran)."""
-    for record in records:
-        unit = record.get("units", {}).get(metric)
-        if unit is not None:
-            return unit or NO_UNIT
-    return NO_UNIT
+def metric_unit(scenario, metric: str) -> str:
+    """The unit of a scenario's metric, as its measure gives it with the scenario's options
+    (:data:`~vdc.scenarios.table_files.NO_UNIT` for a dimensionless one).
+
+    Parameters
+    ----------
+    scenario : str, path or mapping
+        A built-in scenario, a scenario file or its tables.
+    metric : str
+        The metric's name in the scenario.
+    """
+    from vdc.scenarios.measures import get_measure
+
+    table = scenario_source(scenario).tables.get("metrics", {}).get(metric, {})
+    measure = get_measure(table.get("compute", metric))
+    return measure.unit_for({k: v for k, v in table.items() if k in measure.options}) or \
+        NO_UNIT
 
 
 def _shipped_values(source, parameters: Sequence[Tunable]) -> dict[str, float]:
@@ -512,7 +519,7 @@ def tune(scenario, parameters: Sequence[Tunable], objective: str, *,
     history = pd.DataFrame(evaluator.history)
     history.attrs["units"] = {
         "generation": NO_UNIT, **{p.path: parameter_unit(p.path) for p in parameters},
-        "objective": _metric_unit_of(baseline_records, objective), "feasible": NO_UNIT,
+        "objective": metric_unit(scenario, objective), "feasible": NO_UNIT,
         "score": NO_UNIT, "failed": NO_UNIT}
     searched = history[history["generation"] != SHIPPED_GENERATION]
     if not evaluator.any_ran:
@@ -627,8 +634,8 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
                            fingerprint=_fingerprint(source),
                            requirement_bounds=requirement_bounds)
     candidates = [evaluator.values([point[p.path] for p in parameters]) for point in points]
-    rows, all_runs = [], evaluator.run(candidates)
-    for values, runs in zip(candidates, all_runs, strict=True):
+    rows = []
+    for values, runs in zip(candidates, evaluator.run(candidates), strict=True):
         one, feasible, _ = evaluator.judge(runs)
         two, _, _ = evaluator.judge(runs, objectives[1])
         rows.append({**values, objectives[0]: one, objectives[1]: two, "feasible": feasible})
@@ -640,8 +647,7 @@ def pareto_front(scenario, parameters: Sequence[Tunable], objectives: tuple[str,
         dominated = ok & (a <= a[i]) & (b <= b[i]) & ((a < a[i]) | (b < b[i]))
         on_front[i] = not dominated.any()
     table["on_front"] = on_front
-    records = [record for runs in all_runs for record in runs]
     table.attrs["units"] = {**{p.path: parameter_unit(p.path) for p in parameters},
-                            **{name: _metric_unit_of(records, name) for name in objectives},
+                            **{name: metric_unit(scenario, name) for name in objectives},
                             "feasible": NO_UNIT, "on_front": NO_UNIT}
     return ParetoFront(tuple(objectives), table)

@@ -250,25 +250,35 @@ class FusedLoop:
                 published_parts[i] = hold(values[offset], published_parts[i])
         return memory_parts, held_parts, published_parts
 
-    def controller_function(self) -> ca.Function:
+    def _sample_symbols(self) -> tuple[ca.MX, ...]:
+        """The symbols of what a tick's sample reads: memory, held, published, measured, tick
+        and R (the given signals)."""
+        return (ca.MX.sym("memory", self.memory0.size),
+                ca.MX.sym("held", len(self.command_rows)),
+                ca.MX.sym("published", len(self.published_names)),
+                ca.MX.sym("measured", len(self.measured_rows)), ca.MX.sym("tick"),
+                ca.MX.sym("R", len(self.given_schedules)))
+
+    def controller_function(self, name: str = "controllers") -> ca.Function:
         """The controllers' sample at one tick, apart from the plant: (memory, held,
         published, measured, tick, u, R) → (next memory, held commands, published values, the
         plant inputs applied: ``u`` with the commanded rows replaced). What an exported FMU
         (:mod:`vdc.fmi`) calls at each controller period, the same sample as the tick's.
+
+        Parameters
+        ----------
+        name : str
+            The function's name (the C function's, when generated).
         """
         n_u = len(self.wiring.plant.input_names)
-        memory = ca.MX.sym("memory", self.memory0.size)
-        held = ca.MX.sym("held", len(self.command_rows))
-        published = ca.MX.sym("published", len(self.published_names))
-        measured = ca.MX.sym("measured", len(self.measured_rows))
-        tick, u = ca.MX.sym("tick"), ca.MX.sym("u", n_u)
-        given = ca.MX.sym("R", len(self.given_schedules))
+        memory, held, published, measured, tick, given = self._sample_symbols()
+        u = ca.MX.sym("u", n_u)
         memory_parts, held_parts, published_parts = self._sample(
             memory, held, published, measured, tick, given, lambda row: u[row])
         command_of_row = dict(zip(self.command_rows, held_parts, strict=True))
         applied = ca.vertcat(*(command_of_row.get(row, u[row]) for row in range(n_u)))
         return ca.Function(
-            "controllers", [memory, held, published, measured, tick, u, given],
+            name, [memory, held, published, measured, tick, u, given],
             [ca.vertcat(*memory_parts, ca.MX(0, 1)), ca.vertcat(*held_parts, ca.MX(0, 1)),
              ca.vertcat(*published_parts, ca.MX(0, 1)), applied],
             ["memory", "held", "published", "measured", "tick", "u", "R"],
@@ -290,13 +300,8 @@ class FusedLoop:
         plant, wiring = self.wiring.plant, self.wiring
         n_x, n_u = len(plant.state_names), len(plant.input_names)
         x = ca.MX.sym("x", n_x)
-        memory = ca.MX.sym("memory", self.memory0.size)
-        held = ca.MX.sym("held", len(self.command_rows))
-        published = ca.MX.sym("published", len(self.published_names))
-        measured = ca.MX.sym("measured", len(self.measured_rows))
-        tick = ca.MX.sym("tick")
+        memory, held, published, measured, tick, given = self._sample_symbols()
         schedule = ca.MX.sym("U", n_u, steps)
-        given = ca.MX.sym("R", len(self.given_schedules))
         memory_parts, held_parts, published_parts = self._sample(
             memory, held, published, measured, tick, given, lambda row: schedule[row, 0])
         command_of_row = dict(zip(self.command_rows, held_parts, strict=True))

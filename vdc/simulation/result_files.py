@@ -29,7 +29,7 @@ import io
 import json
 import re
 import zipfile
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -41,7 +41,8 @@ from vdc.files import replacing, write_atomically
 if TYPE_CHECKING:
     from vdc.simulation.results import SimResult
 
-__all__ = ["FILE_FORMATS", "matlab_name", "read_result", "sidecar_of", "write_result"]
+__all__ = ["FILE_FORMATS", "csv_header", "matlab_name", "pyarrow_modules", "read_result",
+           "sidecar_of", "write_result"]
 
 TABLES = {"states": "state_names", "inputs": "input_names", "outputs": "output_names",
           "published": "published_names"}
@@ -112,18 +113,20 @@ def _columns(result: SimResult) -> dict[str, np.ndarray]:
     return {name: result[name] for name in result.signal_names}
 
 
-def _from_columns(meta: dict, time: np.ndarray, column: Callable[[str], np.ndarray]) -> dict:
-    """The keyword arguments of a SimResult from its metadata and its columns by name."""
-    arguments = {"time": np.asarray(time, dtype=float)}
-    for table, names_key in TABLES.items():
-        names = meta[names_key]
-        arguments[table] = (np.column_stack([column(n) for n in names]).astype(float)
-                            if names else np.empty((time.size, 0)))
-        arguments[names_key] = tuple(names)
+def _tables(meta: dict, column: Callable[[str], np.ndarray], rows: int) -> dict:
+    """Each logged table of the metadata, built from the columns by name."""
+    return {table: (np.column_stack([column(n) for n in meta[names_key]]).astype(float)
+                    if meta[names_key] else np.empty((rows, 0)))
+            for table, names_key in TABLES.items()}
+
+
+def _arguments(meta: dict, time: np.ndarray, tables: dict) -> dict:
+    """The keyword arguments of a SimResult from its metadata, time and tables."""
     substeps = meta.get("substeps")
-    arguments.update(stop_reason=meta["stop_reason"], info=meta["info"], units=meta["units"],
-                     substeps=None if substeps is None else np.asarray(substeps, dtype=int))
-    return arguments
+    return {"time": np.asarray(time, dtype=float), **tables,
+            **{names_key: tuple(meta[names_key]) for names_key in TABLES.values()},
+            "stop_reason": meta["stop_reason"], "info": meta["info"], "units": meta["units"],
+            "substeps": None if substeps is None else np.asarray(substeps, dtype=int)}
 
 
 def _incomplete(path: Path, error: Exception) -> ConfigError:
@@ -148,24 +151,38 @@ def _read_npz(path: Path) -> dict:
         raise _incomplete(path, error) from None
     if "substeps" not in meta:  # written before the substeps moved into the metadata
         meta["substeps"] = legacy.tolist() if legacy is not None and legacy.size else None
-    arguments = _from_columns(meta, arrays["time"], lambda name: None)
-    arguments.update({table: arrays[table] for table in TABLES})
-    return arguments
+    return _arguments(meta, arrays["time"], {table: arrays[table] for table in TABLES})
 
 
 # ----------------------------------------------------------------------------- .parquet
-def _pyarrow():
+def pyarrow_modules():
+    """``(pyarrow, pyarrow.parquet)``, or a ConfigError saying how to install them."""
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
         raise ConfigError("Parquet files need pyarrow: pip install \"vdc[parquet]\" "
-                          "(or save to .npz)") from None
+                          "(or save as .csv)") from None
     return pa, pq
 
 
+def csv_header(units: Mapping[str, str]) -> str:
+    """The two first lines of a CSV with units: the names, then their units.
+
+    Parameters
+    ----------
+    units : mapping of str to str
+        Column name → its unit, in column order.
+    """
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(units)
+    writer.writerow(units.values())
+    return text.getvalue()
+
+
 def _write_parquet(result: SimResult, path: Path) -> None:
-    pa, pq = _pyarrow()
+    pa, pq = pyarrow_modules()
     columns = {"time": result.time, **_columns(result)}
     units = {"time": "s", **result.units}
     fields = [pa.field(name, pa.float64(), metadata={UNIT_KEY: units[name].encode()})
@@ -178,7 +195,7 @@ def _write_parquet(result: SimResult, path: Path) -> None:
 
 
 def _read_parquet(path: Path) -> dict:
-    _, pq = _pyarrow()
+    _, pq = pyarrow_modules()
     try:
         table = pq.read_table(path)
     except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
@@ -190,23 +207,20 @@ def _read_parquet(path: Path) -> dict:
     meta = json.loads(metadata[METADATA_KEY])
     if "time" not in table.schema.names:
         raise ConfigError(f"{str(path)!r} has no 'time' column")
-    return _from_columns(meta, table.column("time").to_numpy(),
-                         lambda name: table.column(name).to_numpy())
+    time = table.column("time").to_numpy()
+    return _arguments(meta, time, _tables(meta, lambda name: table.column(name).to_numpy(),
+                                          time.size))
 
 
 # ----------------------------------------------------------------------------- .csv
 def _write_csv(result: SimResult, path: Path) -> None:
     columns = _columns(result)
-    units = {"time": "s", **result.units}
-    header = io.StringIO()
-    writer = csv.writer(header, lineterminator="\n")
-    writer.writerow(["time", *columns])
-    writer.writerow([units[name] for name in ("time", *columns)])
+    header = csv_header({"time": "s", **{name: result.units[name] for name in columns}})
     data = io.StringIO()
     np.savetxt(data, np.column_stack([result.time, *columns.values()]), fmt=CSV_DIGITS,
                delimiter=",")
     write_atomically(sidecar_of(path), _metadata_text(result))
-    write_atomically(path, header.getvalue() + data.getvalue())
+    write_atomically(path, header + data.getvalue())
 
 
 def _read_csv(path: Path) -> dict:
@@ -239,7 +253,8 @@ def _read_csv(path: Path) -> dict:
         meta = {"state_names": [], "input_names": [], "published_names": [],
                 "output_names": names[1:], "units": dict(zip(names[1:], units[1:], strict=True)),
                 "stop_reason": "time", "info": {}, "substeps": None}
-    return _from_columns(meta, by_name["time"], by_name.__getitem__)
+    return _arguments(meta, by_name["time"], _tables(meta, by_name.__getitem__,
+                                                     by_name["time"].size))
 
 
 # ----------------------------------------------------------------------------- .mat
@@ -287,8 +302,8 @@ def _read_mat(path: Path) -> dict:
     names = dict.fromkeys(n for key in TABLES.values() for n in meta[key])
     fields = _matlab_names(names)
     time = np.atleast_1d(np.asarray(content["time"], dtype=float))
-    return _from_columns(meta, time,
-                         lambda name: np.atleast_1d(np.asarray(signals[fields[name]], float)))
+    return _arguments(meta, time, _tables(
+        meta, lambda name: np.atleast_1d(np.asarray(signals[fields[name]], float)), time.size))
 
 
 WRITERS = {".npz": _write_npz, ".parquet": _write_parquet, ".csv": _write_csv,

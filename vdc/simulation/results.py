@@ -168,7 +168,20 @@ class SimResult:
         """
         if isinstance(every, bool) or not isinstance(every, int) or every < 1:
             raise ConfigError(f"every must be a whole number >= 1; got {every!r}")
-        rows = slice(None, None, every)
+        return self._rows(slice(None, None, every))
+
+    def since(self, start: float) -> SimResult:
+        """The rows of the run from time ``start`` [s] on.
+
+        Parameters
+        ----------
+        start : float
+            The first instant kept [s].
+        """
+        return self._rows(self.time >= start)
+
+    def _rows(self, rows) -> SimResult:
+        """The run with only ``rows`` (a slice or a mask over the rows) of every table."""
         return dataclasses.replace(
             self, time=self.time[rows], states=self.states[rows], inputs=self.inputs[rows],
             outputs=self.outputs[rows], published=self.published[rows],
