@@ -22,6 +22,10 @@ SELECTION = (
     ("PlanarVehicle + MF, 1 ms RK4, 10 s", "C-loop limit"),
     ("PlanarVehicle + MF, 1 ms RK4, 10 s", "open loop, compiled"),
     ("PlanarVehicle + MF, 1 ms RK4, 10 s", "closed loop 100 Hz, compiled"),
+    ("open loop at equal accuracy, PlanarVehicle + MF, 10 s sine steer + braking",
+     "RK4 1 ms, guarded"),
+    ("open loop at equal accuracy, PlanarVehicle + MF, 10 s sine steer + braking",
+     "ETDRK4 10 ms (default), guarded"),
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "fused, compiled"),
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "numeric (Python controller), compiled"),
     ("rule-based ABS 1 kHz, stop 100 to 15 km/h", "fused, compiled"),
@@ -35,11 +39,13 @@ SELECTION = (
     ("command line: import time before it answers", "vdc --help"),
     ("command line: import time before it answers", "vdc scenarios"),
 )
-"""(benchmark, case) of the rows the README shows; a case matches with its ``(p99 …)``."""
+"""(benchmark, case) of the rows the README shows; a case matches with its ``(p99 …)`` or
+``(worst gap …)``."""
 
 
 def _matches(row: Row, group: str, case: str) -> bool:
-    return row.group == group and (row.case == case or row.case.startswith(f"{case} (p99"))
+    return row.group == group and (row.case == case or row.case.startswith(f"{case} (p99")
+                                   or row.case.startswith(f"{case} (worst gap"))
 
 
 def selected(rows: list[Row]) -> list[Row]:

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import bench_batch
 import bench_cli
+import bench_exponential
 import bench_fused
 import bench_mpc
 import bench_ride
@@ -37,6 +38,7 @@ def benchmarks(quick: bool) -> dict:
     repeats = 3 if quick else 7
     return {
         "simulate": lambda: bench_simulate.measure(repeats, 2.0 if quick else 10.0),
+        "exponential": lambda: bench_exponential.measure(3 if quick else 5),
         "fused": lambda: bench_fused.measure(repeats),
         "batch": lambda: bench_batch.measure(100 if quick else 1000),
         "mpc": lambda: bench_mpc.measure(100 if quick else 400, 20 if quick else 40),

@@ -5,6 +5,10 @@ the FMU cannot do is refused, naming why."""
 
 from __future__ import annotations
 
+from pathlib import Path
+from xml.etree import ElementTree
+from zipfile import ZipFile
+
 import numpy as np
 import pytest
 
@@ -27,6 +31,7 @@ from vdc.plants.actuators import BAR  # noqa: E402
 from vdc.simulation import Standstill  # noqa: E402
 from vdc.simulation.results import SimResult  # noqa: E402
 
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "scenarios"
 PLANT_STEP = 5e-4
 """[s] the ABS scenarios' plant step."""
 SPEED = 100 / 3.6
@@ -116,6 +121,31 @@ def test_the_plant_fmu_run_by_fmpy_equals_simulate_on_every_output(plant_fmu):
                        start_values=inputs, output=names)
     assert len(fmu) == native.time.size
     assert _worst(fmu, native, names, native.time.size) <= 1e-9
+
+
+def test_an_fmu_steps_its_plant_with_the_exponential_step_as_simulate_does(tmp_path,
+                                                                           capsys):
+    """ETDRK4 at its default 10 ms inside the FMU, stated in its model description; CVODES,
+    which has no fixed step, is refused (in the function and in the command)."""
+    path = export(tmp_path / "car.fmu", PLANT, speed=SPEED, integrator="etdrk4")
+    integrator = ElementTree.parse(ZipFile(path).open("modelDescription.xml")).find(
+        ".//vdc/Integrator")
+    assert integrator.get("method") == "etdrk4" and float(integrator.get("step")) == 0.01
+    inputs = {"steer_front": 0.03, "brake_pressure_command_fl": 20 * BAR, **ROAD}
+    native = simulate(PLANT, None, inputs, 1.0, x0={"vx": SPEED}, integrator="etdrk4",
+                      stability_guard=False)
+    names = _outputs(path)
+    fmu = simulate_fmu(str(path), stop_time=1.0, output_interval=0.01, start_values=inputs,
+                       output=names)
+    assert len(fmu) == native.time.size == 101
+    assert _worst(fmu, native, names, native.time.size) <= 1e-9
+    with pytest.raises(ConfigError, match="fixed step"):
+        export(tmp_path / "m.fmu", PLANT, integrator="cvodes")
+    scenario = tmp_path / "abs_cvodes.toml"
+    scenario.write_text((EXAMPLES / "abs_dry.toml").read_text(encoding="utf-8").replace(
+        "plant_step_s = 0.0005", 'integrator = "cvodes"'), encoding="utf-8")
+    assert main(["export-fmu", str(scenario), "--out", str(tmp_path / "c.fmu")]) == 2
+    assert "an FMU steps its plant with a fixed step" in capsys.readouterr().err
 
 
 class _Slave:

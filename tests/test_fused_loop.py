@@ -78,6 +78,21 @@ def test_esc_through_the_270_degree_sine_with_dwell(upper):
     assert numeric["esc_active"].any()  # it intervened: the moment law and allocation ran
 
 
+@pytest.mark.parametrize("controller", ["esc", "abs"])
+def test_the_exponential_step_fuses_like_rk4(controller):
+    """ETDRK4 at its default step (10 ms under the 100 Hz ESC, 2 ms under the ABS), the ABS
+    stop to standstill: the same steps and substeps, the same run."""
+    if controller == "esc":
+        make = lambda: {"esc": ESC(CAR.bicycle_parameters())}  # noqa: E731
+        test, options = sine_with_dwell_test(CAR.vehicle, 270.0, 80.0, None), {}
+    else:
+        make = lambda: {"abs": RuleBasedABS(CAR.vehicle)}  # noqa: E731
+        test, options = _pressure_braking(0.8, 0.8, 60.0), {"stop": [Standstill()]}
+    numeric, fused = both_loops(HYDRAULIC, make, test, integrator="etdrk4", **options)
+    assert_same_run(numeric, fused)
+    assert numeric.time[1] == pytest.approx(0.01 if controller == "esc" else 2e-3)
+
+
 def test_rule_based_abs_stops_on_split_mu_to_standstill():
     """Select-low rear and the yaw-moment delay on split μ, to a standstill where the wheels
     lock at low speed: the stability guard substeps the same plant steps in both loops."""
@@ -200,7 +215,7 @@ def test_what_cannot_be_fused_is_named():
     with pytest.raises(ConfigError, match="cannot be fused as configured"):
         simulate(HYDRAULIC, {"esc": ESC(CAR.bicycle_parameters(), upper="mpc")},
                  step_steer(30.0), t_final=0.1, fused=True)
-    with pytest.raises(ConfigError, match="integrates with RK4"):
+    with pytest.raises(ConfigError, match="integrates with a fixed step"):
         simulate(CAR, [YawDamper()], step_steer(30.0), t_final=0.1, fused=True,
                  integrator="cvodes")
     with pytest.raises(ParameterError, match="fused must be True, False or 'auto'"):

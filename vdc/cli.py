@@ -462,8 +462,18 @@ def _export_fmu(arguments: argparse.Namespace) -> int:
     controllers = None if arguments.plant_only else assembled.make_controllers()
     target = Path(arguments.out)
     _writable_folder(str(target.parent), "--out")
-    path = export(target, assembled.plant, controllers, plant_step=assembled.spec.plant_step,
-                  fmi_version=arguments.fmi, speed=assembled.maneuver.initial_speed)
+    spec = assembled.spec
+    from vdc.plants.base import FIXED_STEP_INTEGRATORS
+    from vdc.simulation.wiring import default_plant_step
+
+    if spec.integrator not in FIXED_STEP_INTEGRATORS:
+        raise UsageError(f"{scenario.name} runs with integrator = {spec.integrator!r}; an FMU "
+                         f"steps its plant with a fixed step {FIXED_STEP_INTEGRATORS}")
+    step = spec.plant_step or default_plant_step(
+        spec.integrator, [c.dt for c in (controllers or {}).values()])
+    path = export(target, assembled.plant, controllers, plant_step=step,
+                  fmi_version=arguments.fmi, speed=assembled.maneuver.initial_speed,
+                  integrator=spec.integrator)
     from vdc.fmi.model_description import variable_names
 
     inputs = variable_names(path, "input")
@@ -471,7 +481,8 @@ def _export_fmu(arguments: argparse.Namespace) -> int:
     sys.stdout.write(f"FMI {arguments.fmi} co-simulation FMU of {scenario.name}: "
                      f"{type(assembled.plant).__name__}"
                      f"{'' if controllers is None else ' closed by ' + ', '.join(controllers)}, "
-                     f"fixed-step RK4 at {assembled.spec.plant_step:g} s. The manoeuvre stays "
+                     f"fixed-step {spec.integrator.upper()} at {step:g} s. "
+                     "The manoeuvre stays "
                      f"outside: its {len(inputs)} inputs are {', '.join(inputs)}\n")
     return OK
 

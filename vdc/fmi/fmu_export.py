@@ -100,9 +100,9 @@ def _build(sources: list[Path], library: Path) -> None:
         raise ConfigError(f"compiling the FMU failed:\n{built.stderr[-3000:]}")
 
 
-def export(path: str | Path, plant, controllers=None, *, plant_step: float = 1e-3,
+def export(path: str | Path, plant, controllers=None, *, plant_step: float | None = None,
            fmi_version: str = "2.0", substeps: int = 1, x0=None, speed: float = 0.0,
-           identifier: str | None = None) -> Path:
+           identifier: str | None = None, integrator: str = "rk4") -> Path:
     """Write the co-simulation FMU of ``plant`` (closed by ``controllers``) to ``path``.
 
     Parameters
@@ -113,25 +113,29 @@ def export(path: str | Path, plant, controllers=None, *, plant_step: float = 1e-
         The plant (with its actuators: ``series(HydraulicBrake(), car)``).
     controllers : Controller, sequence or mapping, optional
         Controllers with a symbolic law, sampled inside the FMU.
-    plant_step : float
-        h [s], the FMU's fixed RK4 step (:func:`vdc.simulate`'s ``plant_dt``).
+    plant_step : float, optional
+        h [s], the FMU's fixed plant step (:func:`vdc.simulate`'s ``plant_dt``; default as
+        there: 1 ms for RK4, 10 ms or the controllers' period for ETDRK4).
     fmi_version : {"2.0", "3.0"}
         The FMI version.
     substeps : int
-        RK4 steps inside each plant step.
+        Integrator steps inside each plant step.
     x0 : mapping or array_like, optional
         The initial state, the start of the ``x.*`` variables (as for :func:`vdc.simulate`).
     speed : float
         [m/s] the initial speed where ``x0`` does not give one.
     identifier : str, optional
         The model identifier (default: the file name, as a C name).
+    integrator : {"rk4", "etdrk4"}
+        The plant's fixed-step integrator inside the FMU (:func:`vdc.simulate`'s).
     """
     path = Path(path)
     choice_argument("fmi_version", fmi_version, FMI_VERSIONS)
     if path.suffix != ".fmu":
         raise ConfigError(f"an FMU file ends in .fmu; got {str(path)!r}")
     model = fmu_model(plant, controllers, identifier=identifier or _identifier(path),
-                      plant_step=plant_step, substeps=substeps, x0=x0, speed=speed)
+                      plant_step=plant_step, substeps=substeps, x0=x0, speed=speed,
+                      integrator=integrator)
     with tempfile.TemporaryDirectory() as work:
         folder = Path(work)
         sources = _sources(model, fmi_version, folder)

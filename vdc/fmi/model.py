@@ -7,7 +7,7 @@ common period):
 - at each step the controllers due sample what they measure (the plant outputs at the end of
   the step before) and what they are given (the FMU inputs they read), exactly as the fused
   loop's tick (:meth:`vdc.simulation.fused_loop.FusedLoop.controller_function`);
-- the plant advances ``T / h`` fixed RK4 steps of ``h`` (with ``substeps`` RK4 steps each)
+- the plant advances ``T / h`` fixed steps of ``h`` (RK4 or ETDRK4, with ``substeps`` steps each)
   with those commands held and the FMU inputs as set at each step (a communication step is
   any whole number of plant steps);
 - the outputs at a communication point are the plant's outputs at the state reached with the
@@ -35,6 +35,7 @@ import casadi as ca
 import numpy as np
 
 from vdc.errors import ConfigError
+from vdc.plants.base import FIXED_STEP_INTEGRATORS
 
 __all__ = ["FmuModel", "FmuVariable", "fmu_model", "setting_numbers"]
 
@@ -102,9 +103,9 @@ class FmuModel:
         ``step`` (x, u) → (x_next, y), ``outputs`` (x, u) → y and, with controllers,
         ``controllers`` (:meth:`~vdc.simulation.fused_loop.FusedLoop.controller_function`).
     plant_step : float
-        h [s], the fixed RK4 step.
+        h [s], the fixed plant step.
     substeps : int
-        RK4 steps inside each plant step.
+        Integrator steps inside each plant step.
     steps_per_tick : int
         Plant steps per tick T of the controllers (a communication step is any whole number
         of plant steps).
@@ -134,6 +135,8 @@ class FmuModel:
     command_rows: tuple[int, ...]
     roles: dict
     road_friction: dict
+    integrator: str = "rk4"
+    """The fixed-step integrator (:data:`vdc.plants.base.FIXED_STEP_INTEGRATORS`)."""
 
     @property
     def tick(self) -> float:
@@ -191,10 +194,11 @@ def _checked_identifier(identifier: str) -> str:
     return identifier
 
 
-def _plant_functions(plant, identifier: str, plant_step: float, substeps: int) -> dict:
+def _plant_functions(plant, identifier: str, plant_step: float, substeps: int,
+                     integrator: str) -> dict:
     n_x, n_u = len(plant.state_names), len(plant.input_names)
     x, u = ca.SX.sym("x", n_x), ca.SX.sym("u", n_u)
-    step = plant.step_function(plant_step, "rk4", substeps)
+    step = plant.step_function(plant_step, integrator, substeps)
     return {
         "step": ca.Function(f"{identifier}_step", [x, u], step(x, u), ["x", "u"],
                             ["x_next", "y"]),
@@ -203,8 +207,9 @@ def _plant_functions(plant, identifier: str, plant_step: float, substeps: int) -
     }
 
 
-def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
-              substeps: int = 1, x0=None, speed: float = 0.0) -> FmuModel:
+def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float | None,
+              substeps: int = 1, x0=None, speed: float = 0.0,
+              integrator: str = "rk4") -> FmuModel:
     """The content of the FMU of ``plant`` (closed by ``controllers`` when given).
 
     Parameters
@@ -215,22 +220,28 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
         Controllers that offer a symbolic law (a ConfigError names one that does not).
     identifier : str
         The model identifier (a C name).
-    plant_step : float
-        h [s], the fixed RK4 step.
+    plant_step : float or None
+        h [s], the fixed plant step (``None``: the integrator's default,
+        :func:`vdc.simulation.wiring.default_plant_step`).
     substeps : int
-        RK4 steps inside each plant step.
+        Integrator steps inside each plant step.
     x0 : mapping or array_like, optional
         The initial state (as for :func:`vdc.simulate`); default the plant rolling at
         ``speed``.
     speed : float
         [m/s] the initial speed where ``x0`` does not give it.
+    integrator : {"rk4", "etdrk4"}
+        The fixed-step integrator of the plant inside the FMU.
     """
     from vdc.maneuvers import Maneuver
     from vdc.simulation.controller import named_controllers
     from vdc.simulation.fused_loop import FusedLoop, laws_of
-    from vdc.simulation.wiring import wire
+    from vdc.simulation.wiring import default_plant_step, wire
 
     identifier = _checked_identifier(identifier)
+    if integrator not in FIXED_STEP_INTEGRATORS:
+        raise ConfigError(f"an FMU steps its plant with a fixed step {FIXED_STEP_INTEGRATORS}; "
+                          f"got integrator={integrator!r}")
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise ConfigError(f"substeps must be a whole number >= 1; got {substeps!r}")
     named = {} if controllers is None else named_controllers(controllers)
@@ -244,10 +255,12 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
                 f"plant alone and close {name!r} around the FMU (vdc.fmi.FmuPlant)")
         laws.update(law)
     schedules, references = _given_signals(plant, named, laws)
+    if plant_step is None:
+        plant_step = default_plant_step(integrator, [c.dt for c in named.values()])
     longest = max((float(c.dt) for c in named.values()), default=plant_step)
     test = Maneuver("fmu", schedules, max(1.0, 10 * longest), speed, references=references)
-    wiring = wire(plant, named, test, None, x0, plant_step, "rk4", False, False)
-    functions = _plant_functions(plant, identifier, plant_step, substeps)
+    wiring = wire(plant, named, test, None, x0, plant_step, integrator, False, False)
+    functions = _plant_functions(plant, identifier, plant_step, substeps, integrator)
     units = plant.units
     variables: list[FmuVariable] = []
     commanded = set(wiring.controlled)
@@ -296,7 +309,8 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
             initial["r"][variable.index] = variable.start
     description = (f"vdc {type(plant).__name__}" + (f" closed by {', '.join(named)}" if named
                                                     else "") +
-                   f": fixed-step RK4, h = {plant_step:g} s ({substeps} substeps)" +
+                   f": fixed-step {integrator.upper()}, h = {plant_step:g} s ({substeps} "
+                   "substeps)" +
                    (f", controllers every {plant_step * wiring.period:g} s" if named else "") +
                    "; a communication step is a whole number of h")
     return FmuModel(identifier, description, tuple(variables), functions, plant_step, substeps,
@@ -306,7 +320,7 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float,
                     {v.name: (plant.input_roles or {})[v.name] for v in variables
                      if v.storage == "u" and plant.input_roles},
                     {name: wheels for name, wheels in plant.road_friction_inputs.items()
-                     if wiring.inputs_index[name] not in commanded})
+                     if wiring.inputs_index[name] not in commanded}, integrator)
 
 
 def _given_signals(plant, named: dict, laws: dict) -> tuple[dict, dict]:

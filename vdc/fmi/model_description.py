@@ -4,7 +4,7 @@ Every variable carries its SI unit, defined in ``UnitDefinitions`` with its SI b
 exponents and factor where pint can read it (``km/h`` is m s⁻¹ × 1/3.6; ``rad`` counted as
 its own base unit, as FMI does). The fixed step and the integrator are stated three times:
 the model's description, ``DefaultExperiment stepSize`` and a ``vdc`` annotation
-(``<vdc><Integrator method="rk4" step="…" substeps="…" controllerPeriod="…"/>…</vdc>``);
+(``<vdc><Integrator method="rk4|etdrk4" step="…" substeps="…" controllerPeriod="…"/>…</vdc>``);
 FMI 3.0 also has the step as ``fixedInternalStepSize``. The annotation also gives each plant
 input's role (``<Input name="mu_fl" role="parameter" roadFrictionOf="fl"/>``), so that
 :class:`vdc.fmi.FmuPlant` knows which inputs a manoeuvre's road friction sets.
@@ -90,7 +90,7 @@ def _vdc_annotation(tool: ElementTree.Element, model: FmuModel) -> None:
 
 
 def _integrator(model: FmuModel) -> dict[str, str]:
-    return {"method": "rk4", "step": _number(model.plant_step),
+    return {"method": model.integrator, "step": _number(model.plant_step),
             "substeps": str(model.substeps), "controllerPeriod": _number(model.tick)}
 
 

@@ -27,6 +27,7 @@ import numpy as np
 from vdc.compiled import NumericFunction, compile_function
 from vdc.conventions import PARAMETER, SIGNAL_ROLES
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
+from vdc.plants.exponential_step import etdrk4_step, reduced_rates
 from vdc.signals import signal_unit
 from vdc.validation import choice_argument
 from vdc.validity import ValidityLimit
@@ -34,10 +35,19 @@ from vdc.validity import ValidityLimit
 if TYPE_CHECKING:  # python-control takes seconds to import; loaded where it is used
     import control
 
-__all__ = ["INTEGRATORS", "NamedValues", "Plant", "index_map", "named_vector"]
+__all__ = ["FIXED_STEP_INTEGRATORS", "GUARD_INTERVAL", "INTEGRATORS", "NamedValues", "Plant",
+           "index_map", "named_vector"]
 
-INTEGRATORS = ("rk4", "cvodes")
-"""Fixed-step classic Runge–Kutta (default), or SUNDIALS CVODES (BDF, stiff) per plant step."""
+INTEGRATORS = ("rk4", "etdrk4", "cvodes")
+"""Fixed-step classic Runge–Kutta (default); fixed-step exponential Runge–Kutta with the
+declared stiff states (the wheel spins) integrated in their linearisation
+(:mod:`vdc.plants.exponential_step`: a step chosen for accuracy, 10 ms by default); or
+SUNDIALS CVODES (BDF, stiff) per plant step."""
+GUARD_INTERVAL = 0.01
+"""[s] Spacing of the states whose stiff-mode rates the stability guard reads
+(:mod:`vdc.simulation.step_guard`; the period functions compute them)."""
+FIXED_STEP_INTEGRATORS = ("rk4", "etdrk4")
+"""The integrators with a fixed step (read by the stability guard, fused into a loop)."""
 
 
 def index_map(names: Sequence[str]) -> dict[str, int]:
@@ -295,6 +305,53 @@ class Plant:
             for name in modes))
         return tuple(modes), ca.Function("stiff_mode_rates", [x, u], [ca.densify(rates)])
 
+    def guard_rates(self, integrator: str, dt: float) -> tuple[tuple[str, ...],
+                                                               ca.Function | None]:
+        """(states, CasADi function (x, u) → decay rates σ [1/s]) that the stability guard of
+        a fixed-step ``integrator`` reads every 10 ms, ``None`` for the function where there
+        are none: for RK4 the declared stiff modes (:attr:`stiff_mode_rates`); for ETDRK4,
+        which integrates their linearisation exactly, the other states' rates with the stiff
+        ones relaxed and what the held linearisation can miss
+        (:func:`vdc.plants.exponential_step.reduced_rates`). Cached per (integrator, dt).
+
+        Parameters
+        ----------
+        integrator : str
+            One of :data:`FIXED_STEP_INTEGRATORS`.
+        dt : float
+            The plant step [s].
+        """
+        choice_argument("integrator", integrator, FIXED_STEP_INTEGRATORS)
+        if integrator == "rk4":
+            return self.stiff_mode_rates
+        cache = self.__dict__.setdefault("_guard_rates", {})
+        key = (integrator, float(dt))
+        if key not in cache:
+            cache[key] = reduced_rates(self, dt, max(GUARD_INTERVAL, float(dt)))
+        return cache[key]
+
+    def guard_readings(self, integrator: str, dt: float, states, inputs,
+                       columns: Sequence[int]):
+        """The rates the stability guard reads at ``columns`` of a period (an MX expression,
+        one column per entry, rows as :meth:`guard_rates`): at each column's state with the
+        next step's input held.
+
+        Parameters
+        ----------
+        integrator : str
+            One of :data:`FIXED_STEP_INTEGRATORS`.
+        dt : float
+            The plant step [s].
+        states, inputs : casadi.MX
+            Its X and U (one column per plant step).
+        columns : sequence of int
+            The columns read, ascending.
+        """
+        _, rates = self.guard_rates(integrator, dt)
+        columns = list(columns)
+        held = [min(c + 1, states.shape[1] - 1) for c in columns]
+        return rates.map(len(columns))(states[:, columns], inputs[:, held])
+
     def output_function(self, names: Sequence[str]) -> ca.Function:
         """CasADi function (x, u) → the outputs ``names`` alone (the others are not computed:
         what a fused loop's controllers measure).
@@ -472,18 +529,19 @@ class Plant:
     def step_function(self, dt: float, integrator: str = "rk4", substeps: int = 1) -> ca.Function:
         """One plant step (x_k, u_k) → (x_{k+1}, y_k) with the input held over the step.
 
-        With ``substeps`` = n > 1, RK4 takes n steps of dt / n inside the plant step (what
-        :class:`vdc.simulation.step_guard.StepGuard` asks for where the plant is too stiff for dt).
-        Built once per (dt, integrator, substeps) and cached on the plant.
+        With ``substeps`` = n > 1, a fixed-step integrator takes n steps of dt / n inside the
+        plant step (what :class:`vdc.simulation.step_guard.StepGuard` asks for where the plant
+        is too stiff for dt). Built once per (dt, integrator, substeps) and cached on the plant.
 
         Parameters
         ----------
         dt : float
             The plant step [s].
         integrator : str
-            ``"rk4"`` (fixed step) or ``"cvodes"`` (SUNDIALS, adaptive).
+            ``"rk4"``, ``"etdrk4"`` (fixed step: :mod:`vdc.plants.exponential_step`) or
+            ``"cvodes"`` (SUNDIALS, adaptive).
         substeps : int
-            RK4 steps of ``dt / substeps`` inside one plant step.
+            Steps of ``dt / substeps`` inside one plant step (fixed-step integrators).
         """
         choice_argument("integrator", integrator, INTEGRATORS)
         key = (float(dt), integrator, int(substeps))
@@ -494,14 +552,17 @@ class Plant:
 
     def _step_function(self, dt: float, integrator: str, substeps: int) -> ca.Function:
         x, u, x_dot, y = self._symbols
-        if integrator == "rk4":
-            x_next = self._rk4(x, u, x_dot, dt / substeps)
+        if integrator in FIXED_STEP_INTEGRATORS:
+            h = dt / substeps
+            x_next = (self._rk4(x, u, x_dot, h) if integrator == "rk4"
+                      else etdrk4_step(self, h))
             if substeps > 1:
-                sub = ca.Function("rk4_substep", [x, u], [x_next])
-                x_next = sub.mapaccum("rk4_substeps", int(substeps))(
+                sub = ca.Function(f"{integrator}_substep", [x, u], [x_next])
+                x_next = sub.mapaccum(f"{integrator}_substeps", int(substeps))(
                     x, ca.repmat(u, 1, int(substeps)))[:, -1]
-            return ca.Function("rk4_step", [x, u], [ca.densify(x_next), ca.densify(y)],
-                               ["x", "u"], ["x_next", "y"])
+            return ca.Function(f"{integrator}_step", [x, u],
+                               [ca.densify(x_next), ca.densify(y)], ["x", "u"],
+                               ["x_next", "y"])
         ode = ca.integrator(
             "cvodes_step", "cvodes", {"x": x, "p": u, "ode": x_dot}, 0.0, dt,
             {"abstol": 1e-9, "reltol": 1e-7},
@@ -530,13 +591,13 @@ class Plant:
 
         U holds one input column per step; X column k is x_{k+1}; Y column k is y_k; y_next is
         the output at the final state with the last input still held (what a sampled
-        controller measures next). With ``rate_columns``, S holds the declared stiff modes'
-        decay rates (:attr:`stiff_mode_rates`) at those columns of X, the input of the next
-        step held: what the RK4 guard reads, at no extra call. Built with
+        controller measures next). With ``rate_columns``, S holds the decay rates the stability
+        guard reads (:meth:`guard_rates`: for RK4 the declared stiff modes') at those columns
+        of X, the input of the next step held, at no extra call. Built with
         ``Function.mapaccum`` once per (dt, steps, integrator, compiled, substeps,
         rate_columns) and cached on the plant. ``compiled=True`` generates C, builds it with
         the system compiler and calls it through ctypes, falling back to the CasADi virtual
-        machine when there is no compiler (:mod:`vdc.compiled`). ``substeps``: RK4 substeps
+        machine when there is no compiler (:mod:`vdc.compiled`). ``substeps``: substeps
         per plant step (see :meth:`step_function`). With ``checked``, ok is 1 when every state
         and output of the period is finite and every output stays inside the plant's
         :meth:`validity_limits`, else 0: the closed loop looks for the cause only where it is
@@ -549,13 +610,13 @@ class Plant:
         steps : int
             Plant steps per call.
         integrator : str
-            ``"rk4"`` (fixed step) or ``"cvodes"`` (SUNDIALS, adaptive).
+            One of :data:`INTEGRATORS`.
         compiled : bool
             Generate and compile C (falls back to the virtual machine).
         substeps : int
-            RK4 substeps per plant step.
+            Substeps per plant step (fixed-step integrators).
         rate_columns : tuple of int
-            Columns of X at which to return the stiff modes' decay rates.
+            Columns of X at which to return the guard's decay rates.
         checked : bool
             Also return ok (finite and inside the validity limits).
         """
@@ -570,11 +631,11 @@ class Plant:
             states, outputs = period(x0, inputs)
             measured = self.dynamics(states[:, -1], inputs[:, -1])[1]
             results, names = [states, outputs, measured], ["X", "Y", "y_next"]
-            _, rates = self.stiff_mode_rates
+            _, rates = (self.guard_rates(integrator, dt) if integrator in
+                        FIXED_STEP_INTEGRATORS else ((), None))
             if rate_columns and rates is not None:
-                columns = list(rate_columns)
-                held = [min(c + 1, int(steps) - 1) for c in columns]
-                results.append(rates.map(len(columns))(states[:, columns], inputs[:, held]))
+                results.append(self.guard_readings(integrator, dt, states, inputs,
+                                                   rate_columns))
                 names.append("S")
             if checked:
                 results.append(self.sound(states, outputs))

@@ -33,6 +33,7 @@ from vdc.scenarios.registry import (
 )
 from vdc.scenarios.tables import Table, check_options, settable_defaults
 from vdc.simulation.run_log import MAX_PLANT_STEPS
+from vdc.simulation.wiring import DEFAULT_PLANT_STEP
 from vdc.tires import MODELS as TIRES
 from vdc.tires.mf_tire import tir_path
 
@@ -117,8 +118,9 @@ class ScenarioSpec:
         The controllers by name.
     duration : float or None
         The run's length [s] (default: the manoeuvre's).
-    plant_step : float
-        The plant step [s].
+    plant_step : float or None
+        The plant step [s] (``None``: the integrator's default,
+        :func:`vdc.simulation.wiring.default_plant_step`).
     integrator : str
         The plant's integrator.
     stop_at_standstill : bool
@@ -145,7 +147,7 @@ class ScenarioSpec:
     road_profile: dict[str, Any] | None
     controllers: dict[str, ComponentSpec]
     duration: float | None
-    plant_step: float
+    plant_step: float | None
     integrator: str
     stop_at_standstill: bool
     metrics: tuple[MetricSpec, ...]
@@ -343,12 +345,13 @@ def parse_spec(data: dict[str, Any], source: str, folder: Path | None = None) ->
 
     simulation = top.table("simulation") or Table({}, source, "simulation")
     duration = simulation.positive("duration_s", None)
-    plant_step = simulation.positive("plant_step_s", 1e-3)
+    plant_step = simulation.positive("plant_step_s", None)
     integrator = simulation.choice("integrator", INTEGRATORS, "rk4")
     standstill = simulation.get("stop_at_standstill", "boolean", False)
-    if duration is not None and duration / plant_step > MAX_PLANT_STEPS:
-        raise simulation.error("duration_s", f"{duration:g} s at plant_step_s = {plant_step:g} s "
-                                             f"is {duration / plant_step:.3g} plant steps, more "
+    shortest = plant_step or DEFAULT_PLANT_STEP  # the default step is never shorter
+    if duration is not None and duration / shortest > MAX_PLANT_STEPS:
+        raise simulation.error("duration_s", f"{duration:g} s at plant_step_s = {shortest:g} s "
+                                             f"is {duration / shortest:.3g} plant steps, more "
                                              f"than the {MAX_PLANT_STEPS:.0e} a run may take")
     if is_procedure(maneuver.kind):
         for key in ("duration_s", "stop_at_standstill"):

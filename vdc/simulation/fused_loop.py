@@ -2,7 +2,8 @@
 
 When every controller of a run offers a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`,
 :func:`vdc.simulate` builds one CasADi function for a **tick** (one controller period of P
-plant steps: the controllers due at the tick sample, then P RK4 steps with their commands held)
+plant steps: the controllers due at the tick sample, then P plant steps (RK4 or ETDRK4) with their
+commands held)
 and maps it over a **segment** of ticks with ``mapaccum``: no Python runs per control period.
 A segment ends with the tick that crosses the next boundary of
 :data:`~vdc.simulation.step_guard.JACOBIAN_INTERVAL`, so the regular segments are all alike
@@ -218,7 +219,8 @@ class FusedLoop:
         self.length = -(-self.boundary // self.period)
         """Ticks of the segment function: the most from any step to the next boundary."""
         self.signature = (
-            wiring.plant_dt, self.period, wiring.checked, tuple(self.command_rows),
+            wiring.plant_dt, wiring.integrator, self.period, wiring.checked,
+            tuple(self.command_rows),
             self.published_names, tuple(self.given_schedules),
             tuple((law.serialized, law.memory.tobytes(), route.ratio,
                    tuple(route.commands), tuple(route.published), tuple(route.measured),
@@ -293,7 +295,7 @@ class FusedLoop:
         steps : int
             Plant steps per controller period.
         substeps : int
-            RK4 substeps per plant step.
+            Integrator substeps per plant step.
         columns : tuple of int
             The plant steps of the tick whose stiff-mode rates the guard reads.
         """
@@ -308,7 +310,7 @@ class FusedLoop:
         applied = ca.vertcat(*(
             ca.repmat(command_of_row[row], 1, steps) if row in command_of_row
             else schedule[row, :] for row in range(n_u)))
-        period = plant.step_function(wiring.plant_dt, "rk4", substeps).mapaccum(
+        period = plant.step_function(wiring.plant_dt, wiring.integrator, substeps).mapaccum(
             "period", steps)
         states, outputs = period(x, applied)
         measured_next = plant.output_function(
@@ -316,10 +318,9 @@ class FusedLoop:
                                                                      applied[:, -1])
         held_next = ca.vertcat(*held_parts, ca.MX(0, 1))
         published_next = ca.vertcat(*published_parts, ca.MX(0, 1))
-        _, rates = plant.stiff_mode_rates
         if columns:
-            held_columns = [min(c + 1, steps - 1) for c in columns]
-            stiff = rates.map(len(columns))(states[:, list(columns)], applied[:, held_columns])
+            stiff = plant.guard_readings(wiring.integrator, wiring.plant_dt, states, applied,
+                                         columns)
         else:
             stiff = ca.MX(0, 1)
         return ca.Function(
@@ -353,7 +354,7 @@ class FusedLoop:
         ticks : int
             Ticks of the segment.
         substeps : int
-            RK4 substeps per plant step.
+            Integrator substeps per plant step.
         compiled : bool or str
             As for :meth:`function`.
         carry : tuple
@@ -384,7 +385,7 @@ class FusedLoop:
         ticks : int
             Ticks per call.
         substeps : int
-            RK4 substeps per plant step.
+            Integrator substeps per plant step.
         compiled : bool or str
             True, False or ``"cached"``.
         """

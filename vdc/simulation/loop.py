@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdc.errors import ConfigError, ParameterError, RunInterrupted, SimulationError
-from vdc.plants.base import NamedValues, Plant
+from vdc.plants.base import FIXED_STEP_INTEGRATORS, NamedValues, Plant
 from vdc.simulation import interrupts
 from vdc.simulation.controller import apply_command, check_first_command
 from vdc.simulation.loop_checks import first_stop, raise_non_finite
@@ -54,7 +54,7 @@ class Standstill:
 
 def simulate(
     plant: Plant, controllers=None, inputs=None, t_final: float | None = None, *,
-    x0=None, plant_dt: float = 1e-3, integrator: str = "rk4", stop: Sequence = (),
+    x0=None, plant_dt: float | None = None, integrator: str = "rk4", stop: Sequence = (),
     compiled: bool | str = "auto", progress: bool = False, stability_guard: bool = True,
     validity_limits: bool = True, log_every: int = 1, log: Sequence[str] | None = None,
     fused: bool | str = "auto",
@@ -78,10 +78,16 @@ def simulate(
         Initial state by name or a full vector. By name, the states left out are made
         consistent with the given ones: ``plant.initial_state(speed)`` at the given ``vx``
         (wheels rolling at that speed), else at the manoeuvre's initial speed.
-    plant_dt : float
-        Plant step [s]; every controller dt must be a multiple of it.
-    integrator : {"rk4", "cvodes"}
-        Fixed-step RK4, or the stiff CVODES solver per plant step (low-speed work).
+    plant_dt : float, optional
+        Plant step [s]; every controller dt must be a multiple of it. Default: 1 ms for RK4
+        and CVODES; for ETDRK4 10 ms, or the longest 10 ms / n that the controllers' periods
+        and ``t_final`` are multiples of (:func:`vdc.simulation.wiring.default_plant_step`).
+    integrator : {"rk4", "etdrk4", "cvodes"}
+        Fixed-step RK4; fixed-step exponential RK4 with the plant's declared stiff states (the
+        wheel spins) integrated in their linearisation, so that the step is set by the
+        chassis' accuracy and not by the wheels' stability (:mod:`vdc.plants.exponential_step`:
+        10 ms within 1e-3 of the peaks where RK4 needs 2 ms); or the stiff CVODES solver per
+        plant step (low-speed work).
     stop : sequence of callables
         ``condition(time, signals) -> bool array``, e.g. :class:`Standstill`; the run ends at
         the first sample where one holds.
@@ -91,8 +97,9 @@ def simulate(
     progress : bool
         Draw a progress bar on standard error.
     stability_guard : bool
-        With RK4 on a plant written as expressions (not an FMU, which steps itself), read the
-        plant's declared stiff modes every 10 ms and its Jacobian's
+        With RK4 or ETDRK4 on a plant written as expressions (not an FMU, which steps
+        itself), read the plant's declared stiff modes every 10 ms (for ETDRK4 what its step
+        leaves explicit: :mod:`vdc.plants.exponential_step`) and its Jacobian's
         eigenvalues at the start and every 0.5 s, and split the plant step into substeps
         where it exceeds RK4's stability limit (:mod:`vdc.simulation.step_guard`);
         ``SimulationError`` where 256 substeps would not do.
@@ -110,7 +117,8 @@ def simulate(
     fused : bool or "auto"
         Run plant and controllers as one generated function per segment of the run
         (:mod:`vdc.simulation.fused_loop`), with no Python per control period: possible when every
-        controller offers a ``symbolic_law`` and the integrator is RK4. "auto": whenever
+        controller offers a ``symbolic_law`` and the integrator has a fixed step (RK4 or
+        ETDRK4). "auto": whenever
         possible; ``True``: a ConfigError where it is not; ``False``: the numeric loop, which
         calls each controller's ``step``. Both give the same run to rounding.
 
@@ -123,8 +131,9 @@ def simulate(
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
     wiring = wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
                    validity_limits)
-    guard = (StepGuard(plant, wiring.plant_dt, compiled=wiring.compiled)
-             if stability_guard and integrator == "rk4" and plant.symbolic else None)
+    guard = (StepGuard(plant, wiring.plant_dt, compiled=wiring.compiled, integrator=integrator)
+             if stability_guard and integrator in FIXED_STEP_INTEGRATORS and plant.symbolic
+             else None)
     laws = _fused_laws(wiring, fused, integrator)
     return _run(wiring, stop, progress, guard, log_every, log, laws)
 
@@ -141,10 +150,11 @@ def _fused_laws(wiring: Wiring, fused: bool | str, integrator: str) -> dict | No
                               f"{type(wiring.plant).__name__} is no expression (it steps "
                               "itself): run it with fused=False or 'auto'")
         return None
-    if integrator != "rk4":
+    if integrator not in FIXED_STEP_INTEGRATORS:
         if fused is True:
-            raise ConfigError(f"a fused loop integrates with RK4; integrator={integrator!r} "
-                              "runs in the numeric loop (fused=False)")
+            raise ConfigError(f"a fused loop integrates with a fixed step "
+                              f"{FIXED_STEP_INTEGRATORS}; integrator={integrator!r} runs in "
+                              "the numeric loop (fused=False)")
         return None
     from vdc.simulation.fused_loop import laws_of
 

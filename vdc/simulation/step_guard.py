@@ -20,6 +20,14 @@ with n ≥ plant_dt / (:data:`SAFETY` h*)); inputs stay held over the plant step
 keep one row per plant step. Where even :data:`MAX_SUBSTEPS` would not do,
 :class:`~vdc.errors.SimulationError` names the time, the stiff state, its eigenvalue and h*.
 
+The same guard serves the exponential step (``integrator="etdrk4"``,
+:mod:`vdc.plants.exponential_step`), which integrates the declared stiff modes exactly: what
+it leaves explicit is the Schur complement S of the stiff block (the chassis with the wheels
+relaxed), whose eigenvalues must lie in RK4's region. For it the guard reads the diagonal of S
+(:func:`~vdc.plants.exponential_step.reduced_rates`) every :data:`GUARD_INTERVAL` and the
+eigenvalues of S every :data:`JACOBIAN_INTERVAL`; at 10 ms it substeps only below about
+1 m/s.
+
 Stiffness of the wheels is what this is for: the slip κ = (ωR − v)/max(|v|, v_min) gives the
 spin mode λ ≈ −C_κ R² / (I max(|v|, v_min)), which passes RK4's limit at 1 ms below about
 3 m/s, and the brake's T_b tanh(ω/ω_s) adds −T_b / (I ω_s) at a locked wheel.
@@ -35,13 +43,13 @@ import numpy as np
 
 from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import SimulationError
+from vdc.plants.base import GUARD_INTERVAL
+from vdc.plants.exponential_step import reduced_jacobian, split_rows
 from vdc.simulation.object_cache import ObjectCache
 
 __all__ = ["GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS", "SAFETY", "StabilityLimit",
            "StepGuard", "largest_stable_step", "rk4_amplification", "stable_steps"]
 
-GUARD_INTERVAL = 0.01
-"""[s] Spacing of the states whose declared stiff modes (a wheel's spin) the guard reads."""
 JACOBIAN_INTERVAL = 0.5
 """[s] Spacing of the readings of the full Jacobian's eigenvalues (any stiff mode)."""
 SAFETY = 0.7
@@ -170,16 +178,20 @@ class StepGuard:
     compiled : bool
         Read the Jacobian through compiled C (a run that is compiled anyway: ~10x faster a
         reading than the CasADi virtual machine).
+    integrator : str
+        The fixed-step integrator guarded (:data:`vdc.plants.base.FIXED_STEP_INTEGRATORS`).
     """
 
-    def __init__(self, plant, plant_dt: float, compiled: bool = False) -> None:
-        self.plant, self.plant_dt = plant, float(plant_dt)
+    def __init__(self, plant, plant_dt: float, compiled: bool = False,
+                 integrator: str = "rk4") -> None:
+        self.plant, self.plant_dt, self.integrator = plant, float(plant_dt), integrator
         self.stride = max(1, round(GUARD_INTERVAL / self.plant_dt))
         self.jacobian_stride = max(1, round(JACOBIAN_INTERVAL / self.plant_dt))
         self._jacobian = (_compiled_jacobian(plant) if compiled
                           else NumericFunction(plant.state_jacobian))
-        _, rates = plant.stiff_mode_rates
+        self._rate_names, rates = plant.guard_rates(integrator, self.plant_dt)
         self._rates = None if rates is None else NumericFunction(rates)
+        self._stiff, self._others = split_rows(plant)
         self._jacobian_count = 1
         self._columns: dict[int, tuple[int, ...]] = {}
         self._rate_limit = SAFETY * REAL_AXIS_LIMIT / self.plant_dt
@@ -285,8 +297,18 @@ class StepGuard:
         return max(counts), counts[1]
 
     # ------------------------------------------------------------------ the readings
+    def _explicit_jacobian(self, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray,
+                                                                         tuple[str, ...]]:
+        """(the Jacobian of what the integrator steps explicitly, its states): ∂f/∂x for RK4,
+        the Schur complement of the stiff block for ETDRK4."""
+        jacobian = self._jacobian(x, u)[0]
+        if self.integrator == "rk4" or not self._stiff:
+            return jacobian, self.plant.state_names
+        names = tuple(self.plant.state_names[row] for row in self._others)
+        return reduced_jacobian(jacobian, self._stiff, self._others, self.plant_dt), names
+
     def _jacobian_step(self, x: np.ndarray, u: np.ndarray) -> float:
-        return largest_stable_step(np.linalg.eigvals(self._jacobian(x, u)[0]))
+        return largest_stable_step(np.linalg.eigvals(self._explicit_jacobian(x, u)[0]))
 
     @staticmethod
     def _declared_step(rates: np.ndarray) -> float:
@@ -309,9 +331,9 @@ class StepGuard:
         limit = self._describe(time, x, u, step)
         if count > MAX_SUBSTEPS:
             raise SimulationError(
-                f"{type(self.plant).__name__}: RK4 is unstable at this step: "
-                f"{limit.describe(self.plant_dt)}, which would take {count} substeps (at most "
-                f"{MAX_SUBSTEPS}). Use plant_dt <= {SAFETY * limit.step:.3g} s or "
+                f"{type(self.plant).__name__}: {self.integrator.upper()} is unstable at this "
+                f"step: {limit.describe(self.plant_dt)}, which would take {count} substeps (at "
+                f"most {MAX_SUBSTEPS}). Use plant_dt <= {SAFETY * limit.step:.3g} s or "
                 f"integrator='cvodes'."
             )
         self.limit = limit
@@ -324,9 +346,10 @@ class StepGuard:
             rates = self._rates(x, u)[0].ravel()
             mode = int(np.argmax(rates))
             if math.isclose(self._declared_step(rates), step):
-                names, _ = self.plant.stiff_mode_rates
-                return StabilityLimit(time, step, names[mode], complex(-rates[mode]))
-        values, vectors = np.linalg.eig(self._jacobian(x, u)[0])
+                return StabilityLimit(time, step, self._rate_names[mode],
+                                      complex(-rates[mode]))
+        jacobian, names = self._explicit_jacobian(x, u)
+        values, vectors = np.linalg.eig(jacobian)
         critical = int(np.argmin(stable_steps(values)))
-        state = self.plant.state_names[int(np.argmax(np.abs(vectors[:, critical])))]
+        state = names[int(np.argmax(np.abs(vectors[:, critical])))]
         return StabilityLimit(time, step, state, complex(values[critical]))

@@ -36,7 +36,7 @@ advanced by a CasADi function that performs a whole period of RK4 steps in one c
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Real
 
@@ -44,15 +44,17 @@ import numpy as np
 
 from vdc.conventions import PARAMETER
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.plants.base import Plant, index_map
+from vdc.plants.base import INTEGRATORS, Plant, index_map
+from vdc.plants.exponential_step import EXPONENTIAL_STEP
 from vdc.signals import signal_unit
 from vdc.simulation.controller import Controller, named_controllers, published_names
 from vdc.simulation.loop_checks import Schedule, evaluate_schedule, require_positive_parameter
 from vdc.simulation.road_inputs import road_friction_schedules
 from vdc.simulation.run_log import MAX_PLANT_STEPS
+from vdc.validation import choice_argument
 
-__all__ = ["AUTO_COMPILE_STEPS", "FUSED_AUTO_COMPILE_STEPS", "OPEN_LOOP_PERIOD", "Wiring",
-           "wire"]
+__all__ = ["AUTO_COMPILE_STEPS", "DEFAULT_PLANT_STEP", "FUSED_AUTO_COMPILE_STEPS",
+           "OPEN_LOOP_PERIOD", "Wiring", "default_plant_step", "wire"]
 
 OPEN_LOOP_PERIOD = 0.5
 """[s] Plant time advanced per CasADi call when no controller sets a shorter period."""
@@ -197,6 +199,8 @@ class Wiring:
     maneuver: object
     x0: np.ndarray
     plant_dt: float
+    integrator: str
+    """The plant's integrator (:data:`vdc.plants.base.INTEGRATORS`)."""
     total: int
     period: int
     open_loop: list[tuple[int, str, Schedule]]
@@ -267,8 +271,8 @@ def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled
         The run's end [s].
     x0 : mapping or array_like, optional
         The initial state.
-    plant_dt : float
-        The plant step [s].
+    plant_dt : float or None
+        The plant step [s]; ``None``: the integrator's default (:func:`default_plant_step`).
     integrator : str
         The plant's integrator.
     compiled : bool or str
@@ -276,6 +280,7 @@ def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled
     validity_limits : bool
         Check the plant's validity limits.
     """
+    choice_argument("integrator", integrator, INTEGRATORS)
     named = named_controllers(controllers)
     schedules, references, maneuver = _schedules(inputs)
     road = road_friction_schedules(plant, getattr(maneuver, "road_friction", None))
@@ -284,6 +289,8 @@ def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled
         raise ConfigError(f"the manoeuvre gives {twice} both as road friction and as "
                           "schedules; give the road's friction once")
     schedules.update(road)
+    if plant_dt is None:
+        plant_dt = default_plant_step(integrator, [c.dt for c in named.values()], t_final)
     if not (isinstance(plant_dt, Real) and math.isfinite(plant_dt) and plant_dt > 0):
         raise ParameterError(f"plant_dt must be > 0 [s]; got {plant_dt!r}")
     total = _total_steps(t_final, maneuver, plant_dt)
@@ -300,7 +307,8 @@ def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled
     driven = {name for c in named.values() for name in c.output_names}
     return Wiring(
         plant=plant, controllers=named, rates=rates, references=references,
-        maneuver=maneuver, x0=initial, plant_dt=plant_dt, total=total, period=period,
+        maneuver=maneuver, x0=initial, plant_dt=plant_dt, integrator=integrator, total=total,
+        period=period,
         open_loop=[(inputs_index[n], n, s) for n, s in schedules.items() if n not in driven],
         overridden={n: s for n, s in schedules.items() if n in driven},
         controlled=[inputs_index[n] for n in driven], inputs_index=inputs_index,
@@ -312,6 +320,40 @@ def wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled
         checked=validity_limits,
         functions=_period_functions(plant, plant_dt, integrator, use_compiled,
                                     validity_limits))
+
+
+DEFAULT_PLANT_STEP = 1e-3
+"""[s] The default plant step of RK4 and CVODES."""
+
+
+def default_plant_step(integrator: str, controller_periods: Sequence[float] = (),
+                       t_final: float | None = None) -> float:
+    """The plant step a run takes when none is given [s]: :data:`DEFAULT_PLANT_STEP` for RK4
+    and CVODES; for ETDRK4 the longest of 10 ms / n (n = 1, 2, …;
+    :data:`vdc.plants.exponential_step.EXPONENTIAL_STEP`) that divides every controller's
+    period and ``t_final`` (1 ms with a 1 kHz controller, 10 ms with a 100 Hz one).
+
+    Parameters
+    ----------
+    integrator : str
+        The integrator.
+    controller_periods : sequence of float
+        The controllers' sample times [s].
+    t_final : float, optional
+        The run's end [s], when given.
+    """
+    if integrator != "etdrk4":
+        return DEFAULT_PLANT_STEP
+    spans = [float(p) for p in controller_periods
+             if isinstance(p, Real) and not isinstance(p, bool) and p > 0]
+    if isinstance(t_final, Real) and not isinstance(t_final, bool) and t_final > 0:
+        spans.append(float(t_final))
+    for parts in range(1, 10_001):
+        step = EXPONENTIAL_STEP / parts
+        if all(abs(span / step - round(span / step)) <= TIMING_TOLERANCE * span / step
+               and round(span / step) >= 1 for span in spans):
+            return step
+    return DEFAULT_PLANT_STEP
 
 
 def _period_functions(plant: Plant, plant_dt: float, integrator: str, compiled: bool,
