@@ -29,6 +29,8 @@ SELECTION = (
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "fused, compiled"),
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "numeric (Python controller), compiled"),
     ("rule-based ABS 1 kHz, stop 100 to 15 km/h", "fused, compiled"),
+    ("sweep of abs_dry, 1 worker, per run", "engine: the stop fused and compiled, one plant"),
+    ("sweep of abs_dry, 1 worker, per run", "sweep over road.mu (200 runs)"),
     ("1000 ABS stops x 3 s, 1 kHz, 2 cores", "fused compiled, batch on 2 processes"),
     ("1000 ABS stops x 3 s, 1 kHz, 2 cores", "batch against plain-Python RK4"),
     ("linear MPC, N = 20, per step", "vdc LinearMPC, condensed (OSQP)"),

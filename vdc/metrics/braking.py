@@ -146,13 +146,11 @@ def longest_lock(time, slip, vx, threshold: float = LOCK_SLIP,
     """
     time = np.asarray(time, float)
     locked = (np.asarray(slip, float) < threshold) & (np.asarray(vx, float) > min_speed)
-    longest = run_start = 0.0
-    for k in range(locked.size):
-        if locked[k] and (k == 0 or not locked[k - 1]):
-            run_start = time[k]
-        if locked[k]:
-            longest = max(longest, time[k] - run_start + (time[1] - time[0]))
-    return float(longest)
+    if not locked.any():
+        return 0.0
+    edges = np.diff(np.concatenate(([0], locked.astype(np.int8), [0])))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return float(np.max(time[ends] - time[starts] + (time[1] - time[0])))
 
 
 def slip_tracking_rms(slip, target, mask=None) -> float:

@@ -22,6 +22,7 @@ from vdc.maneuvers import Maneuver
 from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
 from vdc.maneuvers.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
 from vdc.params import load_toml, preset
+from vdc.scenarios.plant_reuse import plant_key, reused_plant
 from vdc.scenarios.registry import (
     ACTUATORS,
     CONTROLLERS,
@@ -94,6 +95,15 @@ def _tire(spec: ScenarioSpec, component: ComponentSpec | None):
 
 
 def _plant(spec: ScenarioSpec, parameters):
+    """(the vehicle plant, the plant with its actuators), kept for the next run built from
+    the same settings (:func:`vdc.scenarios.plant_reuse.reused_plant`)."""
+    key = plant_key(spec.plant.kind, spec.plant.settings, parameters,
+                    *((None, None) if c is None else (c.kind, c.settings)
+                      for c in (spec.tire, spec.tire_rear)), spec.actuators)
+    return reused_plant(key, lambda: _built_plant(spec, parameters))
+
+
+def _built_plant(spec: ScenarioSpec, parameters):
     plant_type = PLANTS[spec.plant.kind]
     arguments = {plant_type.parameters_argument: parameters, **spec.plant.settings}
     for key, component in (("tire", spec.tire), ("tire_rear", spec.tire_rear)):

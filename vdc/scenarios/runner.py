@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 
@@ -106,6 +107,21 @@ def _figure_options(scenario: Assembled, test) -> dict:
     axle = {"f": (tire, vehicle.static_load_front / 2),
             "r": (getattr(scenario.vehicle_plant, "rear_tire", None) or tire,
                   vehicle.static_load_rear / 2)}
-    slip = {w: float(peak_slip(*axle.get(w[:1], axle["f"]), value).braking_slip)
+    slip = {w: _peak_braking_slip(*axle.get(w[:1], axle["f"]), value)
             for w, value in mu.items()}
     return {"wheel_radius": vehicle.wheel_radius, "peak_slip": slip, "road_mu": mu}
+
+
+def _peak_braking_slip(tire, load: float, mu: float) -> float:
+    """The braking slip of the tyre's peak force at ``load`` [N] on ``mu``: a search, kept for
+    the runs of a sweep, whose plant and tyres are the same objects (a tyre that cannot be a
+    key is searched each time)."""
+    try:
+        return _kept_peak_braking_slip(tire, float(load), float(mu))
+    except TypeError:  # unhashable tyre
+        return float(peak_slip(tire, load, mu).braking_slip)
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_peak_braking_slip(tire, load: float, mu: float) -> float:
+    return float(peak_slip(tire, load, mu).braking_slip)

@@ -70,13 +70,32 @@ def with_values(tables: Mapping, values: Mapping[str, object]) -> dict:
     return tables
 
 
-def _run_one(source: ScenarioTables, values: Mapping[str, object]) -> dict:
-    """One run of the sweep: its metrics and verdict, or the error it raised."""
+ROAD = "road."
+"""The sweep paths of the road: they reach the plant as inputs (μ) or the manoeuvre, not the
+controllers' settings."""
+
+
+def _batch(samples: Sequence[Mapping]) -> tuple[int, int]:
+    """(runs, runs with the same controllers) of the sweep, for the compile policy
+    (:func:`vdc.simulation.wiring.batch_of`): the samples that differ from the first only in
+    their road share its controllers. The whole sweep's counts, whatever the workers: every
+    process then decides alike, so a sweep on a pool is the sweep one by one, bit for bit."""
+    first = {path: v for path, v in samples[0].items() if not path.startswith(ROAD)}
+    same = sum({path: v for path, v in s.items() if not path.startswith(ROAD)} == first
+               for s in samples)
+    return len(samples), same
+
+
+def _run_one(source: ScenarioTables, values: Mapping[str, object],
+             batch: tuple[int, int] = (1, 1)) -> dict:
+    """One run of the sweep: its metrics and verdict, or the error it raised. ``batch``: the
+    runs ahead in this process, and of them those with the same controllers."""
     from vdc.scenarios import Scenario
     from vdc.scenarios.spec import parse_spec
+    from vdc.simulation.wiring import batch_of
 
     try:
-        with interrupts.watching():
+        with interrupts.watching(), batch_of(*batch):
             spec = parse_spec(with_values(source.tables, values), source.source,
                               source.folder)
             result = Scenario(spec).run()
@@ -232,8 +251,9 @@ def _execute(source: ScenarioTables, samples: list[dict], workers: int,
     try:
         with interrupts.watching():
             if workers == 1:
+                batch = _batch(samples)
                 for index, values in enumerate(samples):
-                    records[index] = _run_one(source, values)
+                    records[index] = _run_one(source, values, batch)
                     bar.update(index + 1)
             else:
                 _execute_in_processes(source, samples, workers, records, bar)
@@ -258,8 +278,9 @@ def _submitted_deaf(pool: ProcessPoolExecutor, source: ScenarioTables,
     the main thread, the one that handles signals."""
     deaf = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if deaf else None
+    batch = _batch(samples)
     try:
-        return [pool.submit(_run_one, source, values) for values in samples]
+        return [pool.submit(_run_one, source, values, batch) for values in samples]
     finally:
         if deaf:
             signal.signal(signal.SIGINT, previous)
@@ -296,7 +317,7 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
         logger.warning("the process pool of the sweep broke; %d runs run again here, one "
                        "by one", len(lost))
         for index in lost:
-            records[index] = _run_one(source, samples[index])
+            records[index] = _run_one(source, samples[index], _batch(samples))
 
 
 DASK_RETRIES = 2
@@ -323,8 +344,9 @@ def _execute_on_dask(source: ScenarioTables, samples: list[dict], scheduler,
     futures = []
     try:
         with interrupts.watching():
-            futures = client.map(_run_one, [source] * len(samples), samples, pure=False,
-                                 retries=DASK_RETRIES)
+            batch = _batch(samples)
+            futures = client.map(_run_one, [source] * len(samples), samples,
+                                 [batch] * len(samples), pure=False, retries=DASK_RETRIES)
             index = {future.key: position for position, future in enumerate(futures)}
             for done, future in enumerate(as_completed(futures), start=1):
                 try:

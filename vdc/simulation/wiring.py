@@ -37,6 +37,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from numbers import Real
 
@@ -54,7 +56,7 @@ from vdc.simulation.run_log import MAX_PLANT_STEPS
 from vdc.validation import choice_argument
 
 __all__ = ["AUTO_COMPILE_STEPS", "DEFAULT_PLANT_STEP", "FUSED_AUTO_COMPILE_STEPS",
-           "OPEN_LOOP_PERIOD", "Wiring", "default_plant_step", "wire"]
+           "OPEN_LOOP_PERIOD", "Wiring", "batch_of", "default_plant_step", "wire"]
 
 OPEN_LOOP_PERIOD = 0.5
 """[s] Plant time advanced per CasADi call when no controller sets a shorter period."""
@@ -385,11 +387,38 @@ def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
     return plant.state_vector(x0, speed)
 
 
+_RUNS_AHEAD: ContextVar[tuple[int, int]] = ContextVar("runs_ahead", default=(1, 1))
+
+
+@contextmanager
+def batch_of(runs: int, same_controllers: int = 1):
+    """Runs started inside count as a batch for the "auto" compile policy: the runs of a
+    sweep or tune share their plant (:mod:`vdc.scenarios.plant_reuse`) and with it what is
+    compiled, so a compile pays off once over the batch. The plant's period functions count
+    ``runs`` times a run's steps; a fused loop's segment function, whose controllers'
+    constants are in its code, counts ``same_controllers`` times (the runs with the same
+    controllers: a sweep over road μ, not a tune of the controllers' thresholds).
+
+    Parameters
+    ----------
+    runs : int
+        The runs ahead that share the plant (the sweep's, or a worker's share of it).
+    same_controllers : int
+        Of those, the runs with the same controllers.
+    """
+    token = _RUNS_AHEAD.set((max(1, int(runs)), max(1, int(same_controllers))))
+    try:
+        yield
+    finally:
+        _RUNS_AHEAD.reset(token)
+
+
 def _want_compiled(compiled: bool | str, total_steps: int) -> bool:
     if compiled == "auto":
         from vdc.compiled import compiler
 
-        return compiler() is not None and total_steps >= AUTO_COMPILE_STEPS
+        return (compiler() is not None
+                and total_steps * _RUNS_AHEAD.get()[0] >= AUTO_COMPILE_STEPS)
     return bool(compiled)
 
 
@@ -406,6 +435,7 @@ def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
         return bool(compiled)
     from vdc.compiled import compiler
 
-    if compiler() is None or total_steps < AUTO_COMPILE_STEPS:
+    runs, same_controllers = _RUNS_AHEAD.get()
+    if compiler() is None or total_steps * runs < AUTO_COMPILE_STEPS:
         return False
-    return True if total_steps >= FUSED_AUTO_COMPILE_STEPS else "cached"
+    return True if total_steps * same_controllers >= FUSED_AUTO_COMPILE_STEPS else "cached"

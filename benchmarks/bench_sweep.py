@@ -1,0 +1,85 @@
+"""Benchmark: a sweep of the built-in ``abs_dry`` scenario against its stop run at the engine's
+speed.
+
+The engine's speed: the same stop (rule-based ABS at 500 Hz, 0.5 ms RK4, from 100 km/h to
+standstill) fused and compiled, run one by one on one plant object after a warm-up — what a
+run costs when nothing but the run is paid. Against it, per run, with one worker:
+
+- ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
+  share one plant object and, with the same controllers, one compiled fused loop);
+- ``sweep`` over ``vehicle.mass`` (every mass is another plant: its numbers are in the
+  generated code, so each run builds and loads its functions).
+
+Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). The mass
+sweep's miss is what a plant with its parameters as inputs of the generated code would remove.
+
+Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from report import Row, print_rows
+from timing import median_seconds
+
+from vdc import simulate
+from vdc.scenarios import builtin
+from vdc.scenarios.sweep import sweep
+from vdc.simulation import Standstill
+
+GROUP = "sweep of abs_dry, 1 worker, per run"
+
+
+def engine_seconds(repeats: int) -> float:
+    """[s] The stop fused and compiled, one plant, one by one (median after a warm-up)."""
+    scenario = builtin("abs_dry").assemble()
+    spec = scenario.spec
+
+    def run():
+        simulate(scenario.plant, scenario.make_controllers(), scenario.maneuver,
+                 plant_dt=spec.plant_step, stop=[Standstill("speed")], compiled=True,
+                 fused=True)
+
+    run()
+    return median_seconds(run, repeats)
+
+
+def sweep_seconds(parameter: str, values) -> tuple[float, int]:
+    """([s] per run of the sweep, its runs that failed)."""
+    start = time.perf_counter()
+    result = sweep("abs_dry", [{parameter: float(v)} for v in values])
+    failed = int((result.table["status"] != "ok").sum())
+    return (time.perf_counter() - start) / len(values), failed
+
+
+def measure(runs: int = 200, mass_runs: int = 10, repeats: int = 5) -> list[Row]:
+    """The rows: the engine's per-run time and each sweep's, as a ratio to it."""
+    engine = engine_seconds(repeats)
+    rows = [Row(GROUP, "engine: the stop fused and compiled, one plant", 1e3 * engine,
+                "ms/run")]
+    # masses this machine has not run before: a library compiled for one (kept on disk by the
+    # hash of its code) would make a second benchmark run cheaper than a user's new mass
+    masses = np.linspace(1420.0, 1580.0, mass_runs) + np.random.default_rng().uniform(0, 1)
+    for parameter, values in (("road.mu", np.linspace(0.4, 1.0, runs)),
+                              ("vehicle.mass", masses)):
+        seconds, failed = sweep_seconds(parameter, values)
+        failures = f", {failed} failed" if failed else ""
+        label = f"sweep over {parameter} ({len(values)} runs{failures})"
+        rows.append(Row(GROUP, label, 1e3 * seconds, "ms/run", ratio=seconds / engine,
+                        versus="engine: the stop fused and compiled, one plant", target=2.0))
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=200)
+    parser.add_argument("--mass-runs", type=int, default=10)
+    arguments = parser.parse_args()
+    print_rows(measure(arguments.runs, arguments.mass_runs))
+
+
+if __name__ == "__main__":
+    main()
