@@ -6,9 +6,12 @@ each run compiled three ways, medians of repeated runs taken in turn:
 - **fused** (``simulate(..., fused=True)``): plant and controller in one generated function
   per 0.5 s segment (:mod:`vdc.simulation.fused_loop`);
 - **numeric** (``fused=False``): the controller's Python ``step`` once per period;
-- **C-loop limit** (:class:`c_loop.CLoop`): a C loop around the plant's RK4 step alone, fed
-  the inputs the fused run applied, so it computes the same trajectory (checked) without any
-  controller: the floor for this model and integrator.
+- **C-loop limit (plant and laws)** (:class:`c_loop_laws.ClosedCLoop`): a C loop around the
+  plant's generated RK4 step and the controllers' generated laws, from the same schedules, so
+  it computes the same run (checked) with no guard, no checks and no Python: the floor for
+  this model, integrator and controllers, which the fused run is measured against (issue 32);
+- **C-loop limit (plant only)** (:class:`c_loop.CLoop`): a C loop around the plant's RK4 step
+  alone, fed the inputs the fused run applied (checked), for information: the laws' share.
 
 Cases: rule-based ABS at 1 kHz braking from 100 km/h on μ = 0.8 down to 15 km/h (where ABS
 judging ends); LQR ESC at 100 Hz through the 270° sine with dwell at 80 km/h.
@@ -22,6 +25,7 @@ import argparse
 
 import numpy as np
 from c_loop import CLoop
+from c_loop_laws import ClosedCLoop
 from report import Row, print_rows
 from timing import interleaved_medians
 
@@ -78,22 +82,35 @@ def measure(repeats: int = 5) -> list[Row]:
         if gap > 1e-9:
             raise RuntimeError(f"the C loop does not reproduce the fused run ({gap:.3g})")
         simulated = fused_run.time[-1] + PLANT_DT
+        closed = ClosedCLoop(PLANT, controllers(), test, PLANT_DT)
+        ticks = fused_run.time.size // closed.period  # the whole ticks before the stop
+        closed_states, _ = closed.run(ticks)
+        steps = ticks * closed.period
+        gap = np.max(np.abs(closed_states[:steps - 1] - fused_run.states[1:steps])
+                     / (1 + np.abs(closed_states[:steps - 1])))
+        if gap > 1e-9:
+            raise RuntimeError(f"the closed C loop does not reproduce the fused run ({gap:.3g})")
         run(True, guard=False)
         medians = interleaved_medians({
+            "closed limit": lambda closed=closed, ticks=ticks: closed.run(ticks),
             "limit": lambda loop=loop, x0=x0, u=applied: loop.run(x0, u),
             "fused": lambda run=run: run(True),
             "unguarded": lambda run=run: run(True, guard=False),
             "numeric": lambda run=run: run(False)}, repeats)
         limit, fused, unguarded, numeric = (medians[name] for name in (
             "limit", "fused", "unguarded", "numeric"))
+        closed_limit = medians["closed limit"] * simulated / (steps * PLANT_DT)
+        versus = "C-loop limit (plant and laws)"
         rows += [
-            Row(label, "C-loop limit (plant only)", simulated / limit, "x real time"),
+            Row(label, versus, simulated / closed_limit, "x real time"),
+            Row(label, "C-loop limit (plant only)", simulated / limit, "x real time",
+                ratio=limit / closed_limit, versus=versus),
             Row(label, "fused, compiled", simulated / fused, "x real time",
-                ratio=fused / limit, versus="C-loop limit", target=1.3),
+                ratio=fused / closed_limit, versus=versus, target=1.3),
             Row(label, "fused, compiled, no RK4 guard", simulated / unguarded, "x real time",
-                ratio=unguarded / limit, versus="C-loop limit"),
+                ratio=unguarded / closed_limit, versus=versus),
             Row(label, "numeric (Python controller), compiled", simulated / numeric,
-                "x real time", ratio=numeric / limit, versus="C-loop limit"),
+                "x real time", ratio=numeric / closed_limit, versus=versus),
         ]
     return rows
 

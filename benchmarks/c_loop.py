@@ -19,7 +19,7 @@ import numpy as np
 
 from vdc.compiled import build_library
 
-__all__ = ["CLoop"]
+__all__ = ["CLoop", "loop_entry"]
 
 DRIVER = r"""
 #include <stdlib.h>
@@ -49,6 +49,34 @@ int c_loop(const double* x0, const double* inputs, long long steps, double* stat
 """
 
 
+def loop_entry(name: str, functions, driver: str):
+    """The C function ``name`` of a library built from the generated C of ``functions`` with
+    ``driver`` (a C loop calling them) appended; RuntimeError without a C compiler.
+
+    Parameters
+    ----------
+    name : str
+        The driver's entry point (and the library's name).
+    functions : sequence of casadi.Function
+        The functions the driver calls, by their names.
+    driver : str
+        C source of the loop.
+    """
+    with tempfile.TemporaryDirectory() as work:
+        generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+        for function in functions:
+            generator.add(function)
+        generator.generate(work + os.sep)
+        source = Path(work) / f"{name}.c"
+        source.write_text(source.read_text() + driver)
+        library = build_library(source, name)
+    if library is None:
+        raise RuntimeError(f"the {name} limit needs a C compiler")
+    entry = getattr(ctypes.CDLL(str(library)), name)
+    entry.restype = ctypes.c_int
+    return entry
+
+
 class CLoop:
     """``steps`` RK4 steps of ``plant`` at ``plant_dt`` in one C call.
 
@@ -65,19 +93,8 @@ class CLoop:
         n_x, n_u, n_y = (len(plant.state_names), len(plant.input_names),
                          len(plant.output_names))
         self.sizes = (n_x, n_u, n_y)
-        with tempfile.TemporaryDirectory() as work:
-            generator = ca.CodeGenerator("c_loop.c", {"with_header": False})
-            generator.add(step)
-            generator.generate(work + os.sep)
-            source = Path(work) / "c_loop.c"
-            driver = DRIVER.replace("NX", str(n_x)).replace("NU", str(n_u)).replace(
-                "NY", str(n_y))
-            source.write_text(source.read_text() + driver)
-            library = build_library(source, "c_loop")
-        if library is None:
-            raise RuntimeError("the C-loop limit needs a C compiler")
-        self._entry = ctypes.CDLL(str(library)).c_loop
-        self._entry.restype = ctypes.c_int
+        driver = DRIVER.replace("NX", str(n_x)).replace("NU", str(n_u)).replace("NY", str(n_y))
+        self._entry = loop_entry("c_loop", [step], driver)
 
     def run(self, x0: np.ndarray, inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(states, outputs), one row per step, for ``inputs`` (steps, n_u) from ``x0``."""
