@@ -8,12 +8,14 @@ run costs when nothing but the run is paid. Against it, per run, with one worker
 - ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
   share one plant object and, with the same controllers, one compiled fused loop);
 - ``sweep`` over ``vehicle.mass`` (every mass is another plant: its numbers are in the
-  generated code, so each run builds and loads its functions).
+  generated code, so each run builds and loads its functions);
+- ``sweep`` over the ABS's ``deceleration_threshold``, what a tune of its thresholds runs (one
+  plant, but every threshold is another fused function: the law's constants are in its code).
 
-Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). The mass
-sweep's miss is what a plant with its parameters as inputs of the generated code would remove.
+Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). The misses of
+the last two are what parameters as inputs of the generated code would remove.
 
-Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 10]
+Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 5]
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ def sweep_seconds(parameter: str, values) -> tuple[float, int]:
     return (time.perf_counter() - start) / len(values), failed
 
 
-def measure(runs: int = 200, mass_runs: int = 10, repeats: int = 5) -> list[Row]:
+def measure(runs: int = 200, mass_runs: int = 5, repeats: int = 5) -> list[Row]:
     """The rows: the engine's per-run time and each sweep's, as a ratio to it."""
     engine = engine_seconds(repeats)
     rows = [Row(GROUP, "engine: the stop fused and compiled, one plant", 1e3 * engine,
@@ -63,8 +65,10 @@ def measure(runs: int = 200, mass_runs: int = 10, repeats: int = 5) -> list[Row]
     # masses this machine has not run before: a library compiled for one (kept on disk by the
     # hash of its code) would make a second benchmark run cheaper than a user's new mass
     masses = np.linspace(1420.0, 1580.0, mass_runs) + np.random.default_rng().uniform(0, 1)
+    thresholds = np.linspace(14.0, 22.0, mass_runs)  # [m/s²] what a tune of the ABS tries
     for parameter, values in (("road.mu", np.linspace(0.4, 1.0, runs)),
-                              ("vehicle.mass", masses)):
+                              ("vehicle.mass", masses),
+                              ("controllers.abs.deceleration_threshold", thresholds)):
         seconds, failed = sweep_seconds(parameter, values)
         failures = f", {failed} failed" if failed else ""
         label = f"sweep over {parameter} ({len(values)} runs{failures})"
@@ -76,7 +80,8 @@ def measure(runs: int = 200, mass_runs: int = 10, repeats: int = 5) -> list[Row]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=200)
-    parser.add_argument("--mass-runs", type=int, default=10)
+    parser.add_argument("--mass-runs", type=int, default=5,
+                        help="runs of the mass and of the threshold sweeps")
     arguments = parser.parse_args()
     print_rows(measure(arguments.runs, arguments.mass_runs))
 

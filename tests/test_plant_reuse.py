@@ -79,7 +79,9 @@ def test_a_sweep_counts_the_runs_with_the_same_controllers():
     road = [{"road.mu": mu} for mu in (0.3, 0.6, 0.9)]
     assert _batch(road) == (3, 3)
     tune = [{"controllers.abs.deceleration_threshold": d, "road.mu": 0.5} for d in (10, 20)]
-    assert _batch(tune) == (2, 1)
+    assert _batch(tune) == (2, 1)  # one plant, other controllers each run
+    masses = [{"vehicle.mass": m} for m in (1450.0, 1500.0, 1550.0)]
+    assert _batch(masses) == (1, 1)  # another plant each run: nothing to share
     assert _batch(road * 2) == (6, 6)  # the sweep's, on any number of workers
 
 

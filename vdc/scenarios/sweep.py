@@ -70,20 +70,31 @@ def with_values(tables: Mapping, values: Mapping[str, object]) -> dict:
     return tables
 
 
-ROAD = "road."
+ROAD = ("road.",)
 """The sweep paths of the road: they reach the plant as inputs (μ) or the manoeuvre, not the
 controllers' settings."""
+PLANT_PATHS = ("vehicle.", "tire.", "tire_rear.", "plant.")
+"""The sweep paths a plant is built from (:mod:`vdc.scenarios.plant_reuse`)."""
+
+
+def _sharing(samples: Sequence[Mapping], counted) -> int:
+    """How many samples agree with the first on every path for which ``counted(path)``."""
+    def part(sample):
+        return {path: value for path, value in sample.items() if counted(path)}
+
+    first = part(samples[0])
+    return sum(part(sample) == first for sample in samples)
 
 
 def _batch(samples: Sequence[Mapping]) -> tuple[int, int]:
-    """(runs, runs with the same controllers) of the sweep, for the compile policy
-    (:func:`vdc.simulation.wiring.batch_of`): the samples that differ from the first only in
-    their road share its controllers. The whole sweep's counts, whatever the workers: every
-    process then decides alike, so a sweep on a pool is the sweep one by one, bit for bit."""
-    first = {path: v for path, v in samples[0].items() if not path.startswith(ROAD)}
-    same = sum({path: v for path, v in s.items() if not path.startswith(ROAD)} == first
-               for s in samples)
-    return len(samples), same
+    """(runs with the same plant, runs with the same controllers) of the sweep, for the
+    compile policy (:func:`vdc.simulation.wiring.batch_of`): the samples that agree with the
+    first on the paths a plant is built from share its plant; those that differ from it only
+    in their road also share its controllers. The whole sweep's counts, whatever the
+    workers: every process then decides alike, so a sweep on a pool is the sweep one by one,
+    bit for bit."""
+    return (_sharing(samples, lambda path: path.startswith(PLANT_PATHS)),
+            _sharing(samples, lambda path: not path.startswith(ROAD)))
 
 
 def _run_one(source: ScenarioTables, values: Mapping[str, object],

@@ -402,7 +402,7 @@ def batch_of(runs: int, same_controllers: int = 1):
     Parameters
     ----------
     runs : int
-        The runs ahead that share the plant (the sweep's, or a worker's share of it).
+        The runs ahead that share the plant (of a sweep: those built from the same settings).
     same_controllers : int
         Of those, the runs with the same controllers.
     """
