@@ -225,7 +225,11 @@ class Plant:
         """Bounds of the decay rates σ [1/s] of modes the Jacobian at a sampled state can miss,
         by the state each lives on, as SX expressions of (x, u) like :meth:`equations`
         (a wheel's spin mode at rest: :func:`vdc.plants.wheel.standstill_spin_rate`). The RK4 guard
-        (:mod:`vdc.simulation.step_guard`) keeps every step below 2.785 / σ. Default: none.
+        (:mod:`vdc.simulation.step_guard`) keeps every step below 2.785 / σ. The exponential
+        step (``integrator="etdrk4"``) integrates these states in their linearisation, and its
+        guard counts a declared bound beyond the held diagonal only where the state can reach
+        zero before its next reading: a bound is taken to be the state's at rest, as a
+        wheel's is. Default: none.
 
         Parameters
         ----------

@@ -22,7 +22,7 @@ systems", *J. Comput. Phys.* 176, 2002, eq. 26–29), with M = h L:
     x⁺ = φ₀(M) x + h [(φ₁ − 3φ₂ + 4φ₃) N(x) + 2 (φ₂ − 2φ₃) (N(a) + N(b)) + (4φ₃ − φ₂) N(c)](M)
 
 where φ₀(z) = e^z and φ_{k+1}(z) = (φ_k(z) − 1/k!) / z. Where L = 0 (a plant that declares no
-stiff modes, or every stiff row at rest) the step *is* classic RK4. Because L has nonzero rows
+stiff modes) the step *is* classic RK4. Because L has nonzero rows
 only for the stiff states, its φ-functions are cheap and exact: for
 
     M = [[hD, hC], [0, 0]],   φ_k(M) = [[φ_k(hD), φ_{k+1}(hD) hC], [0, I / k!]]
@@ -65,6 +65,7 @@ SERIES_RADIUS = 0.5
 """|z| below which φ_k(z) is summed as its Taylor series (the closed form loses digits to
 cancellation there); 16 terms leave a truncation error below 1e-16."""
 SERIES_TERMS = 16
+"""Terms of the Taylor series of φ_k inside :data:`SERIES_RADIUS`."""
 REACH_FACTOR = 2.0
 """How many times its present rate a stiff state is taken to be able to change before the
 guard's next reading, for whether it can reach zero (a wheel: rest) by then."""
