@@ -362,7 +362,8 @@ def test_on_an_abs_stop_the_default_step_meets_the_bound(abs_stop):
 
 # ----------------------------------------------------------------- the inputs' resolution
 def test_the_plant_step_resolves_the_inputs_whatever_the_integrator():
-    """The sine with dwell's steer (kinks at the dwell) at 10 ms and 1 ms, open loop; and
+    """The sine with dwell's steer (kinks at the dwell) at 10 ms and 1 ms, open loop (and RK4
+    at 1 ms against 0.1 ms, as the simulation page quotes it); and
     closed around the 100 Hz ESC, which reads the steer at the middle of each period's first
     plant step: RK4 and ETDRK4 give nearly the same run at 5 ms, both off the reference by a
     hundred times more (the integrator is not what the gap is)."""
@@ -381,6 +382,12 @@ def test_the_plant_step_resolves_the_inputs_whatever_the_integrator():
     for step, key in ((0.01, "exponential.dwell_gap_10ms"), (1e-3, "exponential.dwell_gap_1ms")):
         check_quoted(key, yaw_gap(simulate(CAR, None, test, plant_dt=step,
                                            integrator="etdrk4"), reference))
+    rk4, rk4_fine = (simulate(CAR, None, test, plant_dt=step) for step in (1e-3, 1e-4))
+    for signal, key in (("yaw_rate", "exponential.rk4_dwell_yaw_gap"),
+                        ("lateral_acceleration", "exponential.rk4_dwell_ay_gap")):
+        gap = np.max(np.abs(rk4[signal] - np.interp(rk4.time, rk4_fine.time,
+                                                    rk4_fine[signal])))
+        check_quoted(key, gap / np.max(np.abs(rk4_fine[signal])))
     braked = series(HydraulicBrake(), CAR)
     closed = {i: simulate(braked, {"esc": ESC(CAR.bicycle_parameters())}, test, plant_dt=5e-3,
                           integrator=i) for i in ("rk4", "etdrk4")}
