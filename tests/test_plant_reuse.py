@@ -68,21 +68,25 @@ def test_the_compile_policy_counts_the_runs_ahead():
     assert not _want_compiled("auto", steps)
     with batch_of(4):
         assert _want_compiled("auto", steps)
-        assert _fused_compiled("auto", steps) == "cached"  # other controllers each run
-    with batch_of(FUSED_AUTO_COMPILE_STEPS // steps, FUSED_AUTO_COMPILE_STEPS // steps):
+        assert _fused_compiled("auto", steps) == "cached"  # one already built, if any
+    with batch_of(FUSED_AUTO_COMPILE_STEPS // steps):
         assert _fused_compiled("auto", steps) is True
     assert not _want_compiled("auto", steps)  # the batch ended
     assert _want_compiled(False, 10**9) is False
 
 
-def test_a_sweep_counts_the_runs_with_the_same_controllers():
+def test_a_sweep_counts_the_runs_whose_code_differs_only_in_numbers():
     road = [{"road.mu": mu} for mu in (0.3, 0.6, 0.9)]
-    assert _batch(road) == (3, 3)
+    assert _batch(road) == 3
     tune = [{"controllers.abs.deceleration_threshold": d, "road.mu": 0.5} for d in (10, 20)]
-    assert _batch(tune) == (2, 1)  # one plant, other controllers each run
+    assert _batch(tune) == 2  # numbers: lifted out of the fused loop's code
     masses = [{"vehicle.mass": m} for m in (1450.0, 1500.0, 1550.0)]
-    assert _batch(masses) == (1, 1)  # another plant each run: nothing to share
-    assert _batch(road * 2) == (6, 6)  # the sweep's, on any number of workers
+    assert _batch(masses) == 3  # another plant each run, but the same code
+    tyres = [{"tire.file": name, "vehicle.mass": 1500.0} for name in ("a.tir", "b.tir", "a.tir")]
+    assert _batch(tyres) == 2  # another tyre file is other code
+    flags = [{"plant.roll": flag} for flag in (False, True)]
+    assert _batch(flags) == 1  # a flag is not a number
+    assert _batch(road * 2) == 6  # the sweep's, on any number of workers
 
 
 def test_a_builtin_scenario_still_runs_alone():

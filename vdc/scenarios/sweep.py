@@ -70,43 +70,33 @@ def with_values(tables: Mapping, values: Mapping[str, object]) -> dict:
     return tables
 
 
-ROAD = ("road.",)
-"""The sweep paths of the road: they reach the plant as inputs (μ) or the manoeuvre, not the
-controllers' settings."""
-PLANT_PATHS = ("vehicle.", "tire.", "tire_rear.", "plant.")
-"""The sweep paths a plant is built from (:mod:`vdc.scenarios.plant_reuse`)."""
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def _sharing(samples: Sequence[Mapping], counted) -> int:
-    """How many samples agree with the first on every path for which ``counted(path)``."""
-    def part(sample):
-        return {path: value for path, value in sample.items() if counted(path)}
+def _batch(samples: Sequence[Mapping]) -> int:
+    """The runs of the sweep that differ from the first only in numbers, for the compile
+    policy (:func:`vdc.simulation.wiring.batch_of`): their plants and fused loops have the
+    same generated code up to its numbers (:func:`vdc.compiled.lift_constants`), so what the
+    first compiles the others load. A different text (a tyre file, a controller, an
+    integrator) or flag is other code. The whole sweep's count, whatever the workers: every
+    process then decides alike, so a sweep on a pool is the sweep one by one, bit for bit."""
+    def code_settings(sample):
+        return {path: value for path, value in sample.items() if not _is_number(value)}
 
-    first = part(samples[0])
-    return sum(part(sample) == first for sample in samples)
-
-
-def _batch(samples: Sequence[Mapping]) -> tuple[int, int]:
-    """(runs with the same plant, runs with the same controllers) of the sweep, for the
-    compile policy (:func:`vdc.simulation.wiring.batch_of`): the samples that agree with the
-    first on the paths a plant is built from share its plant; those that differ from it only
-    in their road also share its controllers. The whole sweep's counts, whatever the
-    workers: every process then decides alike, so a sweep on a pool is the sweep one by one,
-    bit for bit."""
-    return (_sharing(samples, lambda path: path.startswith(PLANT_PATHS)),
-            _sharing(samples, lambda path: not path.startswith(ROAD)))
+    first = code_settings(samples[0])
+    return sum(code_settings(sample) == first for sample in samples)
 
 
-def _run_one(source: ScenarioTables, values: Mapping[str, object],
-             batch: tuple[int, int] = (1, 1)) -> dict:
+def _run_one(source: ScenarioTables, values: Mapping[str, object], batch: int = 1) -> dict:
     """One run of the sweep: its metrics and verdict, or the error it raised. ``batch``: the
-    runs ahead in this process, and of them those with the same controllers."""
+    runs of the sweep whose code is this one's (:func:`_batch`)."""
     from vdc.scenarios import Scenario
     from vdc.scenarios.spec import parse_spec
     from vdc.simulation.wiring import batch_of
 
     try:
-        with interrupts.watching(), batch_of(*batch):
+        with interrupts.watching(), batch_of(batch):
             spec = parse_spec(with_values(source.tables, values), source.source,
                               source.folder)
             result = Scenario(spec).run()

@@ -131,7 +131,7 @@ def simulate(
         raise TypeError(f"plant must be a vdc Plant; got {type(plant).__name__}")
     wiring = wire(plant, controllers, inputs, t_final, x0, plant_dt, integrator, compiled,
                    validity_limits)
-    guard = (StepGuard(plant, wiring.plant_dt, compiled=wiring.compiled, integrator=integrator)
+    guard = (StepGuard(plant, wiring.plant_dt, integrator=integrator)
              if stability_guard and integrator in FIXED_STEP_INTEGRATORS and plant.symbolic
              else None)
     laws = _fused_laws(wiring, fused, integrator)

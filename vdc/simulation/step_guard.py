@@ -41,11 +41,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.compiled import NumericFunction, compile_function
+from vdc.compiled import NumericFunction
 from vdc.errors import SimulationError
 from vdc.plants.base import GUARD_INTERVAL
 from vdc.plants.exponential_step import reduced_jacobian, split_rows
-from vdc.simulation.object_cache import ObjectCache
 
 __all__ = ["GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS", "SAFETY", "StabilityLimit",
            "StepGuard", "largest_stable_step", "rk4_amplification", "stable_steps"]
@@ -63,18 +62,6 @@ MAX_SUBSTEPS = 256
 REAL_AXIS_LIMIT = 2.785293563405282
 """|z| where R(z) = 1 again on the negative real axis: the real root of
 1 + z/2 + z²/6 + z³/24."""
-
-
-JACOBIANS = ObjectCache()
-"""Per plant: its ∂f/∂x compiled once."""
-
-
-def _compiled_jacobian(plant):
-    """The plant's ∂f/∂x compiled once and kept beside the plant (:data:`JACOBIANS`)."""
-    kept = JACOBIANS.of(plant)
-    if "jacobian" not in kept:
-        kept["jacobian"] = compile_function(plant.state_jacobian)
-    return kept["jacobian"]
 
 
 def rk4_amplification(z):
@@ -175,20 +162,17 @@ class StepGuard:
     plant : Plant
     plant_dt : float
         The plant step [s].
-    compiled : bool
-        Read the Jacobian through compiled C (a run that is compiled anyway: ~10x faster a
-        reading than the CasADi virtual machine).
     integrator : str
         The fixed-step integrator guarded (:data:`vdc.plants.base.FIXED_STEP_INTEGRATORS`).
     """
 
-    def __init__(self, plant, plant_dt: float, compiled: bool = False,
-                 integrator: str = "rk4") -> None:
+    def __init__(self, plant, plant_dt: float, integrator: str = "rk4") -> None:
         self.plant, self.plant_dt, self.integrator = plant, float(plant_dt), integrator
         self.stride = max(1, round(GUARD_INTERVAL / self.plant_dt))
         self.jacobian_stride = max(1, round(JACOBIAN_INTERVAL / self.plant_dt))
-        self._jacobian = (_compiled_jacobian(plant) if compiled
-                          else NumericFunction(plant.state_jacobian))
+        # on the virtual machine: 0.12 ms a reading of the planar car, one per 0.5 s of a
+        # run, where generating and loading its C costs 45 ms a plant (0.8 s to compile)
+        self._jacobian = NumericFunction(plant.state_jacobian)
         self._rate_names, rates = plant.guard_rates(integrator, self.plant_dt)
         self._rates = None if rates is None else NumericFunction(rates)
         self._stiff, self._others = split_rows(plant)

@@ -387,26 +387,23 @@ def _initial_state(plant: Plant, x0, maneuver) -> np.ndarray:
     return plant.state_vector(x0, speed)
 
 
-_RUNS_AHEAD: ContextVar[tuple[int, int]] = ContextVar("runs_ahead", default=(1, 1))
+_RUNS_AHEAD: ContextVar[int] = ContextVar("runs_ahead", default=1)
 
 
 @contextmanager
-def batch_of(runs: int, same_controllers: int = 1):
-    """Runs started inside count as a batch for the "auto" compile policy: the runs of a
-    sweep or tune share their plant (:mod:`vdc.scenarios.plant_reuse`) and with it what is
-    compiled, so a compile pays off once over the batch. The plant's period functions count
-    ``runs`` times a run's steps; a fused loop's segment function, whose controllers'
-    constants are in its code, counts ``same_controllers`` times (the runs with the same
-    controllers: a sweep over road μ, not a tune of the controllers' thresholds).
+def batch_of(runs: int):
+    """Runs started inside count as a batch of ``runs`` for the "auto" compile policy: the
+    runs of a sweep or tune whose settings differ only in numbers (a mass, μ, a threshold)
+    have the same generated code up to its numbers, which are lifted out of it
+    (:func:`vdc.compiled.lift_constants`), so what one compiles the others load, and a
+    compile pays off once over the batch.
 
     Parameters
     ----------
     runs : int
-        The runs ahead that share the plant (of a sweep: those built from the same settings).
-    same_controllers : int
-        Of those, the runs with the same controllers.
+        The runs ahead whose settings differ from this one's only in numbers.
     """
-    token = _RUNS_AHEAD.set((max(1, int(runs)), max(1, int(same_controllers))))
+    token = _RUNS_AHEAD.set(max(1, int(runs)))
     try:
         yield
     finally:
@@ -418,16 +415,16 @@ def _want_compiled(compiled: bool | str, total_steps: int) -> bool:
         from vdc.compiled import compiler
 
         return (compiler() is not None
-                and total_steps * _RUNS_AHEAD.get()[0] >= AUTO_COMPILE_STEPS)
+                and total_steps * _RUNS_AHEAD.get() >= AUTO_COMPILE_STEPS)
     return bool(compiled)
 
 
 AUTO_COMPILE_STEPS = 20_000
-"""Plant steps from which "auto" compiles: a compile (~1 s) pays off only on long runs."""
+"""Plant steps (of the batch) from which "auto" compiles: a compile (~1 s) pays off only on
+long runs or many."""
 FUSED_AUTO_COMPILE_STEPS = 100_000
-"""Plant steps from which "auto" compiles a fused loop's segment function (~2.5 s, and once
-per controller setting: its constants are in the code); from :data:`AUTO_COMPILE_STEPS` on,
-"auto" uses one already built."""
+"""Plant steps (of the batch) from which "auto" compiles a fused loop's segment function
+(~2.5 s); from :data:`AUTO_COMPILE_STEPS` on, "auto" uses one already built."""
 
 
 def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
@@ -435,7 +432,7 @@ def _fused_compiled(compiled: bool | str, total_steps: int) -> bool | str:
         return bool(compiled)
     from vdc.compiled import compiler
 
-    runs, same_controllers = _RUNS_AHEAD.get()
-    if compiler() is None or total_steps * runs < AUTO_COMPILE_STEPS:
+    steps = total_steps * _RUNS_AHEAD.get()
+    if compiler() is None or steps < AUTO_COMPILE_STEPS:
         return False
-    return True if total_steps * same_controllers >= FUSED_AUTO_COMPILE_STEPS else "cached"
+    return True if steps >= FUSED_AUTO_COMPILE_STEPS else "cached"
