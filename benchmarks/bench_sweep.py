@@ -7,15 +7,20 @@ run costs when nothing but the run is paid. Against it, per run, with one worker
 
 - ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
   share one plant object and, with the same controllers, one compiled fused loop);
-- ``sweep`` over ``vehicle.mass`` (every mass is another plant: its numbers are in the
-  generated code, so each run builds and loads its functions);
+- ``sweep`` over ``vehicle.mass`` (every mass is another plant, built anew, whose code is the
+  first's with other numbers: lifted out of the code, they load the library built for the
+  first, :func:`vdc.compiled.lift_constants`);
 - ``sweep`` over the ABS's ``deceleration_threshold``, what a tune of its thresholds runs (one
-  plant, but every threshold is another fused function: the law's constants are in its code).
+  plant; the law's threshold is a number of the fused loop's code, lifted likewise);
+- ``tune`` of the ABS's deceleration threshold and slip release on the stopping distance, about
+  100 runs (differential evolution: 20 candidates a generation, 4 generations, the shipped
+  ABS and the best one run again), per run.
 
-Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). The misses of
-the last two are what parameters as inputs of the generated code would remove.
+Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). What a new
+mass still costs is its expressions built again and their code generated and loaded;
+parameters as symbolic inputs of the expressions would remove that.
 
-Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 5]
+Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 200]
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from timing import median_seconds
 from vdc import simulate
 from vdc.scenarios import builtin
 from vdc.scenarios.sweep import sweep
+from vdc.scenarios.tuning import Tunable, tune
 from vdc.simulation import Standstill
 
 GROUP = "sweep of abs_dry, 1 worker, per run"
@@ -57,13 +63,22 @@ def sweep_seconds(parameter: str, values) -> tuple[float, int]:
     return (time.perf_counter() - start) / len(values), failed
 
 
-def measure(runs: int = 200, mass_runs: int = 5, repeats: int = 5) -> list[Row]:
+def tune_seconds(generations: int) -> tuple[float, int]:
+    """([s] per run of a tune of the ABS's thresholds, its runs)."""
+    start = time.perf_counter()
+    result = tune("abs_dry", [Tunable("controllers.abs.deceleration_threshold", 12.0, 24.0),
+                              Tunable("controllers.abs.slip_release", 0.04, 0.12)],
+                  "stopping_distance_m", generations=generations, population=10, seed=1)
+    return (time.perf_counter() - start) / result.runs, result.runs
+
+
+def measure(runs: int = 200, mass_runs: int = 200, repeats: int = 5) -> list[Row]:
     """The rows: the engine's per-run time and each sweep's, as a ratio to it."""
     engine = engine_seconds(repeats)
     rows = [Row(GROUP, "engine: the stop fused and compiled, one plant", 1e3 * engine,
                 "ms/run")]
-    # masses this machine has not run before: a library compiled for one (kept on disk by the
-    # hash of its code) would make a second benchmark run cheaper than a user's new mass
+    # masses this run has not seen: their plants are built anew (their code, up to its numbers,
+    # is the engine's, so they load its library, as a user's sweep would)
     masses = np.linspace(1420.0, 1580.0, mass_runs) + np.random.default_rng().uniform(0, 1)
     thresholds = np.linspace(14.0, 22.0, mass_runs)  # [m/s²] what a tune of the ABS tries
     for parameter, values in (("road.mu", np.linspace(0.4, 1.0, runs)),
@@ -74,13 +89,17 @@ def measure(runs: int = 200, mass_runs: int = 5, repeats: int = 5) -> list[Row]:
         label = f"sweep over {parameter} ({len(values)} runs{failures})"
         rows.append(Row(GROUP, label, 1e3 * seconds, "ms/run", ratio=seconds / engine,
                         versus="engine: the stop fused and compiled, one plant", target=2.0))
+    seconds, tuned = tune_seconds(4 if mass_runs >= 100 else 1)
+    rows.append(Row(GROUP, f"tune of the ABS thresholds ({tuned} runs)", 1e3 * seconds,
+                    "ms/run", ratio=seconds / engine,
+                    versus="engine: the stop fused and compiled, one plant", target=2.0))
     return rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=200)
-    parser.add_argument("--mass-runs", type=int, default=5,
+    parser.add_argument("--mass-runs", type=int, default=200,
                         help="runs of the mass and of the threshold sweeps")
     arguments = parser.parse_args()
     print_rows(measure(arguments.runs, arguments.mass_runs))

@@ -42,7 +42,7 @@ def benchmarks(quick: bool) -> dict:
         "exponential": lambda: bench_exponential.measure(3 if quick else 5),
         "fused": lambda: bench_fused.measure(repeats),
         "batch": lambda: bench_batch.measure(100 if quick else 1000),
-        "sweep": lambda: bench_sweep.measure(40 if quick else 200, 3 if quick else 5),
+        "sweep": lambda: bench_sweep.measure(40 if quick else 200, 5 if quick else 200),
         "mpc": lambda: bench_mpc.measure(100 if quick else 400, 20 if quick else 40),
         "ride": lambda: bench_ride.measure(1 if quick else 3),
         "tires": lambda: bench_tires.measure(5_000 if quick else 20_000, repeats),

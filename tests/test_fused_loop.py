@@ -322,3 +322,56 @@ def test_a_changed_setting_is_seen_by_the_next_fused_run():
     assert_same_run(simulate(HYDRAULIC, {"abs": controller}, test, t_final=1.0, fused=False),
                     changed)
     assert not np.array_equal(changed.states, first.states)
+
+
+def test_thresholds_that_differ_share_one_segment_function_and_each_run_is_its_own():
+    """The law's numbers are an input of the segment function: two ABS thresholds run one
+    function (built and compiled once), and each run equals its own numeric loop."""
+    from vdc.simulation.fused_loop import FUNCTIONS
+
+    test = _abs_stop(0.5, 60.0)
+    plant = series(HydraulicBrake(), PlanarVehicle())  # a plant of this test alone
+    runs = {}
+    for threshold in (15.0, 24.0):
+        numeric, fused = both_loops(plant, lambda t=threshold: {
+            "abs": RuleBasedABS(CAR.vehicle, deceleration_threshold=t)}, test, t_final=1.0)
+        assert_same_run(numeric, fused)
+        runs[threshold] = fused
+        if threshold == 15.0:
+            built = len(FUNCTIONS.of(plant))
+    assert len(FUNCTIONS.of(plant)) == built, "the second threshold built no new function"
+    assert not np.array_equal(runs[15.0].states, runs[24.0].states)
+
+
+def test_a_laws_numbers_are_lifted_and_reproduce_it_bit_for_bit():
+    import casadi as ca
+
+    from vdc.simulation.symbolic_law import lift_numbers
+
+    m, y = ca.SX.sym("m", 2), ca.SX.sym("y", 2)
+    law = ca.Function("law", [m, y], [
+        ca.vertcat(ca.if_else(y[0] > 18.5, m[0] * 2.5, m[1] - 0.06), ca.fmin(y[1], 3.25)),
+        ca.sin(y[0]) * 0.5 + ca.atan2(y[1], 7.0)])
+    lifted, numbers = lift_numbers(law)
+    assert sorted(numbers.tolist()) == sorted([18.5, 2.5, 0.06, 3.25, 0.5, 7.0])
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        point = [rng.uniform(-30, 30, 2), rng.uniform(-30, 30, 2)]
+        for a, b in zip(law(*point), lifted(*point, numbers), strict=True):
+            np.testing.assert_array_equal(np.array(a), np.array(b))
+    other = numbers.copy()
+    other[numbers.tolist().index(18.5)] = -100.0  # the threshold moved: the branch flips
+    assert float(lifted([1.0, 2.0], [0.0, 0.0], other)[0][0]) == 2.5
+    assert float(law([1.0, 2.0], [0.0, 0.0])[0][0]) == pytest.approx(2.0 - 0.06)
+
+
+def test_a_law_that_cannot_be_lifted_keeps_its_numbers(monkeypatch):
+    def refuse(function):
+        raise ValueError("operation 99 has 3 operands")
+
+    monkeypatch.setattr("vdc.simulation.symbolic_law.lift_numbers", refuse)
+    law = RuleBasedABS(CAR.vehicle).symbolic_law(HYDRAULIC.output_names)
+    assert law.lifted.numbers.size == 0
+    numeric, fused = both_loops(HYDRAULIC, lambda: {"abs": RuleBasedABS(CAR.vehicle)},
+                                _abs_stop(0.5, 60.0), t_final=0.5)
+    assert_same_run(numeric, fused)

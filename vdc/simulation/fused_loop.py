@@ -157,6 +157,8 @@ class _Route:
     """Rows of the plant outputs it reads in the measured vector."""
     given: list[tuple[str, int | float]]
     """Per ``r`` entry: ("p", row), ("R", row), ("U", input row) or ("value", default)."""
+    numbers: slice
+    """Its law's numbers in the segment's ``numbers`` input (:attr:`SymbolicLaw.lifted`)."""
 
 
 class FusedLoop:
@@ -189,7 +191,7 @@ class FusedLoop:
                                      for n in law.measured})
         """The plant output rows any controller reads: the only outputs a tick measures."""
         position = {row: i for i, row in enumerate(self.measured_rows)}
-        self.routes, start, command = [], 0, 0
+        self.routes, start, command, first_number = [], 0, 0, 0
         for name, law in laws.items():
             controller = wiring.controllers[name]
             own = tuple(getattr(controller, "published_names", ()) or ())
@@ -211,10 +213,15 @@ class FusedLoop:
                 slice(start, start + law.memory.size),
                 list(range(command, command + len(controller.output_names))),
                 [published_rows[n] for n in own], [position[outputs[n]] for n in law.measured],
-                given))
+                given, slice(first_number, first_number + law.lifted.numbers.size)))
             start += law.memory.size
             command += len(controller.output_names)
+            first_number += law.lifted.numbers.size
         self.memory0 = np.concatenate([law.memory for law in laws.values()] or [np.zeros(0)])
+        self.numbers = np.concatenate([law.lifted.numbers for law in laws.values()]
+                                      or [np.zeros(0)])
+        """The laws' numbers (thresholds, gains), the segment function's last input: runs
+        whose controllers differ only in them share the function."""
         self.held0 = wiring.defaults[self.command_rows]
         self.length = -(-self.boundary // self.period)
         """Ticks of the segment function: the most from any step to the next boundary."""
@@ -222,16 +229,18 @@ class FusedLoop:
             wiring.plant_dt, wiring.integrator, self.period, wiring.checked,
             tuple(self.command_rows),
             self.published_names, tuple(self.given_schedules),
-            tuple((law.serialized, law.memory.tobytes(), route.ratio,
+            tuple((law.lifted.serialized, law.memory.tobytes(), route.ratio,
                    tuple(route.commands), tuple(route.published), tuple(route.measured),
                    tuple(route.given)) for law, route in zip(laws.values(), self.routes,
                                                              strict=True)))
-        """What the generated functions depend on: equal for runs of equal controllers."""
+        """What the generated functions depend on: equal for runs of controllers that differ
+        only in their numbers."""
 
-    def _sample(self, memory, held, published, measured, tick, given, input_at):
+    def _sample(self, memory, held, published, measured, tick, given, numbers, input_at):
         """The due controllers' sample on MX symbols: the next memory, held commands and
         published values, entry by entry (each held where its controller is not due).
-        ``input_at(row)``: the plant input of that row at the tick's start."""
+        ``numbers``: the laws' numbers; ``input_at(row)``: the plant input of that row at the
+        tick's start."""
         memory_parts = [memory[i] for i in range(self.memory0.size)]
         held_parts = [held[i] for i in range(len(self.command_rows))]
         published_parts = [published[i] for i in range(len(self.published_names))]
@@ -241,7 +250,8 @@ class FusedLoop:
             r = ca.vertcat(*(sources[kind](where) for kind, where in route.given), ca.MX(0, 1))
             y = ca.vertcat(*(measured[i] for i in route.measured), ca.MX(0, 1))
             m = ca.vertcat(*memory_parts[route.memory], ca.MX(0, 1))
-            m_next, commands, values = route.law.function(m, y, r)
+            m_next, commands, values = route.law.lifted.function(m, y, r,
+                                                                 numbers[route.numbers])
             hold = _always if route.ratio == 1 else _when(ca.fmod(tick, route.ratio) == 0)
 
             for offset, i in enumerate(range(route.memory.start, route.memory.stop)):
@@ -276,7 +286,8 @@ class FusedLoop:
         memory, held, published, measured, tick, given = self._sample_symbols()
         u = ca.MX.sym("u", n_u)
         memory_parts, held_parts, published_parts = self._sample(
-            memory, held, published, measured, tick, given, lambda row: u[row])
+            memory, held, published, measured, tick, given, ca.MX(ca.DM(self.numbers)),
+            lambda row: u[row])
         command_of_row = dict(zip(self.command_rows, held_parts, strict=True))
         applied = ca.vertcat(*(command_of_row.get(row, u[row]) for row in range(n_u)))
         return ca.Function(
@@ -288,7 +299,9 @@ class FusedLoop:
 
     # ------------------------------------------------------------------ the functions
     def tick_function(self, steps: int, substeps: int, columns: tuple[int, ...]) -> ca.Function:
-        """One controller period: the due controllers, then ``steps`` plant steps.
+        """One controller period: the due controllers, then ``steps`` plant steps: (x,
+        memory, held, published, measured, tick, U, R, numbers) → the carried values, X, Y,
+        the applied inputs and the guard's readings (``numbers``: :attr:`numbers`).
 
         Parameters
         ----------
@@ -304,8 +317,10 @@ class FusedLoop:
         x = ca.MX.sym("x", n_x)
         memory, held, published, measured, tick, given = self._sample_symbols()
         schedule = ca.MX.sym("U", n_u, steps)
+        numbers = ca.MX.sym("numbers", self.numbers.size)
         memory_parts, held_parts, published_parts = self._sample(
-            memory, held, published, measured, tick, given, lambda row: schedule[row, 0])
+            memory, held, published, measured, tick, given, numbers,
+            lambda row: schedule[row, 0])
         command_of_row = dict(zip(self.command_rows, held_parts, strict=True))
         applied = ca.vertcat(*(
             ca.repmat(command_of_row[row], 1, steps) if row in command_of_row
@@ -325,7 +340,7 @@ class FusedLoop:
             stiff = ca.MX(0, 1)
         return ca.Function(
             "fused_tick",
-            [x, memory, held, published, measured, tick, schedule, given],
+            [x, memory, held, published, measured, tick, schedule, given, numbers],
             [states[:, -1], ca.vertcat(*memory_parts, ca.MX(0, 1)), held_next, published_next,
              measured_next, tick + 1, states, outputs, applied, stiff])
 
@@ -368,15 +383,17 @@ class FusedLoop:
         """
         function = self.function(steps, ticks, substeps, compiled)
         call = function.views if views else function
-        return SegmentResults._make(call(*carry, schedule, given))
+        return SegmentResults._make(call(*carry, schedule, given, self.numbers))
 
     def function(self, steps: int, ticks: int, substeps: int, compiled: bool | str):
         """``ticks`` ticks of ``steps`` plant steps each, as one callable: (x, memory, held,
-        published, measured, tick, U, R) → the values of :class:`SegmentResults`.
+        published, measured, tick, U, R, numbers) → the values of :class:`SegmentResults`.
 
         ``compiled``: True, False, or "cached" (compiled where its library is already built).
-        Kept per plant (:data:`FUNCTIONS`) by the laws and their wiring, so runs of the same
-        controllers share it (a sweep over road friction or speed builds it once).
+        Kept per plant (:data:`FUNCTIONS`) by the laws, up to their numbers, and their wiring,
+        so runs of the same controllers share it (a sweep over road friction or speed builds
+        it once), and so do runs of controllers that differ only in their numbers (a tune of
+        the thresholds).
 
         Parameters
         ----------
@@ -396,8 +413,10 @@ class FusedLoop:
             tick = self.tick_function(steps, substeps, columns)
             segment = tick.mapaccum("fused_segment", ticks, 6)
             arguments = [ca.MX.sym(tick.name_in(i), *self._shape_in(tick, i, ticks))
-                         for i in range(tick.n_in())]
-            results = segment(*arguments)
+                         for i in range(tick.n_in() - 1)]
+            numbers = ca.MX.sym("numbers", self.numbers.size)
+            results = segment(*arguments, ca.repmat(numbers, 1, ticks))
+            arguments.append(numbers)
             function = ca.Function("fused_segment", arguments,
                                    [*results, self._sound(results, steps, ticks)])
             if compiled:

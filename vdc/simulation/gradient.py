@@ -167,7 +167,7 @@ def loop_gradient(plant, controllers, test, parameters: Mapping[str, float], *,
     read_rows = ca.vertcat(*rows) if rows else ca.DM(0, ticks)
     measured = loop.initial_measurement(wiring.x0, wiring.defaults)
     results = chain(wiring.x0, loop.memory0, loop.held0, np.zeros(len(loop.published_names)),
-                    measured, 0.0, schedule, read_rows)
+                    measured, 0.0, schedule, read_rows, np.tile(loop.numbers[:, None], ticks))
     outputs = SegmentResults(*results, sound=None).outputs
     row = plant.output_names.index(signal)
     error = outputs[row, :] - reference

@@ -16,6 +16,11 @@ remains the controller's reference implementation; the two agree to rounding (te
 
 Branches are written with ``casadi.if_else`` and ``fmin``/``fmax``: both sides of a branch are
 evaluated, so a branch must stay finite where it is not taken.
+
+A law's numbers (thresholds, gains, limits) are lifted out of its expression
+(:attr:`SymbolicLaw.lifted`): the fused loop's generated function takes them as an input, so a
+tune of an ABS's thresholds or a sweep of an LQR's weights runs one function, built and
+compiled once, with each run's numbers.
 """
 
 from __future__ import annotations
@@ -29,12 +34,78 @@ import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
 
-__all__ = ["SymbolicLaw", "build_law"]
+__all__ = ["LiftedLaw", "SymbolicLaw", "build_law", "lift_numbers"]
 
 LawBody = Callable[[ca.SX, Mapping[str, ca.SX], Mapping[str, ca.SX]],
                    tuple[Sequence, Mapping[str, ca.SX]]]
 """(memory, y by name, r by name) → (the next memory's entries, commands and published values
 by name)."""
+
+
+@dataclass(frozen=True)
+class LiftedLaw:
+    """A law with its numbers as an input: (memory, y, r, numbers) → as the law.
+
+    Attributes
+    ----------
+    function : casadi.Function
+        The law with a fourth input, ``numbers``.
+    numbers : numpy.ndarray
+        The law's numbers, in that input's order.
+    serialized : str
+        The function serialised: equal for laws that differ only in their numbers.
+    """
+
+    function: ca.Function
+    numbers: np.ndarray
+    serialized: str
+
+
+def lift_numbers(function: ca.Function) -> tuple[ca.Function, np.ndarray]:
+    """An SX function rebuilt with every constant of its algorithm as an entry of one more
+    input, and those constants: (inputs..., numbers) → the same outputs, operation for
+    operation, so the two agree bit for bit.
+
+    The algorithm is read instruction by instruction (``Function.instruction_id`` and its
+    inputs and outputs) and each operation applied again to the rebuilt operands, a constant
+    becoming the next entry of ``numbers``. A function with an operation of more than two
+    operands (a call) is refused with a ``ValueError``.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        An SX function with dense inputs and outputs.
+    """
+    inputs = [ca.SX.sym(function.name_in(i), function.sparsity_in(i))
+              for i in range(function.n_in())]
+    count = sum(function.instruction_id(k) == ca.OP_CONST
+                for k in range(function.n_instructions()))
+    numbers_symbol = ca.SX.sym("numbers", count)
+    outputs = [[ca.SX(0)] * function.nnz_out(i) for i in range(function.n_out())]
+    work: dict[int, ca.SX] = {}
+    numbers = []
+    for k in range(function.n_instructions()):
+        operation = function.instruction_id(k)
+        operands, results = function.instruction_input(k), function.instruction_output(k)
+        if operation == ca.OP_CONST:
+            work[results[0]] = numbers_symbol[len(numbers)]
+            numbers.append(function.instruction_constant(k))
+        elif operation == ca.OP_INPUT:
+            work[results[0]] = inputs[operands[0]].nz[operands[1]]
+        elif operation == ca.OP_OUTPUT:
+            outputs[results[0]][results[1]] = work[operands[0]]
+        elif len(operands) == 1:
+            work[results[0]] = ca.SX.unary(operation, work[operands[0]])
+        elif len(operands) == 2:
+            work[results[0]] = ca.SX.binary(operation, work[operands[0]], work[operands[1]])
+        else:
+            raise ValueError(f"{function.name()}: operation {operation} has {len(operands)} "
+                             "operands; only unary and binary operations are lifted")
+    rebuilt = [ca.SX(function.sparsity_out(i), ca.vertcat(*entries, ca.SX(0, 1)))
+               for i, entries in enumerate(outputs)]
+    lifted = ca.Function(function.name(), [*inputs, numbers_symbol], rebuilt,
+                         [*function.name_in(), "numbers"], function.name_out())
+    return lifted, np.array(numbers, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -61,8 +132,41 @@ class SymbolicLaw:
 
     @functools.cached_property
     def serialized(self) -> str:
-        """The function serialised: what a fused loop's cache key holds of it."""
+        """The function serialised."""
         return self.function.serialize()
+
+    @functools.cached_property
+    def lifted(self) -> LiftedLaw:
+        """The law with its numbers as an input (:func:`lift_numbers`): what a fused loop
+        runs, so that laws that differ only in their numbers share its generated function.
+        A law that cannot be lifted, or whose lifted form does not reproduce it bit for bit
+        at a test point, keeps its numbers (an empty ``numbers`` input)."""
+        try:
+            function, numbers = lift_numbers(self.function)
+        except (ValueError, RuntimeError, NotImplementedError):
+            function, numbers = None, np.zeros(0)
+        if function is None or not _reproduces(self.function, function, numbers):
+            symbols = [ca.SX.sym(self.function.name_in(i), self.function.sparsity_in(i))
+                       for i in range(self.function.n_in())]
+            function = ca.Function(self.function.name(), [*symbols, ca.SX.sym("numbers", 0)],
+                                   self.function(*symbols),
+                                   [*self.function.name_in(), "numbers"],
+                                   self.function.name_out())
+            numbers = np.zeros(0)
+        return LiftedLaw(function, numbers, function.serialize())
+
+
+def _reproduces(function: ca.Function, lifted: ca.Function, numbers: np.ndarray) -> bool:
+    """Whether ``lifted`` with ``numbers`` gives what ``function`` gives, bit for bit, at a
+    point of inputs between 0.1 and 1.1."""
+    point = [np.linspace(0.1, 1.1, function.nnz_in(i) + 2)[1:-1]
+             for i in range(function.n_in())]
+    expected = function(*point)
+    found = lifted(*point, numbers)
+    expected = expected if isinstance(expected, tuple) else (expected,)
+    found = found if isinstance(found, tuple) else (found,)
+    return all(np.array_equal(np.array(a), np.array(b), equal_nan=True)
+               for a, b in zip(expected, found, strict=True))
 
 
 def build_law(controller, measured: Sequence[str], reads: Sequence[str],
