@@ -140,6 +140,18 @@ def _when(due):
     return lambda new, old: ca.if_else(due, new, old)
 
 
+def _one_graph(tick: ca.Function) -> ca.Function:
+    """A tick of one plant step as one SX graph (``Function.expand``): the law, the step, the
+    outputs and the guard's reading share their common expressions, and the generated code
+    has no calls between them (10 % off a 1 kHz ABS stop, the same run bit for bit). A tick
+    of several steps stays as it is: expanded, its steps would be unrolled (17 s to compile
+    the 100 Hz ESC's ten steps, and slower to run). A tick that cannot be expanded stays too."""
+    try:
+        return tick.expand()
+    except RuntimeError:  # a part with no SX form
+        return tick
+
+
 @dataclass(frozen=True)
 class _Route:
     """Where a controller's signals live in the tick's vectors."""
@@ -411,6 +423,8 @@ class FusedLoop:
         cache = FUNCTIONS.of(self.wiring.plant)
         if key not in cache:
             tick = self.tick_function(steps, substeps, columns)
+            if steps == 1 and substeps == 1:
+                tick = _one_graph(tick)
             segment = tick.mapaccum("fused_segment", ticks, 6)
             arguments = [ca.MX.sym(tick.name_in(i), *self._shape_in(tick, i, ticks))
                          for i in range(tick.n_in() - 1)]
