@@ -3,7 +3,9 @@ speed.
 
 The engine's speed: the same stop (rule-based ABS at 500 Hz, 0.5 ms RK4, from 100 km/h to
 standstill) fused and compiled, run one by one on one plant object after a warm-up — what a
-run costs when nothing but the run is paid. Against it, per run, with one worker:
+run costs when nothing but the run is paid (the mean of its medians before and after the
+sweeps: this shared machine's speed drifts by tens of percent over minutes). Against it, per
+run, with one worker:
 
 - ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
   share one plant object and, with the same controllers, one compiled fused loop);
@@ -74,9 +76,8 @@ def tune_seconds(generations: int) -> tuple[float, int]:
 
 def measure(runs: int = 200, mass_runs: int = 200, repeats: int = 5) -> list[Row]:
     """The rows: the engine's per-run time and each sweep's, as a ratio to it."""
-    engine = engine_seconds(repeats)
-    rows = [Row(GROUP, "engine: the stop fused and compiled, one plant", 1e3 * engine,
-                "ms/run")]
+    before = engine_seconds(repeats)
+    measured = []
     # masses this run has not seen: their plants are built anew (their code, up to its numbers,
     # is the engine's, so they load its library, as a user's sweep would)
     masses = np.linspace(1420.0, 1580.0, mass_runs) + np.random.default_rng().uniform(0, 1)
@@ -86,14 +87,15 @@ def measure(runs: int = 200, mass_runs: int = 200, repeats: int = 5) -> list[Row
                               ("controllers.abs.deceleration_threshold", thresholds)):
         seconds, failed = sweep_seconds(parameter, values)
         failures = f", {failed} failed" if failed else ""
-        label = f"sweep over {parameter} ({len(values)} runs{failures})"
-        rows.append(Row(GROUP, label, 1e3 * seconds, "ms/run", ratio=seconds / engine,
-                        versus="engine: the stop fused and compiled, one plant", target=2.0))
+        measured.append((f"sweep over {parameter} ({len(values)} runs{failures})", seconds))
     seconds, tuned = tune_seconds(4 if mass_runs >= 100 else 1)
-    rows.append(Row(GROUP, f"tune of the ABS thresholds ({tuned} runs)", 1e3 * seconds,
-                    "ms/run", ratio=seconds / engine,
-                    versus="engine: the stop fused and compiled, one plant", target=2.0))
-    return rows
+    measured.append((f"tune of the ABS thresholds ({tuned} runs)", seconds))
+    # the engine again after the sweeps, the mean of both: this machine's speed drifts
+    engine = (before + engine_seconds(repeats)) / 2
+    versus = "engine: the stop fused and compiled, one plant"
+    return [Row(GROUP, versus, 1e3 * engine, "ms/run")] + [
+        Row(GROUP, label, 1e3 * seconds, "ms/run", ratio=seconds / engine, versus=versus,
+            target=2.0) for label, seconds in measured]
 
 
 def main() -> None:

@@ -237,7 +237,10 @@ def _load(library: Path, constants: np.ndarray | None) -> tuple[ctypes.CDLL, boo
             try:
                 loaded = ctypes.CDLL(copy)
             finally:
-                os.unlink(copy)
+                try:
+                    os.unlink(copy)  # a loaded library's file may go, where the system allows
+                except OSError:
+                    pass
     fill = getattr(loaded, f"vdc_set_{CONSTANTS_TABLE}")
     fill.restype = None
     fill(constants.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
