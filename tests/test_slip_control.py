@@ -181,6 +181,23 @@ def test_peak_slip_matches_a_dense_grid_search(name, direction):
         assert peak_slip(tire, 4000.0, mu, direction).kappa == pytest.approx(expected, abs=1e-4)
 
 
+def test_a_kept_peak_is_the_search_and_is_searched_once(monkeypatch):
+    from vdc.tires import peak_slip as module
+
+    tire = default_models()["Magic Formula"]
+    expected = peak_slip(tire, 3800.0, 0.55, "traction")
+    searches = []
+    monkeypatch.setattr(module, "peak_slip", lambda *a: searches.append(a) or expected)
+    module._kept.cache_clear()
+    assert module.kept_peak_slip(tire, 3800.0, 0.55, "traction") == expected
+    assert module.kept_peak_slip(tire, 3800.0, 0.55, "traction") == expected
+    assert len(searches) == 1  # the second is kept
+    unhashable = type("Unhashable", (), {"__hash__": None, "forces": tire.forces})()
+    module.kept_peak_slip(unhashable, 3800.0, 0.55)
+    module.kept_peak_slip(unhashable, 3800.0, 0.55)
+    assert len(searches) == 3  # searched each time
+
+
 def test_bad_input_is_rejected_with_the_name():
     with pytest.raises(ParameterError, match="target"):
         SlipPI(target=1.2)

@@ -39,7 +39,7 @@ from vdc.scenarios.metric import EXACT, Tolerance
 from vdc.signals import signal_unit
 from vdc.simulation.measured import Measured
 from vdc.simulation.results import SimResult
-from vdc.tires.peak_slip import peak_slip
+from vdc.tires.peak_slip import kept_peak_slip, peak_slip
 from vdc.validation import choice_argument
 
 __all__ = ["MEASURES", "Measure", "RunContext", "get_measure"]
@@ -300,7 +300,8 @@ def _peak_friction(context: RunContext) -> float:
     mu = frictions.pop()
     vehicle = context.parameters
     loads = (vehicle.static_load_front / 2, vehicle.static_load_rear / 2)
-    return float(np.mean([abs(peak_slip(context.tire, fz, mu).force) / fz for fz in loads]))
+    return float(np.mean([abs(kept_peak_slip(context.tire, fz, mu).force) / fz
+                          for fz in loads]))
 
 
 @_measure("-", SHARE)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Mapping
 
@@ -15,7 +14,7 @@ from vdc.scenarios.metric import Check, Metric
 from vdc.scenarios.result import ScenarioResult
 from vdc.simulation.loop import Standstill, simulate
 from vdc.simulation.results import LimitLine
-from vdc.tires.peak_slip import peak_slip
+from vdc.tires.peak_slip import kept_peak_slip
 
 __all__ = ["run_assembled"]
 
@@ -114,14 +113,5 @@ def _figure_options(scenario: Assembled, test) -> dict:
 
 def _peak_braking_slip(tire, load: float, mu: float) -> float:
     """The braking slip of the tyre's peak force at ``load`` [N] on ``mu``: a search, kept for
-    the runs of a sweep, whose plant and tyres are the same objects (a tyre that cannot be a
-    key is searched each time)."""
-    try:
-        return _kept_peak_braking_slip(tire, float(load), float(mu))
-    except TypeError:  # unhashable tyre
-        return float(peak_slip(tire, load, mu).braking_slip)
-
-
-@functools.lru_cache(maxsize=256)
-def _kept_peak_braking_slip(tire, load: float, mu: float) -> float:
-    return float(peak_slip(tire, load, mu).braking_slip)
+    the runs of a sweep, whose plant and tyres are the same objects."""
+    return float(kept_peak_slip(tire, load, mu).braking_slip)

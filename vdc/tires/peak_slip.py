@@ -9,6 +9,7 @@ does not slide further than it gains from.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +18,7 @@ from vdc.errors import ConfigError, did_you_mean
 from vdc.tires.base import TireModel
 from vdc.validation import choice_argument, positive_argument
 
-__all__ = ["PeakSlip", "peak_slip"]
+__all__ = ["PeakSlip", "kept_peak_slip", "peak_slip"]
 
 DIRECTIONS = ("braking", "traction")
 GRID_POINTS = 2001
@@ -106,3 +107,30 @@ def peak_slip(tire: TireModel | str, Fz: float, mu: float = 1.0,
         size = float(refined.x) if -refined.fun >= top else float(grid[best])
     force = model.forces(sign * size, 0.0, load, friction, 0.0, TEST_SPEED).Fx
     return PeakSlip(sign * size, float(force))
+
+
+def kept_peak_slip(tire: TireModel, Fz: float, mu: float = 1.0,
+                   direction: str = "braking") -> PeakSlip:
+    """:func:`peak_slip`, kept for the tyre objects a sweep's runs share (the last 256
+    searches); a tyre that cannot be a key (unhashable) is searched each time.
+
+    Parameters
+    ----------
+    tire : TireModel
+        A tyre model.
+    Fz : float
+        Normal load [N] > 0.
+    mu : float
+        Road friction [-] > 0.
+    direction : {"braking", "traction"}
+        Search κ ∈ [−1, 0] or [0, 1].
+    """
+    try:
+        return _kept(tire, float(Fz), float(mu), direction)
+    except TypeError:  # unhashable tyre
+        return peak_slip(tire, Fz, mu, direction)
+
+
+@functools.lru_cache(maxsize=256)
+def _kept(tire, Fz: float, mu: float, direction: str) -> PeakSlip:
+    return peak_slip(tire, Fz, mu, direction)
