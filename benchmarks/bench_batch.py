@@ -4,14 +4,17 @@ Rule-based ABS at 1 kHz on ``series(HydraulicBrake(), PlanarVehicle())`` (Magic 
 RK4), braking from 60 to 120 km/h on μ from 0.2 to 1.0 (a 25 × 40 grid), each run 3 s or
 until 15 km/h. Timed in the same run:
 
-- **batch** (:func:`vdc.simulation.batch.simulate_batch`): the fused loop in one forked process per
-  core, all runs sharing one compiled function;
+- **batch on threads** (:func:`vdc.simulation.batch.simulate_batch`, ``backend="threads"``):
+  one process, the runs on a thread per core sharing one compiled function, which releases
+  the GIL while it runs (deliverable 5 of issue 32: a batch that scales without a process pool);
+- **batch on processes** (the default where the system can fork): one forked process per core;
 - **one by one**: the same fused, compiled runs in a plain loop;
 - **plain-Python RK4** (the naive baseline): a Python loop of RK4 steps over the plant's
   numeric derivative, open loop (no controller at all), timed on one run and scaled.
 
-Targets (issue 18): the batch at least 1.8x the throughput of one by one on 2 cores, and at
-least 100x that of the plain-Python RK4 loop (time ratios 0.56 and 0.01).
+The three ways run in turn, three times (rounds); each ratio is the median of the rounds'.
+Targets (issue 32): a batch at least 1.85x the throughput of one by one on 2 cores, and at
+least 100x that of the plain-Python RK4 loop (time ratios 0.54 and 0.01).
 
 Run:  python benchmarks/bench_batch.py [--runs 1000]
 """
@@ -68,37 +71,57 @@ def python_rk4(duration: float) -> None:
         x = x + PLANT_DT / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def measure(runs: int = 1000) -> list[Row]:
-    """Seconds per run of the batch, one by one, and the plain-Python RK4, as rows."""
+def measure(runs: int = 1000, rounds: int = 3) -> list[Row]:
+    """Seconds per run of the batches, one by one, and the plain-Python RK4, as rows."""
     controllers = {"abs": RuleBasedABS(CAR.vehicle, dt=PLANT_DT)}
     options = {"plant_dt": PLANT_DT, "stop": [Standstill(below=15 / 3.6)], "compiled": True,
                "log": LOGGED}
     tests = stops(runs)
     simulate(PLANT, controllers, tests[0], **options)  # builds and compiles outside the timing
-    start = time.perf_counter()
     alone = [simulate(PLANT, controllers, test, **options) for test in tests]
-    one_by_one = (time.perf_counter() - start) / runs
-    start = time.perf_counter()
-    batch = simulate_batch(PLANT, controllers, tests, **options)
-    batched = (time.perf_counter() - start) / runs
-    for a, b in zip(alone, batch, strict=True):
-        if not np.array_equal(a.outputs, b.outputs):
-            raise RuntimeError("a batch run differs from the same run alone")
+
+    def one_by_one():
+        for test in tests:
+            simulate(PLANT, controllers, test, **options)
+
+    def batch(backend):
+        def run():
+            for a, b in zip(alone, simulate_batch(PLANT, controllers, tests, backend=backend,
+                                                  **options), strict=True):
+                if not np.array_equal(a.outputs, b.outputs):
+                    raise RuntimeError(f"a batch run on {backend} differs from the run alone")
+        return run
+
+    ways = {"one by one": one_by_one, "threads": batch("threads"),
+            "processes": batch("processes")}
+    seconds = {name: [] for name in ways}
+    for _ in range(rounds):
+        for name, run in ways.items():
+            start = time.perf_counter()
+            run()
+            seconds[name].append((time.perf_counter() - start) / runs)
     start = time.perf_counter()
     python_rk4(0.5)
     python = (time.perf_counter() - start) * DURATION / 0.5
-    simulated = float(np.mean([run.time[-1] + PLANT_DT for run in batch]))
+    simulated = float(np.mean([run.time[-1] + PLANT_DT for run in alone]))
     group = f"{runs} ABS stops x 3 s, 1 kHz, {os.cpu_count()} cores"
-    return [
+    single = float(np.median(seconds["one by one"]))
+    rows = [
         Row(group, "plain-Python RK4, open loop (per run, scaled)", python * 1e3, "ms/run"),
-        Row(group, "fused compiled, one by one", one_by_one * 1e3, "ms/run",
-            ratio=one_by_one / python, versus="plain-Python RK4"),
-        Row(group, f"fused compiled, batch on {os.cpu_count()} processes", batched * 1e3,
-            "ms/run", ratio=batched / one_by_one, versus="one by one", target=1 / 1.8),
-        Row(group, "batch against plain-Python RK4", batched * 1e3, "ms/run",
-            ratio=batched / python, versus="plain-Python RK4", target=0.01),
-        Row(group, "simulated per run (mean)", simulated, "s"),
+        Row(group, "fused compiled, one by one", single * 1e3, "ms/run",
+            ratio=single / python, versus="plain-Python RK4"),
     ]
+    for name in ("threads", "processes"):
+        ratios = [b / a for a, b in zip(seconds["one by one"], seconds[name], strict=True)]
+        batched = float(np.median(seconds[name]))
+        label = f"fused compiled, batch on {os.cpu_count()} {name}"
+        rows += [
+            Row(group, f"{label} (median of {rounds} rounds)", batched * 1e3, "ms/run",
+                ratio=float(np.median(ratios)), versus="one by one", target=1 / 1.85),
+            Row(group, f"{label}, against plain-Python RK4", batched * 1e3, "ms/run",
+                ratio=batched / python, versus="plain-Python RK4", target=0.01),
+        ]
+    return rows + [Row(group, "simulated per run (mean)", simulated, "s")]
 
 
 def main() -> None:
