@@ -10,9 +10,10 @@ until 15 km/h. Timed in the same run:
 - **batch on processes** (the default where the system can fork): one forked process per core;
 - **one by one**: the same fused, compiled runs in a plain loop;
 - **plain-Python RK4** (the naive baseline): a Python loop of RK4 steps over the plant's
-  numeric derivative, open loop (no controller at all), timed on one run and scaled.
+  numeric derivative, open loop (no controller at all), 0.5 s of one run, scaled.
 
-The three ways run in turn, three times (rounds); each ratio is the median of the rounds'.
+The four run in turn, three times (rounds); each ratio is the median of the rounds' (this
+shared machine's speed drifts by tens of percent over minutes).
 Targets (issue 32): a batch at least 1.85x the throughput of one by one on 2 cores, and at
 least 100x that of the plain-Python RK4 loop (time ratios 0.54 and 0.01).
 
@@ -39,6 +40,8 @@ from vdc.simulation.batch import simulate_batch
 
 PLANT_DT = 1e-3
 DURATION = 3.0
+PYTHON_SECONDS = 0.5
+"""[s] of the run the plain-Python RK4 loop simulates in each round (scaled to a run)."""
 CAR = PlanarVehicle()
 PLANT = series(HydraulicBrake(), CAR)
 LOGGED = ("vx", "x_position", *(f"{kind}_{w}" for kind in ("wheel_speed", "brake_pressure")
@@ -92,34 +95,37 @@ def measure(runs: int = 1000, rounds: int = 3) -> list[Row]:
                     raise RuntimeError(f"a batch run on {backend} differs from the run alone")
         return run
 
-    ways = {"one by one": one_by_one, "threads": batch("threads"),
-            "processes": batch("processes")}
+    ways = {"python": lambda: python_rk4(PYTHON_SECONDS), "one by one": one_by_one,
+            "threads": batch("threads"), "processes": batch("processes")}
+    per = {"python": PYTHON_SECONDS / DURATION}  # the Python loop runs a part of one run
     seconds = {name: [] for name in ways}
     for _ in range(rounds):
         for name, run in ways.items():
             start = time.perf_counter()
             run()
-            seconds[name].append((time.perf_counter() - start) / runs)
-    start = time.perf_counter()
-    python_rk4(0.5)
-    python = (time.perf_counter() - start) * DURATION / 0.5
+            seconds[name].append((time.perf_counter() - start) / per.get(name, runs))
+    python = float(np.median(seconds["python"]))
     simulated = float(np.mean([run.time[-1] + PLANT_DT for run in alone]))
     group = f"{runs} ABS stops x 3 s, 1 kHz, {os.cpu_count()} cores"
+    def ratio(name: str, baseline: str) -> float:
+        """The median over the rounds of ``name``'s time over ``baseline``'s."""
+        return float(np.median([b / a for a, b in zip(seconds[baseline], seconds[name],
+                                                      strict=True)]))
+
     single = float(np.median(seconds["one by one"]))
     rows = [
         Row(group, "plain-Python RK4, open loop (per run, scaled)", python * 1e3, "ms/run"),
         Row(group, "fused compiled, one by one", single * 1e3, "ms/run",
-            ratio=single / python, versus="plain-Python RK4"),
+            ratio=ratio("one by one", "python"), versus="plain-Python RK4"),
     ]
     for name in ("threads", "processes"):
-        ratios = [b / a for a, b in zip(seconds["one by one"], seconds[name], strict=True)]
         batched = float(np.median(seconds[name]))
         label = f"fused compiled, batch on {os.cpu_count()} {name}"
         rows += [
             Row(group, f"{label} (median of {rounds} rounds)", batched * 1e3, "ms/run",
-                ratio=float(np.median(ratios)), versus="one by one", target=1 / 1.85),
+                ratio=ratio(name, "one by one"), versus="one by one", target=1 / 1.85),
             Row(group, f"{label}, against plain-Python RK4", batched * 1e3, "ms/run",
-                ratio=batched / python, versus="plain-Python RK4", target=0.01),
+                ratio=ratio(name, "python"), versus="plain-Python RK4", target=0.01),
         ]
     return rows + [Row(group, "simulated per run (mean)", simulated, "s")]
 

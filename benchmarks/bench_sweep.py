@@ -3,9 +3,9 @@ speed.
 
 The engine's speed: the same stop (rule-based ABS at 500 Hz, 0.5 ms RK4, from 100 km/h to
 standstill) fused and compiled, run one by one on one plant object after a warm-up — what a
-run costs when nothing but the run is paid (the mean of its medians before and after the
-sweeps: this shared machine's speed drifts by tens of percent over minutes). Against it, per
-run, with one worker:
+run costs when nothing but the run is paid, read between every :data:`CHUNK` runs of a sweep
+(and before and after the tune), each chunk's per-run time over the engine's around it, the
+ratio the median of the chunks'. Against it, per run, with one worker:
 
 - ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
   share one plant object and, with the same controllers, one compiled fused loop);
@@ -57,8 +57,14 @@ def engine_seconds(repeats: int) -> float:
     return median_seconds(run, repeats)
 
 
+CHUNK = 20
+"""Runs of a sweep timed between two readings of the engine: this shared machine's speed
+drifts by tens of percent over minutes, so each chunk is compared with the engine around it
+and the ratio is the median of the chunks'."""
+
+
 def sweep_seconds(parameter: str, values) -> tuple[float, int]:
-    """([s] per run of the sweep, its runs that failed)."""
+    """([s] per run of a sweep of ``values``, its runs that failed)."""
     start = time.perf_counter()
     result = sweep("abs_dry", [{parameter: float(v)} for v in values])
     failed = int((result.table["status"] != "ok").sum())
@@ -74,28 +80,45 @@ def tune_seconds(generations: int) -> tuple[float, int]:
     return (time.perf_counter() - start) / result.runs, result.runs
 
 
-def measure(runs: int = 200, mass_runs: int = 200, repeats: int = 5) -> list[Row]:
+def chunked_ratio(parameter: str, values, engines: list[float],
+                  repeats: int) -> tuple[float, float, int]:
+    """([s] per run over the whole sweep, the median over its chunks of the per-run time over
+    the engine's around the chunk, the runs that failed); the engine's readings are added to
+    ``engines``. The chunks are sweeps of :data:`CHUNK` runs each, as a user's sweep of that
+    size would run."""
+    total, ratios, failed = 0.0, [], 0
+    engines.append(engine_seconds(repeats))
+    for first in range(0, len(values), CHUNK):
+        chunk = values[first:first + CHUNK]
+        seconds, lost = sweep_seconds(parameter, chunk)
+        engines.append(engine_seconds(repeats))
+        ratios.append(seconds / ((engines[-2] + engines[-1]) / 2))
+        total, failed = total + seconds * len(chunk), failed + lost
+    return total / len(values), float(np.median(ratios)), failed
+
+
+def measure(runs: int = 200, mass_runs: int = 200, repeats: int = 3) -> list[Row]:
     """The rows: the engine's per-run time and each sweep's, as a ratio to it."""
-    before = engine_seconds(repeats)
-    measured = []
     # masses this run has not seen: their plants are built anew (their code, up to its numbers,
     # is the engine's, so they load its library, as a user's sweep would)
     masses = np.linspace(1420.0, 1580.0, mass_runs) + np.random.default_rng().uniform(0, 1)
     thresholds = np.linspace(14.0, 22.0, mass_runs)  # [m/s²] what a tune of the ABS tries
+    versus = "engine: the stop fused and compiled, one plant"
+    rows, engines = [], []
     for parameter, values in (("road.mu", np.linspace(0.4, 1.0, runs)),
                               ("vehicle.mass", masses),
                               ("controllers.abs.deceleration_threshold", thresholds)):
-        seconds, failed = sweep_seconds(parameter, values)
+        seconds, ratio, failed = chunked_ratio(parameter, values, engines, repeats)
         failures = f", {failed} failed" if failed else ""
-        measured.append((f"sweep over {parameter} ({len(values)} runs{failures})", seconds))
+        rows.append(Row(GROUP, f"sweep over {parameter} ({len(values)} runs{failures})",
+                        1e3 * seconds, "ms/run", ratio=ratio, versus=versus, target=2.0))
+    engines.append(engine_seconds(repeats))
     seconds, tuned = tune_seconds(4 if mass_runs >= 100 else 1)
-    measured.append((f"tune of the ABS thresholds ({tuned} runs)", seconds))
-    # the engine again after the sweeps, the mean of both: this machine's speed drifts
-    engine = (before + engine_seconds(repeats)) / 2
-    versus = "engine: the stop fused and compiled, one plant"
-    return [Row(GROUP, versus, 1e3 * engine, "ms/run")] + [
-        Row(GROUP, label, 1e3 * seconds, "ms/run", ratio=seconds / engine, versus=versus,
-            target=2.0) for label, seconds in measured]
+    engines.append(engine_seconds(repeats))
+    rows.append(Row(GROUP, f"tune of the ABS thresholds ({tuned} runs)", 1e3 * seconds,
+                    "ms/run", ratio=seconds / ((engines[-2] + engines[-1]) / 2), versus=versus,
+                    target=2.0))
+    return [Row(GROUP, versus, 1e3 * float(np.median(engines)), "ms/run")] + rows
 
 
 def main() -> None:
