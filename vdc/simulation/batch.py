@@ -14,9 +14,11 @@ run. Two ways to spread the runs over the cores:
   (each thread has its own buffers: :class:`vdc.compiled.NativeFunction`), but a run's Python
   part (the checks of each segment, the log) holds it: less gain, no fork needed.
 
-A batch over controller settings is a batch of different functions: run it as a
-:func:`vdc.scenarios.sweep.sweep` instead. Each run is :func:`vdc.simulate` itself, so a batch
-and the same runs one by one give the same results (tested to the last bit).
+A batch over controller settings runs as a :func:`vdc.scenarios.sweep.sweep` instead (where
+the settings differ only in numbers, its runs still share one function: the laws' numbers are
+an input of it, :attr:`vdc.simulation.symbolic_law.SymbolicLaw.lifted`). Each run is
+:func:`vdc.simulate` itself, so a batch and the same runs one by one give the same results
+(tested to the last bit).
 """
 
 from __future__ import annotations

@@ -131,11 +131,6 @@ class SymbolicLaw:
     function: ca.Function
 
     @functools.cached_property
-    def serialized(self) -> str:
-        """The function serialised."""
-        return self.function.serialize()
-
-    @functools.cached_property
     def lifted(self) -> LiftedLaw:
         """The law with its numbers as an input (:func:`lift_numbers`): what a fused loop
         runs, so that laws that differ only in their numbers share its generated function.
