@@ -214,7 +214,8 @@ class NativeFunction:
 
 _TABLE_OWNERS: dict[str, bytes] = {}
 """Library path → the numbers loaded into the table of the library at that path."""
-_PRIVATE_COPIES = threading.Lock()
+_LOADING = threading.Lock()
+"""Held while a library is claimed or copied (:data:`_TABLE_OWNERS`)."""
 
 
 def _load(library: Path, constants: np.ndarray | None) -> tuple[ctypes.CDLL, bool]:
@@ -225,7 +226,7 @@ def _load(library: Path, constants: np.ndarray | None) -> tuple[ctypes.CDLL, boo
         return ctypes.CDLL(str(library)), False
     constants = np.ascontiguousarray(constants, dtype=float)
     numbers = constants.tobytes()
-    with _PRIVATE_COPIES:
+    with _LOADING:
         owner = _TABLE_OWNERS.setdefault(str(library), numbers)
         private = owner != numbers
         if not private:

@@ -106,12 +106,6 @@ def _figure_options(scenario: Assembled, test) -> dict:
     axle = {"f": (tire, vehicle.static_load_front / 2),
             "r": (getattr(scenario.vehicle_plant, "rear_tire", None) or tire,
                   vehicle.static_load_rear / 2)}
-    slip = {w: _peak_braking_slip(*axle.get(w[:1], axle["f"]), value)
-            for w, value in mu.items()}
+    slip = {w: float(kept_peak_slip(*axle.get(w[:1], axle["f"]), value).braking_slip)
+            for w, value in mu.items()}  # kept: a sweep's runs share their tyres
     return {"wheel_radius": vehicle.wheel_radius, "peak_slip": slip, "road_mu": mu}
-
-
-def _peak_braking_slip(tire, load: float, mu: float) -> float:
-    """The braking slip of the tyre's peak force at ``load`` [N] on ``mu``: a search, kept for
-    the runs of a sweep, whose plant and tyres are the same objects."""
-    return float(kept_peak_slip(tire, load, mu).braking_slip)

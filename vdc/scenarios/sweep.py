@@ -317,8 +317,9 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
     if lost:  # a worker died, or the pool could not start: the runs are not lost
         logger.warning("the process pool of the sweep broke; %d runs run again here, one "
                        "by one", len(lost))
+        batch = _batch(samples)
         for index in lost:
-            records[index] = _run_one(source, samples[index], _batch(samples))
+            records[index] = _run_one(source, samples[index], batch)
 
 
 DASK_RETRIES = 2

@@ -138,9 +138,9 @@ class SymbolicLaw:
         at a test point, keeps its numbers (an empty ``numbers`` input)."""
         try:
             function, numbers = lift_numbers(self.function)
+            if not _reproduces(self.function, function, numbers):
+                raise ValueError("the lifted law differs from the law")
         except (ValueError, RuntimeError, NotImplementedError):
-            function, numbers = None, np.zeros(0)
-        if function is None or not _reproduces(self.function, function, numbers):
             symbols = [ca.SX.sym(self.function.name_in(i), self.function.sparsity_in(i))
                        for i in range(self.function.n_in())]
             function = ca.Function(self.function.name(), [*symbols, ca.SX.sym("numbers", 0)],
