@@ -28,6 +28,7 @@ __all__ = [
     "either",
     "exp",
     "expm1",
+    "floor",
     "hypot_smooth",
     "interpolate_table",
     "is_symbolic",
@@ -82,6 +83,7 @@ tanh = _unary(np.tanh, ca.tanh)
 exp = _unary(np.exp, ca.exp, "The exponent.")
 expm1 = _unary(np.expm1, ca.expm1, "The exponent (exp(x) − 1, accurate for small x).")
 sqrt = _unary(np.sqrt, ca.sqrt, "The argument (>= 0).")
+floor = _unary(np.floor, ca.floor, "The argument (rounded toward −∞).")
 
 
 def abs_(x):

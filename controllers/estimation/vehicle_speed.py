@@ -37,10 +37,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from vdc import backend as bk
 from vdc.conventions import WHEELS, corner_positions, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
+from vdc.simulation.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["VehicleSpeedEstimator"]
@@ -117,37 +119,96 @@ class VehicleSpeedEstimator:
     def reset(self) -> None:
         """No estimate yet: the first sample starts it at the mean speed of the undriven
         wheels (of all four when the driven ones are not known)."""
-        self.estimate = None
+        self._memory = [0.0, 0.0]
+
+    @property
+    def estimate(self) -> float | None:
+        """The last estimate [m/s] (None before the first)."""
+        return self._memory[1] if self._memory[0] else None
 
     def step(self, t, y, r) -> dict[str, float]:
-        signals = read_signals(self.reads, y, r)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r), {})
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols (the readings come from ``r``: sensors publish them).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        return build_law(self, measured, from_plant, given, np.zeros(2),
+                         lambda memory, y, r: self._sample(memory, {**y, **r}, {}))
+
+    def _sample(self, memory, signals, _given):
+        """One sample on numbers or symbols: (the next memory [started, estimate [m/s]], the
+        published estimate). A reading that is not finite counts as absent."""
+        started, estimate = memory[0], memory[1]
         yaw_rate = 0.0 if self.yaw_rate_signal is None else signals[self.yaw_rate_signal]
-        wheels = (self.vehicle.wheel_radius * np.array([signals[n] for n in self.wheel_signals])
-                  + self._lateral * yaw_rate)
+        wheels = [self.vehicle.wheel_radius * signals[name] + lateral * yaw_rate
+                  for name, lateral in zip(self.wheel_signals, self._lateral, strict=True)]
         acceleration = signals[self.acceleration_signal]
-        if not math.isfinite(acceleration):  # a faulty sample: no prediction from it
-            acceleration = 0.0
-        valid = np.isfinite(wheels)  # a faulty wheel reading is left out of this sample
-        free = wheels[self._free & valid]
-        wheels = wheels[valid]
-        if self.estimate is None:  # the free-rolling wheels' mean
-            if free.size:
-                self.estimate = float(np.mean(free))
-            return {"vx_estimate": math.nan if self.estimate is None else self.estimate}
-        predicted = self.estimate + acceleration * self.dt
-        if not free.size or not wheels.size:  # no usable wheel now: the accelerometer alone
-            self.estimate = max(predicted, 0.0)
-            return {"vx_estimate": self.estimate}
-        if acceleration < -self.acceleration_threshold:
-            reference = float(np.max(free))
-            gain = self._gains["fast" if reference > predicted else "slow"]
-        elif self.driven:
-            reference = float(np.mean(free))
-            gain = self._gains["rolling" if predicted > self.low_speed else "slow"]
-        elif acceleration > self.acceleration_threshold:
-            reference = float(np.min(wheels))
-            gain = self._gains["fast" if reference < predicted else "slow"]
+        acceleration = bk.where(_finite(acceleration), acceleration, 0.0)
+        valid = [_finite(w) for w in wheels]
+        free = [bk.both(ok, bool(own)) for ok, own in zip(valid, self._free, strict=True)]
+        usable, free_count = _count(valid), _count(free)
+        all_mean = _total(wheels, valid) / bk.maximum(usable, 1.0)
+        free_mean = _total(wheels, free) / bk.maximum(free_count, 1.0)
+        fastest_free = _extreme(bk.maximum, wheels, free, -math.inf)
+        slowest = _extreme(bk.minimum, wheels, valid, math.inf)
+        predicted = estimate + acceleration * self.dt
+        gains = self._gains
+        if self.driven:
+            reference = free_mean
+            gain = bk.where(predicted > self.low_speed, gains["rolling"], gains["slow"])
         else:
-            reference, gain = float(np.mean(wheels)), self._gains["rolling"]
-        self.estimate = max(predicted + gain * (reference - predicted), 0.0)
-        return {"vx_estimate": self.estimate}
+            driving = acceleration > self.acceleration_threshold
+            reference = bk.where(driving, slowest, all_mean)
+            gain = bk.where(driving, bk.where(slowest < predicted, gains["fast"], gains["slow"]),
+                            gains["rolling"])
+        braking = acceleration < -self.acceleration_threshold
+        reference = bk.where(braking, fastest_free, reference)
+        gain = bk.where(braking, bk.where(fastest_free > predicted, gains["fast"],
+                                          gains["slow"]), gain)
+        corrected = bk.where(free_count > 0.0,
+                             bk.maximum(predicted + gain * (reference - predicted), 0.0),
+                             bk.maximum(predicted, 0.0))  # no usable wheel: the accelerometer
+        started_next = bk.where(started, 1.0, bk.where(free_count > 0.0, 1.0, 0.0))
+        estimate_next = bk.where(started, corrected, free_mean)
+        published = bk.where(started_next, estimate_next, math.nan)
+        return [started_next, estimate_next], {"vx_estimate": published}
+
+
+def _finite(value):
+    """Whether ``value`` is finite (a number or a symbol: NaN compares false)."""
+    return bk.abs_(value) < math.inf
+
+
+def _count(flags) -> object:
+    """How many of ``flags`` hold."""
+    total = 0.0
+    for flag in flags:
+        total = total + bk.where(flag, 1.0, 0.0)
+    return total
+
+
+def _total(values, flags):
+    """The sum of the ``values`` whose flag holds (the others may be NaN)."""
+    total = 0.0
+    for value, flag in zip(values, flags, strict=True):
+        total = total + bk.where(flag, value, 0.0)
+    return total
+
+
+def _extreme(pick, values, flags, empty: float):
+    """``pick`` (the maximum or the minimum) of the ``values`` whose flag holds; ``empty``
+    where none does."""
+    best = empty
+    for value, flag in zip(values, flags, strict=True):
+        best = pick(best, bk.where(flag, value, empty))
+    return best

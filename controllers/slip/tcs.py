@@ -14,6 +14,9 @@ wheel spinning at standstill), defined through launch. Per sample:
 - engine: T_e is the driver's demand, cut by a PI limit while even the smaller driven-wheel
   slip (the wheel with grip) exceeds the target, and rate limited like an engine.
 
+The sample is one body on numbers or symbols (:mod:`vdc.backend`): the numeric ``step`` and
+the fused loop's symbolic law run the same expression.
+
 References
 ----------
 Lecture slides 21–28; Rajamani 2012 sec. 6.4; Bosch, *Automotive Handbook*, "Traction
@@ -27,8 +30,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controllers.slip.slip_control import require_slip_target
+from vdc import backend as bk
 from vdc.conventions import V_MIN, traction_slip
 from vdc.params import VehicleParams
+from vdc.simulation.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["TractionControl"]
@@ -95,9 +100,12 @@ class TractionControl:
 
     def reset(self) -> None:
         """Engine torque, its limit and the brake integrators to their rest values."""
-        self.engine_torque = 0.0
-        self._engine_limit = None
-        self._brake = dict.fromkeys(self.driven, 0.0)
+        self._memory = [0.0] * (3 + len(self.driven))
+
+    @property
+    def engine_torque(self) -> float:
+        """The engine torque [N m] commanded at the last sample (0 before the first)."""
+        return self._memory[0]
 
     def slips(self, y) -> dict[str, float]:
         """Traction slip of each driven wheel.
@@ -112,28 +120,57 @@ class TractionControl:
                                        self.slip_floor_speed)) for w in self.driven}
 
     def step(self, t, y, r) -> dict[str, float]:
-        demand = sum(max(r.get(f"drive_torque_{w}", 0.0), 0.0) for w in self.driven)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(
+            self._memory, {n: y[n] for n in self.reads},
+            {n: r.get(n, 0.0) for n in self.output_names[:len(self.driven)]})
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols.
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures (read from ``y``; the driver's demands from ``r``).
+        """
+        demands = dict.fromkeys(self.output_names[:len(self.driven)], 0.0)
+        return build_law(self, measured, self.reads, demands, np.zeros(3 + len(self.driven)),
+                         self._sample)
+
+    def _sample(self, memory, y, r):
+        """One sample on numbers or symbols: (the next memory, the commands and the published
+        slip targets). Memory: [engine torque [N m], whether the engine limit is set, the
+        engine limit [N m], each driven wheel's brake integrator [N m]]."""
+        engine_torque, limit_set, engine_limit = memory[0], memory[1], memory[2]
+        demand = 0.0
+        for wheel in self.driven:
+            demand = demand + bk.maximum(r[f"drive_torque_{wheel}"], 0.0)
         per_wheel = demand / len(self.driven)
-        slips = self.slips(y)
-        brake = {}
-        for wheel in self.driven:  # brake intervention on a spinning wheel
-            error = slips[wheel] - self.target
-            self._brake[wheel] = float(np.clip(
-                self._brake[wheel] + self.brake_gain * error * self.dt, 0.0, per_wheel))
-            brake[wheel] = float(np.clip(self._brake[wheel] + self.brake_kp * error, 0.0,
-                                         per_wheel))
+        radius = self.vehicle.wheel_radius
+        slips = [traction_slip(y[f"wheel_speed_{w}"], radius, y["vx"], self.slip_floor_speed)
+                 for w in self.driven]
+        integrators, brake = [], {}
+        for i, wheel in enumerate(self.driven):  # brake intervention on a spinning wheel
+            error = slips[i] - self.target
+            integrator = bk.clip(memory[3 + i] + self.brake_gain * error * self.dt, 0.0,
+                                 per_wheel)
+            integrators.append(integrator)
+            brake[wheel] = bk.clip(integrator + self.brake_kp * error, 0.0, per_wheel)
         # engine: the driver's demand, cut while even the gripping wheel slips too much
-        error = min(slips.values()) - self.target
-        if self._engine_limit is None:
-            self._engine_limit = demand
+        smallest = slips[0]
+        for slip in slips[1:]:
+            smallest = bk.minimum(smallest, slip)
+        error = smallest - self.target
+        engine_limit = bk.where(limit_set, engine_limit, demand)
         # the limit falls with the excess slip and recovers at the engine's rate once gripping
-        change = -self.engine_gain * error if error > 0 else self.torque_rate_limit
-        self._engine_limit = float(np.clip(self._engine_limit + change * self.dt, 0.0, demand))
-        wanted = float(np.clip(self._engine_limit - self.engine_kp * error, 0.0, demand))
+        change = bk.where(error > 0, -self.engine_gain * error, self.torque_rate_limit)
+        engine_limit = bk.clip(engine_limit + change * self.dt, 0.0, demand)
+        wanted = bk.clip(engine_limit - self.engine_kp * error, 0.0, demand)
         step = self.torque_rate_limit * self.dt
-        self.engine_torque = float(np.clip(wanted, self.engine_torque - step,
-                                           self.engine_torque + step))
-        command = {f"drive_torque_{w}": self.engine_torque / len(self.driven) for w in self.driven}
+        engine_torque = bk.clip(wanted, engine_torque - step, engine_torque + step)
+        command = {f"drive_torque_{w}": engine_torque / len(self.driven) for w in self.driven}
         command.update({f"brake_torque_{w}": brake[w] for w in self.driven})
         command.update({name: self.target for name in self.published_names})
-        return command
+        return [engine_torque, 1.0, engine_limit, *integrators], command

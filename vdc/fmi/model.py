@@ -253,6 +253,11 @@ def fmu_model(plant, controllers=None, *, identifier: str, plant_step: float | N
                 f"controller {name!r} ({type(controller).__name__}) offers no symbolic law: an "
                 "FMU holds no Python, only controllers written as symbolic laws; export the "
                 f"plant alone and close {name!r} around the FMU (vdc.fmi.FmuPlant)")
+        if law[name].draws is not None:
+            raise ConfigError(
+                f"controller {name!r} ({type(controller).__name__}) draws random numbers at "
+                "each sample (its noise), which an FMU cannot draw as vdc does; export it with "
+                "its noise set to 0, or the plant alone (vdc.fmi.FmuPlant)")
         laws.update(law)
     schedules, references = _given_signals(plant, named, laws)
     if plant_step is None:

@@ -1,7 +1,7 @@
 """Steering-angle and brake-pressure sensors: a true signal read with noise and resolution.
 
 Each reading is the true value plus white noise of standard deviation σ, rounded to the
-sensor's resolution q: y = q round((x + σ n) / q) (q = 0: no rounding).
+nearest step of the sensor's resolution q: y = q ⌊(x + σ n) / q + ½⌋ (q = 0: no rounding).
 
 Typical figures: a steering-angle sensor resolves 0.1° at the steering wheel over ±780°
 (optical or magnetic, e.g. on the steering column of an ESC car), i.e. 0.1° / i_s at the road
@@ -16,8 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from vdc import backend as bk
 from vdc.conventions import WHEELS, corner_signal_names
 from vdc.plants.actuators import BAR
 from vdc.sensors.sampled import SampledSensor
@@ -28,10 +27,11 @@ __all__ = ["BrakePressureSensor", "SteeringAngleSensor"]
 DEGREE = math.pi / 180.0
 
 
-def _read(values: np.ndarray, noise: float, resolution: float, rng) -> np.ndarray:
-    """``values`` with white noise ``noise`` and rounded to ``resolution`` (0: none)."""
-    noisy = values + noise * rng.standard_normal(values.size) if noise else values
-    return resolution * np.round(noisy / resolution) if resolution else noisy
+def _read(value, noise: float, resolution: float, draw):
+    """``value`` with white noise ``noise`` (``draw``: a standard normal number) and rounded to
+    ``resolution`` (0: none), to the nearest step: q ⌊(x + σ n) / q + ½⌋."""
+    noisy = value + noise * draw if noise else value
+    return resolution * bk.floor(noisy / resolution + 0.5) if resolution else noisy
 
 
 @dataclass
@@ -71,10 +71,16 @@ class SteeringAngleSensor(SampledSensor):
         self.published_names = ("steer_front_measured",)
         self.reset()
 
-    def measure(self, t, signals) -> dict[str, float]:
-        handwheel = np.array([signals["steer_front"] * self.steering_ratio])
-        reading = _read(handwheel, self.noise, self.resolution, self.rng)[0]
-        return {"steer_front_measured": float(reading / self.steering_ratio)}
+    @property
+    def draws_per_sample(self) -> int:
+        """One number a sample where the reading is noisy."""
+        return 1 if self.noise else 0
+
+    def sample(self, sampled, memory, signals, noise):
+        """The steering-wheel angle read, carried back to the road wheels."""
+        handwheel = signals["steer_front"] * self.steering_ratio
+        reading = _read(handwheel, self.noise, self.resolution, noise[0] if self.noise else 0)
+        return [], [reading / self.steering_ratio]
 
 
 @dataclass
@@ -112,7 +118,13 @@ class BrakePressureSensor(SampledSensor):
         self.published_names = corner_signal_names("brake_pressure_measured", self.wheels)
         self.reset()
 
-    def measure(self, t, signals) -> dict[str, float]:
-        values = np.array([signals[name] for name in self.reads])
-        readings = np.maximum(_read(values, self.noise, self.resolution, self.rng), 0.0)
-        return {name: float(v) for name, v in zip(self.published_names, readings, strict=True)}
+    @property
+    def draws_per_sample(self) -> int:
+        """One number per wheel where the readings are noisy."""
+        return len(self.wheels) if self.noise else 0
+
+    def sample(self, sampled, memory, signals, noise):
+        """Each pressure read, never below zero."""
+        return [], [bk.maximum(_read(signals[name], self.noise, self.resolution,
+                                     noise[i] if self.noise else 0), 0.0)
+                    for i, name in enumerate(self.reads)]

@@ -8,8 +8,8 @@ and yaw rates):
     a_y,IMU = a_y + ṙ x − ṗ z − (r² + p²) y + g sin φ
 
 (the last term: the accelerometer rolls with the body and feels gravity, ISO roll φ). The
-angular accelerations ṙ, ṗ are the differences of the sampled true rates. Each channel adds
-its bias (constant over the run) and white noise of the given density,
+angular accelerations ṙ, ṗ are the differences of the sampled true rates over the sample
+time. Each channel adds its bias (constant over the run) and white noise of the given density,
 σ = density √(1 / (2 dt)) per sample (:func:`~vdc.sensors.sampled.noise_per_sample`).
 
 Typical figures for an automotive MEMS unit (AEC-Q100 yaw-rate sensors, accelerometers): rate
@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from vdc import backend as bk
 from vdc.conventions import GRAVITY
 from vdc.errors import ParameterError
 from vdc.sensors.sampled import SampledSensor, noise_per_sample
@@ -91,33 +92,33 @@ class IMU(SampledSensor):
         self._sigma_acceleration = noise_per_sample(self.acceleration_noise, self.dt)
         self.reset()
 
-    def start(self) -> None:
-        """No rate sampled yet (the first angular accelerations are zero)."""
-        self._last = None
+    @property
+    def draws_per_sample(self) -> int:
+        """Four numbers a sample (a_x, a_y, yaw and roll rate) where a channel is noisy."""
+        return 4 if self._sigma_rate or self._sigma_acceleration else 0
 
-    def measure(self, t, signals) -> dict[str, float]:
+    def memory_after_start(self) -> list[float]:
+        """The last sampled yaw and roll rates [rad/s] (the first angular accelerations are
+        zero)."""
+        return [0.0, 0.0]
+
+    def sample(self, sampled, memory, signals, noise):
+        """The readings at the unit's position, with bias and noise; ṙ and ṗ are the rates'
+        differences over the sample."""
         yaw_rate = signals["yaw_rate"]
         roll_rate = signals["roll_rate"] if self.roll else 0.0
-        last = self._last or (t, yaw_rate, roll_rate)
-        elapsed = t - last[0]
-        yaw_acceleration = (yaw_rate - last[1]) / elapsed if elapsed > 0 else 0.0
-        roll_acceleration = (roll_rate - last[2]) / elapsed if elapsed > 0 else 0.0
-        self._last = (t, yaw_rate, roll_rate)
+        yaw_acceleration = bk.where(sampled, (yaw_rate - memory[0]) / self.dt, 0.0)
+        roll_acceleration = bk.where(sampled, (roll_rate - memory[1]) / self.dt, 0.0)
         x, y, z = self.offset
-        gravity = GRAVITY * math.sin(signals["roll_angle"]) if self.roll else 0.0
+        gravity = GRAVITY * bk.sin(signals["roll_angle"]) if self.roll else 0.0
         ax = (signals["longitudinal_acceleration"] - yaw_acceleration * y - yaw_rate**2 * x
               + yaw_rate * roll_rate * z)
         ay = (signals["lateral_acceleration"] + yaw_acceleration * x - roll_acceleration * z
               - (yaw_rate**2 + roll_rate**2) * y + gravity)
-        noise = self.rng.standard_normal(4)
-        readings = {
-            "longitudinal_acceleration_measured":
-                ax + self.acceleration_bias[0] + self._sigma_acceleration * noise[0],
-            "lateral_acceleration_measured":
-                ay + self.acceleration_bias[1] + self._sigma_acceleration * noise[1],
-            "yaw_rate_measured": yaw_rate + self.yaw_rate_bias + self._sigma_rate * noise[2],
-        }
+        noise = noise if self.draws_per_sample else [0.0] * 4
+        readings = [ax + self.acceleration_bias[0] + self._sigma_acceleration * noise[0],
+                    ay + self.acceleration_bias[1] + self._sigma_acceleration * noise[1],
+                    yaw_rate + self.yaw_rate_bias + self._sigma_rate * noise[2]]
         if self.roll:
-            readings["roll_rate_measured"] = (roll_rate + self.roll_rate_bias
-                                              + self._sigma_rate * noise[3])
-        return readings
+            readings.append(roll_rate + self.roll_rate_bias + self._sigma_rate * noise[3])
+        return [yaw_rate, roll_rate], readings

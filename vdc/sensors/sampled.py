@@ -6,24 +6,36 @@ readings (``published_names``: ``<signal>_measured``) for the estimators and con
 listed after it. Its latency is a whole number of samples: a reading published at t was taken
 at t − latency. Its random stream (noise, a bias drawn once, tooth-pitch errors) comes from
 ``seed``, so a run is reproduced exactly; ``reset()`` starts the stream again.
+
+A sample is one body written on numbers or CasADi symbols (:mod:`vdc.backend`): the numeric
+``step`` runs it on numbers, and :meth:`SampledSensor.symbolic_law` on symbols, so a loop
+closed on sensors fuses (:mod:`vdc.simulation.fused_loop`). What the sensor remembers (its
+last samples, the latency line) is the law's memory; the noise of each sample is drawn from
+the seeded stream, in the numeric loop at the sample and in the fused loop in advance, the
+same numbers in the same order (:class:`~vdc.simulation.symbolic_law.Draws`).
 """
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
-from collections import deque
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.signals import read_signals, signal_unit
+from vdc.simulation.symbolic_law import Draws, SymbolicLaw, build_law
 from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = ["SampledSensor", "noise_per_sample"]
 
 LATENCY_TOLERANCE = 1e-9
 """Relative mismatch allowed between a latency and a whole number of samples."""
+NO_NOISE = np.zeros(0)
+"""The noise of a sample that draws none."""
 
 
 def noise_per_sample(density: float, dt: float) -> float:
@@ -41,15 +53,21 @@ def noise_per_sample(density: float, dt: float) -> float:
 
 
 class SampledSensor:
-    """Base of the sensors: latency line, seeded stream, names and units.
+    """Base of the sensors: latency line, seeded stream, names and units, the symbolic law.
 
-    Subclasses set ``reads`` and ``published_names`` and write :meth:`measure` (the reading
-    of one sample, before the latency); they call :meth:`_check_timing` from their
-    ``__post_init__``.
+    Subclasses set ``reads`` and ``published_names``, write :meth:`sample` (one sample's
+    readings, before the latency, on numbers or symbols) and :meth:`memory_after_start`, set
+    :attr:`draws_per_sample` where a sample draws noise, and call :meth:`_check_timing` from
+    their ``__post_init__``.
+
+    The memory of a sample: [sampled (0 before the first sample), the subclass's memory, the
+    latency line: the last ``latency / dt`` readings, oldest first].
     """
 
     output_names: tuple[str, ...] = ()
     """A sensor drives no plant input."""
+    draws_per_sample: int = 0
+    """Standard normal numbers a sample draws (its noise)."""
 
     def _check_timing(self) -> None:
         """The sample time, the latency (a whole number of samples) and the seed (a whole
@@ -76,28 +94,92 @@ class SampledSensor:
     def reset(self) -> None:
         """Start the random stream and the latency line again."""
         self.rng = np.random.default_rng(self.seed)
-        self._line: deque = deque(maxlen=self._delay + 1)
         self.start()
+        self._stream = copy.deepcopy(self.rng.bit_generator.state)
+        """The stream's state where the samples start drawing (their noise)."""
+        self.memory = self._memory_at_reset()
 
     def start(self) -> None:
-        """What a subclass draws or clears at the start of a run (a bias, tooth pitches)."""
+        """What a subclass draws at the start of a run (a bias, tooth pitches)."""
+
+    def memory_after_start(self) -> list[float]:
+        """The subclass's part of the memory before the first sample."""
+        return []
+
+    def _memory_at_reset(self) -> list[float]:
+        return [0.0, *self.memory_after_start(),
+                *[0.0] * (self._delay * len(self.published_names))]
 
     def step(self, t: float, y: Mapping[str, float], r: Mapping[str, float]) -> dict:
         """The reading taken ``latency`` ago (the first one until the line is full)."""
-        reading = self.measure(t, read_signals(self.reads, y, r))
-        if not self._line:
-            self._line.extend([reading] * self._delay)
-        self._line.append(reading)
-        return self._line[0]
+        signals = read_signals(self.reads, y, r)
+        noise = (self.rng.standard_normal(self.draws_per_sample) if self.draws_per_sample
+                 else NO_NOISE)
+        self.memory, values = self._sample_delayed(self.memory, signals, noise)
+        return {name: float(value) for name, value in values.items()}
 
-    def measure(self, t: float, signals: Mapping[str, float]) -> dict[str, float]:
-        """The readings of this sample from the true ``signals``.
+    def _sample_delayed(self, memory, signals, noise) -> tuple[list, dict]:
+        """One sample through the latency line, on numbers or symbols: (the next memory, the
+        readings published by name)."""
+        own, count = len(self.memory_after_start()), len(self.published_names)
+        sampled = memory[0]
+        line = [memory[1 + own + i] for i in range(self._delay * count)]
+        own_next, readings = self.sample(sampled, [memory[1 + i] for i in range(own)],
+                                         signals, noise)
+        if self._delay:
+            line = [bk.where(sampled, line[i], readings[i % count]) for i in range(len(line))]
+            published, line = line[:count], [*line[count:], *readings]
+        else:
+            published = readings
+        return ([1.0, *own_next, *line],
+                dict(zip(self.published_names, published, strict=True)))
+
+    def sample(self, sampled, memory: Sequence, signals: Mapping, noise) -> tuple[list, list]:
+        """One sample on numbers or symbols: (the subclass's next memory, the readings in
+        ``published_names`` order).
 
         Parameters
         ----------
-        t : float
-            The sample's time [s].
-        signals : mapping of str to float
-            The true signals by name.
+        sampled : float or casadi.SX
+            0 at the run's first sample, else 1.
+        memory : sequence
+            The subclass's memory.
+        signals : mapping of str
+            The true signals read (``reads``).
+        noise : numpy.ndarray or casadi.SX
+            ``draws_per_sample`` standard normal numbers.
         """
         raise NotImplementedError
+
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the body of
+        :meth:`step` on symbols, its noise drawn in advance.
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names: the reads among them come from ``y``, the others
+            (a driver's steer) from ``r``.
+        """
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        draws = (Draws(self.draws_per_sample, functools.partial(
+            _standard_normals, copy.deepcopy(self._stream), self.draws_per_sample))
+            if self.draws_per_sample else None)
+
+        def body(memory, y, r, noise=NO_NOISE):
+            return self._sample_delayed(memory, {**y, **r}, noise)
+
+        return build_law(self, measured, from_plant, given,
+                         np.array(self._memory_at_reset(), dtype=float), body, draws)
+
+
+def _standard_normals(stream: dict, count: int, samples: int) -> np.ndarray:
+    """``samples`` × ``count`` standard normal numbers drawn from a generator in the state
+    ``stream`` (a bit generator's state): the noise of a run's first samples, in the order a
+    sensor's ``step`` draws it (after its ``reset``, whose stream is the same for the same
+    seed)."""
+    generator = np.random.default_rng()
+    generator.bit_generator.state = copy.deepcopy(stream)
+    return generator.standard_normal((samples, count))

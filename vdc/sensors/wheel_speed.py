@@ -16,7 +16,10 @@ pitch differs from 2π / z by a fixed random fraction (``pitch_error`` rms, draw
 seed), which the control unit does not know; white noise on top is optional.
 
 Between samples the wheel angle is the trapezoidal integral of the sampled true wheel speed
-and each edge time is interpolated in the period (exact for a linearly changing speed).
+and each edge time is interpolated in the period (exact for a linearly changing speed). The
+edges passed up to an angle θ are counted per tooth, N(θ) = z ⌊θ / 2π⌋ + #{teeth with
+e_k ≤ θ mod 2π}, the same formula on numbers and on symbols, so the fused loop counts the
+same edges as the numeric one.
 
 Typical figures: 43–48 teeth on a passenger car's pulse wheel (Bosch, *Automotive Handbook*,
 "Wheel-speed sensors"; 44 in a Hyundai service specification), sensor frequency range
@@ -29,8 +32,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
+from vdc import backend as bk
 from vdc.conventions import WHEELS, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.sensors.sampled import SampledSensor
@@ -91,8 +96,13 @@ class WheelSpeedSensor(SampledSensor):
         self.published_names = corner_signal_names("wheel_speed_measured", self.wheels)
         self.reset()
 
+    @property
+    def draws_per_sample(self) -> int:
+        """One number per wheel where the readings are noisy."""
+        return len(self.wheels) if self.noise else 0
+
     def start(self) -> None:
-        """Draw each wheel's tooth pitches and the angle it starts at; no edge timed yet."""
+        """Draw each wheel's tooth pitches and the angle it starts at."""
         count, nominal = len(self.wheels), TWO_PI / self.teeth
         pitches = nominal * (1.0 + self.pitch_error * self.rng.standard_normal((count,
                                                                                 self.teeth)))
@@ -100,59 +110,69 @@ class WheelSpeedSensor(SampledSensor):
         self._edges = np.cumsum(pitches, axis=1)
         """Angle of each tooth edge in its revolution [rad], per wheel."""
         self._angle = self.rng.uniform(0.0, TWO_PI, count)
-        self._speed = np.zeros(count)
-        self._reading = np.zeros(count)
-        self._edge_time = np.full(count, math.nan)
-        self._time = math.nan
 
-    def _edge_angle(self, wheel: int, index: int) -> float:
-        """The angle [rad] of edge ``index`` counted from revolution 0."""
-        revolution, tooth = divmod(index, self.teeth)
-        return revolution * TWO_PI + self._edges[wheel, tooth]
+    def memory_after_start(self) -> list[float]:
+        """Per wheel: its angle [rad], the edges passed up to it (counted from revolution 0),
+        the angle of the last of them [rad], its last sampled speed [rad/s], its reading
+        [rad/s] and the time since its last edge [s] (the four wheels' angles first, then
+        their edge counts, ...)."""
+        passed = [self._passed(i, float(angle)) for i, angle in enumerate(self._angle)]
+        count = len(self.wheels)
+        return [*map(float, self._angle), *(float(n) for n, _ in passed),
+                *(float(last) for _, last in passed), *[0.0] * (3 * count)]
 
-    def _first_edge_after(self, wheel: int, angle: float) -> int:
-        """The index of the first edge beyond ``angle``."""
-        revolution = math.floor(angle / TWO_PI)
-        tooth = int(np.searchsorted(self._edges[wheel], angle - revolution * TWO_PI,
-                                    side="right"))
-        return revolution * self.teeth + tooth
+    def _passed(self, wheel: int, angle):
+        """(the edges passed from revolution 0 up to ``angle`` [rad], the angle [rad] of the
+        last of them), on numbers or symbols.
 
-    def measure(self, t, signals) -> dict[str, float]:
-        speeds = np.abs([signals[name] for name in self.reads])
-        if math.isnan(self._time):  # rolling at this speed before the run
-            self._time, self._speed, self._reading = t, speeds, speeds.copy()
-            for i in range(len(self.wheels)):
-                passed = self._edge_angle(i, self._first_edge_after(i, self._angle[i]) - 1)
-                self._edge_time[i] = t - (self._angle[i] - passed) / max(speeds[i], 1e-9)
-            return self._readings()
-        step = t - self._time
-        for i in range(len(self.wheels)):
-            self._advance(i, self._time, step, speeds[i])
-        self._time, self._speed = t, speeds
-        return self._readings()
-
-    def _advance(self, wheel: int, start: float, step: float, speed: float) -> None:
-        """Turn ``wheel`` over the period from ``start`` [s], time its edges and update its
-        reading."""
-        before = self._angle[wheel]
-        after = before + 0.5 * (self._speed[wheel] + speed) * step
-        first, pitch = self._first_edge_after(wheel, before), TWO_PI / self.teeth
-        count = 0
-        while self._edge_angle(wheel, first + count) <= after:
-            count += 1
-        if count:
-            last = self._edge_angle(wheel, first + count - 1)
-            edge_time = start + step * (last - before) / (after - before)
-            self._reading[wheel] = count * pitch / (edge_time - self._edge_time[wheel])
-            self._edge_time[wheel] = edge_time
+        With the revolution n = ⌊θ / 2π⌋ and the c teeth whose edges lie at or below
+        θ − 2π n, N = z n + c, and the last edge lies at 2π n + e_c (c ≥ 1: the largest edge
+        at or below, the edges rising) or 2π (n − 1) + e_z (c = 0)."""
+        edges = self._edges[wheel]
+        revolution = bk.floor(angle / TWO_PI)
+        within = angle - revolution * TWO_PI
+        if bk.is_symbolic(angle):
+            reached = ca.DM(edges) <= within
+            teeth = ca.sum1(reached)
+            below = ca.mmax(reached * ca.DM(edges))
         else:
-            waited = start + step - self._edge_time[wheel]
-            self._reading[wheel] = (0.0 if waited > self.timeout
-                                    else min(self._reading[wheel], pitch / waited))
-        self._angle[wheel] = after
+            teeth = float(np.count_nonzero(edges <= within))
+            below = float(edges[max(int(teeth) - 1, 0)])
+        last = bk.where(teeth >= 1.0, revolution * TWO_PI + below,
+                        (revolution - 1.0) * TWO_PI + float(edges[-1]))
+        return revolution * self.teeth + teeth, last
 
-    def _readings(self) -> dict[str, float]:
-        values = self._reading
-        if self.noise:
-            values = np.maximum(values + self.noise * self.rng.standard_normal(values.size), 0.0)
-        return {name: float(v) for name, v in zip(self.published_names, values, strict=True)}
+    def sample(self, sampled, memory, signals, noise):
+        """Turn each wheel over the period, time its edges and update its reading.
+
+        The angle advances by the trapezoidal integral of the sampled speeds; the last edge
+        in the period is timed by linear interpolation between the samples."""
+        count, pitch = len(self.wheels), TWO_PI / self.teeth
+        angles, passed, last_edges, speeds, readings, since = (
+            memory[j * count:(j + 1) * count] for j in range(6))
+        angles_next, passed_next, last_next = [], [], []
+        speeds_next, readings_next, since_next, published = [], [], [], []
+        for i, name in enumerate(self.reads):
+            speed = bk.abs_(signals[name])
+            before = angles[i]
+            after = before + 0.5 * (speeds[i] + speed) * self.dt
+            edges_after, last = self._passed(i, after)
+            edges = edges_after - passed[i]
+            offset = self.dt * (last - before) / bk.safe_positive(after - before)
+            timed = edges * pitch / bk.safe_positive(offset + since[i])
+            waited = since[i] + self.dt
+            untimed = bk.where(waited > self.timeout, 0.0,
+                               bk.minimum(readings[i], pitch / bk.safe_positive(waited)))
+            rolling_since = (before - last_edges[i]) / bk.maximum(speed, 1e-9)  # before the run
+            reading = bk.where(sampled, bk.where(edges > 0.0, timed, untimed), speed)
+            angles_next.append(bk.where(sampled, after, before))
+            passed_next.append(bk.where(sampled, edges_after, passed[i]))
+            last_next.append(bk.where(sampled, last, last_edges[i]))
+            speeds_next.append(speed)
+            readings_next.append(reading)
+            since_next.append(bk.where(sampled, bk.where(edges > 0.0, self.dt - offset, waited),
+                                       rolling_since))
+            published.append(bk.maximum(reading + self.noise * noise[i], 0.0) if self.noise
+                             else reading)
+        return [*angles_next, *passed_next, *last_next, *speeds_next, *readings_next,
+                *since_next], published

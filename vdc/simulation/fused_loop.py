@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import math
 import pickle
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -39,14 +41,19 @@ from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import ConfigError, SimulationError
 from vdc.simulation.object_cache import ObjectCache
 from vdc.simulation.step_guard import JACOBIAN_INTERVAL, StepGuard
-from vdc.simulation.symbolic_law import SymbolicLaw
+from vdc.simulation.symbolic_law import Draws, SymbolicLaw
 from vdc.simulation.wiring import Wiring
 
 __all__ = ["FusedLoop", "SegmentResults", "laws_of"]
 
 
-LAWS = ObjectCache()
-"""Per controller: its last law, with a snapshot of the settings it was built from."""
+LAWS: OrderedDict[bytes, SymbolicLaw] = OrderedDict()
+"""The last laws built, by the pickled controller they were built from (every setting and
+what it holds): controllers equal in every setting share a law, also across objects (each
+run of a sweep builds its controllers anew)."""
+KEPT_LAWS = 64
+"""How many laws :data:`LAWS` keeps."""
+_LAWS_LOCK = threading.Lock()
 FUNCTIONS = ObjectCache()
 """Per plant: the segment functions built for it, by the laws and wiring they run."""
 
@@ -114,19 +121,24 @@ def laws_of(controllers: dict, measured: tuple[str, ...],
 
 
 def _law(controller, offer, measured: tuple[str, ...]) -> SymbolicLaw | None:
-    """``offer(measured)``, reused while the controller is unchanged: a law costs ~10 ms of
-    symbolic construction, a run of a batch ~30 ms. "Unchanged" is judged by the pickled
-    state of the controller (every setting, nested objects too), so any change of any
-    setting builds the law anew; a controller that cannot be pickled builds it every run."""
+    """``offer(measured)``, reused for a controller equal in every setting: a law costs
+    ~10 ms of symbolic construction (a sensor's ~20 ms with the lifting of its numbers), a
+    run of a batch ~30 ms. "Equal" is judged by the pickled controller (every setting, nested
+    objects too), so any change of any setting builds the law anew; a controller that cannot
+    be pickled builds it every run."""
     try:
         snapshot = pickle.dumps((measured, controller))
     except Exception:  # noqa: BLE001 - whatever cannot be pickled is simply not reused
         return offer(measured)
-    kept = LAWS.of(controller)
-    if kept.get("snapshot") == snapshot:
-        return kept["law"]
+    with _LAWS_LOCK:
+        if snapshot in LAWS:
+            LAWS.move_to_end(snapshot)
+            return LAWS[snapshot]
     law = offer(measured)
-    kept.update(snapshot=snapshot, law=law)
+    with _LAWS_LOCK:
+        LAWS[snapshot] = law
+        while len(LAWS) > KEPT_LAWS:
+            LAWS.popitem(last=False)
     return law
 
 
@@ -204,6 +216,10 @@ class FusedLoop:
         """The plant output rows any controller reads: the only outputs a tick measures."""
         position = {row: i for i, row in enumerate(self.measured_rows)}
         self.routes, start, command, first_number = [], 0, 0, 0
+        self.drawn: list[tuple[Draws, int]] = []
+        """Per law that reads random numbers: its draws and its sample time in ticks, in the
+        order of their rows of R (after the schedules)."""
+        drawn_row = len(self.given_schedules)
         for name, law in laws.items():
             controller = wiring.controllers[name]
             own = tuple(getattr(controller, "published_names", ()) or ())
@@ -220,6 +236,10 @@ class FusedLoop:
                 else:
                     raise ConfigError(f"controller {name!r} reads {signal!r} from r, which no "
                                       "schedule, reference or controller provides")
+            if law.draws is not None:
+                given.extend(("R", drawn_row + i) for i in range(law.draws.count))
+                self.drawn.append((law.draws, wiring.rates[name] // self.period))
+                drawn_row += law.draws.count
             self.routes.append(_Route(
                 name, law, wiring.rates[name] // self.period,
                 slice(start, start + law.memory.size),
@@ -229,6 +249,8 @@ class FusedLoop:
             start += law.memory.size
             command += len(controller.output_names)
             first_number += law.lifted.numbers.size
+        self.given_rows = drawn_row
+        """Rows of R: the schedules, then the laws' random numbers."""
         self.memory0 = np.concatenate([law.memory for law in laws.values()] or [np.zeros(0)])
         self.numbers = np.concatenate([law.lifted.numbers for law in laws.values()]
                                       or [np.zeros(0)])
@@ -281,7 +303,25 @@ class FusedLoop:
                 ca.MX.sym("held", len(self.command_rows)),
                 ca.MX.sym("published", len(self.published_names)),
                 ca.MX.sym("measured", len(self.measured_rows)), ca.MX.sym("tick"),
-                ca.MX.sym("R", len(self.given_schedules)))
+                ca.MX.sym("R", self.given_rows))
+
+    def drawn_inputs(self, ticks: int) -> np.ndarray:
+        """The laws' random numbers for the run's first ``ticks`` ticks: the rows of R after
+        the schedules, one column per tick (a law's numbers of sample n at each tick from its
+        n-th sample on; read only at the ticks it is due). Call after the controllers'
+        ``reset``.
+
+        Parameters
+        ----------
+        ticks : int
+            Ticks of the run.
+        """
+        rows = []
+        for draws, ratio in self.drawn:
+            samples = -(-ticks // ratio)
+            table = np.asarray(draws.table(samples), dtype=float).reshape(samples, draws.count)
+            rows.append(table[np.arange(ticks) // ratio].T)
+        return np.concatenate(rows) if rows else np.zeros((0, ticks))
 
     def controller_function(self, name: str = "controllers") -> ca.Function:
         """The controllers' sample at one tick, apart from the plant: (memory, held,

@@ -125,6 +125,8 @@ class FusedRun:
         self.carry = Carry(wiring.x0, loop.memory0.copy(), loop.held0.copy(),
                            np.zeros(len(loop.published_names)),
                            loop.initial_measurement(wiring.x0, wiring.defaults), 0.0)
+        self.drawn = loop.drawn_inputs(-(-wiring.total // wiring.period))
+        """The laws' random numbers, one column per tick of the run."""
         self.k = 0
         """The plant steps run so far."""
         self.substeps: int | None = None
@@ -270,7 +272,9 @@ class FusedRun:
         """
         schedule, samples = self.wiring.sample_schedules(self.log_time[k:k + steps])
         given = np.array([samples[name] for name in self.loop.given_schedules])
-        return schedule, given.reshape(-1, ticks)
+        first = k // self.loop.period
+        return schedule, np.concatenate([given.reshape(-1, ticks),
+                                         self.drawn[:, first:first + ticks]])
 
     def segment(self, ticks: int, length: int, substeps: int,
                 compiled: bool | str) -> SegmentResults | None:

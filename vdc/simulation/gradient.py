@@ -164,7 +164,8 @@ def loop_gradient(plant, controllers, test, parameters: Mapping[str, float], *,
             rows.append(ca.repmat(theta[names.index(name)], 1, ticks))
         else:
             rows.append(ca.DM(np.asarray(samples[name], dtype=float).reshape(1, -1)))
-    read_rows = ca.vertcat(*rows) if rows else ca.DM(0, ticks)
+    rows.append(ca.DM(loop.drawn_inputs(ticks)))
+    read_rows = ca.vertcat(*rows)
     measured = loop.initial_measurement(wiring.x0, wiring.defaults)
     results = chain(wiring.x0, loop.memory0, loop.held0, np.zeros(len(loop.published_names)),
                     measured, 0.0, schedule, read_rows, np.tile(loop.numbers[:, None], ticks))

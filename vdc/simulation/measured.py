@@ -7,6 +7,10 @@ under the names it reads, the signals a sensor or an estimator publishes instead
 What the mapping does not name comes from the truth only where ``truth`` allows it; every
 other read is refused before the run, so a controller declared to run on estimates cannot
 read the plant's true state by accident.
+
+Where the controller offers a symbolic law, so does the wrapper: the controller's law with
+its reads rewired to the sources (:meth:`Measured.symbolic_law`), so a loop closed on
+sensors and estimators fuses when each of them offers one too.
 """
 
 from __future__ import annotations
@@ -14,8 +18,11 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import casadi as ca
+
 from vdc.errors import ConfigError, did_you_mean
 from vdc.signals import read_signals
+from vdc.simulation.symbolic_law import SymbolicLaw
 
 __all__ = ["Measured"]
 
@@ -81,3 +88,54 @@ class Measured:
         measured = {name: given[source] for name, source in self.sources.items()}
         measured.update({name: y[name] for name in self.truth})
         return self.controller.step(t, measured, {**r, **measured})
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
+        """The controller's law reading the sources: a source some plant output names comes
+        from ``y``, every other (a sensor's or an estimator's) from ``r``; the truths from
+        ``y``; what the controller reads from ``r`` and no source replaces, from ``r`` as
+        before. None where the controller offers no law.
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        offer = getattr(self.controller, "symbolic_law", None)
+        if offer is None:
+            return None
+        inner = offer(tuple(dict.fromkeys((*self.truth, *self.sources))))
+        if inner is None:
+            return None
+        outer_y: dict[str, int] = {}
+        outer_r: dict[str, float | None] = {}
+
+        def wire(source: str, default: float | None = None) -> tuple[str, str]:
+            if source in measured:
+                outer_y.setdefault(source, len(outer_y))
+                return "y", source
+            outer_r.setdefault(source, default)
+            return "r", source
+
+        inner_y = [wire(self.sources[name]) if name in self.sources else wire(name)
+                   for name in inner.measured]
+        def given(name: str, default: float | None) -> tuple[str, str]:
+            outer_r.setdefault(name, default)
+            return "r", name
+
+        inner_r = [wire(self.sources[name]) if name in self.sources else given(name, default)
+                   for name, default in inner.given.items()]
+        drawn = 0 if inner.draws is None else inner.draws.count
+        m = ca.SX.sym("memory", inner.memory.size)
+        y = ca.SX.sym("y", len(outer_y))
+        r = ca.SX.sym("r", len(outer_r) + drawn)
+        r_rows = {name: i for i, name in enumerate(outer_r)}
+
+        def entry(kind: str, name: str) -> ca.SX:
+            return y[outer_y[name]] if kind == "y" else r[r_rows[name]]
+
+        outputs = inner.function(m, ca.vertcat(*(entry(*w) for w in inner_y), ca.SX(0, 1)),
+                                 ca.vertcat(*(entry(*w) for w in inner_r),
+                                            r[len(outer_r):], ca.SX(0, 1)))
+        function = ca.Function(f"Measured_{inner.function.name()}", [m, y, r], list(outputs),
+                               ["memory", "y", "r"], ["memory_next", "commands", "published"])
+        return SymbolicLaw(inner.memory, tuple(outer_y), outer_r, function, inner.draws)

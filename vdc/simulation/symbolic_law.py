@@ -17,6 +17,11 @@ remains the controller's reference implementation; the two agree to rounding (te
 Branches are written with ``casadi.if_else`` and ``fmin``/``fmax``: both sides of a branch are
 evaluated, so a branch must stay finite where it is not taken.
 
+A law may read random numbers (a sensor's noise): ``count`` standard normal numbers per sample
+(:class:`Draws`), the last entries of its ``r`` input. They are drawn in advance from the same
+seeded stream the numeric ``step`` draws from, sample by sample, so the fused and the numeric
+loop read the same numbers.
+
 A law's numbers (thresholds, gains, limits) are lifted out of its expression
 (:attr:`SymbolicLaw.lifted`): the fused loop's generated function takes them as an input, so a
 tune of an ABS's thresholds or a sweep of an LQR's weights runs one function, built and
@@ -34,12 +39,30 @@ import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
 
-__all__ = ["LiftedLaw", "SymbolicLaw", "build_law", "lift_numbers"]
+__all__ = ["Draws", "LiftedLaw", "SymbolicLaw", "build_law", "lift_numbers"]
 
 LawBody = Callable[[ca.SX, Mapping[str, ca.SX], Mapping[str, ca.SX]],
                    tuple[Sequence, Mapping[str, ca.SX]]]
 """(memory, y by name, r by name) → (the next memory's entries, commands and published values
 by name)."""
+
+
+@dataclass(frozen=True)
+class Draws:
+    """The random numbers a law reads at each sample: the last ``count`` entries of its ``r``.
+
+    Attributes
+    ----------
+    count : int
+        Numbers per sample.
+    table : callable
+        ``table(samples)`` → array (samples, count): the numbers of the run's first
+        ``samples`` samples, in the order the numeric ``step`` draws them (called after the
+        controller's ``reset``).
+    """
+
+    count: int
+    table: Callable[[int], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -123,12 +146,15 @@ class SymbolicLaw:
         when nothing provides it (``None``: something must).
     function : casadi.Function
         (memory, y, r) → (next memory, commands, published).
+    draws : Draws or None
+        The random numbers it reads per sample (after ``given`` in ``r``), or None.
     """
 
     memory: np.ndarray
     measured: tuple[str, ...]
     given: Mapping[str, float | None]
     function: ca.Function
+    draws: Draws | None = None
 
     @functools.cached_property
     def lifted(self) -> LiftedLaw:
@@ -166,7 +192,7 @@ def _reproduces(function: ca.Function, lifted: ca.Function, numbers: np.ndarray)
 
 def build_law(controller, measured: Sequence[str], reads: Sequence[str],
               given: Mapping[str, float | None], memory: np.ndarray | Sequence[float],
-              body: LawBody) -> SymbolicLaw:
+              body: LawBody, draws: Draws | None = None) -> SymbolicLaw:
     """The :class:`SymbolicLaw` of ``controller`` from a ``body`` written on named symbols.
 
     Parameters
@@ -185,7 +211,10 @@ def build_law(controller, measured: Sequence[str], reads: Sequence[str],
     body : callable
         (memory SX, y dict, r dict) → (the next memory's entries, dict of commands and
         published values). Written with :mod:`vdc.backend`, the same body also runs on numbers
-        (the controller's numeric ``step`` may call it).
+        (the controller's numeric ``step`` may call it). With ``draws``, the body takes a fourth
+        argument: the sample's random numbers (an SX vector of ``draws.count``).
+    draws : Draws or None
+        The random numbers the body reads per sample.
     """
     missing = [name for name in reads if name not in measured]
     if missing:
@@ -194,10 +223,14 @@ def build_law(controller, measured: Sequence[str], reads: Sequence[str],
     memory = np.asarray(memory, dtype=float).ravel()
     m = ca.SX.sym("memory", memory.size)
     y = ca.SX.sym("y", len(reads))
-    r = ca.SX.sym("r", len(given))
+    drawn = 0 if draws is None else draws.count
+    r = ca.SX.sym("r", len(given) + drawn)
     y_named = {name: y[i] for i, name in enumerate(reads)}
     r_named = {name: r[i] for i, name in enumerate(given)}
-    next_memory, values = body(m, y_named, r_named)
+    if draws is None:
+        next_memory, values = body(m, y_named, r_named)
+    else:
+        next_memory, values = body(m, y_named, r_named, r[len(given):])
     commands = tuple(controller.output_names)
     published = tuple(getattr(controller, "published_names", ()) or ())
     expected = {*commands, *published}
@@ -211,4 +244,4 @@ def build_law(controller, measured: Sequence[str], reads: Sequence[str],
          ca.densify(ca.vertcat(*(values[n] for n in commands), ca.SX(0, 1))),
          ca.densify(ca.vertcat(*(values[n] for n in published), ca.SX(0, 1)))],
         ["memory", "y", "r"], ["memory_next", "commands", "published"])
-    return SymbolicLaw(memory, tuple(reads), dict(given), function)
+    return SymbolicLaw(memory, tuple(reads), dict(given), function, draws)
