@@ -29,6 +29,8 @@ SELECTION = (
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "fused, compiled"),
     ("LQR ESC 100 Hz, 270 deg sine with dwell", "numeric (Python controller), compiled"),
     ("rule-based ABS 1 kHz, stop 100 to 15 km/h", "fused, compiled"),
+    ("ABS on sensors, 80 km/h to standstill on mu 0.6, per simulated second",
+     "on sensors and the speed estimate, fused, compiled"),
     ("sweep of abs_dry, 1 worker, per run", "engine: the stop fused and compiled, one plant"),
     ("sweep of abs_dry, 1 worker, per run", "sweep over road.mu (200 runs)"),
     ("1000 ABS stops x 3 s, 1 kHz, 2 cores",

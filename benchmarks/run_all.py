@@ -24,6 +24,7 @@ import bench_exponential
 import bench_fused
 import bench_mpc
 import bench_ride
+import bench_sensors
 import bench_simulate
 import bench_sweep
 import bench_tir
@@ -41,6 +42,7 @@ def benchmarks(quick: bool) -> dict:
         "simulate": lambda: bench_simulate.measure(repeats, 2.0 if quick else 10.0),
         "exponential": lambda: bench_exponential.measure(3 if quick else 5),
         "fused": lambda: bench_fused.measure(repeats),
+        "sensors": lambda: bench_sensors.measure(repeats),
         "batch": lambda: bench_batch.measure(100 if quick else 1000),
         "sweep": lambda: bench_sweep.measure(40 if quick else 200, 5 if quick else 200),
         "mpc": lambda: bench_mpc.measure(100 if quick else 400, 20 if quick else 40),
