@@ -20,7 +20,7 @@ PACKAGES = ("vdc", "controllers", "linear_models")
 VDC_LAYERS = (
     ("foundations", ("vdc._version", "vdc.errors", "vdc.validation", "vdc.backend",
                      "vdc.conventions", "vdc.signals", "vdc.validity", "vdc.compiled",
-                     "vdc.files", "vdc.cornering", "vdc.params")),
+                     "vdc.files", "vdc.cornering", "vdc.params", "vdc.symbolic_law")),
     ("physics core", ("vdc.tires", "vdc.plants", "vdc.sensors")),
     ("engine", ("vdc.simulation",)),
     ("metrics", ("vdc.metrics",)),

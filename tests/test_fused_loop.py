@@ -25,7 +25,7 @@ from vdc.maneuvers.fmvss126 import sine_with_dwell_test
 from vdc.plants import HydraulicBrake, PlanarVehicle, series
 from vdc.plants.actuators import BAR
 from vdc.simulation import Standstill
-from vdc.simulation.symbolic_law import build_law
+from vdc.symbolic_law import build_law
 
 AGREEMENT = 1e-9
 """Largest |numeric − fused| / (1 + |numeric|) on any logged signal."""
@@ -346,7 +346,7 @@ def test_thresholds_that_differ_share_one_segment_function_and_each_run_is_its_o
 def test_a_laws_numbers_are_lifted_and_reproduce_it_bit_for_bit():
     import casadi as ca
 
-    from vdc.simulation.symbolic_law import lift_numbers
+    from vdc.symbolic_law import lift_numbers
 
     m, y = ca.SX.sym("m", 2), ca.SX.sym("y", 2)
     law = ca.Function("law", [m, y], [
@@ -369,7 +369,7 @@ def test_a_law_that_cannot_be_lifted_keeps_its_numbers(monkeypatch):
     def refuse(function):
         raise ValueError("operation 99 has 3 operands")
 
-    monkeypatch.setattr("vdc.simulation.symbolic_law.lift_numbers", refuse)
+    monkeypatch.setattr("vdc.symbolic_law.lift_numbers", refuse)
     law = RuleBasedABS(CAR.vehicle).symbolic_law(HYDRAULIC.output_names)
     assert law.lifted.numbers.size == 0
     numeric, fused = both_loops(HYDRAULIC, lambda: {"abs": RuleBasedABS(CAR.vehicle)},

@@ -1,7 +1,8 @@
-"""Loops closed on sensors and estimators fuse: every sensor, the speed estimator, TCS and the
-Measured wrapper offer symbolic laws whose samples equal their numeric steps, noise included
-(drawn in advance from the same seeded stream), and the ABS and TCS chains on sensors run
-fused as they run numerically, every logged signal to 1e-9."""
+"""Loops closed on sensors and estimators fuse: every sensor, the estimators (speed, side-slip
+EKF, wheel loads, road friction), TCS, ESC on a friction estimate and the Measured wrapper
+offer symbolic laws whose samples equal their numeric steps, noise included (drawn in advance
+from the same seeded stream), and the ABS and TCS chains on sensors and the ESC chain on
+estimates run fused as they run numerically, every logged signal to 1e-9."""
 
 from __future__ import annotations
 
@@ -13,15 +14,21 @@ import pytest
 from test_fused_loop import AGREEMENT, _no_python_step, assert_same_run, both_loops
 
 from controllers.estimation.measured_abs import abs_on_measurements
+from controllers.estimation.measured_esc import esc_on_measurements
 from controllers.estimation.measured_tcs import tcs_on_measurements
+from controllers.estimation.road_friction import RoadFrictionEstimator
+from controllers.estimation.side_slip_ekf import SideSlipEKF
 from controllers.estimation.vehicle_speed import VehicleSpeedEstimator
+from controllers.estimation.wheel_loads import WheelLoadEstimator
 from controllers.slip.abs_rule import RuleBasedABS
+from controllers.slip.friction_estimation import FrictionEstimator
 from controllers.slip.tcs import TractionControl
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError
 from vdc.fmi import export
 from vdc.maneuvers import Maneuver, maneuver
-from vdc.plants import HydraulicBrake, PlanarVehicle, series
+from vdc.maneuvers.fmvss126 import sine_with_dwell_test
+from vdc.plants import HydraulicBrake, NonlinearBicycle, PlanarVehicle, series
 from vdc.plants.actuators import BAR
 from vdc.sensors import IMU, BrakePressureSensor, SteeringAngleSensor, WheelSpeedSensor
 from vdc.simulation import Standstill
@@ -195,6 +202,70 @@ def test_the_tcs_law_is_its_step():
                                    [expected[n] for n in tcs.output_names], rtol=1e-13)
 
 
+def test_the_side_slip_filters_law_is_its_step():
+    """Below and above its minimum speed, with ESC's yaw moment: the prediction through the
+    model's step, the Joseph-form update and the friction bounds on symbols."""
+    ekf = SideSlipEKF(model=NonlinearBicycle(vehicle=CAR.vehicle, tire=CAR.tire), dt=0.01)
+    rng = np.random.default_rng(1)
+    signals = [{"yaw_rate_measured": 0.3 * math.sin(k / 20) + 0.01 * rng.standard_normal(),
+                "lateral_acceleration_measured": 6 * math.sin(k / 20)
+                + 0.3 * rng.standard_normal(),
+                "steer_front_measured": 0.05 * math.sin(k / 20),
+                "vx_estimate": 3.0 if k < 5 else 22.0,
+                "yaw_moment_command": 1000 * rng.standard_normal()} for k in range(300)]
+    numeric = np.array(step_samples(ekf, signals, ()))
+    assert np.all(numeric[:5, 1] == 0.0) and np.any(numeric[5:, 1] != 0.0)
+    np.testing.assert_allclose(np.array(law_samples(ekf, signals, ())), numeric, rtol=1e-12,
+                               atol=1e-15)
+
+
+def test_the_wheel_load_estimators_law_is_its_step():
+    rng = np.random.default_rng(4)
+    signals = [{"longitudinal_acceleration_measured": rng.normal(0, 3),
+                "lateral_acceleration_measured": rng.normal(0, 5)} for _ in range(100)]
+    estimator = WheelLoadEstimator(vehicle=CAR.vehicle)
+    np.testing.assert_allclose(np.array(law_samples(estimator, signals, ())),
+                               np.array(step_samples(estimator, signals, ())), rtol=1e-13)
+
+
+@pytest.mark.parametrize("lateral", [False, True])
+def test_the_road_friction_estimators_law_is_its_step(lateral):
+    """Straight braking with every wheel cycling through the excitation band, turns that
+    stop the wheels' updates, the lateral estimate becoming confident."""
+    estimator = RoadFrictionEstimator(vehicle=CAR.vehicle, tire=CAR.tire, lateral=lateral,
+                                      dt=0.01)
+    rng = np.random.default_rng(1)
+    signals = []
+    for k in range(300):
+        speed = 25 - 0.05 * k
+        values = {"vx_estimate": speed,
+                  "longitudinal_acceleration_measured": -6 + rng.normal(0, 0.3),
+                  "lateral_acceleration_measured": rng.normal(0, 0.8),
+                  "mu_lateral_estimate": 0.8, "mu_lateral_confidence": 0.6 if k > 100 else 0.2}
+        for i, w in enumerate(WHEELS):
+            slip = 0.02 + 0.1 * abs(math.sin(k / 15 + i))
+            values[f"wheel_speed_measured_{w}"] = speed * (1 - slip) / CAR.vehicle.wheel_radius
+            values[f"brake_pressure_measured_{w}"] = max(0.0, 60 * BAR * math.sin(k / 30))
+            values[f"normal_load_estimate_{w}"] = 4000 + 300 * rng.standard_normal()
+        signals.append(values)
+    numeric = np.array(step_samples(estimator, signals, ()))
+    assert np.ptp(numeric[:, 2]) > 0.05  # the wheels' estimates moved
+    np.testing.assert_allclose(np.array(law_samples(estimator, signals, ())), numeric,
+                               rtol=1e-12)
+
+
+@pytest.mark.parametrize("mu", [0.3, 0.6, 1.1])
+def test_the_friction_estimate_solves_the_tyre_for_the_measured_force(mu):
+    """Independent of the halving: the force of the tyre itself at μ, λ beyond the peak, is
+    solved back to μ within the grid's 0.01 (one update with dt ≫ τ moves μ̂ all the way)."""
+    load = 4000.0
+    estimator = FrictionEstimator(CAR.tire, load, initial=0.5, excitation=0.1)
+    slip = 1.5 * estimator.peak(mu)
+    force = abs(float(CAR.tire.forces(-slip, 0.0, load, mu, 0.0, 20.0).Fx))
+    estimate, confidence = estimator.sample(0.5, 0.0, slip, force, 1.0, load)
+    assert abs(estimate - mu) <= 0.01 and confidence == 1.0
+
+
 # ----------------------------------------------------------------- the chains, fused
 def _braking(mu: float) -> Maneuver:
     signals = {f"brake_pressure_command_{w}": (
@@ -219,6 +290,19 @@ def test_tcs_on_sensors_fused_is_the_numeric_run():
     numeric, fused = both_loops(CAR, lambda: tcs_on_measurements(CAR.vehicle, seed=2), test,
                                 plant_dt=5e-4)
     assert np.max(numeric["brake_torque_fl"]) > 0  # TCS acted on the spinning wheel
+    assert_same_run(numeric, fused)
+
+
+def test_esc_on_estimates_fused_is_the_numeric_run():
+    """Every sensor, the speed estimate, the side-slip filter, the wheel loads and the road
+    friction fused from the wheels and the filter, ESC on all of it with μ̂ setting its bound
+    and limits: through the 270° sine with dwell on a wet road, one generated function, the
+    numeric run to 1e-9."""
+    test = sine_with_dwell_test(CAR.vehicle, 270.0, 80.0, mu=0.6)
+    numeric, fused = both_loops(BRAKED_CAR, lambda: esc_on_measurements(CAR, seed=2), test,
+                                plant_dt=1e-3)
+    assert np.max(numeric["esc_active"]) == 1.0  # ESC intervened
+    assert np.ptp(numeric["mu_estimate"]) > 0.0
     assert_same_run(numeric, fused)
 
 

@@ -25,12 +25,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from controllers.slip.friction_estimation import FrictionEstimator
+from vdc import backend as bk
 from vdc.conventions import GRAVITY, WHEELS, braking_slip, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
 from vdc.signals import read_signals
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.tires import MagicFormula, TireModel
 from vdc.validation import instance_argument, positive_argument
 
@@ -138,46 +142,113 @@ class RoadFrictionEstimator:
         """Every wheel at the initial estimate, no confidence, nothing sampled."""
         for estimator in self.wheels.values():
             estimator.reset()
-        self.estimate, self.confidence = float(self.initial), 0.0
-        self._speeds: dict[str, float] | None = None
-        self._accelerations = dict.fromkeys(WHEELS, 0.0)
-        self.utilisation = 0.0
+        self._memory = self._memory_at_reset()
+
+    def _memory_at_reset(self) -> list[float]:
+        count = len(WHEELS)
+        return [0.0, 0.0, float(self.initial), 0.0, *[0.0] * (2 * count),
+                *[float(self.initial)] * count, *[0.0] * count]
+
+    @property
+    def estimate(self) -> float:
+        """μ̂ [-] after the last sample."""
+        return self._memory[2]
+
+    @property
+    def confidence(self) -> float:
+        """Its confidence [-] after the last sample."""
+        return self._memory[3]
+
+    @property
+    def utilisation(self) -> float:
+        """The filtered used friction √(a_x² + a_y²) / g [-]."""
+        return self._memory[1]
 
     def step(self, t, y, r) -> dict[str, float]:
-        signals = read_signals(self.reads, y, r)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
+        count = len(WHEELS)
+        for i, estimator in enumerate(self.wheels.values()):
+            estimator.estimate = self._memory[4 + 2 * count + i]
+            estimator.confidence = self._memory[4 + 3 * count + i]
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols (the tyre evaluated symbolically at the halving's points).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        return build_law(self, measured, from_plant, given,
+                         np.array(self._memory_at_reset()),
+                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+
+    def _sample(self, memory, signals):
+        """One sample on numbers or symbols: (the next memory, the published estimates).
+
+        Memory: [sampled, utilisation, μ̂, c, per wheel (fl, fr, rl, rr): its last
+        wheel-speed reading [rad/s], ..., its filtered wheel acceleration [rad/s²], ..., its
+        μ̂, ..., its c, ...]."""
+        count = len(WHEELS)
+        sampled, utilisation, estimate = memory[0], memory[1], memory[2]
+        last_speeds = [memory[4 + i] for i in range(count)]
+        accelerations = [memory[4 + count + i] for i in range(count)]
+        wheel_estimates = [memory[4 + 2 * count + i] for i in range(count)]
+        wheel_confidences = [memory[4 + 3 * count + i] for i in range(count)]
         speed, radius = signals["vx_estimate"], self.vehicle.wheel_radius
-        speeds = {w: signals[f"wheel_speed_measured_{w}"] for w in WHEELS}
-        straight = abs(signals["lateral_acceleration_measured"]) < self.max_lateral_acceleration
-        estimates, weights = [], []
-        for wheel, estimator in self.wheels.items():
-            if self._speeds is not None:
-                difference = (speeds[wheel] - self._speeds[wheel]) / self.dt
-                self._accelerations[wheel] += self._smoothing * (
-                    difference - self._accelerations[wheel])
+        lateral = signals["lateral_acceleration_measured"]
+        straight = bk.abs_(lateral) < self.max_lateral_acceleration
+        rolling = bk.both(straight, speed > self.min_speed)
+        speeds, estimates, weights = [], [], []
+        next_accelerations, next_estimates, next_confidences = [], [], []
+        for i, (wheel, estimator) in enumerate(self.wheels.items()):
+            wheel_speed = signals[f"wheel_speed_measured_{wheel}"]
+            difference = (wheel_speed - last_speeds[i]) / self.dt
+            acceleration = bk.where(sampled, accelerations[i] + self._smoothing * (
+                difference - accelerations[i]), accelerations[i])
             pressure = signals[f"brake_pressure_measured_{wheel}"]
-            if straight and speed > self.min_speed and pressure > 0.0:
-                load = (signals[f"normal_load_estimate_{wheel}"] if self.loads
-                        else estimator.normal_load)
-                force = ((self.brake.torque_gain * pressure
-                          + self.vehicle.wheel_inertia * self._accelerations[wheel]) / radius
-                         + self.vehicle.rolling_resistance * load)
-                estimator.update(float(braking_slip(speeds[wheel], radius, speed)),
-                                 max(force, 0.0), self.dt, load)
-            else:
-                estimator.confidence *= math.exp(-self.dt / estimator.memory)
-            estimates.append(estimator.estimate)
-            weights.append(estimator.confidence)
+            load = (signals[f"normal_load_estimate_{wheel}"] if self.loads
+                    else estimator.normal_load)
+            force = ((self.brake.torque_gain * pressure
+                      + self.vehicle.wheel_inertia * acceleration) / radius
+                     + self.vehicle.rolling_resistance * load)
+            used = bk.both(rolling, pressure > 0.0)
+            decayed = wheel_confidences[i] * math.exp(-self.dt / estimator.memory)
+            if bk.is_symbolic(used) or used:
+                updated, confident = estimator.sample(
+                    wheel_estimates[i], wheel_confidences[i],
+                    braking_slip(wheel_speed, radius, speed), bk.maximum(force, 0.0), self.dt,
+                    load)
+            else:  # on numbers: nothing to solve
+                updated, confident = wheel_estimates[i], decayed
+            next_estimates.append(bk.where(used, updated, wheel_estimates[i]))
+            next_confidences.append(bk.where(used, confident, decayed))
+            next_accelerations.append(acceleration)
+            speeds.append(wheel_speed)
+        estimates, weights = list(next_estimates), list(next_confidences)
         if self.lateral:
             estimates.append(signals["mu_lateral_estimate"])
             weights.append(signals["mu_lateral_confidence"])
-        self._speeds = speeds
-        trusted = [(w, e) for w, e in zip(weights, estimates, strict=True) if w >= CONFIDENT]
-        if trusted:
-            self.estimate = sum(w * e for w, e in trusted) / sum(w for w, _ in trusted)
-        used = math.hypot(signals["longitudinal_acceleration_measured"],
-                          signals["lateral_acceleration_measured"]) / GRAVITY
-        self.utilisation += self._utilisation_smoothing * (used - self.utilisation)
-        self.estimate = max(self.estimate, self.utilisation)
-        self.confidence = max(weights)
-        return {"mu_estimate": self.estimate, "mu_confidence": self.confidence,
-                **{f"mu_estimate_{w}": e.estimate for w, e in self.wheels.items()}}
+        weighted, total = 0.0, 0.0
+        for weight, value in zip(weights, estimates, strict=True):
+            trusted = weight >= CONFIDENT
+            weighted = weighted + bk.where(trusted, weight * value, 0.0)
+            total = total + bk.where(trusted, weight, 0.0)
+        estimate = bk.where(total > 0.0, weighted / bk.safe_positive(total), estimate)
+        ax = signals["longitudinal_acceleration_measured"]
+        used_friction = bk.sqrt(ax * ax + lateral * lateral) / GRAVITY
+        utilisation = utilisation + self._utilisation_smoothing * (used_friction - utilisation)
+        estimate = bk.maximum(estimate, utilisation)
+        confidence = weights[0]
+        for weight in weights[1:]:
+            confidence = bk.maximum(confidence, weight)
+        values = {"mu_estimate": estimate, "mu_confidence": confidence,
+                  **{f"mu_estimate_{w}": e for w, e in zip(WHEELS, next_estimates,
+                                                            strict=True)}}
+        return [1.0, utilisation, estimate, confidence, *speeds, *next_accelerations,
+                *next_estimates, *next_confidences], values

@@ -29,8 +29,10 @@ import casadi as ca
 import numpy as np
 
 from controllers.slip.friction_estimation import FRICTION_RANGE
+from vdc import backend as bk
 from vdc.plants import NonlinearBicycle
 from vdc.signals import read_signals
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["SideSlipEKF"]
@@ -108,9 +110,22 @@ class SideSlipEKF:
 
     def reset(self) -> None:
         """Straight ahead at the prior friction, nothing sampled yet."""
-        self.state = np.array([0.0, 0.0, self.initial_friction])
-        self.covariance = np.diag([0.5**2, 0.05**2, self.friction_prior_std**2])
-        self._inputs = None
+        self._memory = self._memory_at_reset()
+
+    def _memory_at_reset(self) -> list[float]:
+        covariance = np.diag([0.5**2, 0.05**2, self.friction_prior_std**2])
+        return [0.0, 0.0, 0.0, 0.0, float(self.initial_friction),
+                *map(float, covariance.ravel()), 0.0, 0.0, 0.0]
+
+    @property
+    def state(self) -> np.ndarray:
+        """z = (v_y [m/s], r [rad/s], μ [-])."""
+        return np.array(self._memory[2:5], dtype=float)
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """P (3 × 3)."""
+        return np.array(self._memory[5:14], dtype=float).reshape(3, 3)
 
     @property
     def confidence(self) -> float:
@@ -118,46 +133,139 @@ class SideSlipEKF:
         return max(0.0, 1.0 - math.sqrt(self.covariance[2, 2]) / self.friction_prior_std)
 
     def step(self, t, y, r) -> dict[str, float]:
-        signals = read_signals(self.reads, y, r)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols (the model's step and Jacobians inlined).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        return build_law(self, measured, from_plant, given,
+                         np.array(self._memory_at_reset()),
+                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+
+    def _sample(self, memory, signals):
+        """One sample on numbers or symbols: (the next memory, the published estimates).
+
+        Memory: [sampled before, (unused), z (3), P (3 × 3, by rows), the inputs p of the
+        last sample (v_x, δ, M_z)]. Below ``min_speed``: v_y = 0 and r the measured yaw
+        rate, P kept; else the prediction from the last sample's inputs (none at the first)
+        and the update with this sample's measurements."""
         speed = signals[self.speed_signal]
         moment = 0.0 if self.yaw_moment_signal is None else signals[self.yaw_moment_signal]
-        measured = np.array([signals[self.yaw_rate_signal],
-                             signals[self.lateral_acceleration_signal]])
-        inputs = np.array([speed, signals[self.steer_signal], moment])
-        if speed < self.min_speed:
-            self.state[:2] = (0.0, measured[0])
-        else:
-            if self._inputs is not None:
-                self._predict(self._inputs)
-            self._update(measured, inputs)
-        self._inputs = inputs
-        vy = float(self.state[0])
-        return {"side_slip_estimate": math.atan2(vy, max(speed, self.min_speed)),
-                "vy_estimate": vy, "mu_lateral_estimate": float(self.state[2]),
-                "mu_lateral_confidence": self.confidence}
+        measured = [signals[self.yaw_rate_signal], signals[self.lateral_acceleration_signal]]
+        inputs = [speed, signals[self.steer_signal], moment]
+        sampled, state = memory[0], [memory[2 + i] for i in range(3)]
+        covariance = _matrix([memory[5 + i] for i in range(9)], 3)
+        last_inputs = [memory[14 + i] for i in range(3)]
+        predicted, predicted_covariance = self._predict(state, covariance, last_inputs)
+        state_p = [bk.where(sampled, a, b) for a, b in zip(predicted, state, strict=True)]
+        covariance_p = [[bk.where(sampled, a, b) for a, b in zip(row_a, row_b, strict=True)]
+                        for row_a, row_b in zip(predicted_covariance, covariance, strict=True)]
+        updated, updated_covariance = self._update(state_p, covariance_p, measured, inputs)
+        slow = speed < self.min_speed
+        state_next = [bk.where(slow, 0.0, updated[0]), bk.where(slow, measured[0], updated[1]),
+                      bk.where(slow, state[2], updated[2])]
+        covariance_next = [[bk.where(slow, covariance[i][j], updated_covariance[i][j])
+                            for j in range(3)] for i in range(3)]
+        vy = state_next[0]
+        spread = bk.sqrt(covariance_next[2][2]) / self.friction_prior_std
+        values = {"side_slip_estimate": bk.arctan2(vy, bk.maximum(speed, self.min_speed)),
+                  "vy_estimate": vy, "mu_lateral_estimate": state_next[2],
+                  "mu_lateral_confidence": bk.maximum(0.0, 1.0 - spread)}
+        return [1.0, 0.0, *state_next, *(v for row in covariance_next for v in row),
+                *inputs], values
 
-    def _predict(self, inputs: np.ndarray) -> None:
-        predicted, jacobian = self._functions["predict"](self.state, inputs)
-        jacobian = np.asarray(jacobian)
-        self.state = np.asarray(predicted).ravel()
-        self.covariance = jacobian @ self.covariance @ jacobian.T + self._Q
-        self._bound_friction()
+    def _predict(self, state, covariance, inputs):
+        """z⁻ = f(z, p) and P⁻ = F P Fᵀ + Q dt, the friction bounded."""
+        predicted, jacobian = self._functions["predict"](_vector(state), _vector(inputs))
+        predicted, jacobian = _entries(predicted, 3), _matrix(_entries(jacobian.T, 9), 3)
+        covariance = _add(_product(_product(jacobian, covariance), _transpose(jacobian)),
+                          self._Q.tolist())
+        return self._bound_friction(predicted, covariance)
 
-    def _update(self, measured: np.ndarray, inputs: np.ndarray) -> None:
-        expected, sensitivity = self._functions["measure"](self.state, inputs)
-        H = np.asarray(sensitivity)
-        innovation = measured - np.asarray(expected).ravel()
-        S = H @ self.covariance @ H.T + self._R
-        gain = np.linalg.solve(S, H @ self.covariance).T
-        self.state = self.state + gain @ innovation
-        keep = np.eye(len(STATES)) - gain @ H
-        self.covariance = keep @ self.covariance @ keep.T + gain @ self._R @ gain.T
-        self._bound_friction()
+    def _update(self, state, covariance, measured, inputs):
+        """The Kalman update with y = (r, a_y) (the Joseph form), the friction bounded."""
+        expected, sensitivity = self._functions["measure"](_vector(state), _vector(inputs))
+        expected, H = _entries(expected, 2), _matrix(_entries(sensitivity.T, 6), 3)
+        innovation = [m - e for m, e in zip(measured, expected, strict=True)]
+        spread = _product(H, covariance)  # H P (2 × 3)
+        S = _add(_product(spread, _transpose(H)), self._R.tolist())
+        inverse = _inverse_2x2(S)
+        gain = _transpose(_product(inverse, spread))  # K = P Hᵀ S⁻¹ (3 × 2), S symmetric
+        state = [z + gain[i][0] * innovation[0] + gain[i][1] * innovation[1]
+                 for i, z in enumerate(state)]
+        keep = _add(_identity(3), [[-v for v in row] for row in _product(gain, H)])
+        covariance = _add(_product(_product(keep, covariance), _transpose(keep)),
+                          _product(_product(gain, self._R.tolist()), _transpose(gain)))
+        return self._bound_friction(state, covariance)
 
-    def _bound_friction(self) -> None:
+    def _bound_friction(self, state, covariance):
         """μ inside the friction range, its variance no larger than the prior's."""
-        self.state[2] = min(max(self.state[2], FRICTION_RANGE[0]), FRICTION_RANGE[1])
-        self.covariance[2, 2] = min(self.covariance[2, 2], self.friction_prior_std**2)
+        state = [state[0], state[1], bk.clip(state[2], *FRICTION_RANGE)]
+        covariance = [list(row) for row in covariance]
+        covariance[2][2] = bk.minimum(covariance[2][2], self.friction_prior_std**2)
+        return state, covariance
+
+
+def _vector(values):
+    """A CasADi column of ``values`` (numbers or symbols), for the filter's functions."""
+    return ca.vertcat(*values) if bk.is_symbolic(*values) else np.array(values, dtype=float)
+
+
+def _entries(value, count: int) -> list:
+    """The ``count`` entries of a function's result, column-major (floats for numbers)."""
+    if isinstance(value, ca.SX):
+        return [value[i] for i in range(count)]
+    return [float(v) for v in np.array(value).ravel(order="F")[:count]]
+
+
+def _matrix(entries, columns: int) -> list[list]:
+    """Row-major ``entries`` as rows of ``columns``."""
+    return [list(entries[i:i + columns]) for i in range(0, len(entries), columns)]
+
+
+def _transpose(a):
+    return [list(column) for column in zip(*a, strict=True)]
+
+
+def _product(a, b):
+    """The matrix product of two lists of rows, summed left to right (the same order on
+    numbers and on symbols)."""
+    columns = _transpose(b)
+    result = []
+    for row in a:
+        entries = []
+        for column in columns:
+            total = row[0] * column[0]
+            for x, w in zip(row[1:], column[1:], strict=True):
+                total = total + x * w
+            entries.append(total)
+        result.append(entries)
+    return result
+
+
+def _add(a, b):
+    return [[x + w for x, w in zip(ra, rb, strict=True)] for ra, rb in zip(a, b, strict=True)]
+
+
+def _identity(size: int):
+    return [[1.0 if i == j else 0.0 for j in range(size)] for i in range(size)]
+
+
+def _inverse_2x2(a):
+    """[[a, b], [c, d]]⁻¹ = [[d, −b], [−c, a]] / (a d − b c)."""
+    determinant = a[0][0] * a[1][1] - a[0][1] * a[1][0]
+    return [[a[1][1] / determinant, -a[0][1] / determinant],
+            [-a[1][0] / determinant, a[0][0] / determinant]]
 
 
 def _filter_functions(model: NonlinearBicycle, dt: float) -> dict[str, ca.Function]:

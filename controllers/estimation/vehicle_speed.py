@@ -42,7 +42,7 @@ from vdc.conventions import WHEELS, corner_positions, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["VehicleSpeedEstimator"]
@@ -132,7 +132,7 @@ class VehicleSpeedEstimator:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
         :meth:`step`, on symbols (the readings come from ``r``: sensors publish them).
 
         Parameters

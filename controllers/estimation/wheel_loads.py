@@ -12,11 +12,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from vdc import backend as bk
 from vdc.conventions import WHEELS, corner_signal_names
 from vdc.params import VehicleParams
 from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
 from vdc.plants.wheel import wheel_loads
 from vdc.signals import read_signals
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["WheelLoadEstimator"]
@@ -61,14 +65,41 @@ class WheelLoadEstimator:
 
     def reset(self) -> None:
         """No acceleration filtered yet (the first sample starts the filter)."""
-        self.accelerations = None
+        self._memory = [0.0, 0.0, 0.0]
+
+    @property
+    def accelerations(self) -> list[float] | None:
+        """The filtered a_x, a_y [m/s²] (None before the first sample)."""
+        return self._memory[1:] if self._memory[0] else None
 
     def step(self, t, y, r) -> dict[str, float]:
-        measured = list(read_signals(self.reads, y, r).values())
-        if self.accelerations is None:
-            self.accelerations = measured
-        self.accelerations = [a + self._smoothing * (m - a)
-                              for a, m in zip(self.accelerations, measured, strict=True)]
-        loads = wheel_loads(self.vehicle, *self.accelerations)
-        return {name: float(getattr(loads, wheel))
-                for name, wheel in zip(self.published_names, WHEELS, strict=True)}
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols (the readings come from ``r``: the IMU publishes them).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        return build_law(self, measured, from_plant, given, np.zeros(3),
+                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+
+    def _sample(self, memory, signals):
+        """One sample on numbers or symbols: (the next memory [sampled, filtered a_x, a_y
+        [m/s²]], the loads by published name); the first sample starts the filter at the
+        readings."""
+        sampled, filtered = memory[0], []
+        for i, name in enumerate(self.reads):
+            last = bk.where(sampled, memory[1 + i], signals[name])
+            filtered.append(last + self._smoothing * (signals[name] - last))
+        loads = wheel_loads(self.vehicle, *filtered)
+        return [1.0, *filtered], {name: getattr(loads, wheel)
+                                  for name, wheel in zip(self.published_names, WHEELS,
+                                                         strict=True)}

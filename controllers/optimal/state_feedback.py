@@ -24,7 +24,7 @@ from controllers.optimal.gain_schedule import GainSchedule
 from controllers.optimal.lqr import LQRDesign
 from vdc import backend as bk
 from vdc.errors import ConfigError, ParameterError, did_you_mean
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import positive_argument
 
 __all__ = ["INTEGRAL_SUFFIX", "StateFeedback", "signal_value"]
@@ -155,7 +155,7 @@ class StateFeedback:
         return {name: float(value) for name, value in command.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the error
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the error
         integrals; a name the plant measures is read from ``y``, any other from ``r``).
 
         Parameters

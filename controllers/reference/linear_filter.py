@@ -24,7 +24,7 @@ import numpy as np
 from controllers.optimal.state_feedback import signal_value
 from linear_models import discretize
 from vdc.errors import ConfigError
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import positive_argument
 
 __all__ = ["LinearFilter"]
@@ -92,7 +92,7 @@ class LinearFilter:
         return dict(zip(self.published_names, map(float, outputs), strict=True))
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the model's
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the model's
         state; an input the plant measures is read from ``y``, any other from ``r``).
 
         Parameters

@@ -40,7 +40,7 @@ from linear_models.yaw_roll import yaw_roll
 from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import (
     choice_argument,
     instance_argument,
@@ -142,7 +142,7 @@ class ActiveAntiRollBar:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (no memory).
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (no memory).
 
         Parameters
         ----------

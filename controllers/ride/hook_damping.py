@@ -45,7 +45,7 @@ import numpy as np
 from vdc import backend as bk
 from vdc.conventions import corner_signal_names
 from vdc.errors import ParameterError
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import choice_argument, nonnegative_argument, positive_argument
 
 __all__ = ["HOOK_MODES", "HookDamping", "groundhook", "skyhook"]
@@ -156,7 +156,7 @@ class HookDamping:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (memory: the dampers'
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: the dampers'
         coefficients).
 
         Parameters

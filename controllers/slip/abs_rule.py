@@ -35,7 +35,7 @@ from vdc import backend as bk
 from vdc.conventions import WHEELS, braking_slip
 from vdc.params import VehicleParams
 from vdc.plants.actuators import BAR
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["RuleBasedABS"]
@@ -147,7 +147,7 @@ class RuleBasedABS:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
         :meth:`step`, on symbols.
 
         Parameters

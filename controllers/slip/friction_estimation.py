@@ -3,8 +3,9 @@
 Per wheel the braking force follows from the wheel equation, R F̂ = T_b + I ω̇ (the brake
 torque and the measured wheel acceleration; a caller adds the rolling resistance). The tyre
 model, evaluated at the measured slip λ and load F_z, gives F(λ; μ), increasing in μ; the
-estimate μ̂ solves F(λ; μ̂) = F̂, interpolated on a grid of μ (0.01 apart) evaluated in one
-call. In the linear
+estimate μ̂ solves F(λ; μ̂) = F̂, interpolated on a grid of μ (0.01 apart), whose interval
+holding F̂ is found by halving (9 tyre evaluations, the same on numbers and on symbols, so the
+estimate fuses). In the linear
 range of the tyre the force hardly depends on μ, so μ̂ is updated only while λ exceeds
 ``excitation`` × the peak slip of the current estimate (and, with ``deepest``, stays below
 that many times it), and then low-pass filtered with ``time_constant``.
@@ -25,8 +26,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
+from vdc import backend as bk
 from vdc.tires.peak_slip import peak_slip
 from vdc.validation import positive_argument
 
@@ -34,8 +37,11 @@ __all__ = ["FRICTION_RANGE", "FrictionEstimator", "PeakSlipTable"]
 
 FRICTION_RANGE = (0.05, 1.3)
 """Friction coefficients the estimate may take."""
-SOLUTION_GRID = np.linspace(*FRICTION_RANGE, 126)
-"""The μ at which the tyre is evaluated (one vectorised call) to solve F(λ; μ̂) = F̂."""
+GRID_POINTS = 126
+"""Points of the μ grid on which F(λ; μ̂) = F̂ is solved (0.01 apart)."""
+GRID_STEP = (FRICTION_RANGE[1] - FRICTION_RANGE[0]) / (GRID_POINTS - 1)
+BISECTIONS = math.ceil(math.log2(GRID_POINTS - 1))
+"""Halvings that find the grid interval of the solution."""
 
 
 @dataclass
@@ -67,6 +73,36 @@ class PeakSlipTable:
     def __call__(self, mu: float) -> float:
         """Peak braking slip at friction ``mu``."""
         return float(np.interp(mu, self.mu, self.slip))
+
+    def at(self, mu):
+        """Peak braking slip at friction ``mu``, on numbers or symbols: linear between the
+        table's points (clamped at its ends), the same operations either way.
+
+        Parameters
+        ----------
+        mu : float or casadi.SX
+            The friction [-].
+        """
+        mu = bk.clip(mu, float(self.mu[0]), float(self.mu[-1]))
+        step = (float(self.mu[-1]) - float(self.mu[0])) / (self.points - 1)
+        segment = bk.clip(bk.floor((mu - float(self.mu[0])) / step), 0.0, self.points - 2.0)
+        x0, x1 = _entry(self.mu, segment), _entry(self.mu, segment + 1.0)
+        y0, y1 = _entry(self.slip, segment), _entry(self.slip, segment + 1.0)
+        return y0 + (mu - x0) * (y1 - y0) / (x1 - x0)
+
+
+def _entry(table: np.ndarray, index):
+    """``table[index]`` for a whole-number ``index``, a number or a symbol (a symbol picks the
+    entry through a mask: one term is the entry, the others 0)."""
+    if bk.is_symbolic(index):
+        return ca.dot(ca.DM(table), ca.DM(np.arange(table.size)) == index)
+    return float(table[int(index)])
+
+
+def solution_grid(index):
+    """The friction μ of the grid's point ``index`` (0 … :data:`GRID_POINTS` − 1), on numbers
+    or symbols: μ_min + index (μ_max − μ_min) / (points − 1)."""
+    return FRICTION_RANGE[0] + index * GRID_STEP
 
 
 @dataclass
@@ -117,7 +153,7 @@ class FrictionEstimator:
 
     def update(self, slip: float, force: float, dt: float, load: float | None = None) -> float:
         """New estimate from braking slip λ and braking-force magnitude F̂ [N], the tyre at
-        ``load`` [N] (default ``normal_load``).
+        ``load`` [N] (default ``normal_load``): :meth:`sample` on numbers.
 
         Parameters
         ----------
@@ -130,24 +166,61 @@ class FrictionEstimator:
         load : float, optional
             The tyre's load [N].
         """
-        peak = self.peak(self.estimate)
-        if slip <= self.excitation * peak or (self.deepest is not None
-                                              and slip >= self.deepest * peak):
-            self.confidence *= math.exp(-dt / self.memory)
-            return self.estimate
-        load = self.normal_load if load is None else max(float(load), 1.0)
-        forces = np.abs(np.asarray(self.tire.forces(-slip, 0.0, load, SOLUTION_GRID, 0.0,
-                                                    20.0).Fx, dtype=float))
-        above = int(np.argmax(forces >= force))
-        if forces[-1] < force:
-            solution = FRICTION_RANGE[1]
-        elif above == 0:
-            solution = FRICTION_RANGE[0]
-        else:  # F(λ; μ) increases in μ: interpolate between the grid points around F̂
-            low, high = forces[above - 1], forces[above]
-            share = (force - low) / (high - low)
-            solution = SOLUTION_GRID[above - 1] + share * (SOLUTION_GRID[above]
-                                                           - SOLUTION_GRID[above - 1])
-        self.estimate += (solution - self.estimate) * min(1.0, dt / self.time_constant)
-        self.confidence = min(1.0, self.confidence + dt / self.rise_time)
+        load = self.normal_load if load is None else float(load)
+        self.estimate, self.confidence = (float(v) for v in self.sample(
+            self.estimate, self.confidence, float(slip), float(force), dt, load))
         return self.estimate
+
+    def sample(self, estimate, confidence, slip, force, dt: float, load):
+        """(μ̂, c) after an update, on numbers or symbols.
+
+        Excited (excitation × peak slip(μ̂) < λ, and λ < deepest × peak slip(μ̂)): μ̂ moves
+        toward the solution of F(λ; μ) = F̂ on the grid of μ, low-pass, and c rises; else μ̂
+        is kept and c decays. F increases in μ: the grid interval holding F̂ is found by
+        halving (:data:`BISECTIONS` tyre evaluations and its two ends) and μ interpolated in
+        it; F̂ beyond the grid's ends gives its end.
+
+        Parameters
+        ----------
+        estimate, confidence : float or casadi.SX
+            μ̂ and c before the update.
+        slip : float or casadi.SX
+            Braking slip λ [-].
+        force : float or casadi.SX
+            Braking-force magnitude F̂ [N].
+        dt : float
+            Time since the last update [s].
+        load : float or casadi.SX
+            The tyre's load [N] (at least 1 N is used).
+        """
+        peak = self.peak.at(estimate)
+        excited = slip > self.excitation * peak
+        if self.deepest is not None:
+            excited = bk.both(excited, slip < self.deepest * peak)
+        decayed = confidence * math.exp(-dt / self.memory)
+        if not bk.is_symbolic(excited, slip, force, load) and not excited:
+            return estimate, decayed  # on numbers: the solve is not needed
+        load = bk.maximum(load, 1.0)
+
+        def force_at(index):
+            return bk.abs_(self.tire.forces(-slip, 0.0, load, solution_grid(index), 0.0,
+                                            20.0).Fx)
+
+        low, high = 0.0, GRID_POINTS - 1.0
+        force_low, force_high = force_at(low), force_at(high)
+        lowest, highest = force_low, force_high
+        for _ in range(BISECTIONS):
+            middle = bk.floor(0.5 * (low + high))
+            force_middle = force_at(middle)
+            above = force_middle >= force
+            high, force_high = bk.where(above, middle, high), bk.where(above, force_middle,
+                                                                       force_high)
+            low, force_low = bk.where(above, low, middle), bk.where(above, force_low,
+                                                                    force_middle)
+        share = (force - force_low) / bk.safe_positive(force_high - force_low)
+        inside = solution_grid(low) + share * (solution_grid(high) - solution_grid(low))
+        solution = bk.where(highest < force, FRICTION_RANGE[1],
+                            bk.where(lowest >= force, FRICTION_RANGE[0], inside))
+        moved = estimate + (solution - estimate) * min(1.0, dt / self.time_constant)
+        raised = bk.minimum(1.0, confidence + dt / self.rise_time)
+        return bk.where(excited, moved, estimate), bk.where(excited, raised, decayed)

@@ -34,7 +34,7 @@ from vdc.conventions import WHEELS, braking_slip, corner_signal_names
 from vdc.errors import ConfigError, ParameterError
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["ABS_MIN_SPEED", "SlipPI", "SlipSlidingMode", "SlipTarget", "require_slip_target"]
@@ -204,7 +204,7 @@ class _SlipControllerBase:
         return command
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw` (``None`` with friction
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (``None`` with friction
         estimators or a friction signal, which run in Python). Memory: whether a sample was
         taken, the last v_x and wheel speeds, each wheel's controller state."""
         if self.estimators or self._friction_names:

@@ -33,7 +33,7 @@ from controllers.slip.slip_control import require_slip_target
 from vdc import backend as bk
 from vdc.conventions import V_MIN, traction_slip
 from vdc.params import VehicleParams
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["TractionControl"]
@@ -127,7 +127,7 @@ class TractionControl:
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the same body as
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
         :meth:`step`, on symbols.
 
         Parameters

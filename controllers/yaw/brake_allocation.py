@@ -148,7 +148,7 @@ class SingleWheelAllocation:
         torques[wheel] = min(force * self.vehicle.wheel_radius, self.max_torque)
         return torques
 
-    def symbolic_torques(self, yaw_moment, signals: Mapping) -> dict:
+    def symbolic_torques(self, yaw_moment, signals: Mapping, mu=None) -> dict:
         """:meth:`torques` on CasADi symbols: every wheel's torque, zero but at the chosen
         one.
 
@@ -158,7 +158,10 @@ class SingleWheelAllocation:
             The request M_z [N m].
         signals : mapping
             The signals on symbols, by name.
+        mu : casadi.SX, optional
+            Road friction [-] of the wheel limits (default ``self.mu``).
         """
+        mu = self.mu if mu is None else mu
         x, y = corner_positions(self.vehicle)
         steer = signals["steer_front"]
         left = yaw_moment > 0
@@ -171,7 +174,7 @@ class SingleWheelAllocation:
             arm = bk.abs_(y[i] * bk.cos(angle) - x[i] * bk.sin(angle))
             load = bk.maximum(signals[f"normal_load_{wheel}"], 0.0)
             force = bk.minimum(bk.abs_(yaw_moment) / bk.maximum(arm, SHORTEST_ARM),
-                               self.mu * load)
+                               mu * load)
             torque = bk.minimum(force * self.vehicle.wheel_radius, self.max_torque)
             torques[wheel] = bk.where(bk.both(chosen[wheel], yaw_moment != 0), torque, 0.0)
         return torques

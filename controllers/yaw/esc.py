@@ -57,7 +57,7 @@ from vdc.errors import ConfigError
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
 from vdc.signals import read_signals
-from vdc.simulation.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import choice_argument, instance_argument, positive_argument
 
 __all__ = ["ALLOCATIONS", "ESC", "UPPER_LEVELS"]
@@ -232,11 +232,12 @@ class ESC:
             self.allocator.set_friction(mu)
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`, where its upper level
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`, where its upper level
         offers ``symbolic_moment`` (LQR, sliding mode), its allocation ``symbolic_torques`` (single
-        wheel), the vehicle understeers, μ is not read from an estimate and the plant does not
-        measure the steer (which :meth:`step` would read where no schedule gives it); else
-        ``None`` (the numeric loop).
+        wheel), the vehicle understeers and the plant does not measure the steer (which
+        :meth:`step` would read where no schedule gives it); else ``None`` (the numeric loop).
+        A friction estimate (``friction_signal``) sets the reference's bound, the side-slip
+        limit and the wheel limits at each sample, as in :meth:`step`.
 
         Memory: [r_d [rad/s], active, calm time [s], the upper level's memory...]. The driver's
         ``steer_front`` comes from ``r`` (0 where no schedule gives it).
@@ -248,17 +249,23 @@ class ESC:
         """
         law, allocator = self.law, self.allocator
         if not (hasattr(law, "symbolic_moment") and hasattr(allocator, "symbolic_torques")
-                and understeer_gradient(self.vehicle) >= 0 and "steer_front" not in measured
-                and self.friction_signal is None):
+                and understeer_gradient(self.vehicle) >= 0 and "steer_front" not in measured):
             return None
         start = np.asarray(law.symbolic_memory, dtype=float)
-        given = {"steer_front": 0.0, **dict.fromkeys(self.output_names, 0.0)}
-        limit = self.reference.side_slip_limit
+        friction = self.friction_signal
+        reads = [n for n in self.reads if n != friction or n in measured]
+        given = {"steer_front": 0.0, **dict.fromkeys(self.output_names, 0.0),
+                 **({friction: None} if friction is not None and friction not in reads else {})}
 
         def body(memory, y, r):
             steer = r["steer_front"]
+            if friction is None:
+                mu = self.assumed_mu
+            else:  # the estimate, as step() clips it
+                mu = bk.clip({**r, **y}[friction], *FRICTION_RANGE)
+            limit = self.reference.side_slip_limit_at(mu)
             reference = self.reference.advance(
-                memory[0], y["vx"], self.reference.symbolic_target(y["vx"], steer))
+                memory[0], y["vx"], self.reference.symbolic_target(y["vx"], steer), mu)
             signals = {"vx": y["vx"], "vy": y["vy"], "yaw_rate": y["yaw_rate"],
                        "side_slip": y["side_slip"], "steer_front": steer,
                        "yaw_rate_reference": reference,
@@ -271,12 +278,12 @@ class ESC:
             moved, moment = law.symbolic_moment(ca.vertcat(*law_memory, ca.SX(0, 1)), signals)
             moment = bk.where(active, moment, 0.0)
             law_memory = [bk.where(active, moved[i], memory[3 + i]) for i in range(start.size)]
-            torques = allocator.symbolic_torques(moment, {**y, **signals})
+            torques = allocator.symbolic_torques(moment, {**y, **signals}, mu)
             values = {name: r[name] + torques[wheel] / self.brake.torque_gain
                       for name, wheel in zip(self.output_names, self.brake.wheels, strict=True)}
             values.update({"yaw_rate_reference": reference, "side_slip_limit": limit,
                            "esc_active": active, "yaw_moment_command": moment})
             return [reference, active, calm_for, *law_memory], values
 
-        return build_law(self, measured, self.reads, given, np.concatenate([np.zeros(3), start]),
+        return build_law(self, measured, reads, given, np.concatenate([np.zeros(3), start]),
                          body)

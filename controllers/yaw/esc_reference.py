@@ -77,17 +77,33 @@ class YawRateReference:
     @property
     def side_slip_limit(self) -> float:
         """β_max = atan(0.02 μ g) [rad]."""
-        return math.atan(SIDE_SLIP_BOUND_FACTOR * self.mu * GRAVITY)
+        return float(self.side_slip_limit_at(self.mu))
 
-    def bound(self, vx: float) -> float:
+    @staticmethod
+    def side_slip_limit_at(mu):
+        """β_max = atan(0.02 μ g) [rad] at friction ``mu``, on numbers or symbols.
+
+        Parameters
+        ----------
+        mu : float or casadi.SX
+            Road friction [-].
+        """
+        if bk.is_symbolic(mu):
+            return bk.arctan(SIDE_SLIP_BOUND_FACTOR * mu * GRAVITY)
+        return math.atan(SIDE_SLIP_BOUND_FACTOR * mu * GRAVITY)
+
+    def bound(self, vx: float, mu=None) -> float:
         """k μ g / v_x [rad/s] (with v_x floored at the slip regularisation speed).
 
         Parameters
         ----------
         vx : float
             Forward speed [m/s].
+        mu : float or casadi.SX, optional
+            Road friction [-] (default ``self.mu``).
         """
-        return self.bound_factor * self.mu * GRAVITY / bk.safe_positive(bk.abs_(vx), V_MIN)
+        mu = self.mu if mu is None else mu
+        return self.bound_factor * mu * GRAVITY / bk.safe_positive(bk.abs_(vx), V_MIN)
 
     def reset(self, value: float = 0.0) -> None:
         """Start a run with r_d = ``value``.
@@ -116,7 +132,7 @@ class YawRateReference:
         self.value = float(self.advance(self.value, vx, gain * steer_front))
         return self.value
 
-    def advance(self, value, vx, target):
+    def advance(self, value, vx, target, mu=None):
         """r_d one sample on from ``value`` toward ``target`` = G δ [rad/s], bounded by
         ±k μ g / v_x; on numbers or CasADi symbols.
 
@@ -128,9 +144,11 @@ class YawRateReference:
             Forward speed [m/s].
         target : float or casadi.SX
             G δ [rad/s].
+        mu : float or casadi.SX, optional
+            Road friction [-] (default ``self.mu``).
         """
         value = self._decay * value + (1 - self._decay) * target
-        limit = self.bound(vx)
+        limit = self.bound(vx, mu)
         return bk.clip(value, -limit, limit)
 
     def symbolic_target(self, vx, steer_front):

@@ -12,7 +12,7 @@ A sample is one body written on numbers or CasADi symbols (:mod:`vdc.backend`): 
 closed on sensors fuses (:mod:`vdc.simulation.fused_loop`). What the sensor remembers (its
 last samples, the latency line) is the law's memory; the noise of each sample is drawn from
 the seeded stream, in the numeric loop at the sample and in the fused loop in advance, the
-same numbers in the same order (:class:`~vdc.simulation.symbolic_law.Draws`).
+same numbers in the same order (:class:`~vdc.symbolic_law.Draws`).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import numpy as np
 from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.signals import read_signals, signal_unit
-from vdc.simulation.symbolic_law import Draws, SymbolicLaw, build_law
+from vdc.symbolic_law import Draws, SymbolicLaw, build_law
 from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = ["SampledSensor", "noise_per_sample"]
@@ -153,7 +153,7 @@ class SampledSensor:
 
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`: the body of
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the body of
         :meth:`step` on symbols, its noise drawn in advance.
 
         Parameters

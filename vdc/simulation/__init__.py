@@ -8,8 +8,8 @@
   controller period);
 - :mod:`~vdc.simulation.fused_loop`, :mod:`~vdc.simulation.fused_run`: plant and symbolic
   controllers as one generated function per segment, and its run;
-- :mod:`~vdc.simulation.symbolic_law`, :mod:`~vdc.simulation.measured`: what a controller
-  offers to be fused, and a controller closed on sensors and estimators;
+- :mod:`~vdc.simulation.measured`: a controller closed on sensors and estimators (what a
+  block offers to be fused, :mod:`vdc.symbolic_law`, is a foundation);
 - :mod:`~vdc.simulation.batch`, :mod:`~vdc.simulation.gradient`: many runs at once, and the
   gradient of a run's cost through the fused loop;
 - :mod:`~vdc.simulation.run_log`, :mod:`~vdc.simulation.results`: the log and

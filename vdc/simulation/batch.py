@@ -16,7 +16,7 @@ run. Two ways to spread the runs over the cores:
 
 A batch over controller settings runs as a :func:`vdc.scenarios.sweep.sweep` instead (where
 the settings differ only in numbers, its runs still share one function: the laws' numbers are
-an input of it, :attr:`vdc.simulation.symbolic_law.SymbolicLaw.lifted`). Each run is
+an input of it, :attr:`vdc.symbolic_law.SymbolicLaw.lifted`). Each run is
 :func:`vdc.simulate` itself, so a batch and the same runs one by one give the same results
 (tested to the last bit).
 """

@@ -1,6 +1,6 @@
 """The fused closed loop's functions: plant and symbolic controllers in one generated function.
 
-When every controller of a run offers a :class:`~vdc.simulation.symbolic_law.SymbolicLaw`,
+When every controller of a run offers a :class:`~vdc.symbolic_law.SymbolicLaw`,
 :func:`vdc.simulate` builds one CasADi function for a **tick** (one controller period of P
 plant steps: the controllers due at the tick sample, then P plant steps (RK4 or ETDRK4) with their
 commands held)
@@ -41,8 +41,8 @@ from vdc.compiled import NumericFunction, compile_function
 from vdc.errors import ConfigError, SimulationError
 from vdc.simulation.object_cache import ObjectCache
 from vdc.simulation.step_guard import JACOBIAN_INTERVAL, StepGuard
-from vdc.simulation.symbolic_law import Draws, SymbolicLaw
 from vdc.simulation.wiring import Wiring
+from vdc.symbolic_law import Draws, SymbolicLaw
 
 __all__ = ["FusedLoop", "SegmentResults", "laws_of"]
 

@@ -27,8 +27,8 @@ from vdc.simulation.loop_checks import first_stop, raise_non_finite
 from vdc.simulation.progress import ProgressBar
 from vdc.simulation.run_log import RunLog
 from vdc.simulation.step_guard import StepGuard
-from vdc.simulation.symbolic_law import SymbolicLaw
 from vdc.simulation.wiring import Wiring
+from vdc.symbolic_law import SymbolicLaw
 from vdc.validity import ValidityCheck
 
 __all__ = ["FusedRun", "SUBSTEPPED_TICKS"]

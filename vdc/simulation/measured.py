@@ -22,7 +22,7 @@ import casadi as ca
 
 from vdc.errors import ConfigError, did_you_mean
 from vdc.signals import read_signals
-from vdc.simulation.symbolic_law import SymbolicLaw
+from vdc.symbolic_law import SymbolicLaw
 
 __all__ = ["Measured"]
 
@@ -103,7 +103,7 @@ class Measured:
         offer = getattr(self.controller, "symbolic_law", None)
         if offer is None:
             return None
-        inner = offer(tuple(dict.fromkeys((*self.truth, *self.sources))))
+        inner = offer(tuple(self.controller.reads))  # what it reads from y, as it names it
         if inner is None:
             return None
         outer_y: dict[str, int] = {}
