@@ -31,6 +31,8 @@ SELECTION = (
     ("rule-based ABS 1 kHz, stop 100 to 15 km/h", "fused, compiled"),
     ("ABS on sensors, 80 km/h to standstill on mu 0.6, per simulated second",
      "on sensors and the speed estimate, fused, compiled"),
+    ("ESC on estimates, FMVSS 126 series (25 runs) on mu 0.5, per series",
+     "on sensors and estimates, fused"),
     ("sweep of abs_dry, 1 worker, per run", "engine: the stop fused and compiled, one plant"),
     ("sweep of abs_dry, 1 worker, per run", "sweep over road.mu (200 runs)"),
     ("1000 ABS stops x 3 s, 1 kHz, 2 cores",

@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 
 from vdc import backend as bk
-from vdc.tires.peak_slip import peak_slip
+from vdc.tires.peak_slip import kept_peak_slip
 from vdc.validation import positive_argument
 
 __all__ = ["FRICTION_RANGE", "FrictionEstimator", "PeakSlipTable"]
@@ -67,8 +67,8 @@ class PeakSlipTable:
     def __post_init__(self) -> None:
         positive_argument("normal_load", self.normal_load, "N")
         self.mu = np.linspace(*FRICTION_RANGE, self.points)
-        self.slip = np.array([peak_slip(self.tire, self.normal_load, m).braking_slip
-                              for m in self.mu])
+        self.slip = np.array([kept_peak_slip(self.tire, self.normal_load, m).braking_slip
+                              for m in self.mu])  # searched once per tyre, load and μ
 
     def __call__(self, mu: float) -> float:
         """Peak braking slip at friction ``mu``."""

@@ -129,6 +129,16 @@ class Plant:
     """SI units of the plant's signals that vdc's signal table (:mod:`vdc.signals`) does not
     know; a plant of one's own declares them here."""
 
+    def __getstate__(self) -> dict:
+        """What a plant is, for pickling: its settings, without the expressions and functions
+        generated from them (``cached_property`` views, rebuilt on first use). So two plants
+        of the same settings pickle alike whatever each has generated (the fused loop keeps
+        a controller's law by its pickle: an estimator built on a plant model), and a pickle
+        carries no CasADi symbols."""
+        generated = {name for cls in type(self).__mro__ for name, value in vars(cls).items()
+                     if isinstance(value, functools.cached_property)}
+        return {name: value for name, value in self.__dict__.items() if name not in generated}
+
     # ----------------------------------------------------------------- to be provided
     def equations(self, x: SimpleNamespace, u: SimpleNamespace) -> tuple[dict, dict]:
         """State derivatives and outputs as ``({state: ẋ}, {output: y})`` of named SX symbols.

@@ -111,8 +111,9 @@ def peak_slip(tire: TireModel | str, Fz: float, mu: float = 1.0,
 
 def kept_peak_slip(tire: TireModel, Fz: float, mu: float = 1.0,
                    direction: str = "braking") -> PeakSlip:
-    """:func:`peak_slip`, kept for the tyre objects a sweep's runs share (the last 256
-    searches); a tyre that cannot be a key (unhashable) is searched each time.
+    """:func:`peak_slip`, kept for the tyre objects a sweep's runs share (the last 1024
+    searches: a friction estimator's tables take 40 per load); a tyre that cannot be a key
+    (unhashable) is searched each time.
 
     Parameters
     ----------
@@ -131,6 +132,6 @@ def kept_peak_slip(tire: TireModel, Fz: float, mu: float = 1.0,
         return peak_slip(tire, Fz, mu, direction)
 
 
-@functools.lru_cache(maxsize=256)
+@functools.lru_cache(maxsize=1024)
 def _kept(tire, Fz: float, mu: float, direction: str) -> PeakSlip:
     return peak_slip(tire, Fz, mu, direction)
