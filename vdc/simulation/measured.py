@@ -109,19 +109,20 @@ class Measured:
         outer_y: dict[str, int] = {}
         outer_r: dict[str, float | None] = {}
 
-        def wire(source: str, default: float | None = None) -> tuple[str, str]:
+        def wire(source: str) -> tuple[str, str]:
+            """A signal the wrapper reads: from y where the plant outputs it, else from r."""
             if source in measured:
                 outer_y.setdefault(source, len(outer_y))
                 return "y", source
-            outer_r.setdefault(source, default)
+            outer_r.setdefault(source, None)
             return "r", source
 
-        inner_y = [wire(self.sources[name]) if name in self.sources else wire(name)
-                   for name in inner.measured]
         def given(name: str, default: float | None) -> tuple[str, str]:
+            """A signal the controller reads from r and no source replaces."""
             outer_r.setdefault(name, default)
             return "r", name
 
+        inner_y = [wire(self.sources.get(name, name)) for name in inner.measured]
         inner_r = [wire(self.sources[name]) if name in self.sources else given(name, default)
                    for name, default in inner.given.items()]
         drawn = 0 if inner.draws is None else inner.draws.count
