@@ -97,7 +97,7 @@ class SampledSensor:
         self.start()
         self._stream = copy.deepcopy(self.rng.bit_generator.state)
         """The stream's state where the samples start drawing (their noise)."""
-        self.memory = self._memory_at_reset()
+        self._memory = self._memory_at_reset()
 
     def start(self) -> None:
         """What a subclass draws at the start of a run (a bias, tooth pitches)."""
@@ -115,7 +115,7 @@ class SampledSensor:
         signals = read_signals(self.reads, y, r)
         noise = (self.rng.standard_normal(self.draws_per_sample) if self.draws_per_sample
                  else NO_NOISE)
-        self.memory, values = self._sample_delayed(self.memory, signals, noise)
+        self._memory, values = self._sample_delayed(self._memory, signals, noise)
         return {name: float(value) for name, value in values.items()}
 
     def _sample_delayed(self, memory, signals, noise) -> tuple[list, dict]:
@@ -150,7 +150,6 @@ class SampledSensor:
             ``draws_per_sample`` standard normal numbers.
         """
         raise NotImplementedError
-
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
         """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the body of
