@@ -1,5 +1,5 @@
 """Loops closed on sensors and estimators fuse: every sensor, the estimators (speed, side-slip
-EKF, wheel loads, road friction), TCS, ESC on a friction estimate and the Measured wrapper
+EKF and kinematic observer, wheel loads, road friction), TCS, ESC on a friction estimate and the Measured wrapper
 offer symbolic laws whose samples equal their numeric steps, noise included (drawn in advance
 from the same seeded stream), and the ABS and TCS chains on sensors and the ESC chain on
 estimates run fused as they run numerically, every logged signal to 1e-9."""
@@ -18,6 +18,7 @@ from controllers.estimation.measured_esc import esc_on_measurements
 from controllers.estimation.measured_tcs import tcs_on_measurements
 from controllers.estimation.road_friction import RoadFrictionEstimator
 from controllers.estimation.side_slip_ekf import SideSlipEKF
+from controllers.estimation.side_slip_observer import KinematicSideSlipObserver
 from controllers.estimation.vehicle_speed import VehicleSpeedEstimator
 from controllers.estimation.wheel_loads import WheelLoadEstimator
 from controllers.slip.abs_rule import RuleBasedABS
@@ -217,6 +218,34 @@ def test_the_side_slip_filters_law_is_its_step():
     assert np.all(numeric[:5, 1] == 0.0) and np.any(numeric[5:, 1] != 0.0)
     np.testing.assert_allclose(np.array(law_samples(ekf, signals, ())), numeric, rtol=1e-12,
                                atol=1e-15)
+
+
+def test_the_kinematic_side_slip_observers_law_is_its_step():
+    """Below and above its minimum speed, with an accelerometer bias: the kinematics pulled
+    toward the linear model, on symbols."""
+    observer = KinematicSideSlipObserver(vehicle=CAR.bicycle_parameters(), dt=0.01)
+    signals = [{"lateral_acceleration_measured": 5 * math.sin(k / 25) + 0.05,
+                "yaw_rate_measured": 0.25 * math.sin(k / 25),
+                "steer_front_measured": 0.04 * math.sin(k / 25 + 0.2),
+                "vx_estimate": 4.0 if k < 10 else 25.0} for k in range(300)]
+    numeric = np.array(step_samples(observer, signals, ()))
+    assert np.all(numeric[:10] == 0.0) and np.ptp(numeric[10:, 1]) > 0.1
+    np.testing.assert_allclose(np.array(law_samples(observer, signals, ())), numeric,
+                               rtol=1e-12, atol=1e-15)
+
+
+def test_an_observer_on_an_oversteering_design_vehicle_runs_only_numerically():
+    """Its model gain has a critical speed, which only the numeric gain checks."""
+    import dataclasses
+
+    from vdc.cornering import understeer_gradient
+
+    design = CAR.bicycle_parameters()
+    oversteering = dataclasses.replace(design,
+                                       cornering_stiffness_rear=design.cornering_stiffness_front
+                                       * design.lr / design.lf / 2)
+    assert understeer_gradient(oversteering) < 0
+    assert KinematicSideSlipObserver(vehicle=oversteering).symbolic_law(()) is None
 
 
 def test_the_wheel_load_estimators_law_is_its_step():

@@ -46,6 +46,7 @@ __all__ = [
     "curvature_gain",
     "lateral_acceleration_gain",
     "side_slip_gain",
+    "side_slip_gain_expression",
     "steer_angle_for_radius",
     "understeer_gradient",
     "understeer_gradient_deg_per_g",
@@ -146,10 +147,24 @@ def side_slip_gain(vehicle: VehicleParams, vx: float) -> float:
     vx : float
         Forward speed v_x [m/s].
     """
-    denominator = _gain_denominator(vehicle, vx)
+    _gain_denominator(vehicle, vx)  # a steady state exists
+    return side_slip_gain_expression(vehicle, float(vx))
+
+
+def side_slip_gain_expression(vehicle: VehicleParams, vx):
+    """:func:`side_slip_gain` on numbers or CasADi symbols, unchecked: the caller keeps v_x
+    below the critical speed (any v_x for an understeering vehicle).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle (wheelbase, mass split and axle cornering stiffnesses).
+    vx : float or casadi.SX
+        Forward speed v_x [m/s].
+    """
     v = vehicle
-    rear_term = v.lf * v.mass * float(vx) ** 2 / (v.wheelbase * v.cornering_stiffness_rear)
-    return (v.lr - rear_term) / denominator
+    rear_term = v.lf * v.mass * vx ** 2 / (v.wheelbase * v.cornering_stiffness_rear)
+    return (v.lr - rear_term) / (v.wheelbase + understeer_gradient(v) * vx**2)
 
 
 def characteristic_speed(vehicle: VehicleParams) -> float:

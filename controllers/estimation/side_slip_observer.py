@@ -18,12 +18,15 @@ estimates in ESC); Kiencke & Nielsen 2005 (side-slip observers).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
-from vdc.cornering import side_slip_gain
+import numpy as np
+
+from vdc import backend as bk
+from vdc.cornering import side_slip_gain, side_slip_gain_expression, understeer_gradient
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
+from vdc.symbolic_law import SymbolicLaw, build_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["KinematicSideSlipObserver"]
@@ -79,19 +82,49 @@ class KinematicSideSlipObserver:
 
     def reset(self) -> None:
         """Straight ahead."""
-        self.lateral_velocity = 0.0
+        self._memory = [0.0]
+
+    @property
+    def lateral_velocity(self) -> float:
+        """v̂_y [m/s] after the last sample."""
+        return self._memory[0]
 
     def step(self, t, y, r) -> dict[str, float]:
-        signals = read_signals(self.reads, y, r)
+        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw | None:
+        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw`: the same body as
+        :meth:`step`, on symbols; None for an oversteering design vehicle, whose model gain
+        has a critical speed the symbolic gain does not check.
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The plant's output names.
+        """
+        if understeer_gradient(self.vehicle) < 0:
+            return None
+        from_plant = [name for name in self.reads if name in measured]
+        given = {name: None for name in self.reads if name not in measured}
+        return build_law(self, measured, from_plant, given, np.zeros(1),
+                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+
+    def _sample(self, memory, signals):
+        """One sample on numbers or symbols: (the next memory [v̂_y [m/s]], β̂ and v̂_y)."""
         speed = signals[self.speed_signal]
-        if speed < self.min_speed:
-            self.lateral_velocity = 0.0
-        else:
-            model = speed * side_slip_gain(self.vehicle, speed) * signals[self.steer_signal]
-            kinematics = (signals[self.lateral_acceleration_signal]
-                          - signals[self.yaw_rate_signal] * speed)
-            self.lateral_velocity += self.dt * (kinematics + (model - self.lateral_velocity)
-                                                / self.time_constant)
-        return {self.side_slip_name: math.atan2(self.lateral_velocity,
-                                                max(speed, self.min_speed)),
-                self.vy_name: self.lateral_velocity}
+        slow = speed < self.min_speed
+        if bk.is_symbolic(speed):
+            gain = side_slip_gain_expression(self.vehicle, speed)
+        else:  # on numbers the gain is checked (a steady state exists) where it is used
+            gain = 0.0 if slow else side_slip_gain(self.vehicle, speed)
+        model = speed * gain * signals[self.steer_signal]
+        kinematics = (signals[self.lateral_acceleration_signal]
+                      - signals[self.yaw_rate_signal] * speed)
+        lateral_velocity = memory[0]
+        lateral_velocity = bk.where(slow, 0.0, lateral_velocity + self.dt * (
+            kinematics + (model - lateral_velocity) / self.time_constant))
+        return [lateral_velocity], {
+            self.side_slip_name: bk.arctan2(lateral_velocity, bk.maximum(speed, self.min_speed)),
+            self.vy_name: lateral_velocity}
