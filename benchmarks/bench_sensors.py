@@ -30,12 +30,11 @@ Run:  python benchmarks/bench_sensors.py [--repeats 7]
 from __future__ import annotations
 
 import argparse
+import copy
 
 import numpy as np
 from report import Row, print_rows
 from timing import interleaved_medians
-
-import copy
 
 from controllers.estimation.measured_abs import abs_on_measurements
 from controllers.slip.abs_rule import RuleBasedABS

@@ -1,8 +1,9 @@
 """Loops closed on sensors and estimators fuse: every sensor, the estimators (speed, side-slip
-EKF and kinematic observer, wheel loads, road friction), TCS, ESC on a friction estimate and the Measured wrapper
-offer symbolic laws whose samples equal their numeric steps, noise included (drawn in advance
-from the same seeded stream), and the ABS and TCS chains on sensors and the ESC chain on
-estimates run fused as they run numerically, every logged signal to 1e-9."""
+EKF and kinematic observer, wheel loads, road friction), TCS, ESC on a friction estimate and
+the Measured wrapper offer symbolic laws whose samples equal their numeric steps, noise
+included (drawn in advance from the same seeded stream), and the ABS and TCS chains on
+sensors and the ESC chain on estimates run fused as they run numerically, every logged
+signal to 1e-9."""
 
 from __future__ import annotations
 
