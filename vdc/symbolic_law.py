@@ -39,7 +39,8 @@ import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
 
-__all__ = ["Draws", "LiftedLaw", "SymbolicLaw", "build_law", "lift_numbers"]
+__all__ = ["Draws", "LiftedLaw", "SymbolicLaw", "build_law", "build_reading_law",
+           "lift_numbers"]
 
 LawBody = Callable[[ca.SX, Mapping[str, ca.SX], Mapping[str, ca.SX]],
                    tuple[Sequence, Mapping[str, ca.SX]]]
@@ -245,3 +246,32 @@ def build_law(controller, measured: Sequence[str], reads: Sequence[str],
          ca.densify(ca.vertcat(*(values[n] for n in published), ca.SX(0, 1)))],
         ["memory", "y", "r"], ["memory_next", "commands", "published"])
     return SymbolicLaw(memory, tuple(reads), dict(given), function, draws)
+
+
+def build_reading_law(block, measured: Sequence[str], memory: np.ndarray | Sequence[float],
+                      sample: Callable, draws: Draws | None = None) -> SymbolicLaw:
+    """The :class:`SymbolicLaw` of a block that reads its signals by name wherever they are
+    (a sensor, an estimator): each of ``block.reads`` the plant outputs comes from ``y``, every
+    other (a sensor's reading, an estimate, the driver's steer) from ``r``, with no default.
+
+    Parameters
+    ----------
+    block
+        Gives ``reads``, ``output_names`` and ``published_names``.
+    measured : sequence of str
+        The plant's output names.
+    memory : array_like
+        The memory after reset [mixed units].
+    sample : callable
+        (memory, signals by name[, the sample's random numbers]) → (the next memory's
+        entries, the published values by name): the body the block's numeric ``step`` runs.
+    draws : Draws or None
+        The random numbers a sample reads.
+    """
+    from_plant = [name for name in block.reads if name in measured]
+    given = dict.fromkeys((name for name in block.reads if name not in measured), None)
+
+    def body(m, y, r, *noise):
+        return sample(m, {**y, **r}, *noise)
+
+    return build_law(block, measured, from_plant, given, memory, body, draws)

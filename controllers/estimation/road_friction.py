@@ -34,7 +34,7 @@ from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
 from vdc.signals import read_signals
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_reading_law
 from vdc.tires import MagicFormula, TireModel
 from vdc.validation import instance_argument, positive_argument
 
@@ -139,9 +139,8 @@ class RoadFrictionEstimator:
         self.reset()
 
     def reset(self) -> None:
-        """Every wheel at the initial estimate, no confidence, nothing sampled."""
-        for estimator in self.wheels.values():
-            estimator.reset()
+        """Every wheel at the initial estimate, no confidence, nothing sampled (the wheels'
+        estimates live in the memory; ``wheels`` holds their settings and peak-slip tables)."""
         self._memory = self._memory_at_reset()
 
     def _memory_at_reset(self) -> list[float]:
@@ -167,10 +166,6 @@ class RoadFrictionEstimator:
     def step(self, t, y, r) -> dict[str, float]:
         """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
         self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
-        count = len(WHEELS)
-        for i, estimator in enumerate(self.wheels.values()):
-            estimator.estimate = self._memory[4 + 2 * count + i]
-            estimator.confidence = self._memory[4 + 3 * count + i]
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
@@ -182,11 +177,7 @@ class RoadFrictionEstimator:
         measured : tuple of str
             The plant's output names.
         """
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
-        return build_law(self, measured, from_plant, given,
-                         np.array(self._memory_at_reset()),
-                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+        return build_reading_law(self, measured, np.array(self._memory_at_reset()), self._sample)
 
     def _sample(self, memory, signals):
         """One sample on numbers or symbols: (the next memory, the published estimates).

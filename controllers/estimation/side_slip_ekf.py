@@ -32,7 +32,7 @@ from controllers.slip.friction_estimation import FRICTION_RANGE
 from vdc import backend as bk
 from vdc.plants import NonlinearBicycle
 from vdc.signals import read_signals
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_reading_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["SideSlipEKF"]
@@ -146,11 +146,7 @@ class SideSlipEKF:
         measured : tuple of str
             The plant's output names.
         """
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
-        return build_law(self, measured, from_plant, given,
-                         np.array(self._memory_at_reset()),
-                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+        return build_reading_law(self, measured, np.array(self._memory_at_reset()), self._sample)
 
     def _sample(self, memory, signals):
         """One sample on numbers or symbols: (the next memory, the published estimates).

@@ -26,7 +26,7 @@ from vdc import backend as bk
 from vdc.cornering import side_slip_gain, side_slip_gain_expression, understeer_gradient
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_reading_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["KinematicSideSlipObserver"]
@@ -106,10 +106,7 @@ class KinematicSideSlipObserver:
         """
         if understeer_gradient(self.vehicle) < 0:
             return None
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
-        return build_law(self, measured, from_plant, given, np.zeros(1),
-                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+        return build_reading_law(self, measured, np.zeros(1), self._sample)
 
     def _sample(self, memory, signals):
         """One sample on numbers or symbols: (the next memory [v̂_y [m/s]], β̂ and v̂_y)."""

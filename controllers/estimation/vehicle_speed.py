@@ -42,7 +42,7 @@ from vdc.conventions import WHEELS, corner_positions, corner_signal_names
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.signals import read_signals
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_reading_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["VehicleSpeedEstimator"]
@@ -128,7 +128,7 @@ class VehicleSpeedEstimator:
 
     def step(self, t, y, r) -> dict[str, float]:
         """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
-        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r), {})
+        self._memory, values = self._sample(self._memory, read_signals(self.reads, y, r))
         return {name: float(value) for name, value in values.items()}
 
     def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
@@ -140,12 +140,9 @@ class VehicleSpeedEstimator:
         measured : tuple of str
             The plant's output names.
         """
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
-        return build_law(self, measured, from_plant, given, np.zeros(2),
-                         lambda memory, y, r: self._sample(memory, {**y, **r}, {}))
+        return build_reading_law(self, measured, np.zeros(2), self._sample)
 
-    def _sample(self, memory, signals, _given):
+    def _sample(self, memory, signals):
         """One sample on numbers or symbols: (the next memory [started, estimate [m/s]], the
         published estimate). A reading that is not finite counts as absent."""
         started, estimate = memory[0], memory[1]

@@ -20,7 +20,7 @@ from vdc.params import VehicleParams
 from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
 from vdc.plants.wheel import wheel_loads
 from vdc.signals import read_signals
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SymbolicLaw, build_reading_law
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["WheelLoadEstimator"]
@@ -86,10 +86,7 @@ class WheelLoadEstimator:
         measured : tuple of str
             The plant's output names.
         """
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
-        return build_law(self, measured, from_plant, given, np.zeros(3),
-                         lambda memory, y, r: self._sample(memory, {**y, **r}))
+        return build_reading_law(self, measured, np.zeros(3), self._sample)
 
     def _sample(self, memory, signals):
         """One sample on numbers or symbols: (the next memory [sampled, filtered a_x, a_y

@@ -27,7 +27,7 @@ import numpy as np
 from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.signals import read_signals, signal_unit
-from vdc.symbolic_law import Draws, SymbolicLaw, build_law
+from vdc.symbolic_law import Draws, SymbolicLaw, build_reading_law
 from vdc.validation import nonnegative_argument, positive_argument
 
 __all__ = ["SampledSensor", "noise_per_sample"]
@@ -118,7 +118,7 @@ class SampledSensor:
         self._memory, values = self._sample_delayed(self._memory, signals, noise)
         return {name: float(value) for name, value in values.items()}
 
-    def _sample_delayed(self, memory, signals, noise) -> tuple[list, dict]:
+    def _sample_delayed(self, memory, signals, noise=NO_NOISE) -> tuple[list, dict]:
         """One sample through the latency line, on numbers or symbols: (the next memory, the
         readings published by name)."""
         own, count = len(self.memory_after_start()), len(self.published_names)
@@ -161,17 +161,11 @@ class SampledSensor:
             The plant's output names: the reads among them come from ``y``, the others
             (a driver's steer) from ``r``.
         """
-        from_plant = [name for name in self.reads if name in measured]
-        given = {name: None for name in self.reads if name not in measured}
         draws = (Draws(self.draws_per_sample, functools.partial(
             _standard_normals, copy.deepcopy(self._stream), self.draws_per_sample))
             if self.draws_per_sample else None)
-
-        def body(memory, y, r, noise=NO_NOISE):
-            return self._sample_delayed(memory, {**y, **r}, noise)
-
-        return build_law(self, measured, from_plant, given,
-                         np.array(self._memory_at_reset(), dtype=float), body, draws)
+        return build_reading_law(self, measured, np.array(self._memory_at_reset(), dtype=float),
+                                 self._sample_delayed, draws)
 
 
 def _standard_normals(stream: dict, count: int, samples: int) -> np.ndarray:
