@@ -61,7 +61,7 @@ CONSTANTS_TABLE = "vdc_constants"
 ``vdc_set_`` in front, of the function that fills it."""
 _COMMENT = re.compile(r"/\*.*?\*/", re.S)
 _NUMBER = r"(?:\d+\.\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)"
-_LITERAL = re.compile(rf"(?<![\w.]){_NUMBER}(?![\w.])")
+_LITERAL = re.compile(rf"(?=[\d.])(?<![\w.]){_NUMBER}(?![\w.])")  # lookahead first: faster
 _CONSTANT_ARRAY = re.compile(
     r"static const casadi_real (\w+)\[(\d+)\] =\s*\{([^}]*)\};")
 _ARRAY_ENTRY = re.compile(r"-?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")

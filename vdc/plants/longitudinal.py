@@ -32,6 +32,7 @@ from vdc.plants.planar import LOAD_TRANSFER_TIME_CONSTANT
 from vdc.plants.wheel import standstill_spin_rate, wheel_spin_acceleration
 from vdc.tires import MagicFormula, TireModel
 from vdc.tires.base import tire_slip_limits
+from vdc.tires.expression_cache import symbolic_forces
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["LongitudinalVehicle"]
@@ -136,8 +137,8 @@ class LongitudinalVehicle(Plant):
         for axle in AXLES:
             omega = getattr(x, f"wheel_speed_{axle}")
             kappa = longitudinal_slip(omega, v.wheel_radius, x.vx, self.v_min)
-            per_wheel = self.tire.forces(kappa, 0.0, loads[axle] / 2, getattr(u, f"mu_{axle}"),
-                                         0.0, bk.abs_(x.vx)).Fx
+            per_wheel = symbolic_forces(self.tire, kappa, 0.0, loads[axle] / 2,
+                                        getattr(u, f"mu_{axle}"), 0.0, bk.abs_(x.vx)).Fx
             total_force += 2 * per_wheel
             derivatives[f"wheel_speed_{axle}"] = wheel_spin_acceleration(
                 omega, drive[axle] / 2, getattr(u, f"brake_torque_{axle}") / 2, per_wheel,

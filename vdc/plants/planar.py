@@ -48,6 +48,7 @@ from vdc.plants.wheel import standstill_spin_rate, wheel_loads, wheel_spin_accel
 from vdc.tires import TireModel
 from vdc.tires.axle_tires import axle_tires, plant_tires
 from vdc.tires.base import mounted, tire_slip_limits
+from vdc.tires.expression_cache import symbolic_forces
 from vdc.validation import instance_argument, positive_argument
 from vdc.validity import ValidityLimit
 
@@ -233,7 +234,7 @@ class PlanarVehicle(Plant):
             heading_speed = corner_vx * cos_d + corner_vy * sin_d  # along the wheel
             kappa = longitudinal_slip(omega[i], v.wheel_radius, heading_speed, self.v_min)
             speed_i = bk.sqrt(corner_vx**2 + corner_vy**2)
-            forces = tires[i].forces(kappa, alpha[i], loads[i], mu[i], 0.0, speed_i)
+            forces = symbolic_forces(tires[i], kappa, alpha[i], loads[i], mu[i], 0.0, speed_i)
             fx = forces.Fx * cos_d - forces.Fy * sin_d
             fy = forces.Fx * sin_d + forces.Fy * cos_d
             force_x_body += fx

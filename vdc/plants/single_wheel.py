@@ -28,6 +28,7 @@ from vdc.plants.base import Plant
 from vdc.plants.wheel import standstill_spin_rate, wheel_spin_acceleration
 from vdc.tires import MagicFormula, TireModel
 from vdc.tires.base import tire_slip_limits
+from vdc.tires.expression_cache import symbolic_forces
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["SingleWheel"]
@@ -95,7 +96,7 @@ class SingleWheel(Plant):
         v = self.vehicle
         load = self.mass * GRAVITY
         kappa = longitudinal_slip(x.wheel_speed, v.wheel_radius, x.vx, self.v_min)
-        force = self.tire.forces(kappa, 0.0, load, u.mu, 0.0, bk.abs_(x.vx)).Fx
+        force = symbolic_forces(self.tire, kappa, 0.0, load, u.mu, 0.0, bk.abs_(x.vx)).Fx
         acceleration = (force - v.aero_drag_factor / 4 * x.vx * bk.abs_(x.vx)) / self.mass
         spin = wheel_spin_acceleration(
             x.wheel_speed, u.drive_torque, u.brake_torque, force, load,

@@ -24,6 +24,7 @@ from vdc import backend as bk
 from vdc.errors import ParameterError
 from vdc.params import VehicleParams
 from vdc.tires.base import TireForces, TireModel, mounted
+from vdc.tires.expression_cache import symbolic_forces
 
 __all__ = ["CORNERING_STIFFNESS_SOURCES", "SCALING_RANGE", "CorneringScaled", "axle_tires",
            "plant_tires", "plant_vehicle", "vehicle_on_tires"]
@@ -65,7 +66,7 @@ class CorneringScaled:
     def forces(self, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> TireForces:
         """The tyre's forces at the stretched slip angle atan2(s sin α, cos α)."""
         stretched = bk.arctan2(self.factor * bk.sin(alpha), bk.cos(alpha))
-        return self.tire.forces(kappa, stretched, Fz, mu, gamma, speed)
+        return symbolic_forces(self.tire, kappa, stretched, Fz, mu, gamma, speed)
 
     def slip_stiffness(self, Fz):
         """(C_κ [N], s C_α [N/rad]) at load F_z [N]."""
