@@ -9,18 +9,18 @@ ratio the median of the chunks'. Against it, per run, with one worker:
 
 - ``sweep("abs_dry", ...)`` over ``road.mu`` (the friction is an input of the plant: the runs
   share one plant object and, with the same controllers, one compiled fused loop);
-- ``sweep`` over ``vehicle.mass`` (every mass is another plant, built anew, whose code is the
-  first's with other numbers: lifted out of the code, they load the library built for the
-  first, :func:`vdc.compiled.lift_constants`);
+- ``sweep`` over ``vehicle.mass`` (every mass is another plant, built and checked anew, and
+  run as a member of the family of the sweep's first plant: the mass is an input of one set of
+  expressions, compiled once, :mod:`vdc.plants.parametric`);
 - ``sweep`` over the ABS's ``deceleration_threshold``, what a tune of its thresholds runs (one
   plant; the law's threshold is a number of the fused loop's code, lifted likewise);
 - ``tune`` of the ABS's deceleration threshold and slip release on the stopping distance, about
   100 runs (differential evolution: 20 candidates a generation, 4 generations, the shipped
   ABS and the best one run again), per run.
 
-Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). What a new
-mass still costs is its expressions built again and their code generated and loaded;
-parameters as symbolic inputs of the expressions would remove that.
+Target (issue 32): each within 2x of the engine's per-run time (time ratio ≤ 2). Each chunk
+is a sweep of its own, so its first run builds its family (the code is that of the chunk
+before, with other numbers: loaded, not compiled).
 
 Run:  python benchmarks/bench_sweep.py [--runs 200] [--mass-runs 200]
 """

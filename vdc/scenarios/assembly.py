@@ -12,6 +12,8 @@ import copy
 import dataclasses
 import inspect
 from collections.abc import Callable, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from functools import partial
 
@@ -33,7 +35,7 @@ from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
 from vdc.simulation.road_inputs import road_friction_schedules
 from vdc.tires import MODELS as TIRES
 
-__all__ = ["Assembled", "ScenarioRoad", "assemble", "road_profiles"]
+__all__ = ["Assembled", "ScenarioRoad", "assemble", "numbers_from", "road_profiles"]
 
 BUILD_ERRORS = (ValueError, TypeError)
 """What a constructor raises on a value out of range (ParameterError, ConfigError are
@@ -96,11 +98,58 @@ def _tire(spec: ScenarioSpec, component: ComponentSpec | None):
 
 def _plant(spec: ScenarioSpec, parameters):
     """(the vehicle plant, the plant with its actuators), kept for the next run built from
-    the same settings (:func:`vdc.scenarios.plant_reuse.reused_plant`)."""
+    the same settings (:func:`vdc.scenarios.plant_reuse.reused_plant`); inside
+    :func:`numbers_from`, the plant with actuators as the member of its template's family
+    where one holds (:func:`vdc.plants.parametric.parametric_member`)."""
+    vehicle_plant, plant = _own_plant(spec, parameters)
+    template = _TEMPLATE.get()
+    if template is None:
+        return vehicle_plant, plant
+    from vdc.plants.parametric import parametric_member
+
+    _, template_plant = _own_plant(template, _parameters(template))
+    member = parametric_member(template_plant, plant, _unit_of)
+    return vehicle_plant, plant if member is None else member
+
+
+def _own_plant(spec: ScenarioSpec, parameters):
     key = plant_key(spec.plant.kind, spec.plant.settings, parameters,
                     *((None, None) if c is None else (c.kind, c.settings)
                       for c in (spec.tire, spec.tire_rear)), spec.actuators)
     return reused_plant(key, lambda: _built_plant(spec, parameters))
+
+
+def _unit_of(path) -> str | None:
+    """The unit of a plant's number by its path: its setting's, by the last name on the path
+    (``("downstream", "vehicle", "mass")`` → ``kg``); ``None`` where no setting has it."""
+    from vdc.scenarios.setting_units import setting_for
+
+    name = next((part for part in reversed(path) if isinstance(part, str)), None)
+    setting = None if name is None else setting_for(name)
+    return None if setting is None else setting.unit
+
+
+_TEMPLATE: ContextVar[ScenarioSpec | None] = ContextVar("numbers_from", default=None)
+
+
+@contextmanager
+def numbers_from(template: ScenarioSpec | None):
+    """Scenarios assembled inside whose plant has ``template``'s structure with other numbers
+    run as members of one family (:mod:`vdc.plants.parametric`): the numbers in which they
+    differ are inputs of one set of expressions, so a sweep over a mass or a stiffness builds
+    and compiles its plant once. What a sweep or a tune sets around its runs, the template its
+    first sample (``None``: every plant its own).
+
+    Parameters
+    ----------
+    template : ScenarioSpec or None
+        The scenario whose plant is the family's template.
+    """
+    token = _TEMPLATE.set(template)
+    try:
+        yield
+    finally:
+        _TEMPLATE.reset(token)
 
 
 def _built_plant(spec: ScenarioSpec, parameters):

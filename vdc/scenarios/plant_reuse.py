@@ -9,8 +9,11 @@ the same settings may share one object: :func:`reused_plant` keeps the last
 parameters as loaded, the tyre models' settings (a tyre file by its path, size and time of
 change, so an edited file builds anew) and the actuators. What a run varies that reaches the
 plant as an input (road μ, the manoeuvre, the controllers) leaves the plant as it is; a changed
-mass or stiffness is another plant, whose compiled functions are those of the first loaded
-with its own numbers (:func:`vdc.compiled.lift_constants`).
+mass or stiffness is another plant, which inside a sweep runs as a member of its first plant's
+family, the numbers in which they differ inputs of one set of expressions
+(:mod:`vdc.plants.parametric`, :func:`vdc.scenarios.assembly.numbers_from`), and elsewhere
+loads the compiled functions of the first with its own numbers
+(:func:`vdc.compiled.lift_constants`).
 """
 
 from __future__ import annotations

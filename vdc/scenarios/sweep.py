@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import logging
+import pickle
 import signal
 import threading
 from collections.abc import Mapping, Sequence
@@ -88,15 +89,58 @@ def _batch(samples: Sequence[Mapping]) -> int:
     return sum(code_settings(sample) == first for sample in samples)
 
 
-def _run_one(source: ScenarioTables, values: Mapping[str, object], batch: int = 1) -> dict:
+def _templates(samples: Sequence[Mapping]) -> list[Mapping | None]:
+    """Per sample, the sample whose plant is the template of its own (:func:`_run_one`): the
+    sweep's first where both differ only in numbers and the sweep has more than one such run,
+    else ``None``. The same for every run, whichever worker runs it, so a sweep on a pool is
+    the sweep one by one, bit for bit."""
+    def code_settings(sample):
+        return {path: value for path, value in sample.items() if not _is_number(value)}
+
+    first = code_settings(samples[0])
+    same = [code_settings(sample) == first for sample in samples]
+    if sum(same) < 2:
+        return [None] * len(samples)
+    return [samples[0] if alike else None for alike in same]
+
+
+_TEMPLATE_SPECS: dict[bytes, object] = {}
+"""The template scenarios parsed in this process, by their source and sample."""
+
+
+def _template_spec(source: ScenarioTables, template: Mapping | None):
+    """``template``'s scenario, parsed once per process (``None`` for no template)."""
+    from vdc.scenarios.spec import parse_spec
+
+    if template is None:
+        return None
+    key = pickle.dumps((source.source, source.tables, dict(template)))
+    if key not in _TEMPLATE_SPECS:
+        if len(_TEMPLATE_SPECS) >= KEPT_TEMPLATES:
+            _TEMPLATE_SPECS.clear()
+        _TEMPLATE_SPECS[key] = parse_spec(with_values(source.tables, template), source.source,
+                                          source.folder)
+    return _TEMPLATE_SPECS[key]
+
+
+KEPT_TEMPLATES = 8
+"""Template scenarios kept per process (a tune's cases and a sweep's few)."""
+
+
+def _run_one(source: ScenarioTables, values: Mapping[str, object], batch: int = 1,
+             template: Mapping | None = None) -> dict:
     """One run of the sweep: its metrics and verdict, or the error it raised. ``batch``: the
-    runs of the sweep whose code is this one's (:func:`_batch`)."""
+    runs of the sweep whose code is this one's (:func:`_batch`); ``template``: the sample
+    whose plant's family this run's joins, the numbers in which they differ inputs of one set
+    of expressions (:func:`vdc.scenarios.assembly.numbers_from`), or ``None``."""
     from vdc.scenarios import Scenario
+    from vdc.scenarios.assembly import numbers_from
     from vdc.scenarios.spec import parse_spec
     from vdc.simulation.wiring import batch_of
 
     try:
-        with interrupts.watching(), batch_of(batch):
+        with interrupts.watching(), batch_of(batch), \
+                numbers_from(_template_spec(source, template)):
             spec = parse_spec(with_values(source.tables, values), source.source,
                               source.folder)
             result = Scenario(spec).run()
@@ -252,9 +296,9 @@ def _execute(source: ScenarioTables, samples: list[dict], workers: int,
     try:
         with interrupts.watching():
             if workers == 1:
-                batch = _batch(samples)
+                batch, templates = _batch(samples), _templates(samples)
                 for index, values in enumerate(samples):
-                    records[index] = _run_one(source, values, batch)
+                    records[index] = _run_one(source, values, batch, templates[index])
                     bar.update(index + 1)
             else:
                 _execute_in_processes(source, samples, workers, records, bar)
@@ -279,9 +323,10 @@ def _submitted_deaf(pool: ProcessPoolExecutor, source: ScenarioTables,
     the main thread, the one that handles signals."""
     deaf = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if deaf else None
-    batch = _batch(samples)
+    batch, templates = _batch(samples), _templates(samples)
     try:
-        return [pool.submit(_run_one, source, values, batch) for values in samples]
+        return [pool.submit(_run_one, source, values, batch, template)
+                for values, template in zip(samples, templates, strict=True)]
     finally:
         if deaf:
             signal.signal(signal.SIGINT, previous)
@@ -317,9 +362,9 @@ def _execute_in_processes(source: ScenarioTables, samples: list[dict], workers: 
     if lost:  # a worker died, or the pool could not start: the runs are not lost
         logger.warning("the process pool of the sweep broke; %d runs run again here, one "
                        "by one", len(lost))
-        batch = _batch(samples)
+        batch, templates = _batch(samples), _templates(samples)
         for index in lost:
-            records[index] = _run_one(source, samples[index], batch)
+            records[index] = _run_one(source, samples[index], batch, templates[index])
 
 
 DASK_RETRIES = 2
@@ -348,7 +393,8 @@ def _execute_on_dask(source: ScenarioTables, samples: list[dict], scheduler,
         with interrupts.watching():
             batch = _batch(samples)
             futures = client.map(_run_one, [source] * len(samples), samples,
-                                 [batch] * len(samples), pure=False, retries=DASK_RETRIES)
+                                 [batch] * len(samples), _templates(samples),
+                                 pure=False, retries=DASK_RETRIES)
             index = {future.key: position for position, future in enumerate(futures)}
             for done, future in enumerate(as_completed(futures), start=1):
                 try:

@@ -20,7 +20,9 @@ class ObjectCache:
     ``cache.of(obj)`` is the dictionary kept for ``obj`` (made empty on first use). It lives
     as long as ``obj`` does: a finaliser removes it when ``obj`` is collected, so that a new
     object that reuses the identity starts empty. An object that cannot be referenced weakly
-    gets a fresh dictionary each time: nothing is kept for it.
+    gets a fresh dictionary each time: nothing is kept for it. An object with a
+    ``cache_owner`` (a :class:`~vdc.plants.parametric.ParametricPlant`, whose generated
+    functions are its family's) shares the entries of that owner.
     """
 
     def __init__(self) -> None:
@@ -34,6 +36,7 @@ class ObjectCache:
         owner : object
             The live object.
         """
+        owner = getattr(owner, "cache_owner", owner)
         key = id(owner)
         entries = self._entries.get(key)
         if entries is None:

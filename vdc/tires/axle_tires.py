@@ -118,11 +118,21 @@ def axle_tires(vehicle: VehicleParams, front: TireModel,
     ParameterError
         Where the scaling would leave :data:`SCALING_RANGE`: the vehicle and the tyre describe
         different cars; the message names both stiffnesses and the remedy.
+
+    Notes
+    -----
+    A vehicle whose stiffness or static loads are CasADi symbols (the parameters of a
+    :class:`~vdc.plants.parametric.ParametricPlant`) gives both axles a
+    :class:`CorneringScaled` tyre with the factor s as an expression, unchecked: the numeric
+    plant of each value is built, and so checked, beside it.
     """
+    axles = (("front", front, vehicle.cornering_stiffness_front, vehicle.static_load_front / 2),
+             ("rear", rear, vehicle.cornering_stiffness_rear, vehicle.static_load_rear / 2))
+    if any(bk.is_symbolic(declared, load) for _, _, declared, load in axles):
+        return tuple(CorneringScaled(tire, declared / (2 * tire.slip_stiffness(load)[1]))
+                     for _, tire, declared, load in axles)
     fitted = []
-    for axle, tire, declared, load in (
-            ("front", front, vehicle.cornering_stiffness_front, vehicle.static_load_front / 2),
-            ("rear", rear, vehicle.cornering_stiffness_rear, vehicle.static_load_rear / 2)):
+    for axle, tire, declared, load in axles:
         own = 2 * _corner_stiffness(tire, load)
         factor = declared / own
         if abs(factor - 1.0) <= UNSCALED:

@@ -75,12 +75,16 @@ def symbolic_forces(tire, kappa, alpha, Fz, mu=1.0, gamma=0.0, speed=0.0) -> Tir
     except Exception:  # noqa: BLE001 - a tyre that cannot be pickled is built every time
         return tire.forces(*arguments)
     function = _function(key, tire, numbers)
+    if function is None:  # the tyre's own numbers are symbols (a parametric plant's)
+        return tire.forces(*arguments)
     results = function(*(v for s, v in zip(symbolic, arguments, strict=True) if s))
     return TireForces(*results)
 
 
-def _function(key: tuple, tire, numbers: tuple) -> ca.Function:
-    """The cached function of ``key``, built from ``tire`` where it is not yet kept."""
+def _function(key: tuple, tire, numbers: tuple) -> ca.Function | None:
+    """The cached function of ``key``, built from ``tire`` where it is not yet kept; ``None``
+    for a tyre whose expressions hold symbols of their own (a coefficient or a scaling that is
+    a parameter of the plant), which cannot be a function of the arguments alone."""
     with _LOCK:
         if key in _FUNCTIONS:
             _FUNCTIONS.move_to_end(key)
@@ -89,9 +93,11 @@ def _function(key: tuple, tire, numbers: tuple) -> ca.Function:
                if number is None]
     filled = iter(symbols)
     arguments = [next(filled) if number is None else number for number in numbers]
-    forces = tire.forces(*arguments)
-    function = ca.Function(f"{type(tire).__name__}_forces", symbols,
-                           [ca.SX(component) for component in forces])
+    forces = [ca.SX(component) for component in tire.forces(*arguments)]
+    try:
+        function = ca.Function(f"{type(tire).__name__}_forces", symbols, forces)
+    except RuntimeError:  # CasADi refuses free symbols
+        return None
     with _LOCK:
         _FUNCTIONS[key] = function
         while len(_FUNCTIONS) > KEPT_TIRES:
