@@ -181,3 +181,27 @@ def test_numeric_leaves_are_the_numbers_and_the_rest_is_structure():
     assert ("downstream", "roll") not in leaves  # a flag is structure
     assert numeric_leaves(_car(mass=1600.0))[0] == structure
     assert numeric_leaves(series(HydraulicBrake(), PlanarVehicle(roll=True)))[0] != structure
+
+
+def test_a_template_the_scenario_refuses_leaves_every_other_run_its_own_plant():
+    from vdc.tires import MagicFormula
+
+    stiffness = MagicFormula().lateral.a3  # 10 % off: the vehicle and its tyres disagree
+    result = sweep("abs_dry", [{"tire.lateral.a3": 0.9 * stiffness},
+                               {"tire.lateral.a3": stiffness}])
+    assert list(result.table["status"]) == ["error", "ok"]
+    assert "cornering stiffness" in result.table["error"][0]
+
+
+def test_a_tyre_coefficient_is_a_parameter_like_a_mass():
+    import vdc.plants.parametric as parametric
+
+    source = scenario_source("abs_dry")
+    values = [1120.0, 1180.0]
+    result = sweep("abs_dry", [{"tire.longitudinal.a2": v} for v in values])
+    assert any(("downstream", "tire", "longitudinal", "a2") in key[2]
+               for key in parametric._FAMILIES)
+    alone = Scenario(parse_spec(with_values(source.tables, {"tire.longitudinal.a2": 1180.0}),
+                                source.source, source.folder)).run()
+    assert result.table["stopping_distance_m"][1] == pytest.approx(
+        alone.metrics["stopping_distance_m"].value, rel=1e-9)

@@ -399,3 +399,13 @@ def test_road_friction_on_a_tir_tyre_is_its_peak_coefficient_unless_its_surface_
     iso = told.evaluate(kappa, 0.0 * kappa, 4400.0)
     np.testing.assert_allclose(told.forces(kappa, 0.0, 4400.0, 1.0).Fx, iso["Fx"], rtol=1e-12,
                                atol=1e-9)
+
+
+def test_the_slip_stiffness_on_a_symbolic_load_is_the_numeric_one_as_an_expression():
+    tire = load_tir("MagicFormula61_Parameters")
+    load = ca.SX.sym("Fz")
+    longitudinal, lateral = tire.slip_stiffness(load)
+    at = ca.Function("slopes", [load], [longitudinal, lateral])
+    for value in (2500.0, 4000.0, 6500.0):
+        expected = tire.slip_stiffness(value)
+        assert [float(v) for v in at(value)] == pytest.approx(expected, rel=1e-14)

@@ -32,6 +32,7 @@ import copy
 import dataclasses
 import pickle
 import threading
+import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Mapping
 from numbers import Real
@@ -343,9 +344,12 @@ def _family(template: Plant, varied: tuple[Path, ...],
     where the plant's code does not take symbols at ``varied`` or gives other numbers."""
     owner = ParametricPlant(template, varied, units)
     try:
-        dynamics = owner.dynamics  # built here: a code that refuses symbols refuses now
-        agrees = not _holds_nan(dynamics) and _agrees(owner, template)
-    except (TypeError, ValueError, RuntimeError, NotImplementedError, AttributeError):
+        with warnings.catch_warnings():  # numpy on a symbol warns: that code refuses too
+            warnings.simplefilter("error")
+            dynamics = owner.dynamics  # built here: a code that refuses symbols refuses now
+            agrees = not _holds_nan(dynamics) and _agrees(owner, template)
+    except (TypeError, ValueError, RuntimeError, NotImplementedError, AttributeError,
+            Warning):
         return None
     return owner if agrees else None
 

@@ -107,7 +107,10 @@ def _plant(spec: ScenarioSpec, parameters):
         return vehicle_plant, plant
     from vdc.plants.parametric import parametric_member
 
-    _, template_plant = _own_plant(template, _parameters(template))
+    try:
+        _, template_plant = _own_plant(template, _parameters(template))
+    except ConfigError:  # a template the scenario refuses: each run its own plant
+        return vehicle_plant, plant
     member = parametric_member(template_plant, plant, _unit_of)
     return vehicle_plant, plant if member is None else member
 

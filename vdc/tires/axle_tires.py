@@ -121,19 +121,22 @@ def axle_tires(vehicle: VehicleParams, front: TireModel,
 
     Notes
     -----
-    A vehicle whose stiffness or static loads are CasADi symbols (the parameters of a
-    :class:`~vdc.plants.parametric.ParametricPlant`) gives both axles a
+    Where the declared or the tyres' stiffness is a CasADi expression (a mass, a stiffness or a
+    tyre coefficient that is a parameter of a :class:`~vdc.plants.parametric.ParametricPlant`),
+    both axles get a
     :class:`CorneringScaled` tyre with the factor s as an expression, unchecked: the numeric
     plant of each value is built, and so checked, beside it.
     """
-    axles = (("front", front, vehicle.cornering_stiffness_front, vehicle.static_load_front / 2),
-             ("rear", rear, vehicle.cornering_stiffness_rear, vehicle.static_load_rear / 2))
-    if any(bk.is_symbolic(declared, load) for _, _, declared, load in axles):
-        return tuple(CorneringScaled(tire, declared / (2 * tire.slip_stiffness(load)[1]))
-                     for _, tire, declared, load in axles)
+    axles = [(axle, tire, declared, load, 2 * tire.slip_stiffness(load)[1])
+             for axle, tire, declared, load in (
+                 ("front", front, vehicle.cornering_stiffness_front,
+                  vehicle.static_load_front / 2),
+                 ("rear", rear, vehicle.cornering_stiffness_rear, vehicle.static_load_rear / 2))]
+    if any(bk.is_symbolic(declared, own) for _, _, declared, _, own in axles):
+        return tuple(CorneringScaled(tire, declared / own) for _, tire, declared, _, own in axles)
     fitted = []
-    for axle, tire, declared, load in axles:
-        own = 2 * _corner_stiffness(tire, load)
+    for axle, tire, declared, _, own in axles:
+        own = float(own)
         factor = declared / own
         if abs(factor - 1.0) <= UNSCALED:
             fitted.append(tire)

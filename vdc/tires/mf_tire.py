@@ -224,8 +224,17 @@ class MagicFormulaTire:
 
         They equal the file's K_xκ and −K_yα where the curves have no shift at zero slip;
         the horizontal and vertical shifts (ply-steer, conicity, PHX1, PVY1, ...) make the
-        slope at zero slip a little smaller, and make it change a little with μ.
+        slope at zero slip a little smaller, and make it change a little with μ. On a symbolic
+        load, the slopes as expressions of it.
+
+        Parameters
+        ----------
+        Fz : float, numpy.ndarray or casadi.SX
+            Normal load F_z [N].
         """
+        if bk.is_symbolic(Fz):  # a load that is an expression (a parametric plant's)
+            slopes = self._zero_slip_slopes(Fz)
+            return slopes[0], slopes[1]
         loads = np.reshape(np.asarray(Fz, dtype=float), (1, -1))
         values = np.asarray(self._zero_slip_slopes.map(loads.shape[1])(loads))
         if np.ndim(Fz) == 0:
