@@ -55,11 +55,6 @@ KEPT_LAWS = 64
 """How many laws :data:`LAWS` keeps."""
 _LAWS_LOCK = threading.Lock()
 FUNCTIONS = ObjectCache()
-SEGMENT_BASE = 2
-"""The ``base`` of the segment's ``mapaccum``: CasADi nests the ticks in calls of ``base``
-calls each. 2 builds the segment of 250 ticks in half the time of CasADi's default 10
-(~5 against ~10 ms, a sizeable part of what a new plant of a sweep costs), and runs it as
-fast."""
 """Per plant: the segment functions built for it, by the laws and wiring they run."""
 
 
@@ -470,7 +465,7 @@ class FusedLoop:
             tick = self.tick_function(steps, substeps, columns)
             if steps == 1 and substeps == 1:
                 tick = _one_graph(tick)
-            segment = tick.mapaccum("fused_segment", ticks, 6, {"base": SEGMENT_BASE})
+            segment = tick.mapaccum("fused_segment", ticks, 6)
             arguments = [ca.MX.sym(tick.name_in(i), *self._shape_in(tick, i, ticks))
                          for i in range(tick.n_in() - 1)]
             numbers = ca.MX.sym("numbers", self.numbers.size)
