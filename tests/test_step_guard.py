@@ -215,3 +215,26 @@ def test_the_planar_vehicle_braked_in_a_turn_is_right_at_any_step(plant_dt):
                           ("yaw_rate", np.abs(fine["yaw_rate"]).max()),
                           ("y_position", np.abs(fine["y_position"]).max())):
         assert _largest_gap(coarse, fine, signal) < 1e-3 * scale, signal
+
+
+def test_a_plant_read_often_gets_its_jacobian_compiled_with_the_same_numbers(monkeypatch):
+    from vdc.compiled import NativeFunction, compiler
+    from vdc.simulation import step_guard
+
+    if compiler() is None:
+        pytest.skip("no C compiler: the Jacobian stays on the virtual machine")
+    monkeypatch.setattr(step_guard, "COMPILE_JACOBIAN_AFTER", 3)
+    plant = PlanarVehicle()
+    test = sine_with_dwell(180.0, 80.0, plant.vehicle)
+    before = simulate(plant, {}, test, plant_dt=1e-3, t_final=1.2)  # 3 readings: compiled
+    guard = step_guard.StepGuard(plant, 1e-3)
+    assert isinstance(guard._jacobian, NativeFunction)
+    virtual = step_guard.NumericFunction(plant.state_jacobian)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        x = plant.initial_state(rng.uniform(1, 40))
+        x = x + 0.05 * rng.standard_normal(x.size)
+        u = plant.input_vector() + rng.uniform(0, 0.1, len(plant.input_names))
+        assert np.array_equal(guard._jacobian(x, u)[0], virtual(x, u)[0])
+    after = simulate(plant, {}, test, plant_dt=1e-3, t_final=1.2)
+    assert np.array_equal(after.states, before.states)

@@ -41,13 +41,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.compiled import NumericFunction
+from vdc.compiled import NumericFunction, compile_function, compiler
 from vdc.errors import SimulationError
 from vdc.plants.base import GUARD_INTERVAL
 from vdc.plants.exponential_step import reduced_jacobian, split_rows
+from vdc.simulation.object_cache import ObjectCache
 
-__all__ = ["GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS", "SAFETY", "StabilityLimit",
-           "StepGuard", "largest_stable_step", "rk4_amplification", "stable_steps"]
+__all__ = ["COMPILE_JACOBIAN_AFTER", "GUARD_INTERVAL", "JACOBIAN_INTERVAL", "MAX_SUBSTEPS",
+           "SAFETY", "StabilityLimit", "StepGuard", "largest_stable_step", "rk4_amplification",
+           "stable_steps"]
 
 JACOBIAN_INTERVAL = 0.5
 """[s] Spacing of the readings of the full Jacobian's eigenvalues (any stiff mode)."""
@@ -57,6 +59,14 @@ substeps, to steps within it. Just inside the limit RK4 is stable but a stiff mo
 decays (R(−2.5) = 0.65 against e^−2.5 = 0.08: a locked wheel's speed 0.04 m/s off at 1.2 ms);
 at 0.7 h* it decays (R(−1.95) = 0.30), and a run agrees with one at a ten times finer step
 to 1e-3."""
+COMPILE_JACOBIAN_AFTER = 64
+"""Readings of a plant's Jacobian (over all its runs, one per :data:`JACOBIAN_INTERVAL`) after
+which it is compiled: on the virtual machine a reading of the planar car costs 0.11 ms, compiled
+0.008 ms, where generating and loading its C costs some 25 ms (0.8 s to compile the first
+time), so a plant run for 32 s or more (a series, a sweep, a batch, a benchmark) reads it in
+C from then on: the same operations, the same numbers."""
+_JACOBIANS = ObjectCache()
+"""Per plant: its Jacobian readings counted, and the compiled Jacobian once there is one."""
 MAX_SUBSTEPS = 256
 """Most RK4 substeps per plant step before the guard gives up with an error."""
 REAL_AXIS_LIMIT = 2.785293563405282
@@ -170,9 +180,8 @@ class StepGuard:
         self.plant, self.plant_dt, self.integrator = plant, float(plant_dt), integrator
         self.stride = max(1, round(GUARD_INTERVAL / self.plant_dt))
         self.jacobian_stride = max(1, round(JACOBIAN_INTERVAL / self.plant_dt))
-        # on the virtual machine: 0.12 ms a reading of the planar car, one per 0.5 s of a
-        # run, where generating and loading its C costs 45 ms a plant (0.8 s to compile)
-        self._jacobian = NumericFunction(plant.state_jacobian)
+        self._readings = _JACOBIANS.of(plant)
+        self._jacobian = self._readings.get("compiled") or NumericFunction(plant.state_jacobian)
         self._rate_names, rates = plant.guard_rates(integrator, self.plant_dt)
         self._rates = None if rates is None else NumericFunction(rates)
         self._stiff, self._others = split_rows(plant)
@@ -286,10 +295,21 @@ class StepGuard:
         """(the Jacobian of what the integrator steps explicitly, its states): ∂f/∂x for RK4,
         the Schur complement of the stiff block for ETDRK4."""
         jacobian = self._jacobian(x, u)[0]
+        self._count_reading()
         if self.integrator == "rk4" or not self._stiff:
             return jacobian, self.plant.state_names
         names = tuple(self.plant.state_names[row] for row in self._others)
         return reduced_jacobian(jacobian, self._stiff, self._others, self.plant_dt), names
+
+    def _count_reading(self) -> None:
+        """Count a reading of the plant's Jacobian; at the :data:`COMPILE_JACOBIAN_AFTER`-th
+        of the plant (over all its runs), compile it (where a compiler exists)."""
+        readings = self._readings
+        readings["count"] = count = readings.get("count", 0) + 1
+        if (count >= COMPILE_JACOBIAN_AFTER and "compiled" not in readings
+                and compiler() is not None):
+            readings["compiled"] = compile_function(self.plant.state_jacobian)
+            self._jacobian = readings["compiled"]
 
     def _jacobian_step(self, x: np.ndarray, u: np.ndarray) -> float:
         return largest_stable_step(np.linalg.eigvals(self._explicit_jacobian(x, u)[0]))
