@@ -19,8 +19,10 @@ from vdc.errors import RunInterrupted, SimulationError
 from vdc.plants import PlanarVehicle
 from vdc.scenarios.sweep import sweep
 
-SWEEP = ["abs_ice", "--param", "road.mu=0.1:0.3:12"]
-"""12 stops on ice, about 1 s each on one core."""
+RUNS = 40
+SWEEP = ["abs_ice", "--param", f"road.mu=0.1:0.3:{RUNS}"]
+"""40 stops on ice, 0.1-0.3 s each on one core once their code is built: more than 1.5 s of
+sweep on two workers (12 were once enough, before the runs got faster)."""
 INTERRUPT_AFTER = 1.5  # [s] after the sweep started (its output folder made, its imports done)
 STARTS_WITHIN = 60.0  # [s] for the command to import and make its output folder
 EXIT_WITHIN = 2.0  # [s] from the signal to the exit
@@ -91,7 +93,7 @@ def reference():
     """The whole sweep, uninterrupted: what each finished run must equal."""
     from vdc.scenarios.sweep_samples import grid, parse_values
 
-    table = sweep(SWEEP[0], grid({"road.mu": parse_values("0.1:0.3:12")}), workers=2).table
+    table = sweep(SWEEP[0], grid({"road.mu": parse_values(f"0.1:0.3:{RUNS}")}), workers=2).table
     return table.set_index("road.mu")
 
 
@@ -122,7 +124,7 @@ def test_ctrl_c_during_a_sweep_exits_130_at_once_with_the_finished_runs(
         status, elapsed, table, error = _interrupted_sweep(tmp_path / str(attempt), workers)
         assert status == 130, (attempt, error)
         assert elapsed < EXIT_WITHIN, (attempt, elapsed)
-        assert table is not None and len(table) < 12, attempt
+        assert table is not None and len(table) < RUNS, attempt
         assert "Traceback" not in error
         assert f"the {len(table)} runs that finished are in" in error
         for _, row in table.iterrows():  # each kept run is the uninterrupted run itself
