@@ -55,8 +55,7 @@ AGREEMENT = 1e-12
 """Largest relative gap between the family's expressions and the template's own at a check
 state (rounding of folded constants)."""
 
-Path = tuple[str | int, ...]
-"""A value's place in a plant: field names and tuple positions from the plant down."""
+Path = tuple[str | int, ...]  # a value's place in a plant: field names and tuple positions
 
 
 def _is_number(value) -> bool:
@@ -258,16 +257,55 @@ class ParametricPlant(Plant):
     state_jacobian = property(lambda self: Plant.state_jacobian.__get__(self.owner))
     _jacobians = property(lambda self: Plant._jacobians.__get__(self.owner))
 
-    def step_function(self, dt, integrator="rk4", substeps=1):
+    def step_function(self, dt: float, integrator: str = "rk4", substeps: int = 1):
+        """The family's :meth:`vdc.plants.base.Plant.step_function` (built once for all).
+
+        Parameters
+        ----------
+        dt : float
+            The plant step [s].
+        integrator : str
+            ``"rk4"``, ``"etdrk4"`` or ``"cvodes"``.
+        substeps : int
+            Steps of ``dt / substeps`` inside one plant step.
+        """
         return Plant.step_function(self.owner, dt, integrator, substeps)
 
     def period_function(self, dt: float, steps: int, integrator: str = "rk4",
                         compiled: bool = False, substeps: int = 1,
                         rate_columns: tuple[int, ...] = (), checked: bool = False):
+        """The family's :meth:`vdc.plants.base.Plant.period_function` (built once for all).
+
+        Parameters
+        ----------
+        dt : float
+            The plant step [s].
+        steps : int
+            Plant steps per call.
+        integrator : str
+            ``"rk4"``, ``"etdrk4"`` or ``"cvodes"``.
+        compiled : bool
+            Generate and compile C.
+        substeps : int
+            Substeps per plant step.
+        rate_columns : tuple of int
+            Columns of X at which to return the guard's decay rates.
+        checked : bool
+            Also return ok (finite and inside the validity limits).
+        """
         return Plant.period_function(self.owner, dt, steps, integrator, compiled, substeps,
                                      rate_columns, checked)
 
-    def guard_rates(self, integrator, dt):
+    def guard_rates(self, integrator: str, dt: float):
+        """The family's :meth:`vdc.plants.base.Plant.guard_rates` (built once for all).
+
+        Parameters
+        ----------
+        integrator : str
+            ``"rk4"`` or ``"etdrk4"``.
+        dt : float
+            The plant step [s].
+        """
         return Plant.guard_rates(self.owner, integrator, dt)
 
 
