@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import pickle
 import threading
 import warnings
@@ -188,24 +189,24 @@ class ParametricPlant(Plant):
         """The object whose generated views and engine caches this one shares."""
         return self.owner
 
-    @property
+    @functools.cached_property
     def parameter_names(self) -> tuple[str, ...]:
         """The inputs that carry the numbers, in ``varied`` order."""
         return tuple(_name(path) for path in self.varied)
 
-    @property
+    @functools.cached_property
     def state_names(self):
         return self.base.state_names
 
-    @property
+    @functools.cached_property
     def input_names(self):
         return (*self.base.input_names, *self.parameter_names)
 
-    @property
+    @functools.cached_property
     def output_names(self):
         return self.base.output_names
 
-    @property
+    @functools.cached_property
     def signal_units(self):
         return {**self.base.signal_units,
                 **{_name(path): self.parameter_units[path] for path in self.varied}}

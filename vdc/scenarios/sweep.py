@@ -75,30 +75,32 @@ def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def _batch(samples: Sequence[Mapping]) -> int:
-    """The runs of the sweep that differ from the first only in numbers, for the compile
-    policy (:func:`vdc.simulation.wiring.batch_of`): their plants and fused loops have the
-    same generated code up to its numbers (:func:`vdc.compiled.lift_constants`), so what the
-    first compiles the others load. A different text (a tyre file, a controller, an
-    integrator) or flag is other code. The whole sweep's count, whatever the workers: every
-    process then decides alike, so a sweep on a pool is the sweep one by one, bit for bit."""
+def _same_code(samples: Sequence[Mapping]) -> list[bool]:
+    """Per sample, whether it differs from the first only in numbers: a different text (a tyre
+    file, a controller, an integrator) or flag is other code."""
     def code_settings(sample):
         return {path: value for path, value in sample.items() if not _is_number(value)}
 
     first = code_settings(samples[0])
-    return sum(code_settings(sample) == first for sample in samples)
+    return [code_settings(sample) == first for sample in samples]
+
+
+def _batch(samples: Sequence[Mapping]) -> int:
+    """The runs of the sweep that differ from the first only in numbers (:func:`_same_code`),
+    for the compile policy (:func:`vdc.simulation.wiring.batch_of`): their plants and fused
+    loops have the same generated code up to its numbers (:func:`vdc.compiled.lift_constants`),
+    so what the first compiles the others load. The whole sweep's count, whatever the workers:
+    every process then decides alike, so a sweep on a pool is the sweep one by one, bit for
+    bit."""
+    return sum(_same_code(samples))
 
 
 def _templates(samples: Sequence[Mapping]) -> list[Mapping | None]:
     """Per sample, the sample whose plant is the template of its own (:func:`_run_one`): the
-    sweep's first where both differ only in numbers and the sweep has more than one such run,
-    else ``None``. The same for every run, whichever worker runs it, so a sweep on a pool is
-    the sweep one by one, bit for bit."""
-    def code_settings(sample):
-        return {path: value for path, value in sample.items() if not _is_number(value)}
-
-    first = code_settings(samples[0])
-    same = [code_settings(sample) == first for sample in samples]
+    sweep's first where both differ only in numbers (:func:`_same_code`) and the sweep has more
+    than one such run, else ``None``. The same for every run, whichever worker runs it, so a
+    sweep on a pool is the sweep one by one, bit for bit."""
+    same = _same_code(samples)
     if sum(same) < 2:
         return [None] * len(samples)
     return [samples[0] if alike else None for alike in same]
