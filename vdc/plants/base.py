@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from vdc.compiled import NumericFunction, compile_function
+from vdc.compiled import NumericFunction, compile_function, merged
 from vdc.conventions import PARAMETER, SIGNAL_ROLES
 from vdc.errors import ConfigError, ParameterError, SimulationError, did_you_mean
 from vdc.plants.exponential_step import etdrk4_step, reduced_rates
@@ -574,9 +574,9 @@ class Plant:
                 sub = ca.Function(f"{integrator}_substep", [x, u], [x_next])
                 x_next = sub.mapaccum(f"{integrator}_substeps", int(substeps))(
                     x, ca.repmat(u, 1, int(substeps)))[:, -1]
-            return ca.Function(f"{integrator}_step", [x, u],
-                               [ca.densify(x_next), ca.densify(y)], ["x", "u"],
-                               ["x_next", "y"])
+            return merged(ca.Function(f"{integrator}_step", [x, u],
+                                      [ca.densify(x_next), ca.densify(y)], ["x", "u"],
+                                      ["x_next", "y"]))
         ode = ca.integrator(
             "cvodes_step", "cvodes", {"x": x, "p": u, "ode": x_dot}, 0.0, dt,
             {"abstol": 1e-9, "reltol": 1e-7},

@@ -37,7 +37,7 @@ from typing import NamedTuple
 import casadi as ca
 import numpy as np
 
-from vdc.compiled import NumericFunction, compile_function
+from vdc.compiled import NumericFunction, compile_function, merged
 from vdc.errors import ConfigError, SimulationError
 from vdc.simulation.object_cache import ObjectCache
 from vdc.simulation.step_guard import JACOBIAN_INTERVAL, StepGuard
@@ -153,13 +153,15 @@ def _when(due):
 
 
 def _one_graph(tick: ca.Function) -> ca.Function:
-    """A tick of one plant step as one SX graph (``Function.expand``): the law, the step, the
-    outputs and the guard's reading share their common expressions, and the generated code
-    has no calls between them (10 % off a 1 kHz ABS stop, the same run bit for bit). A tick
+    """A tick of one plant step as one SX graph (``Function.expand``) with its repeated
+    subexpressions computed once (:func:`~vdc.compiled.merged`): the law, the
+    step, the outputs and the guard's reading share their common expressions (3707 → 3578
+    instructions for the 1 kHz ABS), and the generated code has no calls between them (10 %
+    off a 1 kHz ABS stop, the same run bit for bit). A tick
     of several steps stays as it is: expanded, its steps would be unrolled (17 s to compile
     the 100 Hz ESC's ten steps, and slower to run). A tick that cannot be expanded stays too."""
     try:
-        return tick.expand()
+        return merged(tick.expand())
     except RuntimeError:  # a part with no SX form
         return tick
 
