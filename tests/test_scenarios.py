@@ -126,6 +126,22 @@ def test_halving_an_abs_gain_makes_regress_fail_naming_scenario_and_metric(tmp_p
     assert main(["regress", str(unchanged), "--only", "abs_dry", "--out", out]) == 0
 
 
+@pytest.mark.parametrize("upper, verdict", [(4.0, "pass"), (3.5, "FAIL")])
+def test_a_metric_with_both_bounds_shows_and_judges_both(tmp_path, capsys, upper, verdict):
+    def bound(table):
+        table["metrics"]["steady_lateral_acceleration"].update(at_least=3.0, at_most=upper)
+
+    path = _file_with(tmp_path, "step_steer", bound)  # 3.81 m/s²
+    out = tmp_path / "out"
+    status = main(["suite", str(path), "--out", str(out), "--report", str(out)])
+    assert status == (0 if verdict == "pass" else 1)
+    row = next(line for line in capsys.readouterr().out.splitlines()
+               if " steady_lateral_acceleration " in line)
+    assert f">= 3, <= {upper:g}" in row and row.rstrip().endswith(verdict)
+    page = (out / "report.html").read_text(encoding="utf-8")
+    assert f"&gt;= 3, &lt;= {upper:g}" in page
+
+
 def test_a_doctored_baseline_fails_naming_each_of_five_defects(tmp_path, capsys):
     data = json.loads(BASELINE_FILE.read_text(encoding="utf-8"))
     entry = data["scenarios"]["step_steer"]

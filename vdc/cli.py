@@ -96,12 +96,12 @@ def _results_table(results) -> str:
     rows = [f"{'scenario':<{width}}{'metric':<30}{'value':>12} {'unit':<7} requirement  result"]
     for name, result in results.items():
         for metric, value in result.metrics.items():
-            check = result.check_of(metric)
-            verdict = ("pass" if check.passed else "FAIL") if check else ""
+            checks = result.checks_of(metric)
+            verdict = ("pass" if all(c.passed for c in checks) else "FAIL") if checks else ""
             if value.reason:
                 verdict = f"FAIL: could not judge: {_one_line(value.reason)}"
             rows.append(f"{name:<{width}}{metric:<30}{value.value:>12.4g} {value.unit:<7} "
-                        f"{str(check) if check else '':<12} {verdict}")
+                        f"{result.requirement_text(metric):<12} {verdict}")
     return "\n".join(rows)
 
 

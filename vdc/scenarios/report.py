@@ -53,9 +53,9 @@ def _rows(results: Mapping[str, ScenarioResult], comparison: Comparison | None) 
     for name, result in results.items():
         verdict = "pass" if result.passed else "FAIL"
         for metric, value in result.metrics.items():
-            check = result.check_of(metric)
+            checks = result.checks_of(metric)
             row = compared.get((name, metric))
-            failed_requirement = (check is not None and not check.passed) or bool(value.reason)
+            failed_requirement = (not all(c.passed for c in checks)) or bool(value.reason)
             classes = "fail" if failed_requirement else ("moved" if row and row.failed else "")
             status = (f"could not judge: {value.reason}" if value.reason
                       else (row.status if row else ""))
@@ -64,8 +64,8 @@ def _rows(results: Mapping[str, ScenarioResult], comparison: Comparison | None) 
                 f'<td class="verdict-{verdict.lower()}">{verdict}</td>'
                 f"<td>{html.escape(metric)}</td><td class=number>{_cell(value.value)}</td>"
                 f"<td>{html.escape(value.unit)}</td>"
-                f"<td>{html.escape(str(check)) if check else ''}"
-                f"{' ✗' if failed_requirement else (' ✓' if check else '')}</td>"
+                f"<td>{html.escape(result.requirement_text(metric))}"
+                f"{' ✗' if failed_requirement else (' ✓' if checks else '')}</td>"
                 f"<td class=number>{_cell(row.baseline) if row else ''}</td>"
                 f"<td class=number>{_cell(row.change) if row else ''}</td>"
                 f"<td>{html.escape(str(value.tolerance))}</td>"

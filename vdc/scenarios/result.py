@@ -62,15 +62,27 @@ class ScenarioResult:
         """Metric name → value."""
         return {name: metric.value for name, metric in self.metrics.items()}
 
-    def check_of(self, metric: str) -> Check | None:
-        """The requirement on ``metric`` (``None`` when it has none).
+    def checks_of(self, metric: str) -> tuple[Check, ...]:
+        """The requirements on ``metric``: none, one, or two (``at_least`` and ``at_most``).
 
         Parameters
         ----------
         metric : str
             The metric.
         """
-        return next((c for c in self.checks if c.metric == metric), None)
+        return tuple(c for c in self.checks if c.metric == metric)
+
+    def requirement_text(self, metric: str) -> str:
+        """The requirements on ``metric`` as written in a table (``">= 0.163, <= 0.199"``;
+        empty where it has none).
+
+        Parameters
+        ----------
+        metric : str
+            The metric.
+        """
+        checks = sorted(self.checks_of(metric), key=lambda check: check.relation != ">=")
+        return ", ".join(str(check) for check in checks)
 
     def to_dict(self) -> dict:
         """JSON-ready summary: each metric with unit and tolerance, each check, the verdict."""
