@@ -11,6 +11,8 @@ The subpackages are the toolbox's layers (``docs/architecture.md``):
 - :mod:`controllers.slip`: slip control, ABS and TCS, and the friction estimate;
 - :mod:`controllers.yaw`: ESC, its yaw-rate reference and activation, the yaw-moment laws and
   the brake allocations;
+- :mod:`controllers.chassis`: active rear-wheel steering (zero side slip by feed-forward and
+  LQR feedback, with an optional active front-steer overlay);
 - :mod:`controllers.ride`: skyhook, groundhook and hybrid damping, the H2 (LQR) and predictive
   active suspensions with road preview, and the active anti-roll bar;
 - :mod:`controllers.estimation`: the estimators that publish what the controllers read instead
@@ -28,7 +30,8 @@ import importlib
 
 from controllers.lazy_names import lazy_exports
 
-SUBPACKAGES = ("optimal", "reference", "predictive", "slip", "yaw", "ride", "estimation")
+SUBPACKAGES = ("optimal", "reference", "predictive", "slip", "yaw", "chassis", "ride",
+               "estimation")
 """The subpackages, in the order of the layers above."""
 
 HOMES = {name: f"{package}.{module}" for package in SUBPACKAGES

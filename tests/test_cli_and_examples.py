@@ -136,6 +136,8 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
         ("estimation_truth_vs_estimate.py", ("estimation_abs_split_mu.png",
                                              "estimation_esc_ice.png"), "ESC on ice: stable"),
         ("esc_sine_with_dwell.py", ("esc_swd_ratios.png", "esc_swd_traces.png"), "LQR"),
+        ("rear_wheel_steering.py", ("rws_step_steer.png", "rws_speed_schedule.png"),
+         "rear steer + front overlay"),
         ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),
         ("tir_tyre.py", tuple(f"MagicFormula61_Parameters_{kind}.png" for kind in
                               ("pure_slip", "combined_slip", "moments")),

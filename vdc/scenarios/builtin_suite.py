@@ -54,6 +54,10 @@ PASSIVE_FULL_CAR_WK = 0.531
 """[m/s²] W_k RMS of the passive full car in scenario ride_class_c."""
 PASSIVE_FISHHOOK_ROLL_DEG = 4.79
 """[deg] peak roll of the passive high_cg_suv in the NHTSA fishhook at 80 km/h."""
+PASSIVE_STEP_STEER_SIDE_SLIP = 0.01496
+"""[rad] peak |β| of the passive sedan in the ISO 7401 step steer of scenario step_steer."""
+PASSIVE_STEP_STEER_YAW_RATE = 0.1812
+"""[rad/s] its yaw rate at the end of the run (settled)."""
 
 
 def _quarter_car_ride(name: str, description: str, controllers: dict,
@@ -322,6 +326,27 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                                             "signal": "lateral_acceleration"},
         },
         "figures": {"signals": ["steer_front", "yaw_rate", "lateral_acceleration"]},
+    },
+    {
+        "name": "step_steer_rear_steer",
+        "description": "The step steer of step_steer with active rear-wheel steering and its "
+                       "front-steer overlay (zero-side-slip feed-forward, LQR feedback): peak "
+                       "side slip at most a quarter of the passive car's "
+                       f"{PASSIVE_STEP_STEER_SIDE_SLIP} rad, steady yaw rate within 10 % of "
+                       f"its {PASSIVE_STEP_STEER_YAW_RATE} rad/s.",
+        "vehicle": SEDAN, "tire": MAGIC_FORMULA, "plant": {**PLANAR, "rear_steer": True},
+        "maneuver": {"name": "step_steer", "amplitude_deg": 25.0},
+        "controllers": {"rws": {"type": "rear_wheel_steering", "front_overlay": True}},
+        "metrics": {
+            "peak_side_slip_rad": {"compute": "max_abs", "signal": "side_slip",
+                                   "at_most": round(0.25 * PASSIVE_STEP_STEER_SIDE_SLIP, 6)},
+            "steady_yaw_rate_rad_s": {"compute": "final_value", "signal": "yaw_rate",
+                                      "at_least": round(0.9 * PASSIVE_STEP_STEER_YAW_RATE, 6),
+                                      "at_most": round(1.1 * PASSIVE_STEP_STEER_YAW_RATE, 6)},
+            "peak_rear_steer_rad": {"compute": "max_abs", "signal": "steer_rear"},
+            "yaw_rate_response_time_s": {"compute": "yaw_rate_response_time"},
+        },
+        "figures": {"signals": ["steer_front", "steer_rear", "side_slip", "yaw_rate"]},
     },
     {
         "name": "ride_class_c",

@@ -94,6 +94,8 @@ CONTROLLERS: dict[str, ControllerType] = {
                                      ("params", "road")),
     "active_anti_roll_bar": ControllerType(
         "controllers.ride.active_anti_roll_bar:ActiveAntiRollBar", ("vehicle",)),
+    "rear_wheel_steering": ControllerType(
+        "controllers.chassis.rear_steer:RearWheelSteering", ("vehicle",), design_vehicle=True),
     "abs_on_sensors": ControllerType(
         "controllers.estimation.measured_abs:abs_on_measurements", ("vehicle",)),
     "tcs_on_sensors": ControllerType(
@@ -101,9 +103,10 @@ CONTROLLERS: dict[str, ControllerType] = {
     "esc_on_estimates": ControllerType(
         "controllers.estimation.measured_esc:esc_on_measurements", ("plant",)),
 }
-"""Controller type → class (or design function). ESC and the LQR are designed on the plant's
-own bicycle parameters; a preview driver follows the manoeuvre's path; ride controllers are
-designed on the scenario's ride parameters (``params``) and the MPC previews its road. The
-``*_on_sensors`` / ``*_on_estimates`` types build a chain (sensors, estimators, the controller
-reading them), run as ``<name>.<block>``; ESC's chain takes the vehicle plant (``plant``)."""
+"""Controller type → class (or design function). ESC, the LQR and the rear-wheel steering are
+designed on the plant's own bicycle parameters; a preview driver follows the manoeuvre's path;
+ride controllers are designed on the scenario's ride parameters (``params``) and the MPC
+previews its road. The ``*_on_sensors`` / ``*_on_estimates`` types build a chain (sensors,
+estimators, the controller reading them), run as ``<name>.<block>``; ESC's chain takes the
+vehicle plant (``plant``)."""
 

@@ -208,6 +208,11 @@ SETTINGS: dict[str, Setting] = {
     "exit_time": _s("s", 0.0, 10.0, "time inside the exit band before ESC stands aside"),
     "moment_weight": _s("1/(N*m)**2", 0.0, 1e6, "LQR / MPC weight R on the yaw moment"),
     "reference_bound_factor": _s("-", 0.1, 1.5, "share of μ g / v_x the reference may reach"),
+    "max_rear_steer": _s("rad", 1e-3, 0.3, "largest rear-wheel steer angle"),
+    "max_rear_steer_rate": _s("rad/s", 1e-3, 10.0, "largest rear-wheel steer rate"),
+    "max_front_overlay": _s("rad", 1e-3, 0.3, "largest active front-steer overlay"),
+    "tau": _s("s", 1e-3, 2.0, "time constant of the yaw-rate reference"),
+    "steer_weight": _s("1/rad**2", 1e-6, 1e8, "LQR weight R on a steer command"),
 }
 """Setting name → its unit and plausible range."""
 
