@@ -138,6 +138,11 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
         ("esc_sine_with_dwell.py", ("esc_swd_ratios.png", "esc_swd_traces.png"), "LQR"),
         ("rear_wheel_steering.py", ("rws_step_steer.png", "rws_speed_schedule.png"),
          "rear steer + front overlay"),
+        ("rollover_control.py", ("rollover_control_fishhook.png",),
+         "rollover control + active bars"),
+        ("torque_vectoring.py", ("tv_sine_with_dwell.png", "tv_understeer_balance.png"),
+         "aiming at 1 deg/g"),
+        ("chassis_coordinator.py", ("coordinator_sine_with_dwell.png",), "rear steer"),
         ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),
         ("tir_tyre.py", tuple(f"MagicFormula61_Parameters_{kind}.png" for kind in
                               ("pure_slip", "combined_slip", "moments")),

@@ -1,5 +1,8 @@
 """Chassis control beyond the brakes: active rear-wheel steering (with an optional active
-front-steer overlay), closed around ``PlanarVehicle(rear_steer=True)`` by its input names.
+front-steer overlay), torque vectoring (a left/right drive-torque split within the motors'
+and the tyres' limits) and rollover stability control (the outer front wheel braked on the
+predicted load-transfer ratio), and the coordinator that shares one yaw moment between the
+vectoring, the rear steer and the brakes; closed around the planar car by its input names.
 """
 
 from controllers.lazy_names import lazy_exports
@@ -7,6 +10,11 @@ from controllers.lazy_names import lazy_exports
 HOMES = {
     "DEFAULT_REAR_STEER_WEIGHTS": "rear_steer",
     "RearWheelSteering": "rear_steer",
+    "RolloverStabilityControl": "rollover",
+    "AXLES": "torque_vectoring",
+    "ChassisCoordinator": "coordinator",
+    "CoordinatorRecord": "coordinator",
+    "TorqueVectoring": "torque_vectoring",
     "rear_steer_design_model": "rear_steer",
     "zero_side_slip_ratio": "rear_steer",
 }

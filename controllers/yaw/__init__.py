@@ -7,6 +7,7 @@ from controllers.lazy_names import lazy_exports
 HOMES = {
     "QPAllocation": "brake_allocation",
     "SingleWheelAllocation": "brake_allocation",
+    "brake_force_limits": "brake_allocation",
     "yaw_moment_arms": "brake_allocation",
     "ALLOCATIONS": "esc",
     "ESC": "esc",

@@ -45,7 +45,7 @@ from vdc.conventions import WHEELS, corner_positions
 from vdc.params import VehicleParams
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
-__all__ = ["QPAllocation", "SingleWheelAllocation", "yaw_moment_arms"]
+__all__ = ["QPAllocation", "SingleWheelAllocation", "brake_force_limits", "yaw_moment_arms"]
 
 UTILISATION_WEIGHT = 1e-4
 """ε [N² m²]: the friction-use term is a tie-breaker, far below the moment error."""
@@ -74,8 +74,22 @@ def yaw_moment_arms(vehicle: VehicleParams, steer_front: float) -> np.ndarray:
     return y * np.cos(steer) - x * np.sin(steer)
 
 
-def _wheel_limits(vehicle, signals, mu, max_torque) -> np.ndarray:
-    """Largest braking force per wheel: friction circle beside F_y, and the actuator."""
+def brake_force_limits(vehicle: VehicleParams, signals: Mapping[str, float], mu: float,
+                       max_torque: float) -> np.ndarray:
+    """Largest braking force [N] per wheel (fl, fr, rl, rr): min(√((μ F_z)² − F_y²), T_max / R),
+    the friction circle beside the lateral force and the actuator.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The wheel radius R.
+    signals : mapping
+        ``normal_load_<w>`` and ``tire_force_y_<w>`` [N].
+    mu : float
+        Road friction [-].
+    max_torque : float
+        T_max, the brake torque limit [N m].
+    """
     limits = np.empty(len(WHEELS))
     for i, wheel in enumerate(WHEELS):
         circle = mu * max(signals[f"normal_load_{wheel}"], 0.0)
@@ -244,7 +258,8 @@ class QPAllocation:
             ``steer_front``, ``normal_load_<w>`` and ``tire_force_y_<w>``.
         """
         arms = yaw_moment_arms(self.vehicle, signals["steer_front"])
-        limits = _wheel_limits(self.vehicle, signals, self.mu, self.max_torque) / FORCE_SCALE
+        limits = brake_force_limits(self.vehicle, signals, self.mu,
+                                    self.max_torque) / FORCE_SCALE
         loads = np.array([max(signals[f"normal_load_{w}"], LIGHTEST_LOAD) for w in WHEELS])
         capacity = self.mu * loads / FORCE_SCALE
         moment = yaw_moment / FORCE_SCALE

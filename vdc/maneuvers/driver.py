@@ -79,6 +79,9 @@ class PreviewDriver:
         Sample time [s].
     max_handwheel_deg : float
         Handwheel range [deg].
+    publish_steer : bool
+        Also publish the angle as ``driver_steer`` [rad]: what a controller that acts on
+        the driver's steer (torque vectoring) reads, since the plant does not measure it.
     output_names : tuple of str
         The input it drives (``steer_front``).
 
@@ -97,6 +100,7 @@ class PreviewDriver:
     curvature_integral: float = 6.0
     dt: float = 0.01
     max_handwheel_deg: float = 720.0
+    publish_steer: bool = False
     output_names: tuple[str, ...] = ("steer_front",)
 
     def __post_init__(self) -> None:
@@ -108,6 +112,8 @@ class PreviewDriver:
         positive_argument("dt", self.dt, "s")
         positive_argument("max_handwheel_deg", self.max_handwheel_deg, "deg")
         self._spacing = self.path.length / max(self.path.x.size - 1, 1)
+        self.published_names = ("driver_steer",) if self.publish_steer else ()
+        self.signal_units = {"driver_steer": "rad"}
         self.reset()
 
     def reset(self) -> None:
@@ -167,7 +173,8 @@ class PreviewDriver:
         limit = math.radians(self.max_handwheel_deg) / self.vehicle.steering_ratio
         if abs(steer) < limit:  # conditional integration: no wind-up at the stop
             self._integral += error * self.dt
-        return {"steer_front": float(np.clip(steer, -limit, limit))}
+        steer = float(np.clip(steer, -limit, limit))
+        return {"steer_front": steer, **({"driver_steer": steer} if self.publish_steer else {})}
 
 
 @dataclass
@@ -190,10 +197,14 @@ class SpeedDriver:
         Name of the speed reference in ``r`` [m/s].
     dt : float
         Sample time [s].
+    publish_drive : bool
+        Publish the total drive torque as ``drive_torque_demand`` [N m] instead of driving
+        the wheels: for a controller that splits it (torque vectoring). It still brakes.
 
     Notes
     -----
-    Reads ``vx`` and ``r[reference]``; drives ``drive_torque_<w>`` and ``brake_torque_<w>``.
+    Reads ``vx`` and ``r[reference]``; drives ``drive_torque_<w>`` (or publishes
+    ``drive_torque_demand``) and ``brake_torque_<w>``.
 
     """
 
@@ -204,13 +215,16 @@ class SpeedDriver:
     max_torque: float = 6000.0
     reference: str = "speed_reference"
     dt: float = 0.01
+    publish_drive: bool = False
     output_names: tuple[str, ...] = field(init=False)
 
     def __post_init__(self) -> None:
         positive_argument("dt", self.dt, "s")
         positive_argument("max_torque", self.max_torque, "N m")
-        self.output_names = (*(f"drive_torque_{w}" for w in WHEELS),
-                             *(f"brake_torque_{w}" for w in WHEELS))
+        drives = () if self.publish_drive else tuple(f"drive_torque_{w}" for w in WHEELS)
+        self.output_names = (*drives, *(f"brake_torque_{w}" for w in WHEELS))
+        self.published_names = ("drive_torque_demand",) if self.publish_drive else ()
+        self.signal_units = {"drive_torque_demand": "N m"}
         self.reset()
 
     def reset(self) -> None:
@@ -224,8 +238,10 @@ class SpeedDriver:
             self._integral += error * self.dt
         torque = float(np.clip(torque, -self.max_torque, self.max_torque))
         command = dict.fromkeys(self.output_names, 0.0)
+        if self.publish_drive:
+            command["drive_torque_demand"] = max(torque, 0.0)
         if torque >= 0:
-            for wheel in self.driven:
+            for wheel in self.driven if not self.publish_drive else ():
                 command[f"drive_torque_{wheel}"] = torque / len(self.driven)
         else:
             front, rear = self.brake_share_front / 2, (1 - self.brake_share_front) / 2

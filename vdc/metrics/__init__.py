@@ -18,6 +18,7 @@ from vdc.metrics.handling import (
     peak_roll_angle,
     sine_with_dwell_metrics,
     step_response_metrics,
+    two_wheel_lift_time,
     understeer_gradient_at,
     wheel_lift_time,
 )
@@ -60,5 +61,6 @@ __all__ = [
     "step_response_metrics",
     "stopping_distance",
     "weighted_rms_acceleration",
+    "two_wheel_lift_time",
     "wheel_lift_time",
 ]

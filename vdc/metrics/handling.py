@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdc.conventions import GRAVITY
+from vdc.conventions import GRAVITY, WHEELS
 from vdc.errors import MetricError, ParameterError
 from vdc.metrics.record import MetricRecord, maneuver_info, run_signal
 
@@ -22,6 +22,7 @@ __all__ = [
     "peak_roll_angle",
     "sine_with_dwell_metrics",
     "step_response_metrics",
+    "two_wheel_lift_time",
     "wheel_lift_time",
 ]
 
@@ -320,7 +321,40 @@ def wheel_lift_time(time, normal_loads, threshold: float = 0.0) -> float:
         Load at or below which a wheel counts as lifted [N].
     """
     time = np.asarray(time, float)
+    lifted = np.any(np.asarray(normal_loads, float) <= threshold, axis=1)
+    return _time_where(time, lifted)
+
+
+def two_wheel_lift_time(time, normal_loads, threshold: float = 0.0) -> float:
+    """Total time [s] during which both wheels of one side carry no more than ``threshold``
+    [N]: the NHTSA fishhook's criterion of a rollover (two-wheel lift, Forkenbrock et al.,
+    DOT HS 809 513, 2002), against :func:`wheel_lift_time`'s any one wheel.
+
+    ``normal_loads``: array (samples, wheels) in the order fl, fr, rl, rr.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Time [s].
+    normal_loads : numpy.ndarray
+        (samples, 4) normal loads [N], fl, fr, rl, rr.
+    threshold : float
+        Load at or below which a wheel counts as lifted [N].
+    """
+    time = np.asarray(time, float)
     loads = np.asarray(normal_loads, float)
-    lifted = np.any(loads <= threshold, axis=1)
+    if loads.ndim != 2 or loads.shape[1] != len(WHEELS):
+        raise ParameterError(f"normal_loads must be (samples, {len(WHEELS)}) in the order "
+                             f"{WHEELS}; got shape {loads.shape}")
+    off = loads <= threshold
+    left, right = (WHEELS.index("fl"), WHEELS.index("rl")), (WHEELS.index("fr"),
+                                                            WHEELS.index("rr"))
+    lifted = (off[:, left].all(axis=1)) | (off[:, right].all(axis=1))
+    return _time_where(time, lifted)
+
+
+def _time_where(time: np.ndarray, where: np.ndarray) -> float:
+    """Total time [s] of the samples where ``where`` holds (each sample lasting to the next;
+    the last as long as the one before)."""
     steps = np.diff(time, append=time[-1] + (time[-1] - time[-2]))
-    return float(np.sum(steps[lifted]))
+    return float(np.sum(steps[where]))

@@ -54,6 +54,16 @@ PASSIVE_FULL_CAR_WK = 0.531
 """[m/s²] W_k RMS of the passive full car in scenario ride_class_c."""
 PASSIVE_FISHHOOK_ROLL_DEG = 4.79
 """[deg] peak roll of the passive high_cg_suv in the NHTSA fishhook at 80 km/h."""
+TARGET_UNDERSTEER_DEG_PER_G = 1.0
+"""[deg/g] what torque vectoring moves the ISO 4138 car's understeer gradient to (1.67 without
+it, scenario constant_radius)."""
+UNDERSTEER_TOLERANCE_DEG_PER_G = 0.1
+"""[deg/g] how close to the target the measured gradient must come."""
+ESC_SERIES_BRAKE_EFFORT = 1146.6
+"""[bar s] what the brake-only LQR ESC spends on the FMVSS 126 series (scenario
+esc_lqr_sine_with_dwell): the coordinator must spend less."""
+WEAK_MOTORS = 300.0
+"""[N m] at the wheel: motors too weak to hold the series alone, so the coordinator brakes."""
 PASSIVE_STEP_STEER_SIDE_SLIP = 0.01496
 """[rad] peak |β| of the passive sedan in the ISO 7401 step steer of scenario step_steer."""
 PASSIVE_STEP_STEER_YAW_RATE = 0.1812
@@ -98,17 +108,20 @@ def _bump(name: str, description: str, controller: dict, requirements: dict) -> 
     }
 
 
-def _fishhook(name: str, description: str, controllers: dict, requirements: dict) -> dict:
+def _fishhook(name: str, description: str, controllers: dict, requirements: dict,
+              plant: dict = PLANAR_ROLL) -> dict:
     return {
         "name": name, "description": description, "vehicle": SUV, "tire": MAGIC_FORMULA,
-        "plant": PLANAR_ROLL, "maneuver": {"name": "nhtsa_fishhook", "entry_speed_kph": 80.0},
+        "plant": plant, "maneuver": {"name": "nhtsa_fishhook", "entry_speed_kph": 80.0},
         "controllers": controllers,
         "metrics": {
             "wheel_lift_s": {"compute": "wheel_lift", **requirements.get("lift", {})},
+            "two_wheel_lift_s": {"compute": "two_wheel_lift", **requirements.get("lift", {})},
             "peak_roll_angle_deg": {"compute": "peak_roll_angle_deg",
                                     **requirements.get("roll", {})},
             "peak_load_transfer_ratio": {"compute": "peak_load_transfer"},
             "rollover_index": {"compute": "rollover_index_peak"},
+            "final_speed_m_s": {"compute": "final_value", "signal": "speed"},
         },
         "figures": {"signals": ["steer_front", "roll_angle", "load_transfer_ratio",
                                 "normal_load_fr"]},
@@ -314,6 +327,64 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
         "figures": {"signals": ["steer_front", "lateral_acceleration", "vx"]},
     },
     {
+        "name": "constant_radius_torque_vectoring",
+        "description": "The ISO 4138 constant radius run of constant_radius with front-axle "
+                       "torque vectoring aiming at an understeer gradient of "
+                       f"{TARGET_UNDERSTEER_DEG_PER_G} deg/g (the speed driver's drive torque "
+                       "split left/right): measured within "
+                       f"{UNDERSTEER_TOLERANCE_DEG_PER_G} deg/g of it.",
+        "vehicle": SEDAN, "tire": MAGIC_FORMULA,
+        "tire_rear": {"model": "magic_formula", "lateral": {"a3": STIFF_REAR_A3}},
+        "plant": {**PLANAR, "cornering_stiffness": "tires"},
+        "maneuver": {"name": "constant_radius", "radius": 100.0, "start_speed_kph": 20.0,
+                     "end_speed_kph": 63.0, "duration": 60.0},
+        "controllers": {
+            "driver": {"type": "preview_driver", "publish_steer": True},
+            "speed": {"type": "speed_driver", "publish_drive": True},
+            "tv": {"type": "torque_vectoring", "steer_signal": "driver_steer",
+                   "demand_signal": "drive_torque_demand",
+                   "understeer_gradient_deg_per_g": TARGET_UNDERSTEER_DEG_PER_G}},
+        "metrics": {
+            "understeer_gradient_deg_per_g": {
+                "compute": "understeer_gradient",
+                "at_least": TARGET_UNDERSTEER_DEG_PER_G - UNDERSTEER_TOLERANCE_DEG_PER_G,
+                "at_most": TARGET_UNDERSTEER_DEG_PER_G + UNDERSTEER_TOLERANCE_DEG_PER_G},
+        },
+        "figures": {"signals": ["steer_front", "lateral_acceleration", "drive_torque_fl",
+                                "drive_torque_fr"]},
+    },
+    {
+        "name": "sine_with_dwell_torque_vectoring",
+        "description": "FMVSS 126 series (1.5 A … 270°) with front-axle torque vectoring alone "
+                       "(1.2 kN m and 80 kW per wheel, no braking): ratios ≤ 35 %/20 %, "
+                       "lateral displacement ≥ 1.83 m from 5 A on.",
+        "vehicle": SEDAN, "tire": MAGIC_FORMULA, "plant": PLANAR,
+        "maneuver": {"name": "fmvss126_series"},
+        "controllers": {"tv": {"type": "torque_vectoring"}},
+        "metrics": {name: metric for name, metric in _esc_series_metrics().items()
+                    if name != "brake_effort_bar_s"},
+        "figures": {"signals": ["steer_front", "yaw_rate", "drive_torque_fl",
+                                "drive_torque_fr"]},
+    },
+    {
+        "name": "sine_with_dwell_coordinator",
+        "description": "FMVSS 126 series with the chassis coordinator: front-axle vectoring "
+                       f"on motors of only {WEAK_MOTORS:g} N m first, rear steer next, the "
+                       "brakes for the rest: ratios ≤ 35 %/20 %, lateral displacement ≥ "
+                       "1.83 m from 5 A on, and less braking than the brake-only ESC's "
+                       f"{ESC_SERIES_BRAKE_EFFORT} bar s.",
+        "vehicle": SEDAN, "tire": MAGIC_FORMULA,
+        "plant": {**PLANAR_WITH_BRAKES, "rear_steer": True},
+        "maneuver": {"name": "fmvss126_series"},
+        "controllers": {"coordinator": {"type": "chassis_coordinator",
+                                        "max_motor_torque": WEAK_MOTORS}},
+        "metrics": {**_esc_series_metrics(),
+                    "brake_effort_bar_s": {"compute": "series_brake_effort",
+                                           "at_most": ESC_SERIES_BRAKE_EFFORT}},
+        "figures": {"signals": ["yaw_rate", "coordinator_moment_vectoring",
+                                "coordinator_moment_rear_steer", "coordinator_moment_brakes"]},
+    },
+    {
         "name": "step_steer",
         "description": "ISO 7401 step steer at 80 km/h to about 4 m/s² (informational "
                        "response times).",
@@ -421,5 +492,10 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
               {"bar": {"type": "active_anti_roll_bar", "front_share": 0.6}},
               {"lift": {"at_most": 0.0},
                "roll": {"at_most": 0.5 * PASSIVE_FISHHOOK_ROLL_DEG}}),
+    _fishhook("fishhook_rollover_control", "The NHTSA fishhook of fishhook_passive with "
+              "rollover stability control (the outer front wheel braked on the predicted "
+              "load-transfer ratio, through the hydraulic brake): no wheel lift.",
+              {"rsc": {"type": "rollover_stability_control"}}, {"lift": {"at_most": 0.0}},
+              plant={**PLANAR_ROLL, "actuators": ["hydraulic_brake"]}),
 )}
 """Scenario name → its tables."""

@@ -31,6 +31,7 @@ from vdc.metrics import (
     rms,
     rollover_index,
     step_response_metrics,
+    two_wheel_lift_time,
     weighted_rms_acceleration,
     wheel_lift_time,
 )
@@ -525,6 +526,14 @@ def wheel_lift(context: RunContext) -> float:
     """Time [s] during which any wheel carries no load."""
     loads = np.column_stack([context.signal(f"normal_load_{w}") for w in WHEELS])
     return wheel_lift_time(context.run.time, loads)
+
+
+@_measure("s", SAMPLED_TIME)
+def two_wheel_lift(context: RunContext) -> float:
+    """Time [s] during which both wheels of one side carry no load (the NHTSA fishhook's
+    criterion)."""
+    loads = np.column_stack([context.signal(f"normal_load_{w}") for w in WHEELS])
+    return two_wheel_lift_time(context.run.time, loads)
 
 
 @_measure("deg", PHYSICAL)

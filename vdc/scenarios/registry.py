@@ -96,6 +96,14 @@ CONTROLLERS: dict[str, ControllerType] = {
         "controllers.ride.active_anti_roll_bar:ActiveAntiRollBar", ("vehicle",)),
     "rear_wheel_steering": ControllerType(
         "controllers.chassis.rear_steer:RearWheelSteering", ("vehicle",), design_vehicle=True),
+    "rollover_stability_control": ControllerType(
+        "controllers.chassis.rollover:RolloverStabilityControl"),
+    "torque_vectoring": ControllerType(
+        "controllers.chassis.torque_vectoring:TorqueVectoring", ("vehicle",),
+        design_vehicle=True),
+    "chassis_coordinator": ControllerType(
+        "controllers.chassis.coordinator:ChassisCoordinator", ("vehicle",),
+        design_vehicle=True),
     "abs_on_sensors": ControllerType(
         "controllers.estimation.measured_abs:abs_on_measurements", ("vehicle",)),
     "tcs_on_sensors": ControllerType(

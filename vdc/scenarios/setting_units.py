@@ -208,11 +208,21 @@ SETTINGS: dict[str, Setting] = {
     "exit_time": _s("s", 0.0, 10.0, "time inside the exit band before ESC stands aside"),
     "moment_weight": _s("1/(N*m)**2", 0.0, 1e6, "LQR / MPC weight R on the yaw moment"),
     "reference_bound_factor": _s("-", 0.1, 1.5, "share of μ g / v_x the reference may reach"),
-    "max_rear_steer": _s("rad", 1e-3, 0.3, "largest rear-wheel steer angle"),
+    "max_rear_steer": _s("rad", 0.0, 0.3, "largest rear-wheel steer angle"),
     "max_rear_steer_rate": _s("rad/s", 1e-3, 10.0, "largest rear-wheel steer rate"),
     "max_front_overlay": _s("rad", 1e-3, 0.3, "largest active front-steer overlay"),
     "tau": _s("s", 1e-3, 2.0, "time constant of the yaw-rate reference"),
     "steer_weight": _s("1/rad**2", 1e-6, 1e8, "LQR weight R on a steer command"),
+    "ltr_on": _s("-", 0.05, 1.0, "load-transfer ratio from which rollover control acts"),
+    "ltr_full": _s("-", 0.05, 1.0, "load-transfer ratio of full rollover intervention"),
+    "lead_time": _s("s", 0.0, 1.0, "prediction horizon of the load-transfer ratio"),
+    "rate_filter_time": _s("s", 1e-4, 1.0, "time constant of the load-transfer rate filter"),
+    "understeer_gradient_deg_per_g": _s("deg/g_0", 0.0, 10.0, "target understeer gradient"),
+    "max_motor_torque": _s("N*m", 0.0, 1e5, "largest motor torque at a wheel"),
+    "max_motor_power": _s("W", 1.0, 1e7, "largest motor power at a wheel"),
+    "max_motor_torque_rate": _s("N*m/s", 1.0, 1e8, "largest motor torque rate at a wheel"),
+    "max_brake_torque": _s("N*m", 0.0, 1e5, "largest brake torque of a wheel"),
+    "rear_steer_cost": _s("-", 1e-3, 1e3, "rear steer's cost against the vectoring's"),
 }
 """Setting name → its unit and plausible range."""
 
