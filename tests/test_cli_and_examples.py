@@ -143,6 +143,7 @@ def test_tire_curves_example_writes_the_tyre_figures(tmp_path, capsys, monkeypat
         ("torque_vectoring.py", ("tv_sine_with_dwell.png", "tv_understeer_balance.png"),
          "aiming at 1 deg/g"),
         ("chassis_coordinator.py", ("coordinator_sine_with_dwell.png",), "rear steer"),
+        ("regenerative_braking.py", ("regenerative_braking.png",), "gentle, dry"),
         ("nmpc_lane_change.py", ("nmpc_lane_change.png",), "median solve [ms]"),
         ("tir_tyre.py", tuple(f"MagicFormula61_Parameters_{kind}.png" for kind in
                               ("pure_slip", "combined_slip", "moments")),

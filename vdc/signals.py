@@ -112,6 +112,8 @@ QUANTITIES: dict[str, Quantity] = {
     # actuators
     "brake_pressure": _q("p_b", "Pa", "wheel-cylinder brake pressure"),
     "engine_torque": _q("T_e", "N m", "engine torque at the wheels, after its lag"),
+    "motor_torque": _q("T_m", "N m", "an electric motor's torque at its wheel, after its lag; "
+                       "driving +, regenerating −"),
     "actuator_force": _q("F_a", "N", "suspension actuator force, pushing body and wheel apart "
                          "positive"),
     "actuator_state": _q("F_a,lag", "N", "the suspension actuator's lagged force"),

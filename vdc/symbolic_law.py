@@ -39,8 +39,8 @@ import numpy as np
 
 from vdc.errors import ConfigError, did_you_mean
 
-__all__ = ["Draws", "LiftedLaw", "SymbolicLaw", "build_law", "build_reading_law",
-           "lift_numbers"]
+__all__ = ["Draws", "LiftedLaw", "SampledController", "SymbolicLaw", "build_law",
+           "build_reading_law", "lift_numbers"]
 
 LawBody = Callable[[ca.SX, Mapping[str, ca.SX], Mapping[str, ca.SX]],
                    tuple[Sequence, Mapping[str, ca.SX]]]
@@ -275,3 +275,49 @@ def build_reading_law(block, measured: Sequence[str], memory: np.ndarray | Seque
         return sample(m, {**y, **r}, *noise)
 
     return build_law(block, measured, from_plant, given, memory, body, draws)
+
+
+class SampledController:
+    """What a controller whose sample is written once, on numbers or CasADi symbols, shares:
+    its numeric ``step``, its ``reset`` and its :meth:`symbolic_law`.
+
+    A subclass gives ``reads`` (the plant outputs it measures), ``demands`` (what it reads of
+    the driver from ``r``, 0 where nothing gives it), ``memory_start`` (its memory after a
+    reset) and ``sample(memory, y, r) -> (next memory's entries, values by name)``, written with
+    :mod:`vdc.backend`; ``values`` holds every command (``output_names``) and every published
+    signal. The fused loop runs ``sample`` on symbols, ``step`` on numbers: the same body.
+    """
+
+    def reset(self) -> None:
+        """The memory back to ``memory_start``."""
+        self._memory = [float(value) for value in np.asarray(self.memory_start).ravel()]
+
+    def step(self, t, y, r) -> dict[str, float]:
+        """One sample on numbers: ``sample`` on the measurements and the driver's demands.
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (the sample does not read it).
+        y : mapping
+            The plant's outputs (``reads`` of them).
+        r : mapping
+            The driver's demands (``demands`` of them; 0 where absent).
+        """
+        measured = {name: float(y[name]) for name in self.reads}
+        given = {name: float(r.get(name, 0.0)) for name in self.demands}
+        memory, values = self.sample(self._memory, measured, given)
+        self._memory = [float(value) for value in memory]
+        return {name: float(value) for name, value in values.items()}
+
+    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
+        """The sample as a :class:`SymbolicLaw` (memory ``memory_start``; the driver's
+        demands from ``r``, 0 where nothing gives them).
+
+        Parameters
+        ----------
+        measured : tuple of str
+            The signals the plant measures.
+        """
+        return build_law(self, measured, self.reads, dict.fromkeys(self.demands, 0.0),
+                         self.memory_start, self.sample)

@@ -1,8 +1,9 @@
 """Chassis control beyond the brakes: active rear-wheel steering (with an optional active
 front-steer overlay), torque vectoring (a left/right drive-torque split within the motors'
 and the tyres' limits) and rollover stability control (the outer front wheel braked on the
-predicted load-transfer ratio), and the coordinator that shares one yaw moment between the
-vectoring, the rear steer and the brakes; closed around the planar car by its input names.
+predicted load-transfer ratio), the coordinator that shares one yaw moment between the
+vectoring, the rear steer and the brakes, and regenerative braking blended with the friction
+brakes in front of ABS; closed around the planar car by its input names.
 """
 
 from controllers.lazy_names import lazy_exports
@@ -11,6 +12,7 @@ HOMES = {
     "DEFAULT_REAR_STEER_WEIGHTS": "rear_steer",
     "RearWheelSteering": "rear_steer",
     "RolloverStabilityControl": "rollover",
+    "RegenerativeBraking": "regen",
     "AXLES": "torque_vectoring",
     "ChassisCoordinator": "coordinator",
     "CoordinatorRecord": "coordinator",

@@ -54,7 +54,7 @@ from vdc import backend as bk
 from vdc.cornering import understeer_gradient
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params import VehicleParams
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["DEFAULT_REAR_STEER_WEIGHTS", "RearWheelSteering", "rear_steer_design_model",
@@ -125,7 +125,7 @@ def rear_steer_design_model(vehicle: VehicleParams, vx: float, front_overlay: bo
 
 
 @dataclass(kw_only=True)
-class RearWheelSteering:
+class RearWheelSteering(SampledController):
     """Active rear-wheel steering on ``PlanarVehicle(rear_steer=True)`` (Controller protocol).
 
     Parameters
@@ -223,31 +223,6 @@ class RearWheelSteering:
         """The memory after ``reset``: [r_d [rad/s], the last δ_r [rad], the feedback's
         states (its error integrals)]."""
         return np.zeros(2 + len(self._feedback.design.state_names))
-
-    def reset(self) -> None:
-        """Reference, last command and integrals to zero."""
-        self._memory = self.memory_start.tolist()
-
-    def step(self, t, y, r) -> dict[str, float]:
-        """One sample on numbers (:meth:`sample`)."""
-        measured = {name: float(y[name]) for name in self.reads}
-        given = {"steer_front": float(r.get("steer_front", 0.0))}
-        self._memory, values = self.sample(self._memory, measured, given)
-        self._memory = [float(value) for value in self._memory]
-        return {name: float(value) for name, value in values.items()}
-
-    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory:
-        :attr:`memory_start`); the driver's ``steer_front`` from ``r`` (0 where nothing gives
-        it).
-
-        Parameters
-        ----------
-        measured : tuple of str
-            The signals the plant measures.
-        """
-        return build_law(self, measured, self.reads, {"steer_front": 0.0},
-                         self.memory_start, self.sample)
 
     def sample(self, memory, y, r):
         """One sample on numbers or CasADi symbols: (the next memory's entries, the commands

@@ -47,7 +47,7 @@ from vdc import backend as bk
 from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, ParameterError
 from vdc.plants import HydraulicBrake
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
 
 __all__ = ["RolloverStabilityControl"]
@@ -58,7 +58,7 @@ PUBLISHED_UNITS = {"load_transfer_ratio_predicted": "-", "rollover_brake_torque"
 
 
 @dataclass(kw_only=True)
-class RolloverStabilityControl:
+class RolloverStabilityControl(SampledController):
     """Rollover stability control on ``series(HydraulicBrake(), PlanarVehicle(roll=True))``
     (Controller protocol; the law in the module docstring).
 
@@ -124,30 +124,10 @@ class RolloverStabilityControl:
         """What a sample reads of the driver (from ``r``)."""
         self.reset()
 
-    def reset(self) -> None:
-        """No ratio seen yet."""
-        self._memory = [0.0, 0.0, 0.0]
-
-    def step(self, t, y, r) -> dict[str, float]:
-        """One sample on numbers (:meth:`sample`)."""
-        given = {name: float(r.get(name, 0.0)) for name in self.output_names}
-        self._memory, values = self.sample(self._memory, {"load_transfer_ratio": float(
-            y["load_transfer_ratio"])}, given)
-        self._memory = [float(value) for value in self._memory]
-        return {name: float(value) for name, value in values.items()}
-
-    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory: [a ratio was seen,
-        the last LTR, its filtered rate]); the driver's commands from ``r`` (0 where nothing
-        gives them).
-
-        Parameters
-        ----------
-        measured : tuple of str
-            The signals the plant measures.
-        """
-        return build_law(self, measured, self.reads, dict.fromkeys(self.output_names, 0.0),
-                         np.zeros(3), self.sample)
+    @property
+    def memory_start(self) -> np.ndarray:
+        """The memory after ``reset``: [a ratio was seen, the last LTR, its filtered rate]."""
+        return np.zeros(3)
 
     def sample(self, memory, y, r):
         """One sample on numbers or CasADi symbols: (the next memory's entries, the commands

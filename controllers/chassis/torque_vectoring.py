@@ -55,7 +55,7 @@ from vdc.conventions import GRAVITY, corner_positions
 from vdc.cornering import understeer_gradient
 from vdc.errors import ConfigError, ParameterError
 from vdc.params import VehicleParams
-from vdc.symbolic_law import SymbolicLaw, build_law
+from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, positive_argument
 
 __all__ = ["AXLES", "TorqueVectoring"]
@@ -70,7 +70,7 @@ PUBLISHED_UNITS = {"tv_yaw_rate_reference": "rad/s", "tv_yaw_moment_request": "N
 
 
 @dataclass(kw_only=True)
-class TorqueVectoring:
+class TorqueVectoring(SampledController):
     """Torque vectoring on one axle of ``PlanarVehicle`` (Controller protocol; the law in
     the module docstring).
 
@@ -172,31 +172,6 @@ class TorqueVectoring:
     def memory_start(self) -> np.ndarray:
         """The memory after ``reset``: [r_d [rad/s], the LQR's states]."""
         return np.concatenate([[0.0], self.law.symbolic_memory])
-
-    def reset(self) -> None:
-        """Reference and the LQR's integral to zero."""
-        self._memory = self.memory_start.tolist()
-
-    def step(self, t, y, r) -> dict[str, float]:
-        """One sample on numbers (:meth:`sample`)."""
-        measured = {name: float(y[name]) for name in self.reads}
-        given = {name: float(r.get(name, 0.0)) for name in self.demands}
-        self._memory, values = self.sample(self._memory, measured, given)
-        self._memory = [float(value) for value in self._memory]
-        return {name: float(value) for name, value in values.items()}
-
-    def symbolic_law(self, measured: tuple[str, ...]) -> SymbolicLaw:
-        """The sample as a :class:`~vdc.symbolic_law.SymbolicLaw` (memory:
-        :attr:`memory_start`); the driver's steer and drive from ``r`` (0 where nothing
-        gives them).
-
-        Parameters
-        ----------
-        measured : tuple of str
-            The signals the plant measures.
-        """
-        return build_law(self, measured, self.reads, dict.fromkeys(self.demands, 0.0),
-                         self.memory_start, self.sample)
 
     def wheel_limits(self, y) -> list:
         """|T_w| limits [N m] of the driven wheels (left, right): motor torque, motor power

@@ -125,10 +125,10 @@ class RuleBasedABS:
 
     def reset(self) -> None:
         """All wheels in apply, no cycle yet, no memory of the last speeds."""
-        self._memory = [0.0] * self._memory_size
+        self._memory = [0.0] * self.memory_size
 
     @property
-    def _memory_size(self) -> int:
+    def memory_size(self) -> int:
         """Sampled flag, braking time, and per wheel: last speed, phase code, cycled flag,
         filtered acceleration."""
         return 2 + 4 * len(self.wheels)
@@ -141,8 +141,8 @@ class RuleBasedABS:
         return {w: PHASES[int(code)] for w, code in zip(self.wheels, codes, strict=True)}
 
     def step(self, t, y, r) -> dict[str, float]:
-        """One sample: :meth:`_sample` on numbers (the body the fused loop runs on symbols)."""
-        self._memory, values = self._sample(self._memory, {n: y[n] for n in self.reads},
+        """One sample: :meth:`sample` on numbers (the body the fused loop runs on symbols)."""
+        self._memory, values = self.sample(self._memory, {n: y[n] for n in self.reads},
                                             {n: r.get(n, 0.0) for n in self.output_names})
         return {name: float(value) for name, value in values.items()}
 
@@ -156,15 +156,24 @@ class RuleBasedABS:
             The signals the plant measures (read from ``y``; any other from ``r``).
         """
         return build_law(self, measured, self.reads, dict.fromkeys(self.output_names, 0.0),
-                         np.zeros(self._memory_size), self._sample)
+                         np.zeros(self.memory_size), self.sample)
 
-    def _sample(self, memory, y, r):
+    def sample(self, memory, y, r):
         """One sample on numbers or symbols: (the next memory's entries, commands and phases).
 
         Memory: [sampled, braking time [s], speed_w [rad/s]..., phase_w..., cycled_w...,
         filtered wheel acceleration_w [m/s²]...]; a
         sample below ``min_speed`` or without a brake demand passes the driver's pressure
         through and puts every wheel back to apply, uncycled.
+
+        Parameters
+        ----------
+        memory : sequence or casadi.SX
+            The layout above (:attr:`memory_size` entries).
+        y : mapping
+            ``vx`` [m/s], ``wheel_speed_<w>`` [rad/s], ``brake_pressure_<w>`` [Pa].
+        r : mapping
+            The driver's ``brake_pressure_command_<w>`` [Pa].
         """
         count, radius, vx = len(self.wheels), self.vehicle.wheel_radius, y["vx"]
         sampled, braking_time = memory[0], memory[1]

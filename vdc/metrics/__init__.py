@@ -1,9 +1,11 @@
 """Metrics that judge a run: handling (FMVSS 126, ISO 7401, roll), braking, paths, ride."""
 
 from vdc.metrics.braking import (
+    MOTOR_EFFICIENCY,
     ideal_stopping_distance,
     longest_lock,
     mean_fully_developed_deceleration,
+    regenerated_energy,
     slip_tracking_rms,
     stopping_distance,
 )
@@ -36,6 +38,7 @@ from vdc.metrics.rollover import (
 )
 
 __all__ = [
+    "MOTOR_EFFICIENCY",
     "CircleUndersteer",
     "FMVSS126_DISPLACEMENT_LIMIT",
     "FMVSS126_RATIO_LIMITS",
@@ -54,6 +57,7 @@ __all__ = [
     "longest_lock",
     "mean_fully_developed_deceleration",
     "path_deviation",
+    "regenerated_energy",
     "peak_roll_angle",
     "rms",
     "sine_with_dwell_metrics",

@@ -13,11 +13,13 @@ from vdc.errors import MetricError, ParameterError
 from vdc.metrics.record import run_signal
 
 __all__ = [
+    "MOTOR_EFFICIENCY",
     "STOPPED_SPEED",
     "ideal_stopping_distance",
     "speed_signal",
     "longest_lock",
     "mean_fully_developed_deceleration",
+    "regenerated_energy",
     "slip_tracking_rms",
     "stopping_distance",
 ]
@@ -169,3 +171,30 @@ def slip_tracking_rms(slip, target, mask=None) -> float:
     if mask is not None:
         error = error[np.asarray(mask, bool)]
     return float(np.sqrt(np.mean(error**2)))
+
+
+MOTOR_EFFICIENCY = 0.9
+"""η of motor and inverter, from the wheel's mechanical power to the battery."""
+
+
+def regenerated_energy(run, wheels=("fl", "fr"), efficiency: float = MOTOR_EFFICIENCY) -> float:
+    """E = η ∫ Σ_w max(−T_m,w ω_w, 0) dt [J]: what electric motors braking by regeneration
+    returned to the battery (the power that drives, T_m ω > 0, counts nothing).
+
+    Parameters
+    ----------
+    run : SimResult
+        A run with ``motor_torque_<w>`` and ``wheel_speed_<w>``.
+    wheels : sequence of str
+        The motors' wheels.
+    efficiency : float
+        η [-], in (0, 1].
+    """
+    if not 0.0 < efficiency <= 1.0:
+        raise ParameterError(f"efficiency must lie in (0, 1]; got {efficiency!r}")
+    metric = "regenerated_energy"
+    time = np.asarray(run.time, dtype=float)
+    step = np.diff(time, append=time[-1])
+    power = sum(np.maximum(-run_signal(run, f"motor_torque_{w}", metric)
+                           * run_signal(run, f"wheel_speed_{w}", metric), 0.0) for w in wheels)
+    return float(efficiency * np.sum(power * step))

@@ -1,6 +1,6 @@
 """Nonlinear plants: the physics written once in CasADi (see :class:`vdc.plants.base.Plant`)."""
 
-from vdc.plants.actuators import EngineTorque, HydraulicBrake, SuspensionActuator
+from vdc.plants.actuators import ElectricMotor, EngineTorque, HydraulicBrake, SuspensionActuator
 from vdc.plants.bicycle import NonlinearBicycle
 from vdc.plants.longitudinal import LongitudinalVehicle
 from vdc.plants.planar import PlanarVehicle
@@ -12,6 +12,7 @@ __all__ = [
     "EngineTorque",
     "FullCar",
     "HalfCar",
+    "ElectricMotor",
     "HydraulicBrake",
     "LongitudinalVehicle",
     "NonlinearBicycle",

@@ -5,6 +5,8 @@
   limited to the build and dump rates of the modulator; brake torque = gain × pressure.
 - :class:`EngineTorque`: drive torque follows the command with a first-order lag and a rate
   limit, split front/rear and equally left/right (open differentials).
+- :class:`ElectricMotor`: per driven wheel, an electric motor's torque follows the command
+  with its bandwidth, within its torque limit both ways (driving and regenerating).
 - :class:`SuspensionActuator`: per corner, force follows the command with a first-order
   bandwidth, saturated at ± the force limit.
 
@@ -30,7 +32,7 @@ from vdc.errors import ParameterError
 from vdc.plants.base import Plant
 from vdc.validation import positive_argument
 
-__all__ = ["EngineTorque", "HydraulicBrake", "SuspensionActuator"]
+__all__ = ["ElectricMotor", "EngineTorque", "HydraulicBrake", "SuspensionActuator"]
 
 BAR = 1e5
 """[Pa] per bar."""
@@ -149,6 +151,75 @@ class EngineTorque(Plant):
         outputs = {"engine_torque": x.engine_torque, "drive_torque_fl": front,
                    "drive_torque_fr": front, "drive_torque_rl": rear, "drive_torque_rr": rear}
         return {"engine_torque": rate}, outputs
+
+
+@dataclass(frozen=True, kw_only=True)
+class ElectricMotor(Plant):
+    """Electric motors at the driven wheels (or one per axle side): torque with a first-order
+    bandwidth, limited to ± the motor's torque at the wheel.
+
+        Ṫ_m = (clip(T_cmd, −T_max, T_max) − T_m) / τ,     τ = 1 / (2π f_c)
+
+    A motor drives (T_m > 0) and brakes by regeneration (T_m < 0) alike; its torque reaches
+    the vehicle as ``drive_torque_<w>``. Its power limit |T_m ω| ≤ P_max needs the wheel's
+    speed, which a block in front of the vehicle does not see: the controller that commands
+    it applies the limit from the measured wheel speed (as
+    :class:`controllers.chassis.RegenerativeBraking` does).
+
+    Parameters
+    ----------
+    bandwidth : float
+        f_c of the torque response [Hz] (an inverter's current loop: tens of Hz at the wheel).
+    max_torque : float
+        T_max at the wheel [N m].
+    wheels : tuple of str
+        The driven wheels.
+
+    Notes
+    -----
+    Signals: states ``motor_torque_<w>`` [N m]; inputs ``motor_torque_command_<w>`` [N m];
+    outputs ``motor_torque_<w>`` and ``drive_torque_<w>`` [N m].
+    """
+
+    bandwidth: float = 20.0
+    max_torque: float = 1200.0
+    wheels: tuple[str, ...] = ("fl", "fr")
+
+    def __post_init__(self) -> None:
+        positive_argument("bandwidth", self.bandwidth, "Hz")
+        positive_argument("max_torque", self.max_torque, "N m")
+        unknown = [w for w in self.wheels if w not in WHEELS]
+        if unknown or not self.wheels or len(set(self.wheels)) != len(self.wheels):
+            raise ParameterError(f"wheels must be distinct names of {WHEELS}; got "
+                                 f"{self.wheels!r}")
+
+    @functools.cached_property
+    def state_names(self):
+        return corner_signal_names("motor_torque", self.wheels)
+
+    @functools.cached_property
+    def input_names(self):
+        return corner_signal_names("motor_torque_command", self.wheels)
+
+    @functools.cached_property
+    def output_names(self):
+        return (*self.state_names, *corner_signal_names("drive_torque", self.wheels))
+
+    def declared_input_roles(self) -> dict[str, str]:
+        """Every input of an actuator is a command."""
+        return dict.fromkeys(self.input_names, CONTROL_INPUT)
+
+    def equations(self, x, u):
+        rate = 2 * math.pi * self.bandwidth
+        derivatives, outputs = {}, {}
+        drives = corner_signal_names("drive_torque", self.wheels)
+        for state, command, drive in zip(self.state_names, self.input_names, drives,
+                                         strict=True):
+            torque = getattr(x, state)
+            target = bk.clip(getattr(u, command), -self.max_torque, self.max_torque)
+            derivatives[state] = rate * (target - torque)
+            outputs[state] = outputs[drive] = torque
+        return derivatives, outputs
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -242,6 +242,31 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
     _abs("abs_dry_on_sensors", "Rule-based ABS on μ = 0.9 closed on wheel-speed, IMU and "
          "pressure sensors and the vehicle-speed estimate (no true vx in the loop).", 0.9,
          split=False, sensors=True),
+    {
+        "name": "abs_regen",
+        "description": "Regenerative braking blended with the friction brakes in front of "
+                       "ABS, front motors of 1.2 kN m and 80 kW: straight braking from 100 "
+                       "km/h on μ = 0.3; regeneration hands over to the friction brakes once "
+                       "ABS acts. Stops within 1.15 × the ideal distance with no wheel lock; "
+                       "the energy returned is reported.",
+        "vehicle": SEDAN, "tire": MAGIC_FORMULA,
+        "plant": {"model": "planar", "actuators": ["electric_motor", "hydraulic_brake"]},
+        "maneuver": {"name": "pedal_braking", "speed_kph": 100.0, "pressure_bar": 150.0,
+                     "start": 0.2, "rise_time": 0.15, "duration": 25.0},
+        "road": {"mu": 0.3},
+        "controllers": {"brakes": {"type": "regenerative_braking"}},
+        "simulation": {"plant_step_s": ABS_PLANT_STEP, "stop_at_standstill": True},
+        "metrics": {
+            "stopping_distance_m": {"compute": "stopping_distance"},
+            "distance_over_ideal": {"compute": "stopping_distance_over_ideal",
+                                    "at_most": STOPPING_BOUND},
+            "longest_lock_s": {"compute": "longest_wheel_lock", "at_most": LOCK_LIMIT},
+            "regenerated_energy_kj": {"compute": "regenerated_energy_kj"},
+            "regenerated_share": {"compute": "regenerated_share"},
+        },
+        "figures": {"signals": ["vx", "regen_torque_fl", "brake_pressure_fl",
+                                "braking_slip_fl"]},
+    },
     _abs("abs_ice_on_sensors", "Rule-based ABS on μ = 0.2 on sensors and the speed estimate.",
          0.2, split=False, sensors=True),
     _abs("abs_split_mu", "Rule-based ABS with yaw-moment delay and select-low on split μ "

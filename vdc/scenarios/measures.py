@@ -28,6 +28,7 @@ from vdc.metrics import (
     path_deviation,
     peak_load_transfer_ratio,
     peak_roll_angle,
+    regenerated_energy,
     rms,
     rollover_index,
     step_response_metrics,
@@ -317,6 +318,29 @@ def longest_wheel_lock(context: RunContext) -> float:
     """Longest time any wheel stays locked while the car moves."""
     return max(longest_lock(context.run.time, context.signal(f"longitudinal_slip_{w}"),
                             context.signal("vx")) for w in WHEELS)
+
+
+def _motor_wheels(context: RunContext) -> tuple[str, ...]:
+    """The wheels with an electric motor (``motor_torque_<w>`` in the run)."""
+    wheels = tuple(w for w in WHEELS if f"motor_torque_{w}" in context.run)
+    if not wheels:
+        raise ConfigError("regeneration measures need a plant with electric motors "
+                          "(actuators = [\"electric_motor\", ...])")
+    return wheels
+
+
+@_measure("kJ", PHYSICAL)
+def regenerated_energy_kj(context: RunContext) -> float:
+    """Energy the motors returned, η ∫ Σ max(−T_m ω, 0) dt [kJ]
+    (:func:`vdc.metrics.regenerated_energy`, η = 0.9)."""
+    return regenerated_energy(context.run, _motor_wheels(context)) / 1e3
+
+
+@_measure("-", SHARE)
+def regenerated_share(context: RunContext) -> float:
+    """The regenerated energy over the kinetic energy ½ m v₀² at the start."""
+    kinetic = 0.5 * context.parameters.mass * context.maneuver.initial_speed ** 2
+    return regenerated_energy_kj(context) * 1e3 / kinetic
 
 
 # ---------------------------------------------------------------- traction

@@ -78,7 +78,8 @@ PLANTS: dict[str, PlantType] = {
                              "params", takes_tires=False),
 }
 """Plant model name → its type."""
-ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicBrake"}
+ACTUATORS: dict[str, str] = {"hydraulic_brake": "vdc.plants.actuators:HydraulicBrake",
+                             "electric_motor": "vdc.plants.actuators:ElectricMotor"}
 """Actuators that may stand in front of the plant (``series(actuator, plant)``)."""
 CONTROLLERS: dict[str, ControllerType] = {
     "rule_based_abs": ControllerType("controllers.slip.abs_rule:RuleBasedABS", ("vehicle",)),
@@ -104,6 +105,8 @@ CONTROLLERS: dict[str, ControllerType] = {
     "chassis_coordinator": ControllerType(
         "controllers.chassis.coordinator:ChassisCoordinator", ("vehicle",),
         design_vehicle=True),
+    "regenerative_braking": ControllerType(
+        "controllers.chassis.regen:RegenerativeBraking", ("vehicle",)),
     "abs_on_sensors": ControllerType(
         "controllers.estimation.measured_abs:abs_on_measurements", ("vehicle",)),
     "tcs_on_sensors": ControllerType(

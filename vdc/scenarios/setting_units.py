@@ -223,6 +223,10 @@ SETTINGS: dict[str, Setting] = {
     "max_motor_torque_rate": _s("N*m/s", 1.0, 1e8, "largest motor torque rate at a wheel"),
     "max_brake_torque": _s("N*m", 0.0, 1e5, "largest brake torque of a wheel"),
     "rear_steer_cost": _s("-", 1e-3, 1e3, "rear steer's cost against the vectoring's"),
+    "fade_start_speed": _s("m/s", 0.1, 30.0, "speed below which regeneration fades"),
+    "fade_end_speed": _s("m/s", 0.0, 30.0, "speed at which regeneration is gone"),
+    "handover_time": _s("s", 1e-3, 2.0, "time a motor's braking share ramps in or out"),
+    "bandwidth": _s("Hz", 0.1, 1e4, "an electric motor's torque bandwidth"),
 }
 """Setting name → its unit and plausible range."""
 
