@@ -139,3 +139,25 @@ def test_bad_settings_are_refused_with_what_was_expected():
             DESIGN, cornering_stiffness_rear=0.5 * DESIGN.cornering_stiffness_front))
     with pytest.raises(ConfigError, match="four wheels"):
         ChassisCoordinator(vehicle=DESIGN, brake=HydraulicBrake(wheels=("fl", "fr")))
+
+
+def test_the_drivers_braking_goes_to_the_motors_first_and_the_rest_to_the_friction_brakes():
+    braking = {**STRAIGHT, "wheel_speed_fl": 70.0, "wheel_speed_fr": 70.0}
+    coordinator = ChassisCoordinator(vehicle=DESIGN, max_motor_torque_rate=1e9)
+    coordinator.law.moment = lambda measured: 0.0
+    gain = coordinator.brake.torque_gain
+    pedal = {f"brake_pressure_command_{w}": 40e5 for w in ("fl", "fr", "rl", "rr")}
+    values = coordinator.step(0.0, braking, pedal)  # 1000 N m asked of each front wheel
+    assert values["drive_torque_fl"] == pytest.approx(-1000.0, rel=1e-3)  # the motors brake
+    assert values["brake_pressure_command_fl"] == pytest.approx(0.0, abs=2e-3 * 40e5)
+    assert values["brake_pressure_command_rl"] == pytest.approx(40e5)  # no motor at the rear
+    hard = {name: 2.5 * value for name, value in pedal.items()}  # 2500 N m a wheel
+    values = coordinator.step(0.01, braking, hard)
+    motors = -(values["drive_torque_fl"] + values["drive_torque_fr"])
+    friction = gain * (values["brake_pressure_command_fl"] + values["brake_pressure_command_fr"])
+    assert motors == pytest.approx(2 * 1142.9, rel=1e-3)  # 80 kW at 70 rad/s
+    assert motors + friction == pytest.approx(5000.0, rel=1e-3)  # the demand, all of it
+    slow = {**braking, "vx": 1.0, "wheel_speed_fl": 3.0, "wheel_speed_fr": 3.0}
+    values = ChassisCoordinator(vehicle=DESIGN, max_motor_torque_rate=1e9).step(0.0, slow, pedal)
+    assert values["drive_torque_fl"] == pytest.approx(0.0, abs=1.0)  # faded out
+    assert gain * values["brake_pressure_command_fl"] == pytest.approx(1000.0, rel=1e-3)

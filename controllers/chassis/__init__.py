@@ -13,6 +13,7 @@ HOMES = {
     "RearWheelSteering": "rear_steer",
     "RolloverStabilityControl": "rollover",
     "RegenerativeBraking": "regen",
+    "regeneration_fade": "regen",
     "AXLES": "torque_vectoring",
     "ChassisCoordinator": "coordinator",
     "CoordinatorRecord": "coordinator",

@@ -14,7 +14,7 @@ Per sample (``dt``):
    (solved in each actuator's moment share b_j u_j [kN m]) with the yaw effectiveness
    b = (−m_l, −m_r, −l_r C_r) (a drive force F at a corner of yaw
    arm m_i yaws the car by −m_i F; a rear steer angle by −l_r C_r δ_r, the rear axle's
-   cornering stiffness C_r), the driver's axle torque S kept (W_F), each actuator's limit L_j
+   cornering stiffness C_r), the axle torque S asked for kept (W_F), each actuator's limit L_j
    (a motor's torque and power and the tyre's friction circle beside its lateral force; the
    rear steer's angle, and the angle C_r δ_r that takes the rear axle's lateral force to
    ±μ F_z,r: a linear effectiveness promises a moment that saturated rear tyres do not give,
@@ -26,6 +26,13 @@ Per sample (``dt``):
 3. **stage 2**: the part of M_z that stage 1 could not give, beyond a dead band (2 % of M_z
    and 50 N m), goes to the brakes through ESC's QP brake allocation
    (:class:`controllers.yaw.brake_allocation.QPAllocation`), on top of the driver's pressure.
+
+The longitudinal force asked for is the driver's: S is the axle's drive torque minus the
+braking demand k_p p_d of its two wheels, so the motors brake by regeneration first (faded out
+between ``fade_start_speed`` and ``fade_end_speed``, as
+:class:`controllers.chassis.regen.RegenerativeBraking` fades them). What they could not brake
+of that demand goes to those two wheels' friction brakes in equal shares (an unequal share
+would undo the vectoring's moment); the other wheels get the driver's pressure.
 
 So the car is braked only when the vectoring and the rear steer are saturated, failed (their
 limit set to zero) or not fitted. Every solution is checked against its bounds and recorded
@@ -52,6 +59,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sparse
 
+from controllers.chassis.regen import regeneration_fade
 from controllers.chassis.torque_vectoring import AXLES
 from controllers.predictive.osqp_session import OSQPSession
 from controllers.yaw.brake_allocation import QPAllocation, brake_force_limits, yaw_moment_arms
@@ -63,7 +71,8 @@ from controllers.yaw.yaw_moment import (
 )
 from vdc.conventions import WHEELS
 from vdc.cornering import understeer_gradient, yaw_rate_gain
-from vdc.errors import ConfigError, SolverError
+from vdc.errors import ConfigError, ParameterError, SolverError
+from vdc.maneuvers import KPH
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
 from vdc.validation import instance_argument, nonnegative_argument, positive_argument
@@ -155,6 +164,9 @@ class ChassisCoordinator:
         Per wheel [N m] (0: the brakes are not used).
     rear_steer_cost : float
         c of the rear steer against the vectoring's 1 [-].
+    fade_start_speed, fade_end_speed : float
+        The motors' braking fades out between these speeds [m/s] (the friction brake holds
+        the car at standstill).
     brake : HydraulicBrake
         Its ``torque_gain`` turns brake torque into pressure command.
     assumed_mu : float
@@ -173,7 +185,9 @@ class ChassisCoordinator:
     Measures ``vx``, ``vy``, ``yaw_rate``, ``side_slip`` and each wheel's ``normal_load_<w>``,
     ``tire_force_y_<w>``, ``wheel_speed_<w>``; reads the driver's ``steer_front``, the
     vectoring axle's ``drive_torque_<w>`` and every ``brake_pressure_command_<w>`` from the
-    manoeuvre; commands those and ``steer_rear``; publishes :data:`PUBLISHED_UNITS`.
+    manoeuvre; commands those and ``steer_rear``; publishes :data:`PUBLISHED_UNITS`. Its
+    motors are the vehicle's ``drive_torque_<w>`` inputs (ideal), not an
+    :class:`vdc.plants.ElectricMotor` block.
     """
 
     vehicle: VehicleParams
@@ -186,6 +200,8 @@ class ChassisCoordinator:
     max_rear_steer_rate: float = math.radians(30.0)
     max_brake_torque: float = 3000.0
     rear_steer_cost: float = 10.0
+    fade_start_speed: float = 15.0 * KPH
+    fade_end_speed: float = 5.0 * KPH
     brake: HydraulicBrake = field(default_factory=HydraulicBrake)
     assumed_mu: float = 1.0
     reference_bound_factor: float = YAW_RATE_BOUND_FACTOR
@@ -210,6 +226,9 @@ class ChassisCoordinator:
         for name, unit in (("max_motor_torque", "N m"), ("max_rear_steer", "rad"),
                            ("max_brake_torque", "N m")):
             nonnegative_argument(name, getattr(self, name), unit)
+        if not 0 < self.fade_end_speed < self.fade_start_speed:
+            raise ParameterError(f"the fade needs 0 < fade_end_speed < fade_start_speed; got "
+                                 f"{self.fade_end_speed!r} and {self.fade_start_speed!r} m/s")
         for name, unit in (("max_motor_power", "W"), ("max_motor_torque_rate", "N m/s"),
                            ("max_rear_steer_rate", "rad/s"), ("rear_steer_cost", "-"),
                            ("assumed_mu", "-"), ("dt", "s")):
@@ -277,6 +296,7 @@ class ChassisCoordinator:
             costs.append(self.rear_steer_cost)
         effect, limits, rates = (np.array(v, dtype=float) for v in (effect, limits, rates))
         low_limit, high_limit = -limits, limits.copy()
+        low_limit[:2] *= regeneration_fade(y["vx"], self.fade_start_speed, self.fade_end_speed)
         if self.rear_steer:  # the rear axle's force may move only as far as its grip
             lateral = y["tire_force_y_rl"] + y["tire_force_y_rr"]
             grip = self.assumed_mu * (max(y["normal_load_rl"], 0.0)
@@ -319,7 +339,11 @@ class ChassisCoordinator:
                    "yaw_rate_reference": self.reference.value,
                    "yaw_rate_error": y["yaw_rate"] - self.reference.value}
         moment = float(self.law.moment(signals))
-        total = sum(float(r.get(name, 0.0)) for name in self._drives)
+        gain, radius = self.brake.torque_gain, self.vehicle.wheel_radius
+        demand = {w: gain * max(float(r.get(f"brake_pressure_command_{w}", 0.0)), 0.0)
+                  for w in self.wheels}
+        total = (sum(float(r.get(name, 0.0)) for name in self._drives)
+                 - sum(demand.values()))  # braking is asked of the motors first
         solution, lower, upper, given, status, effect = self._stage_one(moment, total, y, steer)
         self._last = solution
         shortfall = moment - given
@@ -334,14 +358,17 @@ class ChassisCoordinator:
         brake_moment = float(yaw_moment_arms(self.vehicle, steer) @ brake_forces)
         self.records.append(CoordinatorRecord(float(t), self.stage_names, solution, lower,
                                               upper, brake_forces, brake_limits, status))
-        radius = self.vehicle.wheel_radius
         commands = {name: float(force * radius) for name, force in zip(
             self._drives, solution[:2], strict=True)}
         if self.rear_steer:
             commands["steer_rear"] = float(solution[2])
-        gain = self.brake.torque_gain
-        for name, force in zip(self._brakes, brake_forces, strict=True):
-            commands[name] = float(r.get(name, 0.0)) + float(force) * radius / gain
+        # what the motors could not brake of the driver's demand, shared by their wheels'
+        # friction brakes equally (an unequal share would undo the vectoring's moment)
+        achieved = sum(commands[name] for name in self._drives)
+        friction = min(max(achieved - total, 0.0), sum(demand.values())) / len(self.wheels)
+        for wheel, name, force in zip(WHEELS, self._brakes, brake_forces, strict=True):
+            driver = friction / gain if wheel in demand else float(r.get(name, 0.0))
+            commands[name] = driver + float(force) * radius / gain
         return {**commands, "coordinator_yaw_rate_reference": self.reference.value,
                 "coordinator_yaw_moment": moment,
                 "coordinator_moment_vectoring": float(effect[:2] @ solution[:2]),

@@ -43,10 +43,26 @@ from vdc.plants import ElectricMotor, HydraulicBrake
 from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, positive_argument
 
-__all__ = ["RegenerativeBraking"]
+__all__ = ["RegenerativeBraking", "regeneration_fade"]
 
 SLOWEST_WHEEL = 1.0
 """[rad/s] Floor on |ω| in the motor's power limit P_max / |ω|."""
+
+
+def regeneration_fade(speed, start: float, end: float):
+    """f(v) = clip((v − v_off) / (v_on − v_off), 0, 1): the share of a motor's braking left at
+    ``speed`` [m/s] between ``start`` v_on and ``end`` v_off [m/s]; on numbers or symbols.
+
+    Parameters
+    ----------
+    speed : float or casadi.SX
+        v_x [m/s].
+    start : float
+        v_on [m/s].
+    end : float
+        v_off [m/s].
+    """
+    return bk.clip((speed - end) / (start - end), 0.0, 1.0)
 
 
 @dataclass(kw_only=True)
@@ -141,8 +157,7 @@ class RegenerativeBraking(SampledController):
         gain, size, count = self.brake.torque_gain, self.abs.memory_size, len(self.wheels)
         shares = [memory[size + i] for i in range(count)]
         engaged = [memory[size + count + i] for i in range(count)]
-        fade = bk.clip((y["vx"] - self.fade_end_speed)
-                       / (self.fade_start_speed - self.fade_end_speed), 0.0, 1.0)
+        fade = regeneration_fade(y["vx"], self.fade_start_speed, self.fade_end_speed)
         friction = {name: r[name] for name in self.demands}
         regen = {}
         for i, wheel in enumerate(self.wheels):
