@@ -336,9 +336,11 @@ def regenerated_energy_kj(context: RunContext) -> float:
     return regenerated_energy(context.run, _motor_wheels(context)) / 1e3
 
 
-@_measure("-", SHARE)
+@_measure("-", PHYSICAL)
 def regenerated_share(context: RunContext) -> float:
-    """The regenerated energy over the kinetic energy ½ m v₀² at the start."""
+    """The regenerated energy over the kinetic energy ½ m v₀² at the start (judged to 0.1 % of
+    its value, as the energy is: a hard stop on low friction returns under 1 %, where the
+    absolute tolerance of the ratios of order one would hide any change)."""
     kinetic = 0.5 * context.parameters.mass * context.maneuver.initial_speed ** 2
     return regenerated_energy_kj(context) * 1e3 / kinetic
 
