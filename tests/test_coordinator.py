@@ -139,6 +139,10 @@ def test_bad_settings_are_refused_with_what_was_expected():
             DESIGN, cornering_stiffness_rear=0.5 * DESIGN.cornering_stiffness_front))
     with pytest.raises(ConfigError, match="four wheels"):
         ChassisCoordinator(vehicle=DESIGN, brake=HydraulicBrake(wheels=("fl", "fr")))
+    with pytest.raises(ConfigError, match="max_rear_steer, rear_steer_cost would not be used "
+                                          "without rear_steer"):
+        ChassisCoordinator(vehicle=DESIGN, rear_steer=False, max_rear_steer=0.05,
+                           rear_steer_cost=3.0)
 
 
 def test_the_drivers_braking_goes_to_the_motors_first_and_the_rest_to_the_friction_brakes():

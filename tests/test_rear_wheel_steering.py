@@ -180,6 +180,16 @@ def test_bad_settings_are_refused_with_what_was_expected():
         RearWheelSteering(vehicle=DESIGN, max_rear_steer=0.0)
     with pytest.raises(ParameterError, match="dt"):
         RearWheelSteering(vehicle=DESIGN, dt=-0.01)
+    with pytest.raises(ConfigError, match="max_front_overlay would not be used without "
+                                          "front_overlay"):
+        RearWheelSteering(vehicle=DESIGN, max_front_overlay=0.02)
+    with pytest.raises(ConfigError, match="steer_weight would not be used without feedback"):
+        RearWheelSteering(vehicle=DESIGN, feedback=False, steer_weight=10.0)
+
+
+def test_a_run_without_the_drivers_steer_is_refused():
+    with pytest.raises(ConfigError, match="'steer_front' from the driver"):
+        simulate(CAR, {"rws": RearWheelSteering(vehicle=DESIGN)}, {"mu_fl": 1.0}, t_final=0.1)
 
 
 def test_a_plant_without_rear_steer_is_refused_by_name():

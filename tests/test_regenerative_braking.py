@@ -133,6 +133,12 @@ def test_bad_settings_are_refused_with_what_was_expected():
         RegenerativeBraking(vehicle=CAR.vehicle, handover_time=0.0)
     with pytest.raises(ConfigError, match="four wheels"):
         RegenerativeBraking(vehicle=CAR.vehicle, brake=HydraulicBrake(wheels=("fl", "fr")))
+    with pytest.raises(ParameterError, match="motor_wheels"):
+        RegenerativeBraking(vehicle=CAR.vehicle, motor_wheels=("fl", "fl"))
+    with pytest.raises(ConfigError, match="motor_torque_command_rl"):  # no motor at the rear
+        simulate(PLANT, {"brakes": RegenerativeBraking(vehicle=CAR.vehicle,
+                                                       motor_wheels=("rl", "rr"))},
+                 pedal_braking(), t_final=0.01, plant_dt=PLANT_DT)
     with pytest.raises(ParameterError, match="wheels"):
         ElectricMotor(wheels=("fl", "xx"))
     with pytest.raises(ParameterError, match="bandwidth"):

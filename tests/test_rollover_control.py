@@ -150,6 +150,9 @@ def test_bad_settings_are_refused_with_what_was_expected():
         RolloverStabilityControl(lead_time=-0.1)
     with pytest.raises(ParameterError, match="rate_filter_time"):
         RolloverStabilityControl(rate_filter_time=0.0)
+    with pytest.raises(ConfigError, match="rate_filter_time would not be used with "
+                                          "lead_time = 0"):
+        RolloverStabilityControl(lead_time=0.0, rate_filter_time=0.1)
     with pytest.raises(ParameterError, match="max_torque"):
         RolloverStabilityControl(max_torque=0.0)
     with pytest.raises(ConfigError, match="front wheels"):

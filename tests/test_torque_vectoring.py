@@ -181,3 +181,15 @@ def test_the_drivers_publish_what_a_vectoring_splits_when_asked():
     sample = driver.step(0.0, y, {})
     assert driver.published_names == ("driver_steer",)
     assert sample["driver_steer"] == sample["steer_front"] != 0.0
+
+
+def test_a_steer_or_demand_signal_the_run_does_not_give_is_refused_not_read_as_zero():
+    test = sine_with_dwell_test(CAR.vehicle, 90.0, 80.0, None)
+    with pytest.raises(ConfigError, match="'driver_steer' from the driver"):
+        simulate(CAR, {"tv": TorqueVectoring(vehicle=DESIGN, steer_signal="driver_steer")},
+                 test, t_final=0.1)
+    with pytest.raises(ConfigError, match="'drive_torque_demand' from the driver"):
+        simulate(CAR, {"tv": TorqueVectoring(vehicle=DESIGN,
+                                             demand_signal="drive_torque_demand")},
+                 test, t_final=0.1)
+

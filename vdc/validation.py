@@ -14,7 +14,7 @@ import math
 from collections.abc import Iterable
 from numbers import Real
 
-from vdc.errors import ChoiceError, ParameterError, did_you_mean
+from vdc.errors import ChoiceError, ConfigError, ParameterError, did_you_mean
 
 __all__ = [
     "choice_argument",
@@ -22,6 +22,7 @@ __all__ = [
     "instance_argument",
     "nonnegative_argument",
     "positive_argument",
+    "refuse_unused_settings",
     "require_finite_fields",
     "require_in_range",
     "require_nonnegative",
@@ -224,3 +225,28 @@ def known_fields(cls: type) -> type:
 
     cls.__init__ = checked_init
     return cls
+
+
+def refuse_unused_settings(obj: object, names: Iterable[str], reason: str) -> None:
+    """A ConfigError naming the fields of the dataclass ``obj`` among ``names`` that are set
+    away from their defaults although the object will not use them (``reason``: why not), so
+    that a value is never accepted and then ignored.
+
+    Parameters
+    ----------
+    obj : object
+        A dataclass instance.
+    names : iterable of str
+        Its fields that go unused.
+    reason : str
+        Why they go unused, as the end of a sentence ("without front_overlay").
+    """
+    defaults = {f.name: f.default if f.default is not dataclasses.MISSING
+                else f.default_factory() for f in dataclasses.fields(obj)
+                if f.default is not dataclasses.MISSING
+                or f.default_factory is not dataclasses.MISSING}
+    changed = [name for name in names if getattr(obj, name) != defaults[name]]
+    if changed:
+        raise ConfigError(f"{type(obj).__name__}: {', '.join(changed)} would not be used "
+                          f"{reason}; leave {'them' if len(changed) > 1 else 'it'} at the "
+                          f"default or change that")

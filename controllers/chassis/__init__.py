@@ -18,6 +18,8 @@ HOMES = {
     "ChassisCoordinator": "coordinator",
     "CoordinatorRecord": "coordinator",
     "TorqueVectoring": "torque_vectoring",
+    "wheel_torque_limit": "torque_vectoring",
+    "yaw_tracking": "torque_vectoring",
     "rear_steer_design_model": "rear_steer",
     "zero_side_slip_ratio": "rear_steer",
 }

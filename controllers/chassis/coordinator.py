@@ -60,14 +60,12 @@ import numpy as np
 import scipy.sparse as sparse
 
 from controllers.chassis.regen import regeneration_fade
-from controllers.chassis.torque_vectoring import AXLES
+from controllers.chassis.torque_vectoring import AXLES, wheel_torque_limit, yaw_tracking
 from controllers.predictive.osqp_session import OSQPSession
 from controllers.yaw.brake_allocation import QPAllocation, brake_force_limits, yaw_moment_arms
-from controllers.yaw.esc_reference import YAW_RATE_BOUND_FACTOR, YawRateReference
+from controllers.yaw.esc_reference import YAW_RATE_BOUND_FACTOR
 from controllers.yaw.yaw_moment import (
     DEFAULT_MOMENT_WEIGHT,
-    DEFAULT_TRACKING_WEIGHTS,
-    LQRYawMoment,
 )
 from vdc.conventions import WHEELS
 from vdc.cornering import understeer_gradient, yaw_rate_gain
@@ -75,7 +73,12 @@ from vdc.errors import ConfigError, ParameterError, SolverError
 from vdc.maneuvers import KPH
 from vdc.params import VehicleParams
 from vdc.plants import HydraulicBrake
-from vdc.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import (
+    instance_argument,
+    nonnegative_argument,
+    positive_argument,
+    refuse_unused_settings,
+)
 
 __all__ = ["ChassisCoordinator", "CoordinatorRecord"]
 
@@ -87,8 +90,6 @@ REGULARISATION = 1e-3
 """ε on each actuator's moment share (kN m)²."""
 DEAD_BAND = (0.02, 50.0)
 """(share of M_z, N m): the stage-1 shortfall below which the brakes stay off."""
-SLOWEST_WHEEL = 1.0
-"""[rad/s] Floor on |ω| in a motor's power limit P_max / |ω|."""
 BOUND_SLACK = 1e-6
 """Relative slack of the bound check on a solution (OSQP's tolerance)."""
 PUBLISHED_UNITS = {"coordinator_yaw_rate_reference": "rad/s", "coordinator_yaw_moment": "N m",
@@ -233,6 +234,9 @@ class ChassisCoordinator:
                            ("max_rear_steer_rate", "rad/s"), ("rear_steer_cost", "-"),
                            ("assumed_mu", "-"), ("dt", "s")):
             positive_argument(name, getattr(self, name), unit)
+        if not self.rear_steer:
+            refuse_unused_settings(self, ("max_rear_steer", "max_rear_steer_rate",
+                                          "rear_steer_cost"), "without rear_steer")
         self.wheels = AXLES[self.axle]
         self._drives = tuple(f"drive_torque_{w}" for w in self.wheels)
         self._brakes = tuple(f"brake_pressure_command_{w}" for w in WHEELS)
@@ -244,13 +248,11 @@ class ChassisCoordinator:
         """What a sample measures."""
         self.demands = ("steer_front", *self._drives, *self._brakes)
         """What a sample reads of the driver (from ``r``)."""
+        self.required_demands = ("steer_front",)
+        """Of those, what the run must give (checked by the wiring): the driver's steer."""
         self.stage_names = (*self._drives, *(("steer_rear",) if self.rear_steer else ()))
         """Stage 1's actuators, in the order of :attr:`CoordinatorRecord.solution`."""
-        self.reference = YawRateReference(self.vehicle, self.assumed_mu,
-                                          bound_factor=self.reference_bound_factor, dt=self.dt)
-        self.law = LQRYawMoment(self.vehicle, self.dt,
-                                state_weights={**DEFAULT_TRACKING_WEIGHTS, **self.state_weights},
-                                moment_weight=self.moment_weight)
+        self.reference, self.law = yaw_tracking(self)
         self._brake_allocation = (QPAllocation(self.vehicle, self.max_brake_torque,
                                                self.assumed_mu)
                                   if self.max_brake_torque > 0 else None)
@@ -281,10 +283,8 @@ class ChassisCoordinator:
         arms = yaw_moment_arms(self.vehicle, steer)
         effect, limits, rates = [], [], []
         for wheel in self.wheels:
-            spin = max(abs(y[f"wheel_speed_{wheel}"]), SLOWEST_WHEEL)
-            grip = self.assumed_mu * max(y[f"normal_load_{wheel}"], 0.0)
-            spare = math.sqrt(max(grip * grip - y[f"tire_force_y_{wheel}"] ** 2, 0.0))
-            torque = min(self.max_motor_torque, self.max_motor_power / spin, radius * spare)
+            torque = float(wheel_torque_limit(y, wheel, self.max_motor_torque,
+                                              self.max_motor_power, self.assumed_mu, radius))
             effect.append(-arms[WHEELS.index(wheel)])
             limits.append(torque / radius)
             rates.append(self.max_motor_torque_rate * self.dt / radius)

@@ -55,7 +55,7 @@ from vdc.cornering import understeer_gradient
 from vdc.errors import ConfigError, ParameterError, did_you_mean
 from vdc.params import VehicleParams
 from vdc.symbolic_law import SampledController
-from vdc.validation import instance_argument, positive_argument
+from vdc.validation import instance_argument, positive_argument, refuse_unused_settings
 
 __all__ = ["DEFAULT_REAR_STEER_WEIGHTS", "RearWheelSteering", "rear_steer_design_model",
            "zero_side_slip_ratio"]
@@ -190,12 +190,19 @@ class RearWheelSteering(SampledController):
                            ("max_rear_steer_rate", "rad/s"), ("max_front_overlay", "rad"),
                            ("min_speed", "m/s"), ("tau", "s"), ("steer_weight", "1/rad²")):
             positive_argument(name, getattr(self, name), unit)
+        if not self.front_overlay:
+            refuse_unused_settings(self, ("max_front_overlay",), "without front_overlay")
+        if not self.feedback:
+            refuse_unused_settings(self, ("min_speed", "state_weights", "steer_weight",
+                                          "speeds"), "without feedback")
         self.output_names = ("steer_rear", "steer_front") if self.front_overlay else (
             "steer_rear",)
         self.reads = ("vx", "vy", "yaw_rate", "side_slip")
         """What a sample measures."""
-        self.demands = ("steer_front",)
-        """What a sample reads of the driver (from ``r``)."""
+        self.demands = self.required_demands = ("steer_front",)
+        """What a sample reads of the driver (from ``r``), which the run must give."""
+        self._gradient = understeer_gradient(self.vehicle)
+        """K [rad/(m/s²)] of the design vehicle."""
         self._decay = math.exp(-self.dt / self.tau)
         self._feedback = StateFeedback(self._schedule(), self.dt, limits={
             "steer_rear": (-self.max_rear_steer, self.max_rear_steer),
@@ -242,7 +249,7 @@ class RearWheelSteering(SampledController):
         ratio = zero_side_slip_ratio(vehicle, speed)
         front = driver / (1.0 - ratio) if self.front_overlay else driver
         rear_feedforward = ratio * front
-        gain = speed / (vehicle.wheelbase + understeer_gradient(vehicle) * speed * speed)
+        gain = speed / (vehicle.wheelbase + self._gradient * speed * speed)
         reference = self._decay * memory[0] + (1.0 - self._decay) * gain * (
             front - rear_feedforward)
         on = speed >= self.min_speed

@@ -39,7 +39,7 @@ from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, ParameterError
 from vdc.maneuvers import KPH
 from vdc.params import VehicleParams
-from vdc.plants import ElectricMotor, HydraulicBrake
+from vdc.plants import HydraulicBrake
 from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, positive_argument
 
@@ -74,8 +74,12 @@ class RegenerativeBraking(SampledController):
     ----------
     vehicle : VehicleParams
         The vehicle (wheel radius for its ABS).
-    motor : ElectricMotor
-        The motors: their wheels and torque limit.
+    motor_wheels : tuple of str
+        The wheels with a motor (those of the plant's :class:`~vdc.plants.ElectricMotor`:
+        another wheel is refused by the wiring, having no motor command).
+    max_motor_torque : float
+        T_max per motor at the wheel [N m]: the blender asks no more (the motor block's own
+        limit clips what it is asked beyond its own).
     max_motor_power : float
         P_max per motor [W].
     brake : HydraulicBrake
@@ -97,7 +101,8 @@ class RegenerativeBraking(SampledController):
     """
 
     vehicle: VehicleParams
-    motor: ElectricMotor = field(default_factory=ElectricMotor)
+    motor_wheels: tuple[str, ...] = ("fl", "fr")
+    max_motor_torque: float = 1200.0
     max_motor_power: float = 80e3
     brake: HydraulicBrake = field(default_factory=HydraulicBrake)
     fade_start_speed: float = 15.0 * KPH
@@ -108,20 +113,24 @@ class RegenerativeBraking(SampledController):
 
     def __post_init__(self) -> None:
         instance_argument("vehicle", self.vehicle, VehicleParams)
-        instance_argument("motor", self.motor, ElectricMotor)
         instance_argument("brake", self.brake, HydraulicBrake)
         if tuple(self.brake.wheels) != WHEELS:
             raise ConfigError(f"the blender brakes the four wheels {WHEELS}; the brake "
                               f"actuator has {tuple(self.brake.wheels)}")
-        for name, unit in (("max_motor_power", "W"), ("fade_start_speed", "m/s"),
-                           ("fade_end_speed", "m/s"), ("handover_time", "s"), ("dt", "s")):
+        if not self.motor_wheels or not set(self.motor_wheels) <= set(WHEELS) or len(
+                set(self.motor_wheels)) != len(self.motor_wheels):
+            raise ParameterError(f"motor_wheels must be distinct names of {WHEELS}; got "
+                                 f"{self.motor_wheels!r}")
+        for name, unit in (("max_motor_torque", "N m"), ("max_motor_power", "W"),
+                           ("fade_start_speed", "m/s"), ("fade_end_speed", "m/s"),
+                           ("handover_time", "s"), ("dt", "s")):
             positive_argument(name, getattr(self, name), unit)
         if not self.fade_end_speed < self.fade_start_speed:
             raise ParameterError(f"fade_end_speed must lie below fade_start_speed; got "
                                  f"{self.fade_end_speed!r} and {self.fade_start_speed!r} m/s")
         self.abs = RuleBasedABS(self.vehicle, build_rate=self.brake.build_rate, dt=self.dt)
         """The ABS that modulates the friction demands."""
-        self.wheels = tuple(self.motor.wheels)
+        self.wheels = tuple(self.motor_wheels)
         self._motors = tuple(f"motor_torque_command_{w}" for w in self.wheels)
         self.output_names = (*self.abs.output_names, *self._motors)
         self.published_names = (*self.abs.published_names,
@@ -163,7 +172,7 @@ class RegenerativeBraking(SampledController):
         for i, wheel in enumerate(self.wheels):
             demand = gain * bk.maximum(r[f"brake_pressure_command_{wheel}"], 0.0)
             spin = bk.safe_positive(bk.abs_(y[f"wheel_speed_{wheel}"]), SLOWEST_WHEEL)
-            capacity = bk.minimum(self.motor.max_torque, self.max_motor_power / spin)
+            capacity = bk.minimum(self.max_motor_torque, self.max_motor_power / spin)
             regen[wheel] = shares[i] * fade * bk.minimum(demand, capacity)
             friction[f"brake_pressure_command_{wheel}"] = (
                 r[f"brake_pressure_command_{wheel}"] - regen[wheel] / gain)

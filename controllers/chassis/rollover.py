@@ -48,7 +48,12 @@ from vdc.conventions import WHEELS
 from vdc.errors import ConfigError, ParameterError
 from vdc.plants import HydraulicBrake
 from vdc.symbolic_law import SampledController
-from vdc.validation import instance_argument, nonnegative_argument, positive_argument
+from vdc.validation import (
+    instance_argument,
+    nonnegative_argument,
+    positive_argument,
+    refuse_unused_settings,
+)
 
 __all__ = ["RolloverStabilityControl"]
 
@@ -111,6 +116,8 @@ class RolloverStabilityControl(SampledController):
             raise ParameterError(f"the ratios must satisfy 0 < ltr_on < ltr_full <= 1; got "
                                  f"ltr_on = {self.ltr_on!r}, ltr_full = {self.ltr_full!r}")
         nonnegative_argument("lead_time", self.lead_time, "s")
+        if self.lead_time == 0:
+            refuse_unused_settings(self, ("rate_filter_time",), "with lead_time = 0")
         self._decay = math.exp(-self.dt / positive_argument("rate_filter_time",
                                                             self.rate_filter_time, "s"))
         positive_argument("max_torque", self.max_torque, "N m")

@@ -58,7 +58,7 @@ from vdc.params import VehicleParams
 from vdc.symbolic_law import SampledController
 from vdc.validation import instance_argument, positive_argument
 
-__all__ = ["AXLES", "TorqueVectoring"]
+__all__ = ["AXLES", "TorqueVectoring", "wheel_torque_limit", "yaw_tracking"]
 
 AXLES = {"front": ("fl", "fr"), "rear": ("rl", "rr")}
 """The driven axle by name → its (left, right) wheels."""
@@ -67,6 +67,51 @@ SLOWEST_WHEEL = 1.0
 PUBLISHED_UNITS = {"tv_yaw_rate_reference": "rad/s", "tv_yaw_moment_request": "N m",
                    "tv_yaw_moment": "N m"}
 """What a sample publishes, with units: r_d, the LQR's M_z and the M_z the split achieves."""
+
+
+def wheel_torque_limit(y, wheel: str, max_torque: float, max_power: float, mu: float,
+                       radius: float):
+    """|T_w| ≤ min(T_max, P_max / |ω_w|, R √((μ F_z,w)² − F_y,w²)) [N m]: what a motor at
+    ``wheel`` may give either way, by its torque and power and by what the friction circle
+    leaves beside the tyre's lateral force; on numbers or symbols.
+
+    Parameters
+    ----------
+    y : mapping
+        ``normal_load_<w>``, ``tire_force_y_<w>`` [N] and ``wheel_speed_<w>`` [rad/s].
+    wheel : str
+        The wheel.
+    max_torque : float
+        T_max at the wheel [N m].
+    max_power : float
+        P_max [W].
+    mu : float
+        Road friction assumed [-].
+    radius : float
+        R [m].
+    """
+    spin = bk.safe_positive(bk.abs_(y[f"wheel_speed_{wheel}"]), SLOWEST_WHEEL)
+    grip = (mu * bk.maximum(y[f"normal_load_{wheel}"], 0.0)) ** 2
+    spare = bk.sqrt(bk.maximum(grip - y[f"tire_force_y_{wheel}"] ** 2, 0.0))
+    return bk.minimum(bk.minimum(max_torque, max_power / spin), radius * spare)
+
+
+def yaw_tracking(settings) -> tuple[YawRateReference, LQRYawMoment]:
+    """ESC's bounded yaw-rate reference and gain-scheduled LQR yaw-moment law, built from the
+    ``vehicle``, ``assumed_mu``, ``reference_bound_factor``, ``dt``, ``state_weights`` and
+    ``moment_weight`` of ``settings`` (a torque vectoring, a coordinator).
+
+    Parameters
+    ----------
+    settings : object
+        Has the six settings above.
+    """
+    reference = YawRateReference(settings.vehicle, settings.assumed_mu,
+                                 bound_factor=settings.reference_bound_factor, dt=settings.dt)
+    law = LQRYawMoment(settings.vehicle, settings.dt,
+                       state_weights={**DEFAULT_TRACKING_WEIGHTS, **settings.state_weights},
+                       moment_weight=settings.moment_weight)
+    return reference, law
 
 
 @dataclass(kw_only=True)
@@ -159,11 +204,9 @@ class TorqueVectoring(SampledController):
         self.demands = (self.steer_signal,
                         *((self.demand_signal,) if self.demand_signal else self.output_names))
         """What a sample reads of the driver (from ``r``)."""
-        self.reference = YawRateReference(self.vehicle, self.assumed_mu,
-                                          bound_factor=self.reference_bound_factor, dt=self.dt)
-        self.law = LQRYawMoment(self.vehicle, self.dt,
-                                state_weights={**DEFAULT_TRACKING_WEIGHTS, **self.state_weights},
-                                moment_weight=self.moment_weight)
+        self.required_demands = self.demands if self.demand_signal else (self.steer_signal,)
+        """Of those, what the run must give (checked by the wiring): the steer, the demand."""
+        self.reference, self.law = yaw_tracking(self)
         x, y = corner_positions(self.vehicle)
         self._positions = [(getattr(x, w), getattr(y, w)) for w in self.wheels]
         self.reset()
@@ -182,15 +225,9 @@ class TorqueVectoring(SampledController):
         y : mapping
             ``normal_load_<w>``, ``tire_force_y_<w>``, ``wheel_speed_<w>``.
         """
-        radius = self.vehicle.wheel_radius
-        limits = []
-        for wheel in self.wheels:
-            spin = bk.safe_positive(bk.abs_(y[f"wheel_speed_{wheel}"]), SLOWEST_WHEEL)
-            grip = (self.assumed_mu * bk.maximum(y[f"normal_load_{wheel}"], 0.0)) ** 2
-            spare = bk.sqrt(bk.maximum(grip - y[f"tire_force_y_{wheel}"] ** 2, 0.0))
-            limits.append(bk.minimum(bk.minimum(self.max_motor_torque,
-                                                self.max_motor_power / spin), radius * spare))
-        return limits
+        return [wheel_torque_limit(y, wheel, self.max_motor_torque, self.max_motor_power,
+                                   self.assumed_mu, self.vehicle.wheel_radius)
+                for wheel in self.wheels]
 
     def sample(self, memory, y, r):
         """One sample on numbers or CasADi symbols: (the next memory's entries, the commands

@@ -21,7 +21,9 @@ Wiring rule (by name, checked before anything runs):
   neither the signal table (:mod:`vdc.signals`) nor the controller's ``signal_units`` gives;
 - a controller that names what it reads (``reads``: a sensor, an estimator, a controller
   wired to measurements by :class:`~vdc.simulation.measured.Measured`) is checked before the run:
-  each name must be a plant output, a schedule, a reference or a published signal. A signal
+  each name must be a plant output, a schedule, a reference or a published signal; each of its
+  ``required_demands`` (the driver's signals it must not take as 0: a steer) a schedule, a
+  reference or a published signal. A signal
   published by a controller listed after the reader is read at its previous sample (0 before
   the first).
 
@@ -118,7 +120,9 @@ def _published_units(plant: Plant, controllers: dict, schedules: dict,
 
 
 def _check_reads(plant: Plant, controllers: dict, signals: set[str]) -> None:
-    """Raise on a signal a controller ``reads`` that nothing in the run gives."""
+    """Raise on a signal a controller ``reads`` that nothing in the run gives, and on one of
+    its ``required_demands`` (what it reads of ``r`` and must not take as 0) that no schedule,
+    reference or published signal gives."""
     available = {*plant.output_names, *signals}
     for key, controller in controllers.items():
         for name in tuple(getattr(controller, "reads", ()) or ()):
@@ -127,6 +131,12 @@ def _check_reads(plant: Plant, controllers: dict, signals: set[str]) -> None:
                     f"controller {key!r} reads {name!r}, which is no output of "
                     f"{type(plant).__name__}, schedule, reference or published signal of this "
                     f"run.{did_you_mean(name, sorted(available))}")
+        for name in tuple(getattr(controller, "required_demands", ()) or ()):
+            if name not in signals:
+                raise ConfigError(
+                    f"controller {key!r} reads {name!r} from the driver, which no schedule, "
+                    f"reference or published signal of this run gives (it would read 0)."
+                    f"{did_you_mean(name, sorted(signals))}")
 
 
 def _steps(value: float, plant_dt: float, what: str) -> int:
