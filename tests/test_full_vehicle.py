@@ -4,6 +4,7 @@ planar and ride plants in their limits."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 
 import casadi as ca
@@ -374,16 +375,23 @@ def test_a_relaxation_length_without_transient_tyres_is_refused():
 # ----------------------------------------------------------------- the suite's braking pair
 def test_abs_on_a_class_c_road_stops_longer_than_on_a_smooth_one():
     """The suite's pair on the 14-DOF car: the same stop, μ = 0.9, on a smooth road and on
-    ISO 8608 class C. The rough road swings the front wheel's load more than twice as much
-    and the ABS, which reads the swings as locking wheels, stops longer by what the guide
-    quotes; neither locks a wheel."""
+    ISO 8608 class C, read under the wheels where they are (the front left's road is the track
+    at the car's distance all the way to the stop). The rough road swings the front wheel's
+    load more than one and a half times as much and the ABS, which reads the swings as locking
+    wheels, stops longer by what the guide quotes; neither locks a wheel."""
     from quoted_numbers import check_quoted
+    from road_tracks import within_reach
 
-    from vdc.scenarios import run
+    from vdc.scenarios import builtin, run
+    from vdc.scenarios.assembly import road_profiles
 
-    smooth, rough = (run(name).metrics for name in ("abs_full_vehicle",
-                                                     "abs_full_vehicle_class_c"))
-    assert rough["front_load_variation"].value > 2 * smooth["front_load_variation"].value
+    smooth = run("abs_full_vehicle").metrics
+    rough_result = run("abs_full_vehicle_class_c")
+    rough = rough_result.metrics
+    (stop,) = rough_result.runs.values()  # the road under the front left is where the car is
+    left, _ = road_profiles(builtin("abs_full_vehicle_class_c").spec)
+    assert within_reach(left, stop["x_position"], stop["road_displacement_fl"])
+    assert rough["front_load_variation"].value > 1.5 * smooth["front_load_variation"].value
     ratio = rough["stopping_distance_m"].value / smooth["stopping_distance_m"].value
     assert ratio > 1.05
     check_quoted("full_vehicle.class_c_over_smooth", ratio)
@@ -462,3 +470,53 @@ def test_linearised_stiff_its_handling_modes_are_the_planar_cars_and_the_yaw_rol
     slow = sorted(model, key=abs)[:2]
     assert _matched(found, slow) < 0.015
     assert _matched(planar, slow) > 0.5 * _matched(found, slow)  # the planar car's own gap
+
+
+def test_the_h2_suspension_on_the_14_dof_car_cuts_wk_as_on_the_full_car():
+    """The full-car H2 design acting on the 14-DOF car held at 72 km/h over class C: the
+    passive car's W_k is the suite's constant, the H2 cuts it by more than 20 % with the tyre
+    load inside a third of the static, and it lands within 10 % of what the same design does
+    on FullCar over the same road (ride_full_car_h2): one controller, two plants."""
+    import copy
+
+    from vdc.scenarios import run
+    from vdc.scenarios.builtin_suite import BUILTIN_TABLES, PASSIVE_FULL_VEHICLE_WK
+    from vdc.scenarios.collection import Scenario
+    from vdc.scenarios.spec import parse_spec
+
+    passive_table = copy.deepcopy(BUILTIN_TABLES["ride_full_vehicle_h2"])
+    del passive_table["controllers"]["h2"]
+    passive = Scenario(parse_spec(passive_table, "test")).run().metrics
+    active = run("ride_full_vehicle_h2").metrics
+    full_car = run("ride_full_car_h2").metrics
+    wk = passive["wk_weighted_rms_m_s2"].value
+    assert wk == pytest.approx(PASSIVE_FULL_VEHICLE_WK, abs=1e-3)
+    assert passive["final_speed_m_s"].value == pytest.approx(20.0, abs=0.1)  # held
+    assert active["wk_weighted_rms_m_s2"].value <= 0.8 * wk
+    assert active["dynamic_tire_load_ratio"].value <= 1 / 3
+    assert active["wk_weighted_rms_m_s2"].value == pytest.approx(
+        full_car["wk_weighted_rms_m_s2"].value, rel=0.10)
+
+
+def test_the_rough_road_sine_with_dwell_series_uses_the_level_road_base_amplitude():
+    """FMVSS 126 characterises the car on the level test surface: the rough-road series' A is
+    the slowly increasing steer's on the same 14-DOF car without the road (the rough road's
+    own a_y crosses 0.3 g early and would give a smaller A)."""
+    import copy
+
+    from vdc.maneuvers.fmvss126 import base_amplitude
+    from vdc.scenarios import BASELINE_FILE
+    from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+    from vdc.scenarios.collection import Scenario
+    from vdc.scenarios.spec import parse_spec
+
+    name = "esc_lqr_sine_with_dwell_full_vehicle_class_c"
+    level_table = copy.deepcopy(BUILTIN_TABLES[name])
+    del level_table["road"]
+    level = Scenario(parse_spec(level_table, "test")).assemble()
+    recorded = json.loads(BASELINE_FILE.read_text(encoding="utf-8"))["scenarios"][name]
+    level_amplitude = base_amplitude(level.plant, level.parameters)
+    assert recorded["metrics"]["base_amplitude_deg"]["value"] == pytest.approx(
+        level_amplitude, rel=1e-9)
+    rough = Scenario(parse_spec(BUILTIN_TABLES[name], "test")).assemble()
+    assert base_amplitude(rough.plant, rough.parameters) < 0.9 * level_amplitude

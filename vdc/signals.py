@@ -81,6 +81,8 @@ QUANTITIES: dict[str, Quantity] = {
     "load_transfer_ay": _q("a_y,lag", "m/s²", "lagged a_y that sets the lateral load transfer"),
     "load_transfer_ratio": _q("LTR", "-", "(F_z,right − F_z,left) / ΣF_z; ±1 is a side lifted "
                               "off"),
+    "side_lift": _q("h_lift", "m", "height above the road of the lower contact point of the "
+                    "side whose two wheels are higher (> 0: both wheels of a side off)"),
     # steering, driver, path
     "steer_front": _q("δ_f", "rad", "road-wheel steer angle of the front axle, left +"),
     "steer_rear": _q("δ_r", "rad", "road-wheel steer angle of the rear axle, left +"),

@@ -675,7 +675,8 @@ def pedal_braking(speed_kph: float = 100.0, pressure_bar: float = 150.0, start: 
 
 
 def road_ride(speed_kph: float = 72.0, duration: float = 10.0) -> Maneuver:
-    """Driving at constant speed over the scenario's road profile (ride plants).
+    """Driving at constant speed over the scenario's road profile (ride plants, and the 14-DOF
+    car with a speed driver holding ``speed_reference``).
 
     The road displacement under each wheel is added from the road profile, the rear wheels
     lagging the front ones by the wheelbase over the speed
@@ -688,8 +689,9 @@ def road_ride(speed_kph: float = 72.0, duration: float = 10.0) -> Maneuver:
     duration : float
         Length of the run [s].
     """
-    return Maneuver("road_ride", {}, positive_argument("duration", duration, "s"),
-                    _speed(speed_kph))
+    speed = _speed(speed_kph)
+    return Maneuver("road_ride", {}, positive_argument("duration", duration, "s"), speed,
+                    references={"speed_reference": speed})
 
 
 MANEUVERS: dict[str, Callable[..., Maneuver]] = {

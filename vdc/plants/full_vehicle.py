@@ -48,6 +48,15 @@ slip angles as :class:`~vdc.plants.PlanarVehicle`), optionally transient
 brake and rolling-resistance torques act between a wheel and its carrier, which takes the
 reaction to the spin's acceleration. The aerodynamic drag acts at the sprung centre of
 gravity. Gravity acts on every mass. Zero states are the static equilibrium on a level road.
+
+**The road under the wheels.** Without a ``road`` the road heights are the inputs
+``road_displacement_<w>``. With ``road`` = (left, right) :class:`~vdc.maneuvers.roads.RoadProfile`
+tracks, each contact point reads its track at the distance it has travelled over the ground,
+s_w = X_w − x_fl (its ground x less the front axle's at rest: the front wheels start at 0, the
+rear at −L, as :func:`~vdc.maneuvers.roads.wheel_road_inputs`), by linear interpolation (0
+off the profile, as :class:`RoadProfile`), and ``road_displacement_<w>`` are outputs. So the
+road a braking or turning car meets is the one under its wheels where they are: a schedule in
+time at the start speed would run the road past a slowing car at that speed.
 """
 
 from __future__ import annotations
@@ -73,6 +82,7 @@ from vdc.conventions import (
     longitudinal_slip,
 )
 from vdc.errors import ParameterError
+from vdc.maneuvers.roads import RoadProfile
 from vdc.params import FullCarParams
 from vdc.params.presets import preset
 from vdc.plants.base import Plant
@@ -106,6 +116,16 @@ COORDINATES = ("x_position", "y_position", "yaw_angle", "heave", "roll_angle", "
 SPEEDS = ("vx", "vy", "yaw_rate", "heave_velocity", "roll_rate", "pitch_rate",
           *corner_signal_names("suspension_velocity"))
 """The generalised speeds u: planar velocities in the vehicle frame, then the q̇ of the rest."""
+ROAD_EDGE = 1e-6
+"""[m] Where the road's interpolation steps to 0 just off a profile's ends (as ``np.interp``
+with 0 outside); the level beyond is held for :data:`ROAD_BEYOND`."""
+ROAD_BEYOND = 1e6
+"""[m] How far past a profile's ends the road's interpolation grid reaches (level, 0)."""
+ROLLOVER_LIFT = 0.02
+"""[m] How high both wheels of one side may be off the road (output ``side_lift``): the car then
+turns about its outer contact patches by about 0.7°, which the planar frame cannot follow. A
+rough road's bump lifting both inner wheels of a cornering car for a few milliseconds, by a
+fraction of a millimetre, is inside it."""
 MASS_AGREEMENT = 1e-6
 """Relative gap allowed between ``mass`` and ``sprung_mass`` plus the unsprung masses."""
 
@@ -163,6 +183,9 @@ class FullVehicle(Plant):
         As :class:`~vdc.plants.PlanarVehicle` (:mod:`vdc.plants.tire_lag`).
     relaxation_length_longitudinal, relaxation_length_lateral : float, optional
         As :class:`~vdc.plants.PlanarVehicle`.
+    road : tuple of RoadProfile, optional
+        The (left, right) tracks the contact points run on (module text); without it the
+        road heights are the inputs ``road_displacement_<w>``.
     v_min : float
         Low-speed regularisation of the slips [m/s].
 
@@ -187,10 +210,13 @@ class FullVehicle(Plant):
     transient_tires: bool = False
     relaxation_length_longitudinal: float | None = None
     relaxation_length_lateral: float | None = None
+    road: tuple[RoadProfile, RoadProfile] | None = None
     v_min: float = V_MIN
 
     def __post_init__(self) -> None:
         instance_argument("params", self.params, FullCarParams)
+        if self.road is not None:
+            object.__setattr__(self, "road", _checked_road(self.road))
         instance_argument("nonlinearity", self.nonlinearity, SuspensionNonlinearity)
         positive_argument("v_min", self.v_min, "m/s")
         for corner in (self.params.front, self.params.rear):
@@ -211,6 +237,13 @@ class FullVehicle(Plant):
     def vehicle(self):
         """The :class:`~vdc.params.VehicleParams` (with the fitted cornering stiffnesses)."""
         return self.params.vehicle
+
+    def bicycle_parameters(self):
+        """The vehicle as :meth:`PlanarVehicle.bicycle_parameters
+        <vdc.plants.PlanarVehicle.bicycle_parameters>`: its axle cornering stiffnesses are the
+        tyres' as the plant runs them at the static loads, what an ESC or an LQR is designed
+        on."""
+        return self.vehicle
 
     @functools.cached_property
     def axle_tires(self) -> tuple[TireModel, TireModel]:
@@ -315,17 +348,20 @@ class FullVehicle(Plant):
 
     @functools.cached_property
     def input_names(self) -> tuple[str, ...]:
+        roads = () if self.road is not None else corner_signal_names("road_displacement")
         return (driver_inputs(self.rear_steer) + ("roll_moment_front", "roll_moment_rear")
-                + corner_signal_names("road_displacement")
-                + corner_signal_names("actuator_force"))
+                + roads + corner_signal_names("actuator_force"))
 
     @functools.cached_property
     def output_names(self) -> tuple[str, ...]:
-        names = PLANAR_OUTPUTS + ("roll_angle", "roll_rate", "heave", "pitch_angle",
-                  "heave_velocity", "pitch_rate", "heave_acceleration", "roll_acceleration",
-                  "pitch_acceleration")
+        names = PLANAR_OUTPUTS + ("side_lift", "roll_angle", "roll_rate", "heave",
+                                  "pitch_angle", "heave_velocity", "pitch_rate",
+                                  "heave_acceleration", "roll_acceleration",
+                                  "pitch_acceleration")
         for base in (*CORNER_OUTPUTS, "wheel_displacement", "wheel_velocity"):
             names += corner_signal_names(base)
+        if self.road is not None:
+            names += corner_signal_names("road_displacement")
         return names
 
     def default_input(self) -> dict[str, float]:
@@ -342,8 +378,9 @@ class FullVehicle(Plant):
         roles = dict.fromkeys(self.input_names, CONTROL_INPUT)
         roles["steer_front"] = MEASURED_DISTURBANCE
         roles.update(dict.fromkeys(corner_signal_names("mu"), PARAMETER))
-        roles.update(dict.fromkeys(corner_signal_names("road_displacement"),
-                                   MEASURED_DISTURBANCE))
+        if self.road is None:
+            roles.update(dict.fromkeys(corner_signal_names("road_displacement"),
+                                       MEASURED_DISTURBANCE))
         return roles
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
@@ -355,11 +392,11 @@ class FullVehicle(Plant):
         return np.array([state[name] for name in self.state_names])
 
     def validity_limits(self) -> tuple[ValidityLimit, ...]:
-        """Both wheels of one side off the road is a rollover the model does not follow; the
-        slips within the range of a small-slip tyre model."""
-        return (ValidityLimit("load_transfer_ratio", -1.0, 1.0,
-                              "both wheels of one side have lifted off: the vehicle is "
-                              "rolling over"), *tire_validity_limits(self.axle_tires))
+        """Both wheels of one side more than :data:`ROLLOVER_LIFT` off the road is a rollover
+        the model does not follow; the slips within the range of a small-slip tyre model."""
+        return (ValidityLimit("side_lift", upper=ROLLOVER_LIFT,
+                              reason="both wheels of one side are off the road: the vehicle "
+                                     "is rolling over"), *tire_validity_limits(self.axle_tires))
 
     def stiff_modes(self, x, u):
         """Each wheel's spin mode at rest and the tyre lags (as PlanarVehicle)."""
@@ -498,8 +535,10 @@ class FullVehicle(Plant):
         contact_v = [ca.mtimes(to_vehicle, velocities[1 + n + i][:2]) for i in range(n)]
         heading = Corners(*(cv[0] * ca.cos(d) + cv[1] * ca.sin(d)
                             for cv, d in zip(contact_v, steer, strict=True)))
-        deflection = Corners(*(getattr(u, f"road_displacement_{w}") - points[1 + n + i][2]
-                               + self._static_deflection[i] for i, w in enumerate(WHEELS)))
+        road = Corners(*(self._road_height(u, w, points[1 + n + i][0])
+                         for i, w in enumerate(WHEELS)))
+        deflection = Corners(*(road[i] - points[1 + n + i][2] + self._static_deflection[i]
+                               for i in range(n)))
         loads = Corners(*(bk.maximum(c.tire_stiffness * d, 0.0)
                           for c, d in zip(self._corners(), deflection, strict=True)))
         return {"matrix": matrix, "terms": terms, "omega_partial": omega_partial,
@@ -507,7 +546,29 @@ class FullVehicle(Plant):
                 "velocities": velocities, "points": points, "biases": biases,
                 "attachment_partials": attachment_partials, "contact_velocity": contact_v,
                 "heading_speed": heading, "steer": steer, "deflection": deflection,
-                "normal_load": loads}
+                "normal_load": loads, "road": road}
+
+    @functools.cached_property
+    def _road_tracks(self) -> tuple[ca.Function, ca.Function]:
+        """(left, right) road height [m] against the distance along the track [m]: linear
+        interpolation of each profile, 0 off its ends (:data:`ROAD_EDGE`)."""
+        tracks = []
+        for side, profile in zip(("left", "right"), self.road, strict=True):
+            start, end = profile.distance[0], profile.distance[-1]
+            grid = np.concatenate([[start - ROAD_BEYOND, start - ROAD_EDGE], profile.distance,
+                                   [end + ROAD_EDGE, end + ROAD_BEYOND]])
+            heights = np.concatenate([[0.0, 0.0], profile.height, [0.0, 0.0]])
+            tracks.append(ca.interpolant(f"road_{side}", "linear", [grid], heights,
+                                         {"lookup_mode": ["binary"]}))
+        return tuple(tracks)
+
+    def _road_height(self, u, wheel: str, ground_x):
+        """The road's height under ``wheel``'s contact point at ground x ``ground_x`` [m]."""
+        if self.road is None:
+            return getattr(u, f"road_displacement_{wheel}")
+        left, right = self._road_tracks
+        track = left if wheel in ("fl", "rl") else right
+        return track(ground_x - self._layout.x.fl)
 
     # ------------------------------------------------------------------ physics
     def equations(self, x, u):
@@ -619,6 +680,7 @@ class FullVehicle(Plant):
         ay = acceleration["vy"] + x.yaw_rate * x.vx
         loads = k["normal_load"]
         total = loads.fl + loads.fr + loads.rl + loads.rr
+        gaps = Corners(*(bk.maximum(-d, 0.0) for d in k["deflection"]))  # off the road [m]
         sprung_height = k["points"][0][2] - layout.sprung_height
         out.update({
             "vx": x.vx, "vy": x.vy, "yaw_rate": x.yaw_rate,
@@ -628,6 +690,7 @@ class FullVehicle(Plant):
             "x_position": x.x_position, "y_position": x.y_position, "yaw_angle": x.yaw_angle,
             "load_transfer_ratio": (loads.fr + loads.rr - loads.fl - loads.rl)
                                    / bk.safe_positive(total, 1.0),
+            "side_lift": bk.maximum(bk.minimum(gaps.fl, gaps.rl), bk.minimum(gaps.fr, gaps.rr)),
             "roll_angle": x.roll_angle, "roll_rate": x.roll_rate,
             "heave": sprung_height, "pitch_angle": x.pitch_angle,
             "heave_velocity": k["velocities"][0][2], "pitch_rate": x.pitch_rate,
@@ -649,3 +712,29 @@ class FullVehicle(Plant):
                 f"wheel_displacement_{wheel}": k["points"][1 + i][2] - v.wheel_radius,
                 f"wheel_velocity_{wheel}": k["velocities"][1 + i][2],
             })
+            if self.road is not None:
+                out[f"road_displacement_{wheel}"] = k["road"][i]
+
+
+def _checked_road(road) -> tuple[RoadProfile, RoadProfile]:
+    """``road`` as (left, right) profiles on strictly increasing, finite grids."""
+    if not isinstance(road, (tuple, list)) or len(road) != 2:
+        raise ParameterError("FullVehicle: road must be the (left, right) RoadProfile tracks; "
+                             f"got {type(road).__name__}")
+    for side, profile in zip(("left", "right"), road, strict=True):
+        instance_argument(f"road ({side})", profile, RoadProfile)
+        distance = np.asarray(profile.distance, dtype=float)
+        height = np.asarray(profile.height, dtype=float)
+        if distance.ndim != 1 or distance.shape != height.shape or distance.size < 2:
+            raise ParameterError(
+                f"FullVehicle: road ({side}) needs distance and height of one length, at "
+                f"least 2 points; got shapes {distance.shape} and {height.shape}")
+        if not (np.all(np.isfinite(distance)) and np.all(np.isfinite(height))):
+            raise ParameterError(f"FullVehicle: road ({side}) has a non-finite distance or "
+                                 "height")
+        if np.any(np.diff(distance) <= 0):
+            at = int(np.argmax(np.diff(distance) <= 0))
+            raise ParameterError(
+                f"FullVehicle: road ({side}) distance must increase strictly; it goes from "
+                f"{distance[at]:g} m to {distance[at + 1]:g} m at index {at}")
+    return tuple(road)

@@ -35,7 +35,8 @@ from vdc.scenarios.spec import ComponentSpec, ScenarioSpec
 from vdc.simulation.road_inputs import road_friction_schedules
 from vdc.tires import MODELS as TIRES
 
-__all__ = ["Assembled", "ScenarioRoad", "assemble", "numbers_from", "road_profiles"]
+__all__ = ["Assembled", "ScenarioRoad", "assemble", "level_road_plant", "numbers_from",
+           "road_profiles"]
 
 BUILD_ERRORS = (ValueError, TypeError)
 """What a constructor raises on a value out of range (ParameterError, ConfigError are
@@ -116,9 +117,10 @@ def _plant(spec: ScenarioSpec, parameters):
 
 
 def _own_plant(spec: ScenarioSpec, parameters):
+    road = spec.road_profile if PLANTS[spec.plant.kind].takes_road else None
     key = plant_key(spec.plant.kind, spec.plant.settings, parameters,
                     *((None, None) if c is None else (c.kind, c.settings)
-                      for c in (spec.tire, spec.tire_rear)), spec.actuators)
+                      for c in (spec.tire, spec.tire_rear)), spec.actuators, road)
     return reused_plant(key, lambda: _built_plant(spec, parameters))
 
 
@@ -158,6 +160,8 @@ def numbers_from(template: ScenarioSpec | None):
 def _built_plant(spec: ScenarioSpec, parameters):
     plant_type = PLANTS[spec.plant.kind]
     arguments = {plant_type.parameters_argument: parameters, **spec.plant.settings}
+    if plant_type.takes_road and spec.road_profile is not None:
+        arguments["road"] = road_profiles(spec)
     for key, component in (("tire", spec.tire), ("tire_rear", spec.tire_rear)):
         tire = _tire(spec, component)
         if tire is not None:
@@ -174,6 +178,20 @@ def _built_plant(spec: ScenarioSpec, parameters):
     return vehicle_plant, plant
 
 
+def level_road_plant(spec: ScenarioSpec):
+    """The scenario's plant (with its actuators) on a level road: where FMVSS 126 measures
+    the base amplitude A of a car whose series runs on the scenario's ``[road.profile]``
+    (S7.6 characterises the car on the test surface, not on the road it is judged on).
+
+    Parameters
+    ----------
+    spec : ScenarioSpec
+        The checked scenario.
+    """
+    level = dataclasses.replace(spec, road_profile=None)
+    return _plant(level, _parameters(level))[1]
+
+
 def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
     """The manoeuvre with the road's friction per wheel and its profile under the wheels."""
     signals, info, friction = dict(test.signals), dict(test.info), test.road_friction
@@ -185,19 +203,24 @@ def _on_road(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> Maneuver:
             raise _fail(spec, "road", error) from None
         info["road_mu"] = dict(spec.road_mu)
     if spec.road_profile is not None:
-        left, right = road_profiles(spec)
-        vehicle = getattr(parameters, "vehicle", parameters)
-        quarter = "road_displacement" in plant.input_names
-        roads = wheel_road_inputs(left, test.initial_speed,
-                                  0.0 if quarter else vehicle.wheelbase, right,
-                                  **({"corners": ("",)} if quarter else {}))
-        absent = [name for name in roads if name not in plant.input_names]
-        if absent:
-            raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
-        signals.update(roads)
+        if not PLANTS[spec.plant.kind].takes_road:  # else the plant reads it under its wheels
+            signals.update(_road_schedules(spec, test, plant, parameters))
         if "iso8608_class" in spec.road_profile:
             info["iso8608_class"] = str(spec.road_profile["iso8608_class"]).upper()
     return dataclasses.replace(test, signals=signals, info=info, road_friction=friction)
+
+
+def _road_schedules(spec: ScenarioSpec, test: Maneuver, plant, parameters) -> dict:
+    """The road-displacement schedules of a ride plant, which runs at the start speed."""
+    left, right = road_profiles(spec)
+    vehicle = getattr(parameters, "vehicle", parameters)
+    quarter = "road_displacement" in plant.input_names
+    roads = wheel_road_inputs(left, test.initial_speed, 0.0 if quarter else vehicle.wheelbase,
+                              right, **({"corners": ("",)} if quarter else {}))
+    absent = [name for name in roads if name not in plant.input_names]
+    if absent:
+        raise _fail(spec, "road.profile", f"the plant has no road inputs {absent}")
+    return roads
 
 
 def road_profiles(spec: ScenarioSpec) -> tuple[RoadProfile, RoadProfile]:
@@ -276,8 +299,8 @@ def _controller_factory(spec: ScenarioSpec, parameters, vehicle_plant, test):
                 raise _fail(spec, component.where, "a path-following driver needs a "
                                                    "manoeuvre with a path")
             supplied["path"] = test.path
-        if "params" in wired:
-            supplied["params"] = parameters
+        if "params" in wired:  # the ride parameters (the 14-DOF car's own, not its vehicle)
+            supplied["params"] = getattr(vehicle_plant, "params", parameters)
         if "plant" in wired:
             supplied["plant"] = vehicle_plant
         if "road" in wired:

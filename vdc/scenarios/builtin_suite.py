@@ -37,8 +37,9 @@ PLANAR_WITH_BRAKES = {"model": "planar", "actuators": ["hydraulic_brake"]}
 FULL_VEHICLE_WITH_BRAKES = {"model": "full_vehicle", "actuators": ["hydraulic_brake"]}
 """The 14-DOF car (vdc.plants.FullVehicle) behind the brake hydraulics."""
 FULL_CAR = {"preset": "passenger_full_car"}
-CLASS_C_BRAKING_ROAD = {"iso8608_class": "C", "length": 300.0, "seed_left": 1, "seed_right": 2}
-"""300 m of an ISO 8608 class C road (fixed seeds): longer than a stop from 100 km/h."""
+CLASS_C_ROAD = {"iso8608_class": "C", "length": 300.0, "seed_left": 1, "seed_right": 2}
+"""300 m of an ISO 8608 class C road (fixed seeds): longer than a stop from 100 km/h or a
+sine with dwell."""
 
 
 QUARTER_CAR = {"preset": "passenger_quarter_car"}
@@ -57,6 +58,12 @@ SUV = {"preset": "high_cg_suv"}
 PLANAR_ROLL = {"model": "planar", "roll": True}
 PASSIVE_FULL_CAR_WK = 0.531
 """[m/s²] W_k RMS of the passive full car in scenario ride_class_c."""
+PASSIVE_FULL_VEHICLE_WK = 0.535
+"""[m/s²] W_k RMS of the passive 14-DOF car (passenger_full_car) held at 72 km/h over the
+class C road of ride_class_c (tests/test_full_vehicle.py measures it)."""
+RIDE_ROAD = {"profile": {"iso8608_class": "C", "length": 400.0, "seed_left": 1,
+                         "seed_right": 2}}
+"""The full cars' ISO 8608 class C road: 400 m, 20 s at 72 km/h."""
 PASSIVE_FISHHOOK_ROLL_DEG = 4.79
 """[deg] peak roll of the passive high_cg_suv in the NHTSA fishhook at 80 km/h."""
 PASSIVE_FULL_VEHICLE_FISHHOOK_ROLL_DEG = 7.291
@@ -190,6 +197,32 @@ def _abs_full_vehicle(name: str, description: str, road_profile: dict | None) ->
     return table
 
 
+def _full_car_h2(name: str, description: str, plant: dict, passive_wk: float) -> dict:
+    """The full-car H2 suspension at 72 km/h over the full cars' class C road, on FullCar or
+    on the 14-DOF car (with tyres, held at its speed by the speed driver)."""
+    vehicle_plant = plant["model"] == "full_vehicle"
+    metrics = {
+        "wk_weighted_rms_m_s2": {"compute": "weighted_rms_acceleration_wk",
+                                 "at_most": 0.8 * passive_wk},
+        "rms_roll_acceleration": {"compute": "rms_value", "signal": "roll_acceleration"},
+        "rms_pitch_acceleration": {"compute": "rms_value", "signal": "pitch_acceleration"},
+        "dynamic_tire_load_ratio": {"compute": "dynamic_tire_load", "wheel": "fl",
+                                    "at_most": 1 / 3},
+    }
+    controllers = {"h2": {"type": "h2_suspension"}}
+    if vehicle_plant:
+        metrics["final_speed_m_s"] = {"compute": "final_value", "signal": "vx"}
+        controllers["speed"] = {"type": "speed_driver"}
+    return {
+        "name": name, "description": description, "vehicle": FULL_CAR,
+        **({"tire": MAGIC_FORMULA} if vehicle_plant else {}), "plant": plant,
+        "maneuver": {"name": "road_ride", "speed_kph": 72.0, "duration": 10.0},
+        "road": RIDE_ROAD, "controllers": controllers, "metrics": metrics,
+        "figures": {"signals": ["heave_acceleration", "roll_acceleration",
+                                "actuator_force_fl", "suspension_travel_fl"]},
+    }
+
+
 def _tcs(name: str, description: str, controller: dict, judged_from_kph: float) -> dict:
     slip_error = {"compute": "traction_slip_error", "at_most": 0.05}
     if judged_from_kph:
@@ -310,7 +343,7 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                       "the wheel decelerations for locking wheels and holds the pressure low. "
                       "No wheel lock; the distance, its ratio to the ideal and the front "
                       "wheel's load variation reported against the smooth road's.",
-                      CLASS_C_BRAKING_ROAD),
+                      CLASS_C_ROAD),
     _abs("abs_ice_on_sensors", "Rule-based ABS on μ = 0.2 on sensors and the speed estimate.",
          0.2, split=False, sensors=True),
     _abs("abs_split_mu", "Rule-based ABS with yaw-moment delay and select-low on split μ "
@@ -343,6 +376,15 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                 "single_wheel"),
     _esc_series("esc_mpc_sine_with_dwell", "FMVSS 126 series with MPC ESC and the QP brake "
                 "allocation: the same requirements (ideal measurement).", "mpc", "qp"),
+    {
+        **_esc_series("esc_lqr_sine_with_dwell_full_vehicle_class_c", "The FMVSS 126 series "
+                      "with LQR ESC on the 14-DOF sedan (passenger_full_car) over an ISO 8608 "
+                      "class C road, the base amplitude A measured on the level road: ratios "
+                      "≤ 35 %/20 %, lateral displacement ≥ 1.83 m (ideal measurement).", "lqr",
+                      "single_wheel"),
+        "vehicle": FULL_CAR, "plant": FULL_VEHICLE_WITH_BRAKES,
+        "road": {"profile": CLASS_C_ROAD},
+    },
     {
         "name": "esc_lqr_wet_on_estimates",
         "description": "FMVSS 126 series on a μ = 0.5 road with LQR ESC told nothing: v_x, β, "
@@ -494,8 +536,7 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
                        "(informational ride numbers).",
         "vehicle": {"preset": "passenger_full_car"}, "plant": {"model": "full_car"},
         "maneuver": {"name": "road_ride", "speed_kph": 72.0, "duration": 10.0},
-        "road": {"profile": {"iso8608_class": "C", "length": 400.0, "seed_left": 1,
-                             "seed_right": 2}},
+        "road": RIDE_ROAD,
         "metrics": {
             "wk_weighted_rms_m_s2": {"compute": "weighted_rms_acceleration_wk"},
             "rms_suspension_travel_m": {"compute": "rms_value",
@@ -505,28 +546,17 @@ BUILTIN_TABLES: dict[str, dict] = {table["name"]: table for table in (
         "figures": {"signals": ["heave_acceleration", "suspension_travel_fl",
                                 "dynamic_tire_force_fl"]},
     },
-    {
-        "name": "ride_full_car_h2",
-        "description": "Full car at 72 km/h over the class C road of ride_class_c with the "
-                       "full-car H2 active suspension (3 kN actuators): W_k RMS at least 20 % "
-                       f"below the passive car's {PASSIVE_FULL_CAR_WK} m/s², RMS dynamic tyre "
-                       "load at most a third of the static load.",
-        "vehicle": {"preset": "passenger_full_car"}, "plant": {"model": "full_car"},
-        "maneuver": {"name": "road_ride", "speed_kph": 72.0, "duration": 10.0},
-        "road": {"profile": {"iso8608_class": "C", "length": 400.0, "seed_left": 1,
-                             "seed_right": 2}},
-        "controllers": {"h2": {"type": "h2_suspension"}},
-        "metrics": {
-            "wk_weighted_rms_m_s2": {"compute": "weighted_rms_acceleration_wk",
-                                     "at_most": 0.8 * PASSIVE_FULL_CAR_WK},
-            "rms_roll_acceleration": {"compute": "rms_value", "signal": "roll_acceleration"},
-            "rms_pitch_acceleration": {"compute": "rms_value", "signal": "pitch_acceleration"},
-            "dynamic_tire_load_ratio": {"compute": "dynamic_tire_load", "wheel": "fl",
-                                        "at_most": 1 / 3},
-        },
-        "figures": {"signals": ["heave_acceleration", "roll_acceleration",
-                                "actuator_force_fl", "suspension_travel_fl"]},
-    },
+    _full_car_h2("ride_full_car_h2", "Full car at 72 km/h over the class C road of "
+                 "ride_class_c with the full-car H2 active suspension (3 kN actuators): W_k "
+                 f"RMS at least 20 % below the passive car's {PASSIVE_FULL_CAR_WK} m/s², RMS "
+                 "dynamic tyre load at most a third of the static load.",
+                 {"model": "full_car"}, PASSIVE_FULL_CAR_WK),
+    _full_car_h2("ride_full_vehicle_h2", "The full-car H2 active suspension of "
+                 "ride_full_car_h2 (designed on the car's suspension) acting on the 14-DOF car, "
+                 "held at 72 km/h by the speed driver over the same class C road: W_k RMS at "
+                 f"least 20 % below the passive 14-DOF car's {PASSIVE_FULL_VEHICLE_WK} m/s², "
+                 "RMS dynamic tyre load at most a third of the static load.",
+                 {"model": "full_vehicle"}, PASSIVE_FULL_VEHICLE_WK),
     _quarter_car_ride(
         "ride_quarter_car_passive", "Passive quarter car at 72 km/h over 1300 m of ISO 8608 "
         "class C (informational: the reference of the ride controllers).", {}, {}),

@@ -39,6 +39,10 @@ class PlantType:
         The constructor argument that takes it.
     takes_tires : bool
         Whether the plant takes tyre models.
+    takes_road : bool
+        Whether the plant takes the ``[road.profile]`` tracks (``road``) and reads them where
+        its wheels are; otherwise the profile is fed as road-displacement schedules at the
+        manoeuvre's start speed (a ride plant, whose speed is that).
     """
 
     plant: str
@@ -46,6 +50,7 @@ class PlantType:
     parameters_argument: str
     """The constructor argument that takes the parameter set."""
     takes_tires: bool
+    takes_road: bool = False
 
 
 @dataclass(frozen=True)
@@ -75,7 +80,7 @@ PLANTS: dict[str, PlantType] = {
     "full_car": PlantType("vdc.plants.ride:FullCar", "vdc.params:FullCarParams", "params",
                           takes_tires=False),
     "full_vehicle": PlantType("vdc.plants.full_vehicle:FullVehicle", "vdc.params:FullCarParams",
-                              "params", takes_tires=True),
+                              "params", takes_tires=True, takes_road=True),
     "quarter_car": PlantType("vdc.plants.ride:QuarterCar", "vdc.params:QuarterCarParams",
                              "params", takes_tires=False),
 }

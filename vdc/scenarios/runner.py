@@ -7,8 +7,8 @@ from collections.abc import Mapping
 
 from vdc.conventions import WHEELS
 from vdc.errors import MetricError
-from vdc.maneuvers.fmvss126 import sine_with_dwell_series, sine_with_dwell_test
-from vdc.scenarios.assembly import Assembled
+from vdc.maneuvers.fmvss126 import base_amplitude, sine_with_dwell_series, sine_with_dwell_test
+from vdc.scenarios.assembly import Assembled, level_road_plant
 from vdc.scenarios.measures import RunContext, get_measure
 from vdc.scenarios.metric import Check, Metric
 from vdc.scenarios.result import ScenarioResult
@@ -24,9 +24,14 @@ def _series(scenario: Assembled, progress: bool):
     spec, options = scenario.spec, scenario.spec.maneuver.settings
     mu = next(iter(spec.road_mu.values())) if spec.road_mu else None
     direction = options.get("direction", 1)
+    amplitudes = options.get("amplitudes_deg") or None
+    base = None  # measured on the scenario's plant
+    if spec.road_profile is not None:  # A on the level test surface
+        base = base_amplitude(level_road_plant(spec), scenario.parameters,
+                              plant_dt=spec.plant_step, integrator=spec.integrator)
     result = sine_with_dwell_series(
-        scenario.plant, scenario.parameters, scenario.make_controllers, direction=direction,
-        amplitudes=options.get("amplitudes_deg") or None, progress=progress, mu=mu,
+        scenario.plant, scenario.parameters, scenario.make_controllers, base=base,
+        direction=direction, amplitudes=amplitudes, progress=progress, mu=mu,
         plant_dt=spec.plant_step, integrator=spec.integrator)
     test = sine_with_dwell_test(scenario.parameters,
                                 direction * result.amplitudes[-1], mu=mu)
