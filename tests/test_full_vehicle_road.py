@@ -104,7 +104,7 @@ def test_a_scenario_gives_its_14_dof_car_the_profile_and_no_schedules():
 
 @pytest.mark.parametrize(("road", "error", "message"), [
     (LEFT, ParameterError, "the \\(left, right\\) RoadProfile tracks"),
-    ((LEFT, "flat"), TypeError, "road \\(right\\) must be a RoadProfile"),
+    ((LEFT, "flat"), ParameterError, "road \\(right\\) must be a RoadProfile"),
     ((LEFT, RoadProfile(np.array([0.0, 1.0, 1.0]), np.zeros(3))), ParameterError,
      "increase strictly"),
     ((LEFT, RoadProfile(np.array([0.0, 1.0]), np.zeros(3))), ParameterError, "one length"),

@@ -82,7 +82,6 @@ from vdc.conventions import (
     longitudinal_slip,
 )
 from vdc.errors import ParameterError
-from vdc.maneuvers.roads import RoadProfile
 from vdc.params import FullCarParams
 from vdc.params.presets import preset
 from vdc.plants.base import Plant
@@ -210,7 +209,7 @@ class FullVehicle(Plant):
     transient_tires: bool = False
     relaxation_length_longitudinal: float | None = None
     relaxation_length_lateral: float | None = None
-    road: tuple[RoadProfile, RoadProfile] | None = None
+    road: tuple | None = None
     v_min: float = V_MIN
 
     def __post_init__(self) -> None:
@@ -716,13 +715,17 @@ class FullVehicle(Plant):
                 out[f"road_displacement_{wheel}"] = k["road"][i]
 
 
-def _checked_road(road) -> tuple[RoadProfile, RoadProfile]:
-    """``road`` as (left, right) profiles on strictly increasing, finite grids."""
+def _checked_road(road) -> tuple:
+    """``road`` as (left, right) profiles on strictly increasing, finite grids (a profile is
+    anything with ``distance`` and ``height`` arrays, such as
+    :class:`~vdc.maneuvers.roads.RoadProfile`, which lives a layer above the plants)."""
     if not isinstance(road, (tuple, list)) or len(road) != 2:
         raise ParameterError("FullVehicle: road must be the (left, right) RoadProfile tracks; "
                              f"got {type(road).__name__}")
     for side, profile in zip(("left", "right"), road, strict=True):
-        instance_argument(f"road ({side})", profile, RoadProfile)
+        if not (hasattr(profile, "distance") and hasattr(profile, "height")):
+            raise ParameterError(f"FullVehicle: road ({side}) must be a RoadProfile (distance "
+                                 f"and height [m]); got {type(profile).__name__}")
         distance = np.asarray(profile.distance, dtype=float)
         height = np.asarray(profile.height, dtype=float)
         if distance.ndim != 1 or distance.shape != height.shape or distance.size < 2:
