@@ -520,3 +520,24 @@ def test_the_rough_road_sine_with_dwell_series_uses_the_level_road_base_amplitud
         level_amplitude, rel=1e-9)
     rough = Scenario(parse_spec(BUILTIN_TABLES[name], "test")).assemble()
     assert base_amplitude(rough.plant, rough.parameters) < 0.9 * level_amplitude
+
+
+def test_a_scenarios_damper_carries_the_roll_damping_and_a_roll_value_it_sets_stays():
+    """A scenario that changes the 14-DOF car's front dampers (a sweep over them) runs it
+    with the roll damping c t² / 2 of the new dampers; one that sets the vehicle's roll
+    damping itself keeps it, and the car that then disagrees with its dampers is refused."""
+    import copy
+
+    from vdc.scenarios.builtin_suite import BUILTIN_TABLES
+    from vdc.scenarios.collection import Scenario
+    from vdc.scenarios.spec import parse_spec
+
+    table = copy.deepcopy(BUILTIN_TABLES["abs_full_vehicle"])
+    table["vehicle"]["front"] = {"damping": 1300.0}
+    plant = Scenario(parse_spec(table, "test")).assemble().vehicle_plant
+    track = CAR.vehicle.track_front
+    assert plant.vehicle.roll_damping_front == pytest.approx(1300.0 * track**2 / 2, rel=1e-12)
+    assert plant.vehicle.roll_damping_rear == CAR.vehicle.roll_damping_rear
+    table["vehicle"]["vehicle"] = {"roll_damping_front": 2500.0}
+    with pytest.raises(ConfigError, match="roll_damping_front = 2500 but the suspension"):
+        Scenario(parse_spec(table, "test")).assemble()

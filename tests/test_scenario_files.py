@@ -3,6 +3,7 @@ place, and the CLI's usage errors, all exit status 2 before anything runs."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
@@ -134,6 +135,28 @@ def test_a_vehicle_parameter_file_and_field_overrides(tmp_path):
     assembled = load(path).assemble()
     assert assembled.parameters.mass == 1700.0 and assembled.parameters.lf == 1.2
     assert assembled.parameters.cornering_stiffness_rear == pytest.approx(114_905, rel=1e-4)
+
+
+def test_a_sub_table_changes_the_loaded_cars_values_and_keeps_the_rest(tmp_path):
+    """``[vehicle.front] damping`` on a full car's file changes the file's front dampers and
+    keeps its springs and wheels (not the class defaults'); on the preset, ``[vehicle.vehicle]``
+    keeps the preset's roll stiffness (35421 N m/rad, the class default's is 45000)."""
+    from vdc.params import FullCarParams, load_toml
+    from vdc.params.presets import preset
+    from vdc.params.toml_io import save_toml
+
+    car = preset("passenger_full_car")
+    stiffer = dataclasses.replace(car.front, spring_stiffness=25_000.0, unsprung_mass=45.0)
+    save_toml(dataclasses.replace(car, front=stiffer), tmp_path / "car.toml")
+    assert load_toml(FullCarParams, tmp_path / "car.toml").front == stiffer
+    table = {**BUILTIN_TABLES["ride_class_c"],
+             "vehicle": {"file": "car.toml", "front": {"damping": 2000.0}}}
+    front = parse_spec(table, "test", tmp_path).vehicle_settings["front"]
+    assert front == dataclasses.replace(stiffer, damping=2000.0)
+    table["vehicle"] = {"preset": "passenger_full_car", "vehicle": {"drag_coefficient": 0.32}}
+    vehicle = parse_spec(table, "test").vehicle_settings["vehicle"]
+    assert vehicle == dataclasses.replace(car.vehicle, drag_coefficient=0.32)
+    assert vehicle.roll_stiffness_front == pytest.approx(35_421.25)
 
 
 def test_a_preset_of_the_wrong_kind_is_refused(tmp_path):

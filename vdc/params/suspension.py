@@ -15,7 +15,13 @@ from vdc.validation import (
     require_positive,
 )
 
-__all__ = ["FullCarParams", "HalfCarParams", "QuarterCarParams", "SuspensionCorner"]
+__all__ = ["ROLL_AGREEMENT", "FullCarParams", "HalfCarParams", "QuarterCarParams",
+           "SuspensionCorner"]
+
+ROLL_AGREEMENT = 0.01
+"""Relative gap allowed between a full car's vehicle roll stiffness or damping and its
+suspension's (:meth:`FullCarParams.axle_roll_stiffness`, :meth:`FullCarParams.axle_roll_damping`)
+for the two to be one car."""
 
 
 @known_fields

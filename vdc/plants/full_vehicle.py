@@ -84,6 +84,7 @@ from vdc.conventions import (
 from vdc.errors import ParameterError
 from vdc.params import FullCarParams
 from vdc.params.presets import preset
+from vdc.params.suspension import ROLL_AGREEMENT
 from vdc.plants.base import Plant
 from vdc.plants.four_wheels import (
     PLANAR_OUTPUTS,
@@ -270,7 +271,7 @@ class FullVehicle(Plant):
                 ("roll_damping", self.params.axle_roll_damping(),
                  (v.roll_damping_front, v.roll_damping_rear))):
             for axle, a, b in zip(("front", "rear"), own, planar, strict=True):
-                if abs(a - b) > 0.01 * max(a, b, 1.0):
+                if abs(a - b) > ROLL_AGREEMENT * max(a, b, 1.0):
                     raise ParameterError(
                         f"FullVehicle: VehicleParams.{name}_{axle} = {b:g} but the "
                         f"suspension gives {a:g} (springs, bars and dampers at the track): "

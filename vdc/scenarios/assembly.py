@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import inspect
+import math
 from collections.abc import Callable, Mapping
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -23,7 +24,8 @@ from vdc.errors import ConfigError, did_you_mean
 from vdc.maneuvers import Maneuver
 from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
 from vdc.maneuvers.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
-from vdc.params import load_toml, preset
+from vdc.params import FullCarParams, load_toml, preset
+from vdc.params.suspension import ROLL_AGREEMENT
 from vdc.scenarios.plant_reuse import plant_key, reused_plant
 from vdc.scenarios.registry import (
     ACTUATORS,
@@ -76,16 +78,38 @@ def _fail(spec: ScenarioSpec, where: str, error: Exception | str) -> ConfigError
     return ConfigError(f"{spec.source}: {table}: {error}")
 
 
+ROLL_FIELDS = ("roll_stiffness_front", "roll_stiffness_rear", "roll_damping_front",
+               "roll_damping_rear")
+"""The vehicle's roll values that a full car's springs, bars and dampers give."""
+
+
 def _parameters(spec: ScenarioSpec):
     expected = resolve(PLANTS[spec.plant.kind].parameters)
     try:
         if spec.vehicle_file is not None:
-            parameters = load_toml(expected, spec.vehicle_file)
+            loaded = load_toml(expected, spec.vehicle_file)
         else:
-            parameters = preset(spec.vehicle_preset)
-        return dataclasses.replace(parameters, **spec.vehicle_settings)
+            loaded = preset(spec.vehicle_preset)
+        return _roll_following_suspension(loaded,
+                                          dataclasses.replace(loaded, **spec.vehicle_settings))
     except BUILD_ERRORS as error:
         raise _fail(spec, "vehicle", error) from None
+
+
+def _roll_following_suspension(loaded, parameters):
+    """``parameters`` with its vehicle's roll values those of its suspension, where the car as
+    loaded was one car (its roll values its suspension's) and the overrides left the roll
+    values alone: a changed spring, bar or damper carries the roll with it (a sweep of the
+    14-DOF car's dampers), a roll value set by the scenario stays (and the 14-DOF car refuses
+    it if the suspension disagrees)."""
+    if not isinstance(parameters, FullCarParams):
+        return parameters
+    as_loaded = loaded.with_roll_from_suspension().vehicle
+    one_car = all(math.isclose(getattr(loaded.vehicle, f), getattr(as_loaded, f),
+                               rel_tol=ROLL_AGREEMENT) for f in ROLL_FIELDS)
+    untouched = all(getattr(parameters.vehicle, f) == getattr(loaded.vehicle, f)
+                    for f in ROLL_FIELDS)
+    return parameters.with_roll_from_suspension() if one_car and untouched else parameters
 
 
 def _tire(spec: ScenarioSpec, component: ComponentSpec | None):

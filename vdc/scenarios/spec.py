@@ -10,6 +10,7 @@ anything runs; the file format is documented in ``docs/scenarios.md``.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import sys
 from dataclasses import dataclass, field
@@ -21,7 +22,7 @@ from vdc.errors import ConfigError, TirFormatError, did_you_mean
 from vdc.maneuvers import road_friction_settings
 from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
 from vdc.maneuvers.roads import ISO8608_CLASSES
-from vdc.params import preset
+from vdc.params import load_toml, preset
 from vdc.plants.base import INTEGRATORS
 from vdc.scenarios.measures import get_measure
 from vdc.scenarios.metric import Tolerance
@@ -259,9 +260,27 @@ def _vehicle(top: Table, plant_kind: str, folder: Path | None):
         if not isinstance(found, expected):
             raise vehicle.error("preset", f"{name!r} is a {type(found).__name__}; plant "
                                 f"{plant_kind!r} takes a {expected.__name__}")
-    overrides = check_options(vehicle, vehicle.rest(), settable_defaults(expected),
-                              expected.__name__)
+    given = vehicle.rest()
+    overrides = check_options(vehicle, given, settable_defaults(expected), expected.__name__)
+    if any(dataclasses.is_dataclass(value) for value in overrides.values()):
+        try:
+            loaded = found if file is None else load_toml(expected, path)
+        except (ValueError, TypeError) as error:  # ConfigError and ParameterError among them
+            raise vehicle.error("file", str(error)) from None
+        overrides = {key: _onto(getattr(loaded, key), value, given[key])
+                     for key, value in overrides.items()}
     return name, path, overrides
+
+
+def _onto(loaded, checked, given):
+    """A sub-table's values on the loaded set's own (``[vehicle.front] damping = 1300`` changes
+    the preset's or file's front dampers and keeps its springs), not on the class defaults
+    that :func:`check_options` replaced them on."""
+    if not dataclasses.is_dataclass(checked):
+        return checked
+    return dataclasses.replace(loaded, **{name: _onto(getattr(loaded, name),
+                                                      getattr(checked, name), given[name])
+                                          for name in given})
 
 
 def _plant(top: Table) -> tuple[ComponentSpec, tuple[str, ...]]:
