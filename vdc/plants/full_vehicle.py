@@ -54,7 +54,7 @@ gravity. Gravity acts on every mass. Zero states are the static equilibrium on a
 tracks, each contact point reads its track at the distance it has travelled over the ground,
 s_w = X_w − x_fl (its ground x less the front axle's at rest: the front wheels start at 0, the
 rear at −L, as :func:`~vdc.maneuvers.roads.wheel_road_inputs`), by linear interpolation (0
-off the profile, as :class:`RoadProfile`), and ``road_displacement_<w>`` are outputs. So the
+off the profile, as ``RoadProfile``), and ``road_displacement_<w>`` are outputs. So the
 road a braking or turning car meets is the one under its wheels where they are: a schedule in
 time at the start speed would run the road past a slowing car at that speed.
 """
