@@ -21,6 +21,7 @@ from vdc.maneuvers.roads import iso8608_profile, wheel_road_inputs
 from vdc.params.presets import preset
 from vdc.plants import FullCar, FullVehicle, PlanarVehicle
 from vdc.plants.full_vehicle import COORDINATES, SPEEDS
+from vdc.plants.ride import SuspensionNonlinearity
 from vdc.plants.trim import cornering_trim
 from vdc.plants.wheel import BRAKE_SPEED_SCALE
 
@@ -89,12 +90,17 @@ def test_the_springs_deflect_by_their_closed_form_and_the_tyres_by_theirs():
 
 
 # ----------------------------------------------------------------- energy
+ENERGY_PLANT = FullVehicle(params=CAR, nonlinearity=SuspensionNonlinearity(
+    rebound_ratio=2.0, spring_progression=400.0))
+"""The car with an asymmetric damper and progressive springs."""
+
+
 def _energy_balance():
     """CasADi function (x, u) → (dE/dt along the plant's motion, the power of the
     non-conservative forces and the inputs), E the mechanical energy of the bodies and
     springs, written here from the positions and the parameters."""
-    plant, params = PLANT, CAR
-    v, layout, nl = params.vehicle, PLANT._layout, PLANT.nonlinearity
+    plant, params = ENERGY_PLANT, CAR
+    v, layout, nl = params.vehicle, plant._layout, plant.nonlinearity
     x = ca.SX.sym("x", len(plant.state_names))
     u = ca.SX.sym("u", len(plant.input_names))
     s = dict(zip(plant.state_names, ca.vertsplit(x), strict=True))
@@ -119,6 +125,7 @@ def _energy_balance():
         preload = layout.static_loads[i] - layout.unsprung[i] * GRAVITY
         energy += (0.5 * v.wheel_inertia * s[f"wheel_speed_{wheel}"] ** 2 - preload * travel
                    + 0.5 * rates[i] * travel**2
+                   + 0.25 * corners[i].spring_stiffness * nl.spring_progression * travel**4
                    + 0.5 * nl.bump_stop_stiffness * (
                        ca.fmax(travel - nl.bump_stop_clearance, 0) ** 2
                        + ca.fmax(-travel - nl.bump_stop_clearance, 0) ** 2))
@@ -179,8 +186,8 @@ def test_the_mechanical_energy_changes_by_the_power_of_the_forces_that_do_work(s
     on the body (the wheels' energy taken at their spin relative to it) (1e-8), at random
     states (travels into the bump stops, wheels slipping, lifted tyres) and inputs."""
     rng = np.random.default_rng(seed)
-    x = PLANT.initial_state(speed)
-    for i, name in enumerate(PLANT.state_names):
+    x = ENERGY_PLANT.initial_state(speed)
+    for i, name in enumerate(ENERGY_PLANT.state_names):
         if name.startswith("suspension"):
             x[i] += rng.normal(0, 0.06)
         elif name.startswith("wheel_speed"):
@@ -195,7 +202,7 @@ def test_the_mechanical_energy_changes_by_the_power_of_the_forces_that_do_work(s
                        f"mu_{wheel}": rng.uniform(0.2, 1.1),
                        f"road_displacement_{wheel}": rng.normal(0, 0.03),
                        f"actuator_force_{wheel}": rng.normal(0, 1000.0)})
-    rate, power = (float(value) for value in ENERGY(x, PLANT.input_vector(inputs)))
+    rate, power = (float(value) for value in ENERGY(x, ENERGY_PLANT.input_vector(inputs)))
     assert rate == pytest.approx(power, rel=1e-8, abs=1e-8 * abs(power) + 1e-6)
 
 

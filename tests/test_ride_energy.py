@@ -1,6 +1,7 @@
 """Passive ride plants lose energy without road input: at any state, for any positive
 parameters, dE/dt = −Σ c_i(v_i) v_i² ≤ 0 (the dampers' dissipation), E the kinetic energy plus
-the springs', bars', bump stops' and tyres' potentials (hypothesis)."""
+the springs' (progressive: ½ k d² + ¼ k p d⁴), bars', bump stops' and tyres' potentials
+(hypothesis)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from vdc.plants.ride import SuspensionNonlinearity
 
 EXAMPLES = 25
 nonlinearities = st.builds(SuspensionNonlinearity, rebound_ratio=st.floats(0.5, 3.0),
+                           spring_progression=st.floats(0.0, 2_000.0),
                            bump_stop_clearance=st.floats(0.02, 0.1),
                            bump_stop_stiffness=st.floats(0.0, 500_000.0))
 corners = st.builds(SuspensionCorner, unsprung_mass=st.floats(15.0, 80.0),
@@ -32,6 +34,11 @@ def _tire_potential_rate(deflection, rate, stiffness, static):
     """d/dt of the tyre's potential, whose force min(k_t e, F_static) pushes the wheel up
     until it lifts off."""
     return np.minimum(stiffness * deflection, static) * rate
+
+
+def _spring_potential_rate(travel, rate, stiffness, nonlinearity):
+    """d/dt of the progressive spring's potential ½ k d² + ¼ k p d⁴."""
+    return stiffness * (travel + nonlinearity.spring_progression * travel**3) * rate
 
 
 def _dissipation(rate, damping, nonlinearity):
@@ -55,7 +62,7 @@ def test_quarter_car_dissipates_exactly_its_damper_power(sprung, corner, nonline
     travel, rate = z_s - z_u, v_s - v_u
     static = plant.static_tire_loads[0]
     power = (sprung * v_s * a_s + params.unsprung_mass * v_u * a_u
-             + params.spring_stiffness * travel * rate
+             + _spring_potential_rate(travel, rate, params.spring_stiffness, nonlinearity)
              + _stop_potential_rate(travel, rate, nonlinearity)
              + _tire_potential_rate(z_u, v_u, params.tire_stiffness, static))
     expected = _dissipation(rate, params.damping, nonlinearity)
@@ -93,8 +100,8 @@ def test_full_car_dissipates_exactly_its_damper_power(front, rear, nonlinearity,
     kinetic = (np.sum(inertia * p_dot * np.array([derivative[r] for r in rates]))
                + sum(c.unsprung_mass * v * derivative[f"wheel_velocity_{w}"]
                      for c, v, w in zip(per_corner, z_u_dot, wheels, strict=True)))
-    springs = sum(c.spring_stiffness * d * v for c, d, v in zip(per_corner, travel, rate,
-                                                                strict=True))
+    springs = sum(_spring_potential_rate(d, v, c.spring_stiffness, nonlinearity)
+                  for c, d, v in zip(per_corner, travel, rate, strict=True))
     for (left, right), bar, track in (((0, 1), bars[0], tf), ((2, 3), bars[1], tr)):
         twist = travel[left] - travel[right]
         springs += bar / track**2 * twist * (rate[left] - rate[right])

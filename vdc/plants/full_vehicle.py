@@ -36,7 +36,8 @@ its centre ``pitch_inertia``, and the yaw inertia of the whole car ``yaw_inertia
 masses must add up: ``mass`` = ``sprung_mass`` + Σ m_u.
 
 **Forces.** Suspension per corner: a spring with its static preload, of a rate on the arm
-that makes the wheel rate k_s (:attr:`FullVehicle.spring_rates`), damper c_s
+that makes the wheel rate k_s (:attr:`FullVehicle.spring_rates`), progressive by k_s p s³
+(:class:`SuspensionNonlinearity` ``spring_progression``), damper c_s
 (``rebound_ratio`` × c_s in rebound), bump and rebound stops (:class:`SuspensionNonlinearity`),
 the actuator force ``actuator_force_<w>``; anti-roll bars k_arb / t² (s_l − s_r) per axle and
 their active moments ``roll_moment_front/rear``. Tyres: the vertical force
@@ -643,8 +644,9 @@ class FullVehicle(Plant):
             stops = nl.bump_stop_stiffness * (
                 bk.maximum(travel - nl.bump_stop_clearance, 0.0)
                 - bk.maximum(-travel - nl.bump_stop_clearance, 0.0))
-            force = (preload - self.spring_rates[i] * travel - damping * rate - stops
-                     + getattr(u, f"actuator_force_{wheel}"))
+            progression = corner.spring_stiffness * nl.spring_progression * travel**3
+            force = (preload - self.spring_rates[i] * travel - progression - damping * rate
+                     - stops + getattr(u, f"actuator_force_{wheel}"))
             generalized[speeds.index(f"suspension_velocity_{wheel}")] += force
         for left, right, bar, track, moment in (
                 ("fl", "fr", self.params.anti_roll_bar_front, v.track_front,

@@ -4,14 +4,16 @@ The same construction as the linear ride models (lecture slides 109–128; signs
 as in ``docs/linear_models.md``), with what makes a real suspension nonlinear:
 
 - an asymmetric damper: c_s in compression, ``rebound_ratio`` × c_s in rebound;
+- a progressive spring: F = k_s s (1 + p s²) for a travel s from static, the rate rising to
+  k_s (1 + 3 p s²) (``spring_progression`` p [1/m²]; 0, the default, is the linear spring);
 - bump and rebound stops: a stiffness ``bump_stop_stiffness`` beyond ``bump_stop_clearance``
   of travel either way;
 - tyre lift-off: the tyre pushes but never pulls, F_tyre = max(k_t (z_r − z_u), −F_static).
 
-With ``rebound_ratio = 1`` and the stops out of reach the plants linearise exactly to the
-``linear_models`` builders (tested). Body angles are small (z_s = Gᵀ p). Road inputs are per
-corner; :func:`vdc.maneuvers.roads.wheel_road_inputs` gives the rear wheels the front road delayed
-by the wheelbase over the speed.
+With ``rebound_ratio = 1``, no progression and the stops out of reach the plants linearise
+exactly to the ``linear_models`` builders (tested). Body angles are small (z_s = Gᵀ p). Road
+inputs are per corner; :func:`vdc.maneuvers.roads.wheel_road_inputs` gives the rear wheels
+the front road delayed by the wheelbase over the speed.
 """
 
 from __future__ import annotations
@@ -48,6 +50,9 @@ class SuspensionNonlinearity:
 
     rebound_ratio: float = 1.0
     """Rebound damping over compression damping [-] (passenger cars: about 1.5–3)."""
+    spring_progression: float = 0.0
+    """p [1/m²]: the spring's force k_s s (1 + p s²) for a travel s from static (400 doubles
+    the rate at 29 mm of travel; 0 is the linear spring)."""
     bump_stop_clearance: float = 0.08
     """Travel from static to the bump and the rebound stop [m]."""
     bump_stop_stiffness: float = 200_000.0
@@ -55,6 +60,7 @@ class SuspensionNonlinearity:
 
     def __post_init__(self) -> None:
         positive_argument("rebound_ratio", self.rebound_ratio)
+        nonnegative_argument("spring_progression", self.spring_progression, "1/m²")
         positive_argument("bump_stop_clearance", self.bump_stop_clearance, "m")
         nonnegative_argument("bump_stop_stiffness", self.bump_stop_stiffness, "N/m")
 
@@ -146,8 +152,9 @@ class _RidePlant(Plant):
                 bk.maximum(travel[i] - nl.bump_stop_clearance, 0.0)
                 - bk.maximum(-travel[i] - nl.bump_stop_clearance, 0.0)
             )
-            force.append(-corner.spring_stiffness * travel[i] - damping * rate[i] - stops
-                         + actuator[i])
+            spring = corner.spring_stiffness * travel[i] * (
+                1.0 + nl.spring_progression * travel[i] ** 2)
+            force.append(-spring - damping * rate[i] - stops + actuator[i])
         for left, right, stiffness, track in layout.anti_roll_bars:
             twist_force = stiffness / track**2 * (travel[left] - travel[right])
             force[left] -= twist_force

@@ -101,6 +101,7 @@ SETTINGS: dict[str, Setting] = {
     "bump_stop_clearance": _s("m", 0.0, 0.5, "travel before the bump stop"),
     "bump_stop_stiffness": _s("N/m", 0.0, 1e8, "bump stop rate"),
     "rebound_ratio": _s("-", 0.05, 20.0, "rebound over compression damping"),
+    "spring_progression": _s("1/m^2", 0.0, 1e5, "rise of the spring rate with travel"),
     # ---- plants and actuators
     "load_transfer_time_constant": _s("s", 1e-4, 1.0, "load-transfer lag τ"),
     "v_min": _s("m/s", 1e-4, 5.0, "low-speed regularisation of the slips"),
