@@ -36,6 +36,7 @@ from vdc.signals import corner_of
 from vdc.simulation.loop import simulate
 from vdc.simulation.progress import ProgressBar
 from vdc.simulation.results import SimResult
+from vdc.simulation.wiring import batch_of
 from vdc.validation import positive_argument
 
 __all__ = [
@@ -269,13 +270,15 @@ def sine_with_dwell_series(
     series = tuple(fmvss126_amplitudes(a) if amplitudes is None else amplitudes)
     bar = ProgressBar(len(series), progress, "sine with dwell", "runs")
     results, efforts = [], []
-    for done, amplitude in enumerate(series, start=1):
-        controllers = None if make_controllers is None else make_controllers()
-        metrics, run = sine_with_dwell_run(plant, vehicle, direction * amplitude, controllers,
-                                           mu=mu, plant_dt=plant_dt, integrator=integrator)
-        results.append(metrics)
-        efforts.append(brake_effort(run))
-        bar.update(done)
+    with batch_of(len(series)):  # one plant and loop for every run: a compile pays off
+        for done, amplitude in enumerate(series, start=1):
+            controllers = None if make_controllers is None else make_controllers()
+            metrics, run = sine_with_dwell_run(plant, vehicle, direction * amplitude,
+                                               controllers, mu=mu, plant_dt=plant_dt,
+                                               integrator=integrator)
+            results.append(metrics)
+            efforts.append(brake_effort(run))
+            bar.update(done)
     bar.close()
     has_brakes = any(corner_of(name, "brake_pressure") for name in plant.output_names)
     return SeriesResult(a, series, tuple(results), tuple(efforts) if has_brakes else ())
