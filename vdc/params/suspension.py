@@ -15,13 +15,16 @@ from vdc.validation import (
     require_positive,
 )
 
-__all__ = ["ROLL_AGREEMENT", "FullCarParams", "HalfCarParams", "QuarterCarParams",
-           "SuspensionCorner"]
+__all__ = ["ROLL_AGREEMENT", "ROLL_FIELDS", "FullCarParams", "HalfCarParams",
+           "QuarterCarParams", "SuspensionCorner"]
 
 ROLL_AGREEMENT = 0.01
 """Relative gap allowed between a full car's vehicle roll stiffness or damping and its
 suspension's (:meth:`FullCarParams.axle_roll_stiffness`, :meth:`FullCarParams.axle_roll_damping`)
 for the two to be one car."""
+ROLL_FIELDS = ("roll_stiffness_front", "roll_stiffness_rear", "roll_damping_front",
+               "roll_damping_rear")
+"""The vehicle's roll values that a full car's springs, bars and dampers give."""
 
 
 @known_fields
@@ -165,12 +168,23 @@ class FullCarParams:
         return (self.front.damping * v.track_front**2 / 2,
                 self.rear.damping * v.track_rear**2 / 2)
 
+    def suspension_roll(self) -> dict[str, float]:
+        """The vehicle's :data:`ROLL_FIELDS` as the springs, bars and dampers give them
+        (:meth:`axle_roll_stiffness`, :meth:`axle_roll_damping`)."""
+        return dict(zip(ROLL_FIELDS, (*self.axle_roll_stiffness(), *self.axle_roll_damping()),
+                        strict=True))
+
+    def roll_disagreements(self) -> dict[str, tuple[float, float]]:
+        """Field → (the vehicle's value, the suspension's) of each roll value that differs
+        from the suspension's by more than :data:`ROLL_AGREEMENT`: empty for one car."""
+        return {name: (getattr(self.vehicle, name), own)
+                for name, own in self.suspension_roll().items()
+                if abs(getattr(self.vehicle, name) - own)
+                > ROLL_AGREEMENT * max(getattr(self.vehicle, name), own, 1.0)}
+
     def with_roll_from_suspension(self) -> FullCarParams:
         """The same car with its vehicle's ``roll_stiffness_*`` and ``roll_damping_*`` those
-        of its springs, bars and dampers (:meth:`axle_roll_stiffness`,
-        :meth:`axle_roll_damping`): what the planar plant's roll stands in for, so that the
-        planar and the 14-DOF plants of it are one car."""
-        (k_front, k_rear), (c_front, c_rear) = self.axle_roll_stiffness(), self.axle_roll_damping()
+        of its springs, bars and dampers (:meth:`suspension_roll`): what the planar plant's
+        roll stands in for, so that the planar and the 14-DOF plants of it are one car."""
         return dataclasses.replace(self, vehicle=dataclasses.replace(
-            self.vehicle, roll_stiffness_front=k_front, roll_stiffness_rear=k_rear,
-            roll_damping_front=c_front, roll_damping_rear=c_rear))
+            self.vehicle, **self.suspension_roll()))

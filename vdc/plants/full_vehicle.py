@@ -85,7 +85,6 @@ from vdc.conventions import (
 from vdc.errors import ParameterError
 from vdc.params import FullCarParams
 from vdc.params.presets import preset
-from vdc.params.suspension import ROLL_AGREEMENT
 from vdc.plants.base import Plant
 from vdc.plants.four_wheels import (
     PLANAR_OUTPUTS,
@@ -266,18 +265,13 @@ class FullVehicle(Plant):
             raise ParameterError(
                 f"FullVehicle: the masses do not add up: sprung_mass {v.sprung_mass:g} kg + the "
                 f"unsprung masses {sum(unsprung):g} kg = {total:g} kg, but mass = {v.mass:g} kg")
-        for name, own, planar in (
-                ("roll_stiffness", self.params.axle_roll_stiffness(),
-                 (v.roll_stiffness_front, v.roll_stiffness_rear)),
-                ("roll_damping", self.params.axle_roll_damping(),
-                 (v.roll_damping_front, v.roll_damping_rear))):
-            for axle, a, b in zip(("front", "rear"), own, planar, strict=True):
-                if abs(a - b) > ROLL_AGREEMENT * max(a, b, 1.0):
-                    raise ParameterError(
-                        f"FullVehicle: VehicleParams.{name}_{axle} = {b:g} but the "
-                        f"suspension gives {a:g} (springs, bars and dampers at the track): "
-                        f"one car has one; set {name}_{axle} = {a:g} "
-                        "(FullCarParams.with_roll_from_suspension())")
+        disagreements = self.params.roll_disagreements()
+        if disagreements:
+            name, (planar, own) = next(iter(disagreements.items()))
+            raise ParameterError(
+                f"FullVehicle: VehicleParams.{name} = {planar:g} but the suspension gives "
+                f"{own:g} (springs, bars and dampers at the track): one car has one; set "
+                f"{name} = {own:g} (FullCarParams.with_roll_from_suspension())")
         x, y = corner_positions(v)
         sprung_x = -sum(m * xi for m, xi in zip(unsprung, x, strict=True)) / v.sprung_mass
         sprung_height = (v.mass * v.cg_height - sum(unsprung) * v.wheel_radius) / v.sprung_mass

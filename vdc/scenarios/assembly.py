@@ -11,7 +11,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import inspect
-import math
 from collections.abc import Callable, Mapping
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -25,7 +24,7 @@ from vdc.maneuvers import Maneuver
 from vdc.maneuvers.registry import MANEUVER_TYPES, ON_PLANT, PROCEDURE
 from vdc.maneuvers.roads import RoadProfile, bump, iso8608_profile, wheel_road_inputs
 from vdc.params import FullCarParams, load_toml, preset
-from vdc.params.suspension import ROLL_AGREEMENT
+from vdc.params.suspension import ROLL_FIELDS
 from vdc.scenarios.plant_reuse import plant_key, reused_plant
 from vdc.scenarios.registry import (
     ACTUATORS,
@@ -78,11 +77,6 @@ def _fail(spec: ScenarioSpec, where: str, error: Exception | str) -> ConfigError
     return ConfigError(f"{spec.source}: {table}: {error}")
 
 
-ROLL_FIELDS = ("roll_stiffness_front", "roll_stiffness_rear", "roll_damping_front",
-               "roll_damping_rear")
-"""The vehicle's roll values that a full car's springs, bars and dampers give."""
-
-
 def _parameters(spec: ScenarioSpec):
     expected = resolve(PLANTS[spec.plant.kind].parameters)
     try:
@@ -104,9 +98,7 @@ def _roll_following_suspension(loaded, parameters):
     it if the suspension disagrees)."""
     if not isinstance(parameters, FullCarParams):
         return parameters
-    as_loaded = loaded.with_roll_from_suspension().vehicle
-    one_car = all(math.isclose(getattr(loaded.vehicle, f), getattr(as_loaded, f),
-                               rel_tol=ROLL_AGREEMENT) for f in ROLL_FIELDS)
+    one_car = not loaded.roll_disagreements()
     untouched = all(getattr(parameters.vehicle, f) == getattr(loaded.vehicle, f)
                     for f in ROLL_FIELDS)
     return parameters.with_roll_from_suspension() if one_car and untouched else parameters
